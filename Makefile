@@ -1,0 +1,97 @@
+# rflex: one build.
+#   make            build/rflex
+#   make check      unit and regression tests, under AddressSanitizer and UBSan
+#   make demo       the main job on the GR-1 example
+#   make validate   validation cases -> validation/REPORT.md
+#   make bench      benchmarks (times, rates, memory)
+#   make fuzz       the deck-reader fuzzer (clang libFuzzer), FUZZ_SECONDS long
+# Missing Debian -dev packages are installed with apt-get (sudo when not root).
+
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+WARN    := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror=implicit-function-declaration
+CPPFLAGS := -Iinclude -D_XOPEN_SOURCE=700
+LDLIBS  := -lm
+
+DEB_PKGS := libcmocka-dev libsuitesparse-dev libopenblas-dev liblapacke-dev libnlopt-dev
+SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+
+LIB_SRC := $(wildcard src/util/*.c src/deck/*.c)
+CLI_SRC := src/cli/main.c
+TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
+
+OBJ      := $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
+SAN_OBJ  := $(patsubst src/%.c,build/san/%.o,$(LIB_SRC))
+
+.PHONY: all check demo validate bench fuzz deps clean
+all: build/rflex
+
+# ---- dependencies ---------------------------------------------------------
+build/.deps:
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	@mkdir -p build && touch $@
+deps: build/.deps
+
+# ---- library and binary ---------------------------------------------------
+build/obj/%.o: src/%.c $(wildcard include/rflex/*.h src/*/*.h) | build/.deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -c $< -o $@
+
+build/san/%.o: src/%.c $(wildcard include/rflex/*.h src/*/*.h) | build/.deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) -O1 -g $(SAN) -c $< -o $@
+
+build/librflex.a: $(OBJ)
+	ar rcs $@ $^
+build/librflex-san.a: $(SAN_OBJ)
+	ar rcs $@ $^
+
+build/rflex: $(CLI_SRC) build/librflex.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) $< build/librflex.a $(LDLIBS) -o $@
+
+build/rflex-san: $(CLI_SRC) build/librflex-san.a
+	$(CC) $(CPPFLAGS) $(WARN) -O1 -g $(SAN) $< build/librflex-san.a $(LDLIBS) -o $@
+
+# ---- tests ------------------------------------------------------------------
+build/tests/%: tests/%.c tests/testutil.h build/librflex-san.a
+	@mkdir -p build/tests
+	$(CC) $(CPPFLAGS) -Itests $(WARN) -O1 -g $(SAN) $< build/librflex-san.a -lcmocka $(LDLIBS) -o $@
+
+check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
+	@RFLEX=build/rflex-san sh tests/run.sh $(TESTS)
+
+# ---- the main job -----------------------------------------------------------
+demo: build/rflex
+	build/rflex check decks/gr1/gr1_c1.bdf
+
+validate: build/rflex
+	sh validation/run.sh
+
+# ---- benchmarks ---------------------------------------------------------------
+build/bench/%: bench/%.c build/librflex.a
+	@mkdir -p build/bench
+	$(CC) $(CPPFLAGS) $(WARN) -O2 -g $< build/librflex.a $(LDLIBS) -o $@
+
+bench: build/bench/bench_deck
+	build/bench/bench_deck 1000000
+
+# ---- fuzzing ------------------------------------------------------------------
+FUZZ_SECONDS ?= 600
+build/fuzz_deck: fuzz/fuzz_deck.c $(LIB_SRC) | build/.deps
+	@mkdir -p build
+	clang $(CPPFLAGS) -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined $< $(LIB_SRC) $(LDLIBS) -o $@
+
+fuzz: build/fuzz_deck
+	@mkdir -p fuzz/corpus-run
+	build/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
+	  -dict=fuzz/nastran.dict fuzz/corpus-run fuzz/seeds decks
+
+clean:
+	rm -rf build

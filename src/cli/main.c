@@ -1,0 +1,108 @@
+/* rflex command line. Only main() decides the exit status, after every writer
+ * has flushed.
+ *
+ *   rflex check [options] DECK     read a deck, list its problems and a summary
+ *
+ * Exit status: 0 the deck reads cleanly (warnings allowed), 1 it has errors,
+ * 2 the command line is wrong. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/deck.h"
+
+#define RFLEX_VERSION "0.1.0"
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "usage: rflex check [--echo] [--strict] [--tolerant] [--bulk] [--notes]\n"
+            "                   [--max-errors N] DECK\n"
+            "       rflex --version\n"
+            "\n"
+            "check   read DECK (executive control, case control, bulk data and INCLUDEs),\n"
+            "        print every problem as file:line: CARD id field n (NAME): message,\n"
+            "        and a summary of sections and cards by type\n"
+            "  --echo        print every bulk card back in large-field format at full\n"
+            "                precision on standard output (summary on standard error)\n"
+            "  --strict      cards rflex does not support are errors, not warnings\n"
+            "  --tolerant    numbers with no decimal point where a real belongs\n"
+            "                (1+5, 7) are read as reals with a warning, not an error\n"
+            "  --bulk        DECK holds bulk data only (no executive or case control)\n"
+            "  --notes       also list notes (statements accepted and ignored)\n"
+            "  --max-errors N  list at most N errors (default %d)\n",
+            RF_DIAG_MAX_ERRORS);
+}
+
+static int cmd_check(int argc, char **argv)
+{
+    rf_read_opts opts = {0};
+    int echo = 0, notes = 0;
+    const char *path = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--echo") == 0) echo = 1;
+        else if (strcmp(a, "--strict") == 0) opts.strict = 1;
+        else if (strcmp(a, "--tolerant") == 0) opts.tolerant = 1;
+        else if (strcmp(a, "--bulk") == 0) opts.bulk_only = 1;
+        else if (strcmp(a, "--notes") == 0) notes = 1;
+        else if (strcmp(a, "--max-errors") == 0 && i + 1 < argc) {
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || v <= 0) {
+                fprintf(stderr, "rflex check: --max-errors needs a positive integer\n");
+                return 2;
+            }
+            opts.max_errors = (size_t)v;
+        } else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "rflex check: unknown option %s\n", a);
+            usage(stderr);
+            return 2;
+        } else if (!path) {
+            path = a;
+        } else {
+            fprintf(stderr, "rflex check: one deck at a time (got %s and %s)\n", path, a);
+            return 2;
+        }
+    }
+    if (!path) {
+        usage(stderr);
+        return 2;
+    }
+    rf_deck *deck = NULL;
+    int rc = rf_deck_read(path, &opts, &deck);
+    if (!deck) {
+        fprintf(stderr, "rflex check: out of memory\n");
+        return 1;
+    }
+    rf_diags_print(&deck->diags, stderr, notes ? RF_NOTE : RF_WARNING);
+    FILE *sum = echo ? stderr : stdout;
+    if (echo && rf_deck_write_bulk(deck, stdout)) {
+        fprintf(stderr, "rflex check: writing the echo failed\n");
+        rc = -1;
+    }
+    rf_deck_summary(deck, sum);
+    fflush(stdout);
+    rf_deck_destroy(&deck);
+    return rc == 0 ? 0 : 1;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("rflex %s\n", RFLEX_VERSION);
+        return 0;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "check") == 0) return cmd_check(argc - 2, argv + 2);
+    fprintf(stderr, "rflex: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

@@ -1,0 +1,201 @@
+/* Element cards: CBEAM, CBAR (and their BEAMOR/BAROR defaults), CROD,
+ * CONROD, CONM2, CONM1, CMASS1/2, CELAS1/2, CDAMP1/2. */
+#include "cards.h"
+
+/* CBEAM and CBAR share the first 16 slots. X1 is G0 when an integer. */
+#define LINE_FIELDS                                                                        \
+    [RF_CBEAM_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CBEAM_PID] = F_I("PID", FF_DEFER, 0),  \
+    [RF_CBEAM_GA] = F_I("GA", FF_REQ | FF_POS, 0), [RF_CBEAM_GB] = F_I("GB", FF_REQ | FF_POS, 0), \
+    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, FF_DEFER), [RF_CBEAM_X2] = F_T("X2", FT_REAL, FF_DEFER), \
+    [RF_CBEAM_X3] = F_T("X3", FT_REAL, FF_DEFER), [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, FF_DEFER), \
+    [RF_CBEAM_PA] = F_I("PA", FF_NNEG, 0), [RF_CBEAM_PB] = F_I("PB", FF_NNEG, 0),              \
+    [RF_CBEAM_W1A] = F_R("W1A", 0, 0.0), [RF_CBEAM_W2A] = F_R("W2A", 0, 0.0),                 \
+    [RF_CBEAM_W3A] = F_R("W3A", 0, 0.0), [RF_CBEAM_W1B] = F_R("W1B", 0, 0.0),                 \
+    [RF_CBEAM_W2B] = F_R("W2B", 0, 0.0), [RF_CBEAM_W3B] = F_R("W3B", 0, 0.0)
+
+static const rf_fspec cbeam_f[] = {LINE_FIELDS, [RF_CBEAM_SA] = F_IB("SA", FF_NNEG),
+                                   [RF_CBEAM_SB] = F_IB("SB", FF_NNEG)};
+static const rf_fspec cbar_f[] = {LINE_FIELDS};
+
+static void pins_check(rf_cardin *c, uint32_t s)
+{
+    int64_t v = rf_in_int(c, s);
+    int seen = 0, n = 0, ok = 1;
+    for (int64_t x = v; x > 0; x /= 10, n++) {
+        int d = (int)(x % 10);
+        if (d < 1 || (seen & (1 << d)) || d > 6) ok = 0;
+        seen |= 1 << d;
+    }
+    if (!ok || n > 5)
+        rf_in_err(c, s, "pin flags must be up to 5 unique digits 1-6, got %lld", (long long)v);
+}
+
+/* OFFT: [v system][end A offsets][end B offsets], E is an old name for O.
+ * NASTRAN-95's integer F flag (1, 2) in this field is read as GGG. */
+static void offt_check(rf_cardin *c, uint32_t s)
+{
+    if (c->k[s] == RF_INT) {
+        if (c->v[s].i == 1 || c->v[s].i == 2) {
+            rf_in_warn(c, s, "integer %lld is NASTRAN-95's F flag; read as OFFT = GGG",
+                       (long long)c->v[s].i);
+            memcpy(c->v[s].s, "GGG\0\0\0\0\0", 8);
+            c->k[s] = RF_STR;
+        } else {
+            rf_in_err(c, s, "expected one of GGG BGG GGO BGO GOG BOG GOO BOO, got %lld",
+                      (long long)c->v[s].i);
+        }
+        return;
+    }
+    if (c->k[s] != RF_STR) return;
+    char *o = c->v[s].s;
+    for (int j = 1; j < 3; j++)
+        if (o[j] == 'E') o[j] = 'O';
+    int ok = o[3] == 0 && (o[0] == 'G' || o[0] == 'B') && (o[1] == 'G' || o[1] == 'O') &&
+             (o[2] == 'G' || o[2] == 'O');
+    if (!ok) rf_in_err(c, s, "expected one of GGG BGG GGO BGO GOG BOG GOO BOO, got \"%.8s\"", o);
+}
+
+static int line_check(rf_cardin *c)
+{
+    if (c->v[RF_CBEAM_GA].i == c->v[RF_CBEAM_GB].i && c->k[RF_CBEAM_GA] == RF_INT)
+        rf_in_err(c, RF_CBEAM_GB, "GB must differ from GA, got %lld twice",
+                  (long long)c->v[RF_CBEAM_GB].i);
+    if (c->k[RF_CBEAM_X1] == RF_INT) {
+        int64_t g0 = c->v[RF_CBEAM_X1].i;
+        if (g0 <= 0) rf_in_err(c, RF_CBEAM_X1, "G0 must be > 0, got %lld", (long long)g0);
+        else if (g0 == c->v[RF_CBEAM_GA].i || g0 == c->v[RF_CBEAM_GB].i)
+            rf_in_err(c, RF_CBEAM_X1, "G0 must differ from GA and GB, got %lld", (long long)g0);
+        for (uint32_t s = RF_CBEAM_X2; s <= RF_CBEAM_X3; s++)
+            if (c->k[s] != RF_BLANK) rf_in_err(c, s, "must be blank when field 6 is G0");
+    }
+    offt_check(c, RF_CBEAM_OFFT);
+    pins_check(c, RF_CBEAM_PA);
+    pins_check(c, RF_CBEAM_PB);
+    return 0;
+}
+
+const rf_cardspec rf_spec_CBEAM = {"CBEAM", ID_ELEM, NF(cbeam_f), NULL, line_check,
+                                   "beam element; X1/G0, PID and OFFT default from BEAMOR"};
+const rf_cardspec rf_spec_CBAR = {"CBAR", ID_ELEM, NF(cbar_f), NULL, line_check,
+                                  "bar element; X1/G0, PID and OFFT default from BAROR"};
+
+/* BEAMOR/BAROR: defaults for PID, X1/G0, X2, X3, OFFT of every CBEAM/CBAR. */
+static const rf_fspec orient_f[] = {
+    F_X, [RF_CBEAM_PID] = F_IB("PID", FF_POS), F_X, F_X,
+    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, 0), [RF_CBEAM_X2] = F_RB("X2", 0),
+    [RF_CBEAM_X3] = F_RB("X3", 0), [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, 0),
+};
+static int orient_check(rf_cardin *c)
+{
+    offt_check(c, RF_CBEAM_OFFT);
+    return 0;
+}
+const rf_cardspec rf_spec_BEAMOR = {"BEAMOR", ID_ONCE, NF(orient_f), NULL, orient_check,
+                                    "CBEAM defaults (one per deck)"};
+const rf_cardspec rf_spec_BAROR = {"BAROR", ID_ONCE, NF(orient_f), NULL, orient_check,
+                                   "CBAR defaults (one per deck)"};
+
+static const rf_fspec crod_f[] = {
+    [RF_CROD_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CROD_PID] = F_I("PID", FF_DEFID, 0),
+    [RF_CROD_G1] = F_I("G1", FF_REQ | FF_POS, 0), [RF_CROD_G2] = F_I("G2", FF_REQ | FF_POS, 0),
+};
+static int two_grids(rf_cardin *c, uint32_t a, uint32_t b)
+{
+    if (c->k[a] == RF_INT && c->k[b] == RF_INT && c->v[a].i == c->v[b].i)
+        rf_in_err(c, b, "the two grids must differ, got %lld twice", (long long)c->v[b].i);
+    return 0;
+}
+static int crod_check(rf_cardin *c)
+{
+    return two_grids(c, RF_CROD_G1, RF_CROD_G2);
+}
+const rf_cardspec rf_spec_CROD = {"CROD", ID_ELEM, NF(crod_f), NULL, crod_check,
+                                  "rod element (axial and torsion), property PROD"};
+
+static const rf_fspec conrod_f[] = {
+    [RF_CONROD_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+    [RF_CONROD_G1] = F_I("G1", FF_REQ | FF_POS, 0),
+    [RF_CONROD_G2] = F_I("G2", FF_REQ | FF_POS, 0),
+    [RF_CONROD_MID] = F_I("MID", FF_REQ | FF_POS, 0),
+    [RF_CONROD_A] = F_R("A", FF_REQ | FF_POS, 0.0), [RF_CONROD_J] = F_R("J", FF_NNEG, 0.0),
+    [RF_CONROD_C] = F_R("C", 0, 0.0), [RF_CONROD_NSM] = F_R("NSM", 0, 0.0),
+};
+static int conrod_check(rf_cardin *c)
+{
+    return two_grids(c, RF_CONROD_G1, RF_CONROD_G2);
+}
+const rf_cardspec rf_spec_CONROD = {"CONROD", ID_ELEM, NF(conrod_f), NULL, conrod_check,
+                                    "rod element with its property on the card"};
+
+static const rf_fspec conm2_f[] = {
+    [RF_CONM2_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CONM2_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_CONM2_CID] = F_I("CID", 0, 0), [RF_CONM2_M] = F_R("M", FF_NNEG, 0.0),
+    [RF_CONM2_X1] = F_R("X1", 0, 0.0), [RF_CONM2_X2] = F_R("X2", 0, 0.0),
+    [RF_CONM2_X3] = F_R("X3", 0, 0.0), F_X,
+    [RF_CONM2_I11] = F_R("I11", FF_NNEG, 0.0), [RF_CONM2_I21] = F_R("I21", 0, 0.0),
+    [RF_CONM2_I22] = F_R("I22", FF_NNEG, 0.0), [RF_CONM2_I31] = F_R("I31", 0, 0.0),
+    [RF_CONM2_I32] = F_R("I32", 0, 0.0), [RF_CONM2_I33] = F_R("I33", FF_NNEG, 0.0),
+};
+static int conm2_check(rf_cardin *c)
+{
+    if (c->v[RF_CONM2_CID].i < -1)
+        rf_in_err(c, RF_CONM2_CID, "must be >= -1, got %lld", (long long)c->v[RF_CONM2_CID].i);
+    return 0;
+}
+const rf_cardspec rf_spec_CONM2 = {"CONM2", ID_ELEM, NF(conm2_f), NULL, conm2_check,
+                                   "concentrated mass: mass, CG offset, inertia about the CG"};
+
+#define M(n) F_R(n, 0, 0.0)
+static const rf_fspec conm1_f[] = {
+    [RF_CONM1_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CONM1_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_CONM1_CID] = F_I("CID", FF_NNEG, 0),
+    M("M11"), M("M21"), M("M22"), M("M31"), M("M32"), M("M33"), M("M41"), M("M42"), M("M43"),
+    M("M44"), M("M51"), M("M52"), M("M53"), M("M54"), M("M55"), M("M61"), M("M62"), M("M63"),
+    M("M64"), M("M65"), M("M66"),
+};
+#undef M
+const rf_cardspec rf_spec_CONM1 = {"CONM1", ID_ELEM, NF(conm1_f), NULL, NULL,
+                                   "6x6 mass matrix at a grid, lower triangle by rows, in CID"};
+
+/* Scalar elements: EID P G1 C1 G2 C2 (GE S); P is a PID (CxxxxS1) or the value. */
+#define SCAL_CONN                                                                               \
+    [RF_SCAL_G1] = F_IB("G1", FF_POS), [RF_SCAL_C1] = F_I("C1", FF_NNEG, 0),                    \
+    [RF_SCAL_G2] = F_IB("G2", FF_POS), [RF_SCAL_C2] = F_I("C2", FF_NNEG, 0)
+
+static const rf_fspec scal1_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+                                   [RF_SCAL_P] = F_I("PID", FF_DEFID, 0), SCAL_CONN};
+static const rf_fspec cmass2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+                                    [RF_SCAL_P] = F_R("M", 0, 0.0), SCAL_CONN};
+static const rf_fspec celas2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+                                    [RF_SCAL_P] = F_R("K", FF_REQ, 0.0), SCAL_CONN,
+                                    [RF_SCAL_GE] = F_R("GE", 0, 0.0),
+                                    [RF_SCAL_S] = F_R("S", 0, 0.0)};
+static const rf_fspec cdamp2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+                                    [RF_SCAL_P] = F_R("B", FF_REQ, 0.0), SCAL_CONN};
+
+int rf_cards_scalar_conn(rf_cardin *c)
+{
+    if (c->k[RF_SCAL_G1] == RF_BLANK && c->k[RF_SCAL_G2] == RF_BLANK)
+        rf_in_err(c, RF_SCAL_G1, "G1 and G2 are both blank: the element connects nothing");
+    for (uint32_t s = RF_SCAL_C1; s <= RF_SCAL_C2; s += 2)
+        if (c->v[s].i > 6)
+            rf_in_err(c, s, "expected one component 0-6, got %lld", (long long)c->v[s].i);
+    if (c->k[RF_SCAL_G1] == RF_INT && c->k[RF_SCAL_G2] == RF_INT &&
+        c->v[RF_SCAL_G1].i == c->v[RF_SCAL_G2].i && c->v[RF_SCAL_C1].i == c->v[RF_SCAL_C2].i)
+        rf_in_err(c, RF_SCAL_G2, "connects DOF %lld-%lld to itself", (long long)c->v[RF_SCAL_G2].i,
+                  (long long)c->v[RF_SCAL_C2].i);
+    return 0;
+}
+
+const rf_cardspec rf_spec_CMASS1 = {"CMASS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
+                                    "scalar mass between two DOFs, property PMASS"};
+const rf_cardspec rf_spec_CMASS2 = {"CMASS2", ID_ELEM, NF(cmass2_f), NULL, rf_cards_scalar_conn,
+                                    "scalar mass between two DOFs, value on the card"};
+const rf_cardspec rf_spec_CELAS1 = {"CELAS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
+                                    "scalar spring between two DOFs, property PELAS"};
+const rf_cardspec rf_spec_CELAS2 = {"CELAS2", ID_ELEM, NF(celas2_f), NULL, rf_cards_scalar_conn,
+                                    "scalar spring between two DOFs, K, GE and S on the card"};
+const rf_cardspec rf_spec_CDAMP1 = {"CDAMP1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
+                                    "scalar damper between two DOFs, property PDAMP"};
+const rf_cardspec rf_spec_CDAMP2 = {"CDAMP2", ID_ELEM, NF(cdamp2_f), NULL, rf_cards_scalar_conn,
+                                    "scalar damper between two DOFs, B on the card"};
