@@ -23,7 +23,7 @@ TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 OBJ      := $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 SAN_OBJ  := $(patsubst src/%.c,build/san/%.o,$(LIB_SRC))
 
-.PHONY: all check demo validate bench fuzz deps clean
+.PHONY: all check demo validate bench fuzz deps clean decks
 all: build/rflex
 
 # ---- dependencies ---------------------------------------------------------
@@ -90,8 +90,16 @@ build/fuzz_deck: fuzz/fuzz_deck.c $(LIB_SRC) | build/.deps
 
 fuzz: build/fuzz_deck
 	@mkdir -p fuzz/corpus-run
-	build/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
+	build/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
 	  -dict=fuzz/nastran.dict fuzz/corpus-run fuzz/seeds decks
 
 clean:
 	rm -rf build
+
+# ---- tools and the decks they write -------------------------------------------
+build/gr1deck: tools/gr1deck.c
+	@mkdir -p build
+	$(CC) $(WARN) -O2 $< -lm -o $@
+
+decks: build/gr1deck
+	for c in C1 C2 C3; do build/gr1deck decks/gr1/data $$c > decks/gr1/gr1_$$(echo $$c | tr C c).bdf; done

@@ -224,7 +224,11 @@ typedef struct rf_read_opts {
     int bulk_only;     /* the file is bulk data alone: no executive or case control, no
                           BEGIN BULK (an include file, a .blk) */
     size_t max_errors; /* stored-error limit; 0 = RF_DIAG_MAX_ERRORS */
+    int no_include;    /* INCLUDE is an error: for readers that must not open files (fuzzing) */
 } rf_read_opts;
+
+/* Longest physical line read; a longer one means the file is no deck. */
+#define RF_MAX_LINE 65536
 
 typedef struct rf_unknown_card {
     char name[9];  /* card name, upper case */
@@ -280,6 +284,9 @@ int rf_deck_write_bulk(const rf_deck *deck, FILE *fp);
 
 /* The human summary of rflex check: sections, cards by type, unknown cards. */
 void rf_deck_summary(const rf_deck *deck, FILE *fp);
+
+/* The card reference (docs/cards.md), in Markdown, from the handler table. */
+void rf_deck_card_doc(FILE *fp);
 
 /* Bytes held by the deck's card storage (for the benchmark). */
 size_t rf_deck_bytes(const rf_deck *deck);

@@ -18,6 +18,7 @@ static void usage(FILE *fp)
     fprintf(fp,
             "usage: rflex check [--echo] [--strict] [--tolerant] [--bulk] [--notes]\n"
             "                   [--max-errors N] DECK\n"
+            "       rflex cards     (the card reference, Markdown)\n"
             "       rflex --version\n"
             "\n"
             "check   read DECK (executive control, case control, bulk data and INCLUDEs),\n"
@@ -102,6 +103,10 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "check") == 0) return cmd_check(argc - 2, argv + 2);
+    if (strcmp(argv[1], "cards") == 0) {
+        rf_deck_card_doc(stdout);
+        return ferror(stdout) ? 1 : 0;
+    }
     fprintf(stderr, "rflex: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return 2;

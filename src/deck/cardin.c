@@ -33,11 +33,15 @@ int rf_in_reserve(rf_cardin *c, uint32_t n)
         uint8_t *k = realloc(c->k, cap);
         if (!k) return -1;
         c->k = k;
+        const char **nm = realloc(c->names, cap * sizeof *nm);
+        if (!nm) return -1;
+        c->names = nm;
         c->capv = cap;
     }
     for (uint32_t s = c->nv; s < n; s++) {
         c->v[s].i = 0;
         c->k[s] = RF_BLANK;
+        c->names[s] = NULL;
     }
     if (n > c->nv) c->nv = n;
     return 0;
@@ -50,6 +54,7 @@ static void vreport(rf_cardin *c, rf_severity sev, uint32_t slot, const char *fm
     const rf_deck *d = c->r->deck;
     uint32_t line = slot < c->nf && c->f[slot].line ? c->f[slot].line : c->line;
     const char *fname = c->fname && slot == c->fslot ? c->fname : "";
+    if (!fname[0] && slot < c->nv && c->names[slot]) fname = c->names[slot];
     if (!fname[0]) fname = rf_card_field_name((rf_card_type)c->type, slot);
     if (fname && fname[0])
         rf_diag_add(&c->r->deck->diags, sev, d->files[c->file], line, "%s field %u (%s): %s",
@@ -182,6 +187,7 @@ int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)
     if (rf_in_reserve(c, slot + 1)) return -1;
     c->fname = fs->name;
     c->fslot = slot;
+    c->names[slot] = fs->name;
     if (slot < c->nf && c->f[slot].bad) {
         c->bad = 1;
         return -1;

@@ -24,7 +24,8 @@ static int tf_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_TF = {"TF", ID_NONE, 0, NULL, tf_parse, NULL,
-                                "transfer function rows added to K, B, M of DOF GD-CD"};
+                                "transfer function rows added to K, B, M of DOF GD-CD",
+    "line 1 `SID GD CD B0 B1 B2`, then one line per independent DOF `G C A0 A1 A2`; C one component 0-6 (0 or blank for scalar and extra points), coefficients real (0.)"};
 
 /* ---- NOLIN1-4 ------------------------------------------------------------ */
 #define NOLIN_HEAD                                                                              \
@@ -57,13 +58,13 @@ static int nolin_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_NOLIN1 = {"NOLIN1", ID_NONE, NF(nolin1_f), NULL, nolin_check,
-                                    "nonlinear load S*T(x_j) at GI-CI, table TID"};
+                                    "nonlinear load S*T(x_j) at GI-CI, table TID", NULL};
 const rf_cardspec rf_spec_NOLIN2 = {"NOLIN2", ID_NONE, NF(nolin2_f), NULL, nolin_check,
-                                    "nonlinear load S*x_j*x_k at GI-CI (blank GK: x_j squared)"};
+                                    "nonlinear load S*x_j*x_k at GI-CI (blank GK: x_j squared)", NULL};
 const rf_cardspec rf_spec_NOLIN3 = {"NOLIN3", ID_NONE, NF(nolin34_f), NULL, nolin_check,
-                                    "nonlinear load S*x_j^A for x_j > 0"};
+                                    "nonlinear load S*x_j^A for x_j > 0", NULL};
 const rf_cardspec rf_spec_NOLIN4 = {"NOLIN4", ID_NONE, NF(nolin34_f), NULL, nolin_check,
-                                    "nonlinear load -S*(-x_j)^A for x_j < 0"};
+                                    "nonlinear load -S*(-x_j)^A for x_j < 0", NULL};
 
 /* ---- TABLED1-4 ----------------------------------------------------------- *
  * Header on line 1, then x y pairs (TABLED4: coefficients) from field 2 of
@@ -71,11 +72,12 @@ const rf_cardspec rf_spec_NOLIN4 = {"NOLIN4", ID_NONE, NF(nolin34_f), NULL, noli
  * (two equal x) is allowed inside the table, not at its ends. */
 static int table_values(rf_cardin *c, int pairs)
 {
-    static const rf_fspec v = F_T("x/y", FT_IRS, 0);
+    static const rf_fspec vx = F_T("x", FT_IRS, 0), vy = F_T("y", FT_IRS, 0),
+                          va = F_T("A", FT_IRS, 0);
     uint32_t last = (uint32_t)rf_cards_last(c), s, endt = 0;
     if (rf_in_reserve(c, last > 8 ? last : 8)) return -1;
     for (s = 8; s < last; s++) {
-        if (rf_in_get(c, s, &v)) continue;
+        if (rf_in_get(c, s, !pairs ? &va : (s % 2 == 0) ? &vx : &vy)) continue;
         if (rf_in_is_str(c, s, "ENDT")) {
             endt = s;
             break;
@@ -190,13 +192,17 @@ static int tabled4_parse(rf_cardin *c)
     return table_values(c, 0);
 }
 const rf_cardspec rf_spec_TABLED1 = {"TABLED1", ID_TABLE, 0, NULL, tabled1_parse, NULL,
-                                     "y(x) table, LINEAR or LOG axes, linear extrapolation"};
+                                     "y(x) table, LINEAR or LOG axes, linear extrapolation",
+    "line 1 `TID XAXIS(LINEAR|LOG) YAXIS(LINEAR|LOG) EXTRAP(0)`; from line 2 field 2 pairs `x1 y1 x2 y2 ...` ending with `ENDT`; `SKIP` drops a pair; x monotonic, a jump (equal x) allowed inside, not at the ends; at least 2 points; LOG axes need positive values"};
 const rf_cardspec rf_spec_TABLED2 = {"TABLED2", ID_TABLE, 0, NULL, tabled2_parse, NULL,
-                                     "y(x - X1) table"};
+                                     "y(x - X1) table",
+    "line 1 `TID X1(0.)`; pairs `x y ... ENDT` from line 2 as TABLED1; y = table(x - X1)"};
 const rf_cardspec rf_spec_TABLED3 = {"TABLED3", ID_TABLE, 0, NULL, tabled3_parse, NULL,
-                                     "y((x - X1)/X2) table"};
+                                     "y((x - X1)/X2) table",
+    "line 1 `TID X1(0.) X2(required, != 0)`; pairs `x y ... ENDT` from line 2 as TABLED1; y = table((x - X1)/X2)"};
 const rf_cardspec rf_spec_TABLED4 = {"TABLED4", ID_TABLE, 0, NULL, tabled4_parse, NULL,
-                                     "polynomial sum Ai ((x - X1)/X2)^i, x clamped to [X3, X4]"};
+                                     "polynomial sum Ai ((x - X1)/X2)^i, x clamped to [X3, X4]",
+    "line 1 `TID X1(0.) X2(required, != 0) X3(required) X4(required, > X3)`; coefficients `A0 A1 ... ENDT` from line 2"};
 
 /* ---- TSTEPNL ----------------------------------------------------------- */
 static const rf_fspec tstepnl_f[] = {
@@ -267,7 +273,7 @@ static int tstepnl_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_TSTEPNL = {"TSTEPNL", ID_TSTEPNL, NF(tstepnl_f), NULL, tstepnl_check,
-                                     "nonlinear transient steps, iteration and convergence"};
+                                     "nonlinear transient steps, iteration and convergence", NULL};
 
 /* TSTEP SID N1 DT1 NO1 / (blank) N2 DT2 NO2 / ... */
 static int tstep_parse(rf_cardin *c)
@@ -288,7 +294,8 @@ static int tstep_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_TSTEP = {"TSTEP", ID_TSTEP, 0, NULL, tstep_parse, NULL,
-                                   "linear transient steps: N steps of DT, output every NO"};
+                                   "linear transient steps: N steps of DT, output every NO",
+    "`SID N1 DT1 NO1(1)` then `(blank) N2 DT2 NO2` per continuation; N > 0, DT > 0 required"};
 
 /* ---- NLPARM ------------------------------------------------------------ */
 static const rf_fspec nlparm_f[] = {
@@ -324,7 +331,7 @@ static int nlparm_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_NLPARM = {"NLPARM", ID_NLPARM, NF(nlparm_f), NULL, nlparm_check,
-                                    "nonlinear static increments, iteration and convergence"};
+                                    "nonlinear static increments, iteration and convergence", NULL};
 
 /* ---- EIGRL, EIGR --------------------------------------------------------- */
 static const rf_fspec eigrl_f[] = {
@@ -362,7 +369,7 @@ static int eigrl_check(rf_cardin *c)
     return norm_check(c, RF_EIGRL_NORM);
 }
 const rf_cardspec rf_spec_EIGRL = {"EIGRL", ID_METHOD, NF(eigrl_f), eigrl_parse, eigrl_check,
-                                   "Lanczos eigenvalues: frequency range V1-V2 (Hz), ND roots"};
+                                   "Lanczos eigenvalues: frequency range V1-V2 (Hz), ND roots", NULL};
 
 static const rf_fspec eigr_f[] = {
     [RF_EIGR_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_EIGR_METHOD] = F_S("METHOD", 0, "LAN"),
@@ -384,7 +391,7 @@ static int eigr_check(rf_cardin *c)
     return norm_check(c, RF_EIGR_NORM);
 }
 const rf_cardspec rf_spec_EIGR = {"EIGR", ID_METHOD, NF(eigr_f), NULL, eigr_check,
-                                  "eigenvalue extraction: method, frequency range F1-F2 (Hz)"};
+                                  "eigenvalue extraction: method, frequency range F1-F2 (Hz)", NULL};
 
 /* ---- PARAM ------------------------------------------------------------- *
  * Any name is accepted; the ones rflex uses are typed and range-checked. */
@@ -433,4 +440,5 @@ static int param_parse(rf_cardin *c)
 }
 const rf_cardspec rf_spec_PARAM = {"PARAM", ID_NONE, 0, NULL, param_parse, NULL,
                                    "parameter N = V1 (V2); LGDISP, W3, W4, G, WTMASS, COUPMASS, "
-                                   "GRDPNT, POST, NDAMP, TSTATIC, AUTOSPC, FOLLOWK are checked"};
+                                   "GRDPNT, POST, NDAMP, TSTATIC, AUTOSPC, FOLLOWK are checked",
+    "`N V1 V2`. LGDISP (I: -1, 0, 1, 2, 11, 12), W3, W4, G, NDAMP (R >= 0), WTMASS (R > 0), COUPMASS, GRDPNT, POST, TSTATIC (I), AUTOSPC, FOLLOWK (YES|NO) are typed and checked; any other name is kept with its values as written. A PARAM given twice: the first is used (warning). PARAM in case control (`PARAM,name,value`) is read the same way"};

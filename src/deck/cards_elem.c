@@ -75,9 +75,9 @@ static int line_check(rf_cardin *c)
 }
 
 const rf_cardspec rf_spec_CBEAM = {"CBEAM", ID_ELEM, NF(cbeam_f), NULL, line_check,
-                                   "beam element; X1/G0, PID and OFFT default from BEAMOR"};
+                                   "beam element; X1/G0, PID and OFFT default from BEAMOR", NULL};
 const rf_cardspec rf_spec_CBAR = {"CBAR", ID_ELEM, NF(cbar_f), NULL, line_check,
-                                  "bar element; X1/G0, PID and OFFT default from BAROR"};
+                                  "bar element; X1/G0, PID and OFFT default from BAROR", NULL};
 
 /* BEAMOR/BAROR: defaults for PID, X1/G0, X2, X3, OFFT of every CBEAM/CBAR. */
 static const rf_fspec orient_f[] = {
@@ -91,9 +91,9 @@ static int orient_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_BEAMOR = {"BEAMOR", ID_ONCE, NF(orient_f), NULL, orient_check,
-                                    "CBEAM defaults (one per deck)"};
+                                    "CBEAM defaults (one per deck)", NULL};
 const rf_cardspec rf_spec_BAROR = {"BAROR", ID_ONCE, NF(orient_f), NULL, orient_check,
-                                   "CBAR defaults (one per deck)"};
+                                   "CBAR defaults (one per deck)", NULL};
 
 static const rf_fspec crod_f[] = {
     [RF_CROD_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CROD_PID] = F_I("PID", FF_DEFID, 0),
@@ -110,7 +110,7 @@ static int crod_check(rf_cardin *c)
     return two_grids(c, RF_CROD_G1, RF_CROD_G2);
 }
 const rf_cardspec rf_spec_CROD = {"CROD", ID_ELEM, NF(crod_f), NULL, crod_check,
-                                  "rod element (axial and torsion), property PROD"};
+                                  "rod element (axial and torsion), property PROD", NULL};
 
 static const rf_fspec conrod_f[] = {
     [RF_CONROD_EID] = F_I("EID", FF_REQ | FF_POS, 0),
@@ -125,7 +125,7 @@ static int conrod_check(rf_cardin *c)
     return two_grids(c, RF_CONROD_G1, RF_CONROD_G2);
 }
 const rf_cardspec rf_spec_CONROD = {"CONROD", ID_ELEM, NF(conrod_f), NULL, conrod_check,
-                                    "rod element with its property on the card"};
+                                    "rod element with its property on the card", NULL};
 
 static const rf_fspec conm2_f[] = {
     [RF_CONM2_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CONM2_G] = F_I("G", FF_REQ | FF_POS, 0),
@@ -143,7 +143,7 @@ static int conm2_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_CONM2 = {"CONM2", ID_ELEM, NF(conm2_f), NULL, conm2_check,
-                                   "concentrated mass: mass, CG offset, inertia about the CG"};
+                                   "concentrated mass: mass, CG offset, inertia about the CG", NULL};
 
 #define M(n) F_R(n, 0, 0.0)
 static const rf_fspec conm1_f[] = {
@@ -155,7 +155,7 @@ static const rf_fspec conm1_f[] = {
 };
 #undef M
 const rf_cardspec rf_spec_CONM1 = {"CONM1", ID_ELEM, NF(conm1_f), NULL, NULL,
-                                   "6x6 mass matrix at a grid, lower triangle by rows, in CID"};
+                                   "6x6 mass matrix at a grid, lower triangle by rows, in CID", NULL};
 
 /* Scalar elements: EID P G1 C1 G2 C2 (GE S); P is a PID (CxxxxS1) or the value. */
 #define SCAL_CONN                                                                               \
@@ -188,14 +188,14 @@ int rf_cards_scalar_conn(rf_cardin *c)
 }
 
 const rf_cardspec rf_spec_CMASS1 = {"CMASS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar mass between two DOFs, property PMASS"};
+                                    "scalar mass between two DOFs, property PMASS", NULL};
 const rf_cardspec rf_spec_CMASS2 = {"CMASS2", ID_ELEM, NF(cmass2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar mass between two DOFs, value on the card"};
+                                    "scalar mass between two DOFs, value on the card", NULL};
 const rf_cardspec rf_spec_CELAS1 = {"CELAS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar spring between two DOFs, property PELAS"};
+                                    "scalar spring between two DOFs, property PELAS", NULL};
 const rf_cardspec rf_spec_CELAS2 = {"CELAS2", ID_ELEM, NF(celas2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar spring between two DOFs, K, GE and S on the card"};
+                                    "scalar spring between two DOFs, K, GE and S on the card", NULL};
 const rf_cardspec rf_spec_CDAMP1 = {"CDAMP1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar damper between two DOFs, property PDAMP"};
+                                    "scalar damper between two DOFs, property PDAMP", NULL};
 const rf_cardspec rf_spec_CDAMP2 = {"CDAMP2", ID_ELEM, NF(cdamp2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar damper between two DOFs, B on the card"};
+                                    "scalar damper between two DOFs, B on the card", NULL};

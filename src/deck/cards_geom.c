@@ -20,14 +20,14 @@ static int grid_check(rf_cardin *c)
 }
 
 const rf_cardspec rf_spec_GRID = {"GRID", ID_GRID, NF(grid_f), NULL, grid_check,
-                                  "grid point: location in CP, displacement system CD"};
+                                  "grid point: location in CP, displacement system CD", NULL};
 
 static const rf_fspec grdset_f[] = {
     F_X, [RF_GRDSET_CP] = F_IB("CP", FF_NNEG), F_X, F_X, F_X, [RF_GRDSET_CD] = F_IB("CD", 0),
     [RF_GRDSET_PS] = F_C("PS", 0), [RF_GRDSET_SEID] = F_IB("SEID", FF_NNEG),
 };
 const rf_cardspec rf_spec_GRDSET = {"GRDSET", ID_ONCE, NF(grdset_f), NULL, NULL,
-                                    "defaults for blank GRID CP, CD, PS, SEID (one per deck)"};
+                                    "defaults for blank GRID CP, CD, PS, SEID (one per deck)", NULL};
 
 static const rf_fspec cord2r_f[] = {
     [RF_CORD2R_CID] = F_I("CID", FF_REQ | FF_POS, 0), [RF_CORD2R_RID] = F_I("RID", FF_NNEG, 0),
@@ -47,7 +47,7 @@ static int cord2r_check(rf_cardin *c)
 }
 const rf_cardspec rf_spec_CORD2R = {"CORD2R", ID_CORD, NF(cord2r_f), NULL, cord2r_check,
                                     "rectangular system from origin A, z-axis point B, xz-plane "
-                                    "point C, given in RID"};
+                                    "point C, given in RID", NULL};
 
 static const rf_fspec cord1r_f[] = {
     [RF_CORD1R_CIDA] = F_I("CIDA", FF_REQ | FF_POS, 0),
@@ -81,7 +81,7 @@ static int cord1r_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_CORD1R = {"CORD1R", ID_CORD, NF(cord1r_f), NULL, cord1r_check,
-                                    "one or two rectangular systems from three grids each"};
+                                    "one or two rectangular systems from three grids each", NULL};
 
 /* SPOINT/EPOINT: ID1 ID2 ... (any number of lines) or ID1 THRU ID2. */
 static int points_parse(rf_cardin *c)
@@ -125,6 +125,8 @@ static int points_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_SPOINT = {"SPOINT", ID_NONE, 0, NULL, points_parse, NULL,
-                                    "scalar points: ID list or ID1 THRU ID2"};
+                                    "scalar points: ID list or ID1 THRU ID2",
+    "`SPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `SPOINT ID1 THRU ID2`; IDs > 0, shared with GRID IDs"};
 const rf_cardspec rf_spec_EPOINT = {"EPOINT", ID_NONE, 0, NULL, points_parse, NULL,
-                                    "extra points (dynamic analysis): ID list or ID1 THRU ID2"};
+                                    "extra points (dynamic analysis): ID list or ID1 THRU ID2",
+    "`EPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `EPOINT ID1 THRU ID2`; IDs > 0, shared with GRID IDs"};

@@ -21,13 +21,13 @@ static int triples_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_SPC = {"SPC", ID_NONE, NF(spc_f), NULL, triples_check,
-                                 "single-point constraints with enforced values D (statics)"};
+                                 "single-point constraints with enforced values D (statics)", NULL};
 const rf_cardspec rf_spec_SPCD = {"SPCD", ID_NONE, NF(spc_f), NULL, triples_check,
-                                  "enforced motion values, referenced as a TLOADi EXCITEID"};
+                                  "enforced motion values, referenced as a TLOADi EXCITEID", NULL};
 const rf_cardspec rf_spec_DAREA = {"DAREA", ID_NONE, NF(darea_f), NULL, triples_check,
-                                   "dynamic load scale factors A at DOFs"};
+                                   "dynamic load scale factors A at DOFs", NULL};
 const rf_cardspec rf_spec_DELAY = {"DELAY", ID_NONE, NF(delay_f), NULL, triples_check,
-                                   "dynamic load time delays T at DOFs"};
+                                   "dynamic load time delays T at DOFs", NULL};
 
 /* SPC1 SID C G1 G2 ... (any number of lines), or SID C G1 THRU G2. */
 static int spc1_parse(rf_cardin *c)
@@ -57,7 +57,8 @@ static int spc1_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_SPC1 = {"SPC1", ID_NONE, 0, NULL, spc1_parse, NULL,
-                                  "components C constrained at a list or THRU range of grids"};
+                                  "components C constrained at a list or THRU range of grids",
+    "`SID C G1 G2 ... G6` then `G7 ... G14` on continuations, or `SID C G1 THRU G2`; C = components (digits 1-6, or 0)"};
 
 /* MPC SID G1 C1 A1 G2 C2 A2 / (blank) G C A G C A / ... ; the first term is
  * the dependent DOF and needs A1 != 0. */
@@ -89,14 +90,15 @@ static int mpc_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_MPC = {"MPC", ID_NONE, 0, NULL, mpc_parse, NULL,
-                                 "linear multipoint constraint; the first term is dependent"};
+                                 "linear multipoint constraint; the first term is dependent",
+    "`SID G1 C1 A1(req, != 0) G2 C2 A2` then continuations `(blank) G C A G C A (blank)`; the first term is the dependent DOF; C one component 0-6, A real (0.)"};
 
 static const rf_fspec tic_f[] = {
     [RF_TIC_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_TIC_G] = F_I("G", FF_REQ | FF_POS, 0),
     [RF_TIC_C] = F_C("C", FF_ONE), [RF_TIC_U0] = F_R("U0", 0, 0.0), [RF_TIC_V0] = F_R("V0", 0, 0.0),
 };
 const rf_cardspec rf_spec_TIC = {"TIC", ID_NONE, NF(tic_f), NULL, NULL,
-                                 "transient initial displacement U0 and velocity V0"};
+                                 "transient initial displacement U0 and velocity V0", NULL};
 
 /* ---- static loads ------------------------------------------------------ */
 
@@ -113,9 +115,9 @@ static const rf_fspec moment0_f[] = {
     [RF_LOAD0_N3] = F_R("N3", 0, 0.0),
 };
 const rf_cardspec rf_spec_FORCE = {"FORCE", ID_NONE, NF(load0_f), NULL, NULL,
-                                   "force F*(N1,N2,N3) in CID, fixed direction"};
+                                   "force F*(N1,N2,N3) in CID, fixed direction", NULL};
 const rf_cardspec rf_spec_MOMENT = {"MOMENT", ID_NONE, NF(moment0_f), NULL, NULL,
-                                    "moment M*(N1,N2,N3) in CID, fixed direction"};
+                                    "moment M*(N1,N2,N3) in CID, fixed direction", NULL};
 
 #define LOAD12(fname, n)                                                                        \
     {                                                                                           \
@@ -142,13 +144,13 @@ static int load12_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_FORCE1 = {"FORCE1", ID_NONE, NF(force1_f), NULL, load12_check,
-                                    "force F along G1->G2 (a follower force under LGDISP)"};
+                                    "force F along G1->G2 (a follower force under LGDISP)", NULL};
 const rf_cardspec rf_spec_MOMENT1 = {"MOMENT1", ID_NONE, NF(moment1_f), NULL, load12_check,
-                                     "moment M about G1->G2 (a follower under LGDISP)"};
+                                     "moment M about G1->G2 (a follower under LGDISP)", NULL};
 const rf_cardspec rf_spec_FORCE2 = {"FORCE2", ID_NONE, NF(force2_f), NULL, load12_check,
-                                    "force F along (G2-G1)x(G4-G3) (a follower under LGDISP)"};
+                                    "force F along (G2-G1)x(G4-G3) (a follower under LGDISP)", NULL};
 const rf_cardspec rf_spec_MOMENT2 = {"MOMENT2", ID_NONE, NF(moment2_f), NULL, load12_check,
-                                     "moment M about (G2-G1)x(G4-G3) (a follower under LGDISP)"};
+                                     "moment M about (G2-G1)x(G4-G3) (a follower under LGDISP)", NULL};
 
 static const rf_fspec grav_f[] = {
     [RF_GRAV_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_GRAV_CID] = F_I("CID", FF_NNEG, 0),
@@ -167,7 +169,7 @@ static int grav_check(rf_cardin *c)
     return direction_check(c, RF_GRAV_N1);
 }
 const rf_cardspec rf_spec_GRAV = {"GRAV", ID_NONE, NF(grav_f), NULL, grav_check,
-                                  "acceleration A*(N1,N2,N3) in CID applied to all masses"};
+                                  "acceleration A*(N1,N2,N3) in CID applied to all masses", NULL};
 
 static const rf_fspec rforce_f[] = {
     [RF_RFORCE_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_RFORCE_G] = F_I("G", FF_NNEG, 0),
@@ -185,7 +187,7 @@ static int rforce_check(rf_cardin *c)
     return direction_check(c, RF_RFORCE_R1);
 }
 const rf_cardspec rf_spec_RFORCE = {"RFORCE", ID_NONE, NF(rforce_f), NULL, rforce_check,
-                                    "centrifugal load: A rev/time about axis R through G"};
+                                    "centrifugal load: A rev/time about axis R through G", NULL};
 
 /* LOAD and DLOAD: SID S S1 L1 S2 L2 ... */
 static int combo_parse(rf_cardin *c)
@@ -205,9 +207,11 @@ static int combo_parse(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_LOAD = {"LOAD", ID_LOAD, 0, NULL, combo_parse, NULL,
-                                  "static load combination S * sum(Si * load set Li)"};
+                                  "static load combination S * sum(Si * load set Li)",
+    "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals (required), Li load set IDs > 0, each Li once"};
 const rf_cardspec rf_spec_DLOAD = {"DLOAD", ID_DYNLOAD, 0, NULL, combo_parse, NULL,
-                                   "dynamic load combination S * sum(Si * TLOADi set Li)"};
+                                   "dynamic load combination S * sum(Si * TLOADi set Li)",
+    "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals (required), Li TLOAD1/TLOAD2 set IDs > 0, each once; SID shares the TLOAD SID space"};
 
 /* ---- TLOAD1, TLOAD2 ------------------------------------------------------ */
 
@@ -280,6 +284,6 @@ static int tload2_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_TLOAD1 = {"TLOAD1", ID_DYNLOAD, NF(tload1_f), NULL, tload1_check,
-                                    "dynamic load A*F(t - tau), F from table TID (or a real)"};
+                                    "dynamic load A*F(t - tau), F from table TID (or a real)", NULL};
 const rf_cardspec rf_spec_TLOAD2 = {"TLOAD2", ID_DYNLOAD, NF(tload2_f), NULL, tload2_check,
-                                    "dynamic load A t^B e^(Ct) cos(2 pi F t + P) on [T1, T2]"};
+                                    "dynamic load A t^B e^(Ct) cos(2 pi F t + P) on [T1, T2]", NULL};

@@ -54,14 +54,14 @@ static int pbar_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_PBAR = {"PBAR", ID_PROP, NF(pbar_f), NULL, pbar_check,
-                                  "CBAR property; blank K1/K2 = rigid in shear"};
+                                  "CBAR property; blank K1/K2 = rigid in shear", NULL};
 
 static const rf_fspec prod_f[] = {
     [RF_PROD_PID] = F_I("PID", FF_REQ | FF_POS, 0), [RF_PROD_MID] = F_I("MID", FF_REQ | FF_POS, 0),
     [RF_PROD_A] = F_R("A", FF_REQ | FF_POS, 0.0), [RF_PROD_J] = F_R("J", FF_NNEG, 0.0),
     [RF_PROD_C] = F_R("C", 0, 0.0), [RF_PROD_NSM] = F_R("NSM", 0, 0.0),
 };
-const rf_cardspec rf_spec_PROD = {"PROD", ID_PROP, NF(prod_f), NULL, NULL, "CROD property"};
+const rf_cardspec rf_spec_PROD = {"PROD", ID_PROP, NF(prod_f), NULL, NULL, "CROD property", NULL};
 
 /* ---- PBEAM ------------------------------------------------------------- *
  * Line 1: PID MID A I1 I2 I12 J NSM (end A).
@@ -181,7 +181,8 @@ static int pbeam_parse(rf_cardin *c)
 }
 const rf_cardspec rf_spec_PBEAM = {"PBEAM", ID_PROP, 0, NULL, pbeam_parse, NULL,
                                    "CBEAM property, prismatic or with stations; K1/K2 default 1.0 "
-                                   "(shear flexible), 0.0 = rigid in shear"};
+                                   "(shear flexible), 0.0 = rigid in shear",
+    "line 1 `PID MID A(req, >0) I1 I2 I12 J NSM` (end A; reals default 0.); line 2 end-A stress points `C1 C2 D1 D2 E1 E2 F1 F2` (0.) unless it is a station line; station lines `SO(YES|YESA|NO) X/XB A I1 I2 I12 J NSM`, each followed by its stress points when SO = YES, X/XB increasing in (0, 1], the last = 1.0 (end B); blank station values: end B copies end A, intermediate stations interpolate linearly; then `K1(1.0) K2(1.0) S1(0.) S2(0.) NSI(A)(0.) NSI(B)(=A) CW(A)(0.) CW(B)(=A)` and `M1(A) M2(A) M1(B)(=A) M2(B)(=A) N1(A) N2(A) N1(B)(=A) N2(B)(=A)` (0.). K = 0.0 means rigid in shear"};
 
 /* ---- PBEAML, PBARL: library cross-sections ----------------------------- */
 
@@ -277,9 +278,11 @@ static int pbarl_parse(rf_cardin *c)
     return libsec_parse(c, 0);
 }
 const rf_cardspec rf_spec_PBEAML = {"PBEAML", ID_PROP, 0, NULL, pbeaml_parse, NULL,
-                                    "CBEAM library section ROD, TUBE, TUBE2, BAR, with stations"};
+                                    "CBEAM library section ROD, TUBE, TUBE2, BAR, with stations",
+    "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; from line 2 field 2 a continuous list: `DIM1 ... DIMn NSM(0.)` for end A (ROD n = 1: R; TUBE: R_outer R_inner; TUBE2: R_outer t; BAR: b h), then stations `SO(YES) X/XB(1.0) DIM1 ... DIMn NSM`; blank station values copy end A (end B) or interpolate"};
 const rf_cardspec rf_spec_PBARL = {"PBARL", ID_PROP, 0, NULL, pbarl_parse, NULL,
-                                   "CBAR library section ROD, TUBE, TUBE2, BAR"};
+                                   "CBAR library section ROD, TUBE, TUBE2, BAR",
+    "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; line 2 `DIM1 ... DIMn NSM(0.)` (ROD: R; TUBE: R_outer R_inner; TUBE2: R_outer t; BAR: b h)"};
 
 /* ---- scalar properties: (PID value ...) groups ------------------------- */
 
@@ -303,11 +306,14 @@ static int pelas_parse(rf_cardin *c)
     return rf_cards_groups(c, 0, g, 4, ID_PROP);
 }
 const rf_cardspec rf_spec_PMASS = {"PMASS", ID_NONE, 0, NULL, pmass_parse, NULL,
-                                   "CMASS1 values: up to four (PID, M) pairs per line"};
+                                   "CMASS1 values: up to four (PID, M) pairs per line",
+    "`PID1 M1 PID2 M2 PID3 M3 PID4 M4`; each PID > 0 is a property ID, M real (0.)"};
 const rf_cardspec rf_spec_PELAS = {"PELAS", ID_NONE, 0, NULL, pelas_parse, NULL,
-                                   "CELAS1 values: up to two (PID, K, GE, S) per line"};
+                                   "CELAS1 values: up to two (PID, K, GE, S) per line",
+    "`PID1 K1 GE1 S1 PID2 K2 GE2 S2`; K, GE, S reals (0.)"};
 const rf_cardspec rf_spec_PDAMP = {"PDAMP", ID_NONE, 0, NULL, pdamp_parse, NULL,
-                                   "CDAMP1 values: up to four (PID, B) pairs per line"};
+                                   "CDAMP1 values: up to four (PID, B) pairs per line",
+    "`PID1 B1 PID2 B2 PID3 B3 PID4 B4`; B real (0.)"};
 
 /* ---- MAT1 -------------------------------------------------------------- */
 
@@ -344,4 +350,4 @@ static int mat1_check(rf_cardin *c)
     return 0;
 }
 const rf_cardspec rf_spec_MAT1 = {"MAT1", ID_MAT, NF(mat1_f), NULL, mat1_check,
-                                  "isotropic material; blank E, G or NU derived from the others"};
+                                  "isotropic material; blank E, G or NU derived from the others", NULL};

@@ -28,7 +28,10 @@ static void *pool_alloc(rf_deck *d, size_t n)
     n = (n + 7) & ~(size_t)7;
     pool_block *b = d->pool->head;
     if (!b || b->cap - b->used < n) {
-        size_t cap = n > POOL_BLOCK ? n : POOL_BLOCK;
+        /* blocks grow from 16 KiB to 1 MiB: small decks stay small */
+        size_t cap = b ? 2 * b->cap : (16u << 10);
+        if (cap > POOL_BLOCK) cap = POOL_BLOCK;
+        if (cap < n) cap = n;
         b = malloc(sizeof *b + cap);
         if (!b) return NULL;
         b->next = d->pool->head;

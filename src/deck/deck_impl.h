@@ -63,6 +63,7 @@ typedef struct rf_cardspec {
     int (*parse)(rf_cardin *c); /* custom parser, or NULL: the fields in f */
     int (*check)(rf_cardin *c); /* cross-field checks after parsing, or NULL */
     const char *doc;          /* one line for docs/cards.md */
+    const char *layout;       /* field layout of a card with repeated groups (docs) */
 } rf_cardspec;
 
 /* The handler table, indexed by rf_card_type (src/deck/cards_*.c). */
@@ -100,6 +101,7 @@ struct rf_cardin {
     size_t ntext, captext;
     rf_val *v;         /* values being built, by slot */
     uint8_t *k;        /* their kinds */
+    const char **names; /* the field name each slot was read as */
     uint32_t nv, capv;
     const char *fname; /* name of the field being read, for messages */
     uint32_t fslot;    /* its slot */

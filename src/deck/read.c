@@ -35,6 +35,7 @@ typedef struct src {
     char *real;         /* canonical path, for INCLUDE cycles */
     size_t nbytes;      /* bytes read */
     int any;            /* a non-comment line was seen */
+    int toolong;        /* stopped at a line longer than RF_MAX_LINE */
 } src;
 
 typedef struct rdr {
@@ -135,6 +136,24 @@ static void src_free(src *s)
 /* Next physical line (without its end of line) or 0 at the end. */
 static int src_getline(src *s, const char **line, size_t *len)
 {
+    if (!s->fp) { /* memory: lines are read in place */
+        if (s->mempos >= s->memlen) return 0;
+        const char *p = s->mem + s->mempos;
+        size_t left = s->memlen - s->mempos;
+        const char *nl = memchr(p, '\n', left);
+        size_t n = nl ? (size_t)(nl - p) : left;
+        if (n > RF_MAX_LINE) {
+            s->toolong = 1;
+            return 0;
+        }
+        s->mempos += n + (nl != NULL);
+        s->nbytes = s->mempos;
+        *line = p;
+        if (n && p[n - 1] == '\r') n--;
+        *len = n;
+        s->line++;
+        return 1;
+    }
     for (;;) {
         char *nl = s->beg < s->end ? memchr(s->buf + s->beg, '\n', s->end - s->beg) : NULL;
         if (nl || (s->eof && s->beg < s->end)) {
@@ -147,6 +166,10 @@ static int src_getline(src *s, const char **line, size_t *len)
             return 1;
         }
         if (s->eof) return 0;
+        if (s->end - s->beg > RF_MAX_LINE) {
+            s->toolong = 1;
+            return 0;
+        }
         /* refill: keep the partial line, grow when it fills the buffer */
         if (s->beg > 0) {
             memmove(s->buf, s->buf + s->beg, s->end - s->beg);
@@ -154,15 +177,7 @@ static int src_getline(src *s, const char **line, size_t *len)
             s->beg = 0;
         }
         if (s->end == s->cap && grow(&s->buf, &s->cap, s->cap ? 2 * s->cap : 1 << 20)) return 0;
-        size_t got;
-        if (s->fp) {
-            got = fread(s->buf + s->end, 1, s->cap - s->end, s->fp);
-        } else {
-            got = s->memlen - s->mempos;
-            if (got > s->cap - s->end) got = s->cap - s->end;
-            memcpy(s->buf + s->end, s->mem + s->mempos, got);
-            s->mempos += got;
-        }
+        size_t got = fread(s->buf + s->end, 1, s->cap - s->end, s->fp);
         if (got == 0) s->eof = 1;
         s->end += got;
         s->nbytes += got;
@@ -424,6 +439,7 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
             } else if (k == per) {
                 /* field 10: the continuation marker */
             } else {
+                if (from == 0) set_id(c);
                 rf_diag_add(&d->diags, RF_ERROR, fname, line,
                             "%s: too many fields on a free-field line (%d; at most %d and a "
                             "continuation marker)",
@@ -607,7 +623,10 @@ static void do_include(rdr *R)
         if (full) sprintf(full, "%s/%s", top->dir, p);
     }
     if (!full) return;
-    if (R->depth > MAX_INCLUDE_DEPTH) {
+    if (R->r.opts.no_include) {
+        rf_diag_add(&d->diags, RF_ERROR, d->files[R->inc_file], R->inc_line,
+                    "INCLUDE '%s': includes are disabled", p);
+    } else if (R->depth > MAX_INCLUDE_DEPTH) {
         rf_diag_add(&d->diags, RF_ERROR, d->files[R->inc_file], R->inc_line,
                     "INCLUDE '%s': more than %d nested INCLUDE levels", p, MAX_INCLUDE_DEPTH);
     } else {
@@ -645,8 +664,7 @@ static void include_text(rdr *R, const char *s, size_t n)
         const char *t = stop;
         if (!q)
             while (t > s && (t[-1] == ' ' || t[-1] == '\t')) t--;
-        const char *b = s;
-        if (R->ninc == 0 || !q) b = skip_blanks(s, t);
+        const char *b = skip_blanks(s, t); /* each line's piece, indentation dropped */
         grow(&R->inc, &R->capinc, R->ninc + (size_t)(t - b) + 1);
         memcpy(R->inc + R->ninc, b, (size_t)(t - b));
         R->ninc += (size_t)(t - b);
@@ -757,8 +775,17 @@ static void read_src(rdr *R, src *S)
             }
         }
         one_line(R, line, n, S->file, S->line);
-        if (d->diags.max_errors && d->diags.nerr > d->diags.max_errors) R->stop = 1;
+        if (d->diags.max_errors && d->diags.nerr >= d->diags.max_errors) {
+            R->stop = 1;
+            rf_diag_add(&d->diags, RF_NOTE, d->files[S->file], S->line,
+                        "%zu errors: reading stops here", d->diags.nerr);
+        }
     }
+    if (S->toolong)
+        rf_diag_add(&d->diags, RF_ERROR, d->files[S->file], S->line + 1,
+                    "line longer than %d characters: this is not a NASTRAN deck; the rest of the "
+                    "file is not read",
+                    RF_MAX_LINE);
     if (R->inc_open == 1) {
         rf_diag_add(&d->diags, RF_ERROR, d->files[R->inc_file], R->inc_line,
                     "INCLUDE: the quoted file name is not closed");
@@ -771,6 +798,7 @@ static int push_src(rdr *R, src *S)
 {
     R->stack[R->depth++] = S;
     read_src(R, S);
+    if (R->stop) R->r.have_card = 0;      /* the card after the error limit is not read */
     if (R->sec == SEC_BULK) flush_card(R); /* a card does not continue past its file */
     R->depth--;
     return 0;
@@ -821,6 +849,7 @@ static int finish(rdr *R)
 {
     rf_reader *r = &R->r;
     rf_deck *d = r->deck;
+    if (R->stop) r->have_card = 0; /* the card after the error limit is not read */
     if (R->sec == SEC_CASE) case_flush(R);
     flush_card(R);
     const char *top = d->nfiles ? d->files[0] : "deck";
@@ -850,6 +879,7 @@ static void reader_free(rdr *R)
     free(r->cin.text);
     free(r->cin.v);
     free(r->cin.k);
+    free(r->cin.names);
     free(r->ids);
     free(r->params);
     free(r->lbuf);

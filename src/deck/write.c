@@ -55,7 +55,7 @@ int rf_card_write(const rf_card *c, FILE *fp)
                 uint32_t s = 8 * L + 4 * (uint32_t)half + j;
                 char t[64] = "";
                 if (s < n && rf_card_kind(c, s) != RF_BLANK) {
-                    if (!slot_text(c, s, t, 40)) return -1; /* a value that cannot be written */
+                    if (!slot_text(c, s, t, fits ? 16 : 40)) return -1; /* cannot be written */
                 }
                 if (fits) fprintf(fp, "%16s", t);
                 else fprintf(fp, ",%s", t);

@@ -1,0 +1,767 @@
+/* gr1deck: write the GR-1 rocket as a free-free CBEAM/CONM2 stick model for
+ * MSC/NASTRAN SOL 103 (normal modes), from the GR-1 design data.
+ *
+ *   gr1deck DATA_DIR CONFIG > deck.bdf      CONFIG = C1, C2, C3 or C4
+ *
+ * Reads DATA_DIR/structure.csv (a header row, columns found by name) and
+ * writes the deck on standard output. Every problem is reported as
+ * "file:line: what is wrong" on standard error and the exit status is 1;
+ * nothing is written to standard output unless the whole input is good.
+ *
+ * The model, strip i = 1..N of the table (x0_i .. x1_i, L_i = x1_i - x0_i):
+ *   GRID  i at (x0_i, 0, 0), GRID N+1 at (x1_N, 0, 0); body axis = basic X.
+ *   CBEAM i from GRID i to GRID i+1, PID i, orientation vector (0, 1, 0).
+ *   PBEAM i: I1 = I2 = EI_i / E, I12 = 0; a thin-walled tube of outer radius
+ *            r = d/2 with that I (I = pi r^3 t) has A = 2 pi r t = 2 I / r^2
+ *            and J = 2 I; K1 = K2 = 0 (Euler-Bernoulli, no shear strain).
+ *   MAT1  1: E (a choice, the data gives EI only), NU = 0.3, RHO = 0.
+ *   CONM2 1000+i at GRID i, offset X1 = L_i / 2 (the strip centre), mass
+ *            m_i = structural + propellant mass of the strip; inertia about
+ *            its own CG, a uniform solid cylinder of radius r and length L_i:
+ *            I11 = m r^2 / 2, I22 = I33 = m L^2 / 12 + m r^2 / 4.
+ *
+ * C11, libc and libm only; no global mutable state.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DIAMETER 0.150        /* outer diameter d [m], README of the data set */
+#define MAX_LINE 4096         /* longest CSV line accepted, with its newline */
+#define MAX_COLS 64           /* most CSV columns accepted */
+#define MAX_STRIPS 999        /* keeps CONM2 EIDs 1001.. clear of CBEAM EIDs 1..N */
+#define CONM2_BASE 1000       /* CONM2 EID = CONM2_BASE + strip number */
+#define EIGRL_ROOTS 16        /* 6 rigid-body + 10 elastic modes */
+#define X_TOL 1e-9            /* strips must abut to within this [m] */
+
+/* ---- configurations ---------------------------------------------------- */
+
+typedef struct config {
+    const char *name;
+    const char *ei_col;   /* bending stiffness column [N m^2] */
+    double ei_div;        /* EI used = EI_col / ei_div */
+    const char *ms_col;   /* structural mass column [kg] */
+    double E;             /* Young's modulus written to MAT1 [Pa] */
+    const char *material; /* what E stands for */
+    const char *what;     /* one-line description */
+} config;
+
+static const config CONFIGS[] = {
+    {"C1", "EI_steel_Nm2", 1.0, "mass_struct_steel_kg", 2.1e11, "steel",
+     "steel warhead and motor case, EI = EI_steel"},
+    {"C2", "EI_composite_Nm2", 1.0, "mass_struct_composite_kg", 7.0e10, "aluminium value",
+     "aluminium warhead, composite motor case, EI = EI_composite"},
+    {"C3", "EI_composite_Nm2", 1.7, "mass_struct_composite_kg", 7.0e10, "aluminium value",
+     "as C2 with a flexible fitting, EI = EI_composite / 1.7"},
+    {"C4", "EI_composite_Nm2", 1.7, "mass_struct_composite_kg", 7.0e10, "aluminium value",
+     "as C3 without spin, EI = EI_composite / 1.7"},
+};
+
+static const config *config_find(const char *name)
+{
+    for (size_t j = 0; j < sizeof CONFIGS / sizeof CONFIGS[0]; j++)
+        if (strcmp(CONFIGS[j].name, name) == 0) return &CONFIGS[j];
+    return NULL;
+}
+
+/* ---- diagnostics ------------------------------------------------------- */
+
+/* Print "file:line: message" on stderr; returns -1 for "return report(...)". */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int report(const char *file, long line, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "%s:%ld: ", file, line);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return -1;
+}
+
+/* ---- the structure table ------------------------------------------------ */
+
+typedef struct strip {
+    double x0, x1; /* strip start and end [m] */
+    double ei;     /* bending stiffness of the configuration [N m^2] */
+    double ms, mp; /* structural and propellant mass [kg] */
+    long line;     /* CSV line, for messages */
+} strip;
+
+typedef struct table {
+    strip *s;
+    size_t n, cap;
+    unsigned long crc;   /* CRC-32 (IEEE) of the file's bytes */
+    unsigned long bytes; /* file size */
+} table;
+
+/* The columns the tool needs; their positions are found in the header. */
+enum { COL_X0, COL_X1, COL_EI, COL_MS, COL_MP, NCOL };
+
+typedef struct columns {
+    const char *name[NCOL];
+    int pos[NCOL];
+    int ncols; /* columns in the header */
+} columns;
+
+/* CRC-32, reflected polynomial 0xEDB88320 (as zlib, PNG, gzip). */
+static unsigned long crc32_update(unsigned long crc, const char *p, size_t n)
+{
+    crc = ~crc & 0xFFFFFFFFul;
+    for (size_t j = 0; j < n; j++) {
+        crc ^= (unsigned char)p[j];
+        for (int b = 0; b < 8; b++) crc = (crc >> 1) ^ (0xEDB88320ul & (0ul - (crc & 1ul)));
+    }
+    return ~crc & 0xFFFFFFFFul;
+}
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t') s++;
+    size_t n = strlen(s);
+    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
+        s[--n] = 0;
+    return s;
+}
+
+/* Split line at commas in place; returns the number of fields, or -1 when
+ * there are more than max. */
+static int csv_split(char *line, char **f, int max)
+{
+    int n = 0;
+    for (char *p = line;;) {
+        char *c = strchr(p, ',');
+        if (n == max) return -1;
+        if (c) *c = 0;
+        f[n++] = trim(p);
+        if (!c) return n;
+        p = c + 1;
+    }
+}
+
+/* A finite decimal real, the whole field (no hex, no inf or nan). */
+static int parse_real(const char *s, double *v)
+{
+    char *end;
+    if (!*s || s[strspn(s, "0123456789+-.eE")]) return -1;
+    errno = 0;
+    *v = strtod(s, &end);
+    if (*end || errno == ERANGE || !isfinite(*v)) return -1;
+    return 0;
+}
+
+static int header_parse(char *line, columns *c, const char *file)
+{
+    char *f[MAX_COLS];
+    int n = csv_split(line, f, MAX_COLS);
+    if (n < 0) return report(file, 1, "header has more than %d columns", MAX_COLS);
+    c->ncols = n;
+    for (int k = 0; k < NCOL; k++) {
+        c->pos[k] = -1;
+        for (int j = 0; j < n; j++) {
+            if (strcmp(f[j], c->name[k]) != 0) continue;
+            if (c->pos[k] >= 0)
+                return report(file, 1, "column \"%s\" appears twice (columns %d and %d)",
+                              c->name[k], c->pos[k] + 1, j + 1);
+            c->pos[k] = j;
+        }
+        if (c->pos[k] < 0) return report(file, 1, "no column \"%s\" in the header", c->name[k]);
+    }
+    return 0;
+}
+
+static int table_push(table *t, const strip *s)
+{
+    if (t->n == t->cap) {
+        size_t cap = t->cap ? 2 * t->cap : 128;
+        strip *p = realloc(t->s, cap * sizeof *p);
+        if (!p) return -1;
+        t->s = p;
+        t->cap = cap;
+    }
+    t->s[t->n++] = *s;
+    return 0;
+}
+
+/* One data row: the needed columns as reals, EI divided per configuration. */
+static int row_parse(char *line, const columns *c, const config *cfg, strip *s, const char *file,
+                     long ln)
+{
+    char *f[MAX_COLS];
+    double v[NCOL];
+    int n = csv_split(line, f, MAX_COLS);
+    if (n < 0)
+        return report(file, ln, "more than %d columns, the header has %d", MAX_COLS, c->ncols);
+    if (n != c->ncols) return report(file, ln, "%d columns, the header has %d", n, c->ncols);
+    for (int k = 0; k < NCOL; k++)
+        if (parse_real(f[c->pos[k]], &v[k]))
+            return report(file, ln, "column \"%s\": \"%s\" is not a number", c->name[k],
+                          f[c->pos[k]]);
+    *s = (strip){.x0 = v[COL_X0], .x1 = v[COL_X1], .ei = v[COL_EI] / cfg->ei_div,
+                 .ms = v[COL_MS], .mp = v[COL_MP], .line = ln};
+    return 0;
+}
+
+/* Values a strip must have on its own: positive length, EI > 0, masses >= 0. */
+static int strip_check(const strip *s, const columns *c, const char *file)
+{
+    if (!(s->x1 > s->x0))
+        return report(file, s->line, "x is not increasing: %s = %g is not above %s = %g",
+                      c->name[COL_X1], s->x1, c->name[COL_X0], s->x0);
+    if (!(s->ei > 0.0)) return report(file, s->line, "%s must be > 0", c->name[COL_EI]);
+    if (s->ms < 0.0) return report(file, s->line, "%s must be >= 0", c->name[COL_MS]);
+    if (s->mp < 0.0) return report(file, s->line, "%s must be >= 0", c->name[COL_MP]);
+    return 0;
+}
+
+/* Strips must follow one another: x0 of strip i+1 = x1 of strip i. */
+static int strips_abut(const table *t, const columns *c, const char *file)
+{
+    if (t->n == 0) return report(file, 0, "no data rows");
+    if (t->n > MAX_STRIPS) return report(file, 0, "%zu strips, at most %d", t->n, MAX_STRIPS);
+    for (size_t i = 1; i < t->n; i++) {
+        const strip *a = &t->s[i - 1], *b = &t->s[i];
+        if (b->x0 < a->x1 - X_TOL)
+            return report(file, b->line,
+                          "x is not increasing: %s = %.6g, but the strip above ends at %.6g",
+                          c->name[COL_X0], b->x0, a->x1);
+        if (b->x0 > a->x1 + X_TOL)
+            return report(file, b->line, "gap in x: %s = %.6g, but the strip above ends at %.6g",
+                          c->name[COL_X0], b->x0, a->x1);
+    }
+    return 0;
+}
+
+/* Read one physical line without its newline into buf (MAX_LINE bytes),
+ * adding its bytes to the file's CRC; 1 = got one, 0 = end of file, -1 = error. */
+static int read_line(FILE *fp, char *buf, table *t, const char *file, long ln)
+{
+    size_t n = 0;
+    int ch;
+    while ((ch = getc(fp)) != EOF) {
+        char b = (char)ch;
+        t->crc = crc32_update(t->crc, &b, 1);
+        t->bytes++;
+        if (ch == '\n') break;
+        if (ch == 0) return report(file, ln, "NUL byte in column %zu: not a text file", n + 1);
+        if (n == MAX_LINE - 1)
+            return report(file, ln, "line longer than %d characters", MAX_LINE - 1);
+        buf[n++] = b;
+    }
+    if (ch == EOF && ferror(fp)) return report(file, ln, "read error: %s", strerror(errno));
+    if (ch == EOF && n == 0) return 0;
+    buf[n] = 0;
+    return 1;
+}
+
+static int read_rows(FILE *fp, const columns *c, const config *cfg, table *t, const char *file)
+{
+    char buf[MAX_LINE];
+    int rc;
+    for (long ln = 2; (rc = read_line(fp, buf, t, file, ln)) == 1; ln++) {
+        char *line = trim(buf);
+        if (!*line) continue; /* blank lines carry nothing */
+        strip s;
+        if (row_parse(line, c, cfg, &s, file, ln) || strip_check(&s, c, file)) return -1;
+        if (table_push(t, &s)) return report(file, ln, "out of memory");
+    }
+    return rc;
+}
+
+static int read_structure(const char *file, const config *cfg, table *t)
+{
+    columns c = {.name = {"x_start_m", "x_end_m", cfg->ei_col, cfg->ms_col, "mass_propellant_kg"}};
+    char buf[MAX_LINE];
+    FILE *fp = fopen(file, "rb");
+    if (!fp) return report(file, 0, "cannot open: %s", strerror(errno));
+    int rc = read_line(fp, buf, t, file, 1);
+    if (rc == 0) rc = report(file, 1, "empty file: no header row");
+    if (rc == 1) rc = header_parse(trim(buf), &c, file);
+    if (rc == 0) rc = read_rows(fp, &c, cfg, t, file);
+    if (rc == 0) rc = strips_abut(t, &c, file);
+    fclose(fp);
+    return rc;
+}
+
+/* ---- the model ---------------------------------------------------------- */
+
+typedef struct section {
+    double I, A, J; /* I1 = I2 = I, A and J of the equivalent thin tube */
+} section;
+
+typedef struct lumped {
+    double m, xc;       /* strip mass and its centre x */
+    double i11, i22;    /* inertia about the strip's CG, I33 = I22 */
+} lumped;
+
+typedef struct totals {
+    double m, xcg;      /* total mass, x of the centre of mass */
+    double ixx, iyy;    /* about the CG: roll, and pitch = yaw */
+} totals;
+
+/* I = EI / E; thin tube of radius r: I = pi r^3 t, A = 2 pi r t = 2 I / r^2, J = 2 I. */
+static section section_of(const strip *s, double E)
+{
+    double r = DIAMETER / 2.0, I = s->ei / E;
+    return (section){.I = I, .A = 2.0 * I / (r * r), .J = 2.0 * I};
+}
+
+/* Solid cylinder of radius r, length L about its CG: I11 = m r^2/2, I22 = m L^2/12 + m r^2/4. */
+static lumped lumped_of(const strip *s)
+{
+    double r = DIAMETER / 2.0, L = s->x1 - s->x0, m = s->ms + s->mp;
+    return (lumped){.m = m, .xc = 0.5 * (s->x0 + s->x1), .i11 = 0.5 * m * r * r,
+                    .i22 = m * L * L / 12.0 + 0.25 * m * r * r};
+}
+
+/* M = sum m_i; xcg = sum m_i xc_i / M; Ixx = sum I11_i; Iyy = sum I22_i + m_i (xc_i - xcg)^2. */
+static totals totals_of(const table *t)
+{
+    totals T = {0};
+    double mx = 0.0;
+    for (size_t i = 0; i < t->n; i++) {
+        lumped l = lumped_of(&t->s[i]);
+        T.m += l.m;
+        mx += l.m * l.xc;
+    }
+    T.xcg = T.m > 0.0 ? mx / T.m : 0.0;
+    for (size_t i = 0; i < t->n; i++) {
+        lumped l = lumped_of(&t->s[i]);
+        T.ixx += l.i11;
+        T.iyy += l.i22 + l.m * (l.xc - T.xcg) * (l.xc - T.xcg);
+    }
+    return T;
+}
+
+/* ---- NASTRAN numbers ----------------------------------------------------- */
+
+/* Fewest significant digits (1..17) that print x so that it reads back exactly. */
+static int exact_digits(double x)
+{
+    char buf[40];
+    for (int p = 1; p < 17; p++) {
+        snprintf(buf, sizeof buf, "%.*e", p - 1, x);
+        if (strtod(buf, NULL) == x) return p;
+    }
+    return 17;
+}
+
+/* |x| to p significant digits: digit string dig (trailing zeros dropped) and
+ * decimal exponent e, |x| = d1.d2d3... * 10^e. */
+static void digits_of(double x, int p, char *dig, int *e)
+{
+    char buf[40];
+    int n = 0;
+    snprintf(buf, sizeof buf, "%.*e", p - 1, fabs(x));
+    for (const char *q = buf; *q && *q != 'e'; q++)
+        if (*q >= '0' && *q <= '9') dig[n++] = *q;
+    while (n > 1 && dig[n - 1] == '0') n--;
+    dig[n] = 0;
+    *e = atoi(strchr(buf, 'e') + 1);
+}
+
+/* Fixed form: 28000., 3.6, 0.00125 (lead0 = 0 drops the 0 of 0.00125). */
+static void form_fixed(const char *sign, const char *dig, int e, int lead0, char *out)
+{
+    int nd = (int)strlen(dig), k = sprintf(out, "%s", sign);
+    if (e >= 0) {
+        for (int i = 0; i <= e || i < nd; i++) {
+            if (i == e + 1) out[k++] = '.';
+            out[k++] = i < nd ? dig[i] : '0';
+        }
+        if (e + 1 >= nd) out[k++] = '.';
+        out[k] = 0;
+        return;
+    }
+    k += sprintf(out + k, "%s.", lead0 ? "0" : "");
+    for (int i = 0; i < -e - 1; i++) out[k++] = '0';
+    strcpy(out + k, dig);
+}
+
+/* Exponent form: 1.25E-7, or NASTRAN's 1.25-7 when withE = 0. */
+static void form_expo(const char *sign, const char *dig, int e, int withE, char *out)
+{
+    sprintf(out, "%s%c.%s%s%+d", sign, dig[0], dig + 1, withE ? "E" : "", e);
+}
+
+/* Of two forms, the one that fits width: the first when both fit and it is
+ * at most slack characters longer (readability); NULL when neither fits. */
+static const char *pick(const char *a, const char *b, int slack, int width)
+{
+    int la = (int)strlen(a), lb = (int)strlen(b);
+    if (la <= width && (lb > width || la <= lb + slack)) return a;
+    return lb <= width ? b : NULL;
+}
+
+/* "1." -> "1.0", "7.E+10" -> "7.0E+10" when the extra 0 still fits. */
+static void pad_point(char *s, int width)
+{
+    char *dot = strchr(s, '.');
+    size_t n = strlen(s);
+    if (!dot || (dot[1] >= '0' && dot[1] <= '9') || (int)n + 1 > width) return;
+    memmove(dot + 2, dot + 1, n - (size_t)(dot - s));
+    dot[1] = '0';
+}
+
+/* x as a NASTRAN real (always with a decimal point) in at most width
+ * characters, with the most significant digits that fit, exact when possible.
+ * tight = 1 also allows the compact forms .00125 and 1.25-7 when they keep
+ * more digits. Returns 1 when the text reads back as x exactly, 0 when rounded. */
+static int fmt_real(double x, int width, int tight, char *out)
+{
+    const char *sign = signbit(x) ? "-" : "";
+    if (x == 0.0) {
+        snprintf(out, (size_t)width + 1, "%s0.0", sign);
+        return 1;
+    }
+    int pe = exact_digits(x);
+    for (int p = pe; p >= 1; p--) {
+        char dig[24], fx[48], fx0[48], ee[48], en[48];
+        int e;
+        digits_of(x, p, dig, &e);
+        form_fixed(sign, dig, e, 1, fx);
+        form_fixed(sign, dig, e, 0, fx0);
+        form_expo(sign, dig, e, 1, ee);
+        form_expo(sign, dig, e, 0, en);
+        const char *best = pick(fx, ee, 1, width);
+        if (!best && tight) best = pick(fx0, en, 0, width);
+        if (!best) continue;
+        strcpy(out, best);
+        pad_point(out, width);
+        return p == pe;
+    }
+    strcpy(out, "0.0"); /* unreachable for finite x and width >= 7 */
+    return 0;
+}
+
+/* ---- cards --------------------------------------------------------------- */
+
+enum { F_BLANK, F_INT, F_REAL };
+enum { SMALL_W = 8, LARGE_W = 16 }; /* field widths, columns */
+#define MAX_FIELDS 24
+
+typedef struct field {
+    int kind;
+    long i;
+    double r;
+} field;
+
+typedef struct card {
+    const char *name;
+    int large; /* 1: large field (16-column), 0: small unless a real would round */
+    int nf;
+    field f[MAX_FIELDS];
+} card;
+
+static card card_new(const char *name, int large)
+{
+    card c = {.name = name, .large = large, .nf = 0};
+    return c;
+}
+
+static void put(card *c, field f)
+{
+    if (c->nf < MAX_FIELDS) c->f[c->nf++] = f;
+}
+static void put_int(card *c, long v)
+{
+    put(c, (field){.kind = F_INT, .i = v});
+}
+static void put_real(card *c, double v)
+{
+    put(c, (field){.kind = F_REAL, .r = v});
+}
+static void put_blank(card *c)
+{
+    put(c, (field){.kind = F_BLANK});
+}
+
+/* Does every real of the card fit an 8-column field exactly? */
+static int fits_small(const card *c)
+{
+    char buf[48];
+    for (int j = 0; j < c->nf; j++)
+        if (c->f[j].kind == F_REAL && !fmt_real(c->f[j].r, SMALL_W, 1, buf)) return 0;
+    return 1;
+}
+
+/* A field's text: small fields use all 8 columns and the compact real forms;
+ * large fields keep one blank column free (15 characters, 11 digits or more). */
+static void field_text(const field *f, int large, char *out)
+{
+    int w = large ? LARGE_W - 1 : SMALL_W;
+    if (f->kind == F_INT) snprintf(out, (size_t)w + 1, "%ld", f->i);
+    else if (f->kind == F_REAL) fmt_real(f->r, w, !large, out);
+    else out[0] = 0;
+}
+
+/* One physical line: field 1 (8 columns), then 8 small or 4 large fields,
+ * left justified, trailing blanks trimmed. */
+static void emit_line(FILE *fp, const char *f1, const field *f, int large)
+{
+    char line[96], text[24];
+    int n = large ? 4 : 8, w = large ? LARGE_W : SMALL_W;
+    int k = snprintf(line, sizeof line, "%-8s", f1);
+    for (int j = 0; j < n; j++) {
+        field_text(&f[j], large, text);
+        k += snprintf(line + k, sizeof line - (size_t)k, "%-*s", w, text);
+    }
+    while (k > 0 && line[k - 1] == ' ') line[--k] = 0;
+    fprintf(fp, "%s\n", line);
+}
+
+/* Small field: 8 fields per line, continuations start with "+". Large field:
+ * NAME* and four 16-column fields, then "*" and the other four; each pair of
+ * physical lines is one logical line of eight fields. Field 10 (continuation
+ * markers) is left blank: the lines follow their parent. */
+static void card_emit(FILE *fp, const card *c)
+{
+    char name[12];
+    int large = c->large || !fits_small(c);
+    snprintf(name, sizeof name, "%s%s", c->name, large ? "*" : "");
+    for (int l = 0; l * 8 < c->nf || l == 0; l++) {
+        field f[8] = {{0}};
+        for (int j = 0; j < 8 && l * 8 + j < c->nf; j++) f[j] = c->f[l * 8 + j];
+        if (!large) {
+            emit_line(fp, l == 0 ? name : "+", f, 0);
+            continue;
+        }
+        emit_line(fp, l == 0 ? name : "*", f, 1);
+        emit_line(fp, "*", f + 4, 1);
+    }
+}
+
+/* ---- the deck ------------------------------------------------------------ */
+
+typedef struct job {
+    const char *dir, *file; /* DATA_DIR and DATA_DIR/structure.csv */
+    const config *cfg;
+    const table *t;
+    totals T;
+} job;
+
+static void write_header(FILE *fp, const job *j)
+{
+    const config *c = j->cfg;
+    fprintf(fp, "$ GR-1 rocket, configuration %s: free-free CBEAM/CONM2 stick model, SOL 103\n"
+                "$ %s\n"
+                "$ Generated by tools/gr1deck.c: gr1deck %s %s\n"
+                "$ Data: %s (%zu strips, %lu bytes, CRC-32 %08lX)\n"
+                "$   decks/gr1/data is the customer's GR-1 design data set, copied unchanged\n"
+                "$ Units: SI (m, kg, s, N, Pa). No SPC (free-free), no gravity, no spin.\n"
+                "$\n",
+            c->name, c->what, j->dir, c->name, j->file, j->t->n, j->t->bytes, j->t->crc);
+    fprintf(fp, "$ Mass properties computed by gr1deck; the GPWG (PARAM,GRDPNT,0) must\n"
+                "$ reproduce them:\n"
+                "$   total mass          M   = %.10g kg\n"
+                "$   centre of mass      x   = %.10g m from the nose tip (y = z = 0)\n"
+                "$   inertia about CG    Ixx = %.10g kg m^2 (roll)\n"
+                "$                       Iyy = Izz = %.10g kg m^2\n"
+                "$\n",
+            j->T.m, j->T.xcg, j->T.ixx, j->T.iyy);
+}
+
+static void write_model_notes(FILE *fp, const job *j)
+{
+    const config *c = j->cfg;
+    size_t n = j->t->n;
+    char ei[64];
+    if (c->ei_div == 1.0) snprintf(ei, sizeof ei, "%s", c->ei_col);
+    else snprintf(ei, sizeof ei, "%s / %g", c->ei_col, c->ei_div);
+    fprintf(fp,
+            "$ Model (decks/gr1/README.md):\n"
+            "$ - x from the nose tip (x = 0) aft along basic X. GRID 1..%zu at the strip\n"
+            "$   boundaries of structure.csv: GRID i at x_start of strip i, GRID %zu at\n"
+            "$   x_end of the last strip.\n"
+            "$ - CBEAM 1..%zu, one per strip, GRID i to i+1, PID = EID, orientation\n"
+            "$   vector X1,X2,X3 = 0.,1.,0.: bending in both the X-Y and X-Z planes.\n"
+            "$ - MAT1 1: E = %.3g Pa (%s; a choice, the data gives EI only),\n"
+            "$   NU = 0.3, RHO = 0.0: all mass is in the CONM2s.\n"
+            "$ - PBEAM i: I1 = I2 = EI/E, EI = %s; A and J of a\n"
+            "$   thin-walled tube of outer diameter d = %.3f m with that I:\n"
+            "$   r = d/2, t = I/(pi r^3), A = 2 pi r t = 2 I/r^2, J = 2 I.\n"
+            "$   K1 = K2 = 0.0: Euler-Bernoulli, no shear flexibility.\n",
+            n + 1, n + 1, n, c->E, c->material, ei, DIAMETER);
+    fprintf(fp,
+            "$ - CONM2 %d..%zu, one per strip, at its first grid with offset\n"
+            "$   X1 = L/2 (the strip centre; total mass and CG are exact), CID 0;\n"
+            "$   m = %s + mass_propellant_kg (launch mass);\n"
+            "$   inertia about its CG, a solid cylinder of radius r = d/2, length L:\n"
+            "$   I11 = m r^2/2, I22 = I33 = m L^2/12 + m r^2/4.\n"
+            "$ - EIGRL 1: the lowest %d roots (6 rigid-body + 10 elastic).\n",
+            CONM2_BASE + 1, CONM2_BASE + n, c->ms_col, EIGRL_ROOTS);
+    if (strcmp(c->name, "C3") == 0 || strcmp(c->name, "C4") == 0)
+        fprintf(fp, "$ - C4 differs from C3 only in spin, which this SOL 103 deck does not\n"
+                    "$   model: the C3 and C4 decks hold the same bulk data.\n");
+    fprintf(fp, "$\n");
+}
+
+static void write_control(FILE *fp, const config *c)
+{
+    fprintf(fp,
+            "SOL 103\n"
+            "CEND\n"
+            "TITLE = GR-1 %s free-free normal modes\n"
+            "METHOD = 1\n"
+            "DISPLACEMENT = ALL\n"
+            "BEGIN BULK\n",
+            c->name);
+}
+
+static void write_params(FILE *fp)
+{
+    fprintf(fp, "$ grid point weight generator about the basic origin\n"
+                "PARAM   GRDPNT  0\n");
+    card e = card_new("EIGRL", 0);
+    put_int(&e, 1);
+    put_blank(&e);
+    put_blank(&e);
+    put_int(&e, EIGRL_ROOTS);
+    card_emit(fp, &e);
+}
+
+static void write_material(FILE *fp, const config *c)
+{
+    card m = card_new("MAT1", 0);
+    put_int(&m, 1);
+    put_real(&m, c->E);
+    put_blank(&m); /* G = E / (2 (1 + NU)) */
+    put_real(&m, 0.3);
+    put_real(&m, 0.0);
+    card_emit(fp, &m);
+}
+
+static void write_grids(FILE *fp, const table *t)
+{
+    fprintf(fp, "$ grids at the strip boundaries\n");
+    for (size_t i = 0; i <= t->n; i++) {
+        card g = card_new("GRID", 0);
+        put_int(&g, (long)i + 1);
+        put_blank(&g);
+        put_real(&g, i < t->n ? t->s[i].x0 : t->s[t->n - 1].x1);
+        put_real(&g, 0.0);
+        put_real(&g, 0.0);
+        card_emit(fp, &g);
+    }
+}
+
+static void write_beams(FILE *fp, const table *t)
+{
+    fprintf(fp, "$ one beam per strip\n");
+    for (size_t i = 0; i < t->n; i++) {
+        card b = card_new("CBEAM", 0);
+        put_int(&b, (long)i + 1);
+        put_int(&b, (long)i + 1);
+        put_int(&b, (long)i + 1);
+        put_int(&b, (long)i + 2);
+        put_real(&b, 0.0);
+        put_real(&b, 1.0);
+        put_real(&b, 0.0);
+        card_emit(fp, &b);
+    }
+}
+
+/* PBEAM: PID MID A I1 I2 I12 J NSM / C1..F2 (0.) / K1 K2 (0. 0.). */
+static void write_pbeam(FILE *fp, long pid, const section *s)
+{
+    card p = card_new("PBEAM", 1);
+    put_int(&p, pid);
+    put_int(&p, 1);
+    put_real(&p, s->A);
+    put_real(&p, s->I);
+    put_real(&p, s->I);
+    put_real(&p, 0.0);
+    put_real(&p, s->J);
+    put_real(&p, 0.0);
+    for (int k = 0; k < 8; k++) put_real(&p, 0.0); /* stress recovery points, end A */
+    put_real(&p, 0.0);                              /* K1 */
+    put_real(&p, 0.0);                              /* K2 */
+    card_emit(fp, &p);
+}
+
+static void write_properties(FILE *fp, const job *j)
+{
+    fprintf(fp, "$ beam sections: I = EI/E, thin tube A = 2 I/r^2, J = 2 I, K1 = K2 = 0\n");
+    for (size_t i = 0; i < j->t->n; i++) {
+        section s = section_of(&j->t->s[i], j->cfg->E);
+        write_pbeam(fp, (long)i + 1, &s);
+    }
+}
+
+/* CONM2: EID G CID M X1 X2 X3 / I11 I21 I22 I31 I32 I33. */
+static void write_masses(FILE *fp, const table *t)
+{
+    fprintf(fp, "$ strip masses at the strip centres (offset X1 = L/2 from the first grid)\n");
+    for (size_t i = 0; i < t->n; i++) {
+        lumped l = lumped_of(&t->s[i]);
+        card c = card_new("CONM2", 1);
+        put_int(&c, CONM2_BASE + (long)i + 1);
+        put_int(&c, (long)i + 1);
+        put_int(&c, 0);
+        put_real(&c, l.m);
+        put_real(&c, l.xc - t->s[i].x0);
+        put_real(&c, 0.0);
+        put_real(&c, 0.0);
+        put_blank(&c);
+        put_real(&c, l.i11);
+        put_real(&c, 0.0);
+        put_real(&c, l.i22);
+        put_real(&c, 0.0);
+        put_real(&c, 0.0);
+        put_real(&c, l.i22);
+        card_emit(fp, &c);
+    }
+}
+
+static int write_deck(FILE *fp, const job *j)
+{
+    write_header(fp, j);
+    write_model_notes(fp, j);
+    write_control(fp, j->cfg);
+    write_params(fp);
+    write_material(fp, j->cfg);
+    write_grids(fp, j->t);
+    write_beams(fp, j->t);
+    write_properties(fp, j);
+    write_masses(fp, j->t);
+    fprintf(fp, "ENDDATA\n");
+    if (fflush(fp) || ferror(fp)) return report("<stdout>", 0, "write error: %s", strerror(errno));
+    return 0;
+}
+
+/* ---- main ---------------------------------------------------------------- */
+
+static int usage(void)
+{
+    fprintf(stderr, "usage: gr1deck DATA_DIR CONFIG > deck.bdf   (CONFIG: C1, C2, C3, C4)\n"
+                    "reads DATA_DIR/structure.csv and writes a SOL 103 deck on standard output\n");
+    return 1;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 3) return usage();
+    const config *cfg = config_find(argv[2]);
+    if (!cfg) {
+        fprintf(stderr, "gr1deck: unknown configuration \"%s\" (C1, C2, C3 or C4)\n", argv[2]);
+        return 1;
+    }
+    size_t n = strlen(argv[1]);
+    char *file = malloc(n + sizeof "/structure.csv");
+    if (!file) return report("gr1deck", 0, "out of memory"), 1;
+    sprintf(file, "%s%sstructure.csv", argv[1], n && argv[1][n - 1] == '/' ? "" : "/");
+    table t = {0};
+    int rc = read_structure(file, cfg, &t);
+    if (rc == 0) {
+        job j = {.dir = argv[1], .file = file, .cfg = cfg, .t = &t, .T = totals_of(&t)};
+        rc = write_deck(stdout, &j);
+    }
+    free(t.s);
+    free(file);
+    return rc ? 1 : 0;
+}
