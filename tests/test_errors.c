@@ -74,6 +74,8 @@ static void test_ranges(void **st)
     expect("TSTEPNL,1,100,0.01,,FAST\n",
            "t.bdf:1: TSTEPNL 1 field 6 (METHOD): expected ADAPT, AUTO or TSTEP, got \"FAST\"");
     expect("MAT1,1\n", "t.bdf:1: MAT1 1 field 3 (E): E and G are both blank");
+    /* found by the fuzzer: NU = E/(2G) - 1 with G = 0 was infinite */
+    expect("MAT1,1,3.E7,0.\n", "t.bdf:1: MAT1 1 field 4 (G): E = 3e+07 and G = 0 give no Poisson's ratio");
     expect("CBEAM,1,1,2,2,0.,1.,0.\n", "t.bdf:1: CBEAM 1 field 5 (GB): GB must differ from GA");
     expect("CBEAM,1,1,1,2,3,1.,0.\n", "t.bdf:1: CBEAM 1 field 7 (X2): must be blank when field 6 is G0");
     expect("PARAM,LGDISP,3\n", "t.bdf:1: PARAM LGDISP field 3 (V1): expected -1, 0, 1, 2, 11 or 12, got 3");

@@ -338,7 +338,13 @@ static int mat1_check(rf_cardin *c)
     }
     if (nu && !(NU > -1.0 && NU <= 0.5))
         rf_in_err(c, RF_MAT1_NU, "must be in (-1, 0.5], got %g", NU);
-    if (e && g && !nu) NU = E / (2.0 * G) - 1.0;
+    if (e && g && !nu) {
+        NU = G > 0.0 ? E / (2.0 * G) - 1.0 : -2.0;
+        if (!(NU > -1.0 && NU <= 0.5)) {
+            rf_in_err(c, RF_MAT1_G, "E = %g and G = %g give no Poisson's ratio in (-1, 0.5]", E, G);
+            return 0;
+        }
+    }
     else if (e && !g && nu) G = E / (2.0 * (1.0 + NU));
     else if (!e && g && nu) E = 2.0 * (1.0 + NU) * G;
     else if (e && !g && !nu) G = NU = 0.0;
