@@ -164,22 +164,14 @@ static int check_comp(rf_cardin *c, uint32_t slot, const rf_fspec *fs, int64_t v
 static int check_range(rf_cardin *c, uint32_t slot, const rf_fspec *fs, int kind, rf_val v)
 {
     double x = kind == RF_INT ? (double)v.i : v.r;
-    char got[32];
-    if (kind == RF_INT) snprintf(got, sizeof got, "%lld", (long long)v.i);
-    else snprintf(got, sizeof got, "%.17g", v.r);
-    if ((fs->flags & FF_POS) && !(x > 0)) {
-        rf_in_err(c, slot, "must be > 0, got %s", got);
-        return -1;
-    }
-    if ((fs->flags & FF_NNEG) && !(x >= 0)) {
-        rf_in_err(c, slot, "must be >= 0, got %s", got);
-        return -1;
-    }
-    if ((fs->flags & FF_NZ) && x == 0) {
-        rf_in_err(c, slot, "must not be zero");
-        return -1;
-    }
-    return 0;
+    const char *want = NULL;
+    if ((fs->flags & FF_POS) && !(x > 0)) want = "must be > 0";
+    else if ((fs->flags & FF_NNEG) && !(x >= 0)) want = "must be >= 0";
+    else if ((fs->flags & FF_NZ) && x == 0) want = "must not be zero";
+    if (!want) return 0;
+    if (kind == RF_INT) rf_in_err(c, slot, "%s, got %lld", want, (long long)v.i);
+    else rf_in_err(c, slot, "%s, got %.17g", want, v.r);
+    return -1;
 }
 
 int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)

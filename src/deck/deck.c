@@ -5,8 +5,9 @@
 
 #include "cards.h"
 
-/* Values live in blocks of 1 MiB; a card's values and kinds are contiguous. */
-#define POOL_BLOCK (1u << 20)
+/* Values live in blocks that grow to 2 MiB; a card's values and kinds are
+ * contiguous. */
+#define POOL_BLOCK (2u << 20)
 
 typedef struct pool_block {
     struct pool_block *next;
@@ -28,12 +29,13 @@ static void *pool_alloc(rf_deck *d, size_t n)
     n = (n + 7) & ~(size_t)7;
     pool_block *b = d->pool->head;
     if (!b || b->cap - b->used < n) {
-        /* blocks grow from 16 KiB to 1 MiB: small decks stay small */
-        size_t cap = b ? 2 * b->cap : (16u << 10);
-        if (cap > POOL_BLOCK) cap = POOL_BLOCK;
-        if (cap < n) cap = n;
-        b = malloc(sizeof *b + cap);
+        /* blocks grow from 16 KiB to POOL_BLOCK: small decks stay small */
+        size_t total = b ? 2 * (b->cap + sizeof *b) : (16u << 10);
+        if (total > POOL_BLOCK) total = POOL_BLOCK;
+        if (total < n + sizeof *b) total = n + sizeof *b;
+        b = malloc(total);
         if (!b) return NULL;
+        size_t cap = total - sizeof *b;
         b->next = d->pool->head;
         b->used = 0;
         b->cap = cap;
@@ -179,25 +181,37 @@ static void report_dup(rf_deck *d, const rf_idrec *a, const rf_idrec *b, int64_t
                 (unsigned)first->line);
 }
 
+/* Duplicates within one space: x overlaps the record reaching highest so far. */
+static void sweep(rf_deck *d, const rf_idrec *x, const rf_idrec **run)
+{
+    int space = (int)(x->key >> 32);
+    const rf_idrec *r = run[space];
+    if (r) {
+        int64_t lo = (int64_t)(uint32_t)x->key;
+        if (lo <= r->hi) {
+            int both_points = point_kind(r->kind) && point_kind(x->kind) && r->kind == x->kind;
+            if (!both_points) report_dup(d, r, x, lo);
+        }
+        if (x->hi <= r->hi) return;
+    }
+    run[space] = x;
+}
+
 void rf_deck_check_ids(rf_reader *r)
 {
     rf_deck *d = r->deck;
-    if (r->nids < 2) return;
-    qsort(r->ids, r->nids, sizeof *r->ids, idrec_cmp);
-    const rf_idrec *run = &r->ids[0]; /* the record reaching highest so far in this space */
-    for (size_t j = 1; j < r->nids; j++) {
-        const rf_idrec *x = &r->ids[j];
-        if ((x->key >> 32) != (run->key >> 32)) {
-            run = x;
-            continue;
-        }
-        int64_t lo = (int64_t)(uint32_t)x->key;
-        if (lo <= run->hi) {
-            int both_points = point_kind(run->kind) && point_kind(x->kind) && run->kind == x->kind;
-            if (!both_points) report_dup(d, run, x, lo);
-        }
-        if (x->hi > run->hi) run = x;
+    const rf_idrec *run[ID_NSPACES] = {0};
+    /* Decks usually number each kind in increasing order: then one pass in
+       input order finds every duplicate. Otherwise sort by (space, id). */
+    uint64_t last[ID_NSPACES] = {0};
+    int sorted = 1;
+    for (size_t j = 0; j < r->nids && sorted; j++) {
+        int space = (int)(r->ids[j].key >> 32);
+        if (r->ids[j].key < last[space]) sorted = 0;
+        last[space] = r->ids[j].key;
     }
+    if (!sorted) qsort(r->ids, r->nids, sizeof *r->ids, idrec_cmp);
+    for (size_t j = 0; j < r->nids; j++) sweep(d, &r->ids[j], run);
 }
 
 /* ---- lifetime and summary ----------------------------------------------- */

@@ -154,6 +154,7 @@ struct rf_reader {
     char *lbuf;          /* one physical line, tabs expanded */
     size_t lcap;
     int orphan;          /* the last line was a continuation with no parent */
+    int last_type;       /* card type of the last card, -1 at first */
 };
 
 /* Store the parsed card; 0 or -1 when out of memory. */

@@ -242,7 +242,11 @@ static void flush_card(rdr *R)
     r->have_card = 0;
     r->half = 0;
     if (c->skip) return;
-    int t = rf_card_lookup(c->name);
+    /* cards of one type usually come together: try the last type first */
+    int t = r->last_type >= 0 && strcmp(rf_cardspecs[r->last_type]->name, c->name) == 0
+                ? r->last_type
+                : rf_card_lookup(c->name);
+    if (t >= 0) r->last_type = t;
     if (t < 0) {
         report_unknown(r, c);
         return;
@@ -298,9 +302,15 @@ static void set_id(rf_cardin *c)
 {
     uint32_t n;
     const char *t = rf_in_text(c, 0, &n);
+    size_t k = strlen(c->name);
     if (n > 12) n = 12;
-    if (n) snprintf(c->id, sizeof c->id, "%s %.*s", c->name, (int)n, t);
-    else snprintf(c->id, sizeof c->id, "%s", c->name);
+    memcpy(c->id, c->name, k);
+    if (n) {
+        c->id[k++] = ' ';
+        memcpy(c->id + k, t, n);
+        k += n;
+    }
+    c->id[k] = 0;
 }
 
 static void check_embedded(rdr *R, uint32_t from)
@@ -896,6 +906,7 @@ static rf_deck *deck_new(const rf_read_opts *opts, rdr *R)
     rf_diags_init(&d->diags, R->r.opts.max_errors ? R->r.opts.max_errors : RF_DIAG_MAX_ERRORS);
     R->r.deck = d;
     R->r.cin.r = &R->r;
+    R->r.last_type = -1;
     R->sec = R->r.opts.bulk_only ? SEC_BULK : SEC_EXEC;
     return d;
 }
