@@ -44,6 +44,7 @@ static void test_tolerant(void **st)
 static void test_structure(void **st)
 {
     (void)st;
+    rf_deck *d;
     expect("CROD,1,2,3,4,5\n", "t.bdf:1: CROD 1 field 6: too many fields: CROD has 4, got \"5\"");
     expect("CROD,1,,,4\n", "t.bdf:1: CROD 1 field 4 (G1): required field is blank");
     expect("+A,1,2\nGRID,1\n", "t.bdf:1: continuation line with no parent card: \"+A,1,2\"");
@@ -55,8 +56,12 @@ static void test_structure(void **st)
                                         "defined by SPOINT at t.bdf:1");
     expect("MAT1,1,1.E7\nMAT1,1,2.E7\n", "t.bdf:2: MAT1 1: duplicate material ID 1");
     expect("GRDSET,,1\nGRDSET,,2\n", "t.bdf:2: GRDSET: only one GRDSET is allowed; the first is at t.bdf:1");
+    /* a value in field 10 is the continuation marker's place: said, not read */
+    d = bulk("TABLED1,3\n,0.,0.,1.,1.,2.,2.,3.,3.,ENDT\n");
+    assert_diag(d, "t.bdf:2: warning: TABLED1 3 field 10: \"ENDT\" is in the continuation-marker field");
+    rf_deck_destroy(&d);
     /* SPOINTs given twice are one set of points, as in NASTRAN */
-    rf_deck *d = bulk("SPOINT,1,2,3\nSPOINT,2,THRU,4\n");
+    d = bulk("SPOINT,1,2,3\nSPOINT,2,THRU,4\n");
     assert_clean(d);
     rf_deck_destroy(&d);
 }

@@ -16,6 +16,7 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cards.h"
 
@@ -338,6 +339,25 @@ static void check_embedded(rdr *R, uint32_t from)
     }
 }
 
+/* Field 10 holds the continuation marker and is not read as data: a number
+ * or ENDT there is most likely a value written one field too far. */
+static void marker_check(rdr *R, const char *p, size_t n, uint32_t line)
+{
+    rf_cardin *c = &R->r.cin;
+    while (n && *p == ' ') p++, n--;
+    while (n && p[n - 1] == ' ') n--;
+    if (!n) return;
+    int64_t iv;
+    double rv;
+    rf_numform f = rf_num_parse(p, n, &iv, &rv);
+    int endt = n == 4 && strncasecmp(p, "ENDT", 4) == 0;
+    if (f == RF_NUM_INT || f == RF_NUM_REAL || f == RF_NUM_NOPOINT || endt)
+        rf_diag_add(&R->r.deck->diags, RF_WARNING, R->r.deck->files[c->file], line,
+                    "%s field 10: \"%.*s\" is in the continuation-marker field and is not read "
+                    "as data",
+                    c->id, (int)n, p);
+}
+
 static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t line)
 {
     rf_reader *r = &R->r;
@@ -447,7 +467,7 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
             if (k < per) {
                 add_field(c, p, (size_t)(q - p), line);
             } else if (k == per) {
-                /* field 10: the continuation marker */
+                marker_check(R, p, (size_t)(q - p), line);
             } else {
                 if (from == 0) set_id(c);
                 rf_diag_add(&d->diags, RF_ERROR, fname, line,
@@ -469,6 +489,7 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
             if (b > n) b = n;
             add_field(c, s + a, b - a, line);
         }
+        if (n > 72) marker_check(R, s + 72, n - 72 > 8 ? 8 : n - 72, line);
     }
     r->half = large ? !r->half : 0;
     if (from == 0) set_id(c);
