@@ -65,7 +65,7 @@ build/tests/%: tests/%.c tests/testutil.h build/librflex-san.a
 	$(CC) $(CPPFLAGS) -Itests $(WARN) -O1 -g $(SAN) $< build/librflex-san.a -lcmocka $(LDLIBS) -o $@
 
 check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
-	@RFLEX=build/rflex-san sh tests/run.sh $(TESTS)
+	@RFLEX=build/rflex-san ASAN_OPTIONS=detect_leaks=1 sh tests/run.sh $(TESTS)
 
 # ---- the main job -----------------------------------------------------------
 demo: build/rflex

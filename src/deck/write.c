@@ -44,6 +44,7 @@ int rf_card_write(const rf_card *c, FILE *fp)
     uint32_t lines = n ? (n + 7) / 8 : 1;
     for (uint32_t L = 0; L < lines; L++) {
         for (int half = 0; half < 2; half++) {
+            if (half == 1 && 8 * L + 4 >= n && !(L == 0 && n == 0)) break; /* nothing left */
             if (fits) {
                 if (L == 0 && half == 0) fprintf(fp, "%-8s", strcat(strcpy(buf, name), "*"));
                 else fprintf(fp, "%-8s", "*");
