@@ -30,8 +30,10 @@ static int same(const rf_deck *a, const rf_deck *b)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 1) return 0;
-    rf_read_opts o = {.bulk_only = data[0] & 1, .tolerant = (data[0] >> 1) & 1,
-                      .strict = (data[0] >> 2) & 1, .no_include = 1};
+    rf_read_opts o = {.bulk_only = data[0] & 1,
+                      .tolerant = (data[0] >> 1) & 1,
+                      .strict = (data[0] >> 2) & 1,
+                      .no_include = 1};
     rf_deck *d = NULL;
     rf_deck_read_mem("fuzz.bdf", (const char *)data + 1, size - 1, &o, &d);
     if (!d) return 0;

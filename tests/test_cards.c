@@ -14,9 +14,10 @@ static rf_deck *ok(const char *text)
 static void test_geometry(void **st)
 {
     (void)st;
-    rf_deck *d = ok("GRID,1\nGRID,2,,1.,2.,3.\nGRDSET,,5,,,,6,3\nCORD2R,5,,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\n"
-                    "CORD2R,6,5,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\nCORD1R,7,1,2,3,8,3,2,1\n"
-                    "SPOINT,10,THRU,20\nEPOINT,30,31\n");
+    rf_deck *d =
+        ok("GRID,1\nGRID,2,,1.,2.,3.\nGRDSET,,5,,,,6,3\nCORD2R,5,,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\n"
+           "CORD2R,6,5,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\nCORD1R,7,1,2,3,8,3,2,1\n"
+           "SPOINT,10,THRU,20\nEPOINT,30,31\n");
     const rf_card *g = card(d, RF_C_GRID, 0);
     /* blank CP, CD, PS from GRDSET; SEID 0 */
     assert_int_slot(g, RF_GRID_CP, 5);
@@ -40,8 +41,9 @@ static void test_geometry(void **st)
 static void test_line_elements(void **st)
 {
     (void)st;
-    rf_deck *d = ok("BEAMOR,,7,,,0.,0.,1.,BGG\nCBEAM,1,,1,2\nCBEAM,2,3,1,2,0.,1.,0.\nCBEAM,3,3,1,2,9\n"
-                    "CBAR,4,,1,2,1.,0.,0.\nCROD,5,,1,2\nCONROD,6,1,2,9,0.5\n");
+    rf_deck *d =
+        ok("BEAMOR,,7,,,0.,0.,1.,BGG\nCBEAM,1,,1,2\nCBEAM,2,3,1,2,0.,1.,0.\nCBEAM,3,3,1,2,9\n"
+           "CBAR,4,,1,2,1.,0.,0.\nCROD,5,,1,2\nCONROD,6,1,2,9,0.5\n");
     const rf_card *b = card(d, RF_C_CBEAM, 0);
     /* all of X, PID and OFFT from BEAMOR */
     assert_int_slot(b, RF_CBEAM_PID, 7);
@@ -85,26 +87,26 @@ static void test_properties(void **st)
     assert_real_slot(pr, RF_PROD_J, 0.0);
     /* PBEAM prismatic: K1, K2 default 1.0 (shear flexible), K1 = 0. rigid */
     const rf_card *pb = card(d, RF_C_PBEAM, 1);
-    assert_real_slot(pb, 16, 0.0);   /* K1 given 0.0 */
-    assert_real_slot(pb, 17, 1.0);   /* K2 blank: 1.0 */
-    assert_real_slot(pb, 21, 0.0);   /* NSI(B) = NSI(A) */
+    assert_real_slot(pb, 16, 0.0); /* K1 given 0.0 */
+    assert_real_slot(pb, 17, 1.0); /* K2 blank: 1.0 */
+    assert_real_slot(pb, 21, 0.0); /* NSI(B) = NSI(A) */
     /* tapered PBEAM: station at 0.5 interpolates its blank I2; end B copies end A */
     const rf_card *pt = card(d, RF_C_PBEAM, 2);
     assert_str_slot(pt, 8, "YES");
     assert_real_slot(pt, 9, 0.5);
-    assert_real_slot(pt, 10, 0.5);             /* A given */
+    assert_real_slot(pt, 10, 0.5);                     /* A given */
     assert_real_slot(pt, 12, 2.0 + 0.5 * (1.0 - 2.0)); /* I2 between end A 2. and end B 1. */
-    assert_real_slot(pt, 16, 0.1);             /* the station's stress point C1 */
+    assert_real_slot(pt, 16, 0.1);                     /* the station's stress point C1 */
     assert_str_slot(pt, 24, "YESA");
-    assert_real_slot(pt, 26, 0.25);            /* end B A */
-    assert_real_slot(pt, 27, 2.0);             /* end B I1 = end A I1 */
-    assert_real_slot(pt, 28, 1.0);             /* end B I2 given */
+    assert_real_slot(pt, 26, 0.25); /* end B A */
+    assert_real_slot(pt, 27, 2.0);  /* end B I1 = end A I1 */
+    assert_real_slot(pt, 28, 1.0);  /* end B I2 given */
     /* PBEAML: GROUP default MSCBML0, NSM 0., end B blank DIM2 copies end A */
     const rf_card *pl = card(d, RF_C_PBEAML, 0);
     assert_str_slot(pl, 2, "MSCBML0");
-    assert_real_slot(pl, 10, 0.0);   /* NSM(A) */
-    assert_real_slot(pl, 13, 0.2);   /* DIM1(B) */
-    assert_real_slot(pl, 14, 0.09);  /* DIM2(B) = DIM2(A) */
+    assert_real_slot(pl, 10, 0.0);  /* NSM(A) */
+    assert_real_slot(pl, 13, 0.2);  /* DIM1(B) */
+    assert_real_slot(pl, 14, 0.09); /* DIM2(B) = DIM2(A) */
     assert_str_slot(card(d, RF_C_PBARL, 0), 3, "ROD");
     /* MAT1: G = E / (2 (1 + NU)) and the other two rules */
     assert_real_slot(card(d, RF_C_MAT1, 0), RF_MAT1_G, 2.e11 / (2.0 * 1.3));
@@ -132,7 +134,7 @@ static void test_mass_and_scalar(void **st)
     assert_real_slot(m2, RF_CONM2_I21, 0.1);
     assert_real_slot(m2, RF_CONM2_I33, 3.0);
     assert_real_slot(card(d, RF_C_CONM1, 0), RF_CONM1_M11 + 2, 1.0); /* M22 */
-    assert_int_slot(card(d, RF_C_CMASS1, 0), RF_SCAL_P, 4);           /* PID = EID */
+    assert_int_slot(card(d, RF_C_CMASS1, 0), RF_SCAL_P, 4);          /* PID = EID */
     assert_blank_slot(card(d, RF_C_CMASS1, 0), RF_SCAL_G2);          /* grounded */
     assert_real_slot(card(d, RF_C_CELAS2, 0), RF_SCAL_GE, 0.0);
     assert_real_slot(card(d, RF_C_CELAS2, 0), RF_SCAL_S, 0.0);
@@ -178,14 +180,15 @@ static void test_constraints_and_loads(void **st)
 static void test_dynamics(void **st)
 {
     (void)st;
-    rf_deck *d = ok("TLOAD1,1,2,,,3\nTLOAD1,4,2,0.01,DISP,5.5\nTLOAD2,6,2,,VELO,0.,1.\n"
-                    "DLOAD,7,1.,1.,1,0.5,4\nTABLED1,3\n,0.,0.,1.,1.,1.,2.,2.,3.\n,ENDT\n"
-                    "TABLED1,8,LOG,LOG\n,1.,1.,SKIP,SKIP,10.,10.,ENDT\nTABLED2,9,0.5\n,0.,0.,1.,1.,ENDT\n"
-                    "TABLED3,10,,2.\n,0.,0.,1.,1.,ENDT\nTABLED4,11,0.,1.,0.,10.\n,1.,2.,ENDT\n"
-                    "TF,12,1,,1.,2.\n,2,3,0.5\nNOLIN1,13,1,3,2.,2,3,3\nNOLIN2,14,1,3,,2,13\n"
-                    "NOLIN3,15,1,3,1.,2,3,2.\nNOLIN4,16,1,3,1.,2,3,2.\n"
-                    "TSTEPNL,17,100,0.01\nTSTEP,18,10,0.1\n,,20,0.05,2\nNLPARM,19\n"
-                    "EIGRL,20,,,10\nEIGR,21,LAN,0.,100.\n");
+    rf_deck *d =
+        ok("TLOAD1,1,2,,,3\nTLOAD1,4,2,0.01,DISP,5.5\nTLOAD2,6,2,,VELO,0.,1.\n"
+           "DLOAD,7,1.,1.,1,0.5,4\nTABLED1,3\n,0.,0.,1.,1.,1.,2.,2.,3.\n,ENDT\n"
+           "TABLED1,8,LOG,LOG\n,1.,1.,SKIP,SKIP,10.,10.,ENDT\nTABLED2,9,0.5\n,0.,0.,1.,1.,ENDT\n"
+           "TABLED3,10,,2.\n,0.,0.,1.,1.,ENDT\nTABLED4,11,0.,1.,0.,10.\n,1.,2.,ENDT\n"
+           "TF,12,1,,1.,2.\n,2,3,0.5\nNOLIN1,13,1,3,2.,2,3,3\nNOLIN2,14,1,3,,2,13\n"
+           "NOLIN3,15,1,3,1.,2,3,2.\nNOLIN4,16,1,3,1.,2,3,2.\n"
+           "TSTEPNL,17,100,0.01\nTSTEP,18,10,0.1\n,,20,0.05,2\nNLPARM,19\n"
+           "EIGRL,20,,,10\nEIGR,21,LAN,0.,100.\n");
     const rf_card *t1 = card(d, RF_C_TLOAD1, 0);
     assert_int_slot(t1, RF_TLOAD1_DELAY, 0);
     assert_int_slot(t1, RF_TLOAD1_TYPE, 0); /* blank TYPE: a load */
@@ -207,9 +210,9 @@ static void test_dynamics(void **st)
     assert_real_slot(card(d, RF_C_TABLED3, 0), 1, 0.0);
     const rf_card *n2 = card(d, RF_C_NOLIN2, 0);
     assert_real_slot(n2, RF_NOLIN_S, 1.0); /* blank S: 1.0 */
-    assert_int_slot(n2, RF_NOLIN_CJ, 13);   /* velocity of component 3 */
-    assert_int_slot(n2, RF_NOLIN_T, 2);     /* blank GK: GJ */
-    assert_int_slot(n2, RF_NOLIN_CK, 13);   /* and CK: CJ */
+    assert_int_slot(n2, RF_NOLIN_CJ, 13);  /* velocity of component 3 */
+    assert_int_slot(n2, RF_NOLIN_T, 2);    /* blank GK: GJ */
+    assert_int_slot(n2, RF_NOLIN_CK, 13);  /* and CK: CJ */
     /* TSTEPNL: MSC defaults for SOL 129 */
     const rf_card *ts = card(d, RF_C_TSTEPNL, 0);
     assert_int_slot(ts, RF_TSTEPNL_NO, 1);
@@ -274,9 +277,12 @@ static void test_params(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_geometry),      cmocka_unit_test(test_line_elements),
-        cmocka_unit_test(test_properties),    cmocka_unit_test(test_mass_and_scalar),
-        cmocka_unit_test(test_constraints_and_loads), cmocka_unit_test(test_dynamics),
+        cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_line_elements),
+        cmocka_unit_test(test_properties),
+        cmocka_unit_test(test_mass_and_scalar),
+        cmocka_unit_test(test_constraints_and_loads),
+        cmocka_unit_test(test_dynamics),
         cmocka_unit_test(test_params),
     };
     return cmocka_run_group_tests_name("cards", tests, NULL, NULL);

@@ -36,7 +36,8 @@ static void test_exit_status(void **st)
     fclose(fp);
     snprintf(cmd, sizeof cmd, "%s check build/tests/bad.bdf 2>&1 >/dev/null", bin());
     assert_int_equal(run(cmd, out, sizeof out), 1);
-    assert_non_null(strstr(out, "build/tests/bad.bdf:4: GRID 1.5 field 2 (ID): expected an integer, got \"1.5\""));
+    assert_non_null(strstr(
+        out, "build/tests/bad.bdf:4: GRID 1.5 field 2 (ID): expected an integer, got \"1.5\""));
     snprintf(cmd, sizeof cmd, "%s check --nonsense x.bdf 2>/dev/null", bin());
     assert_int_equal(run(cmd, out, sizeof out), 2);
     snprintf(cmd, sizeof cmd, "%s frobnicate 2>/dev/null", bin());
@@ -50,7 +51,9 @@ static void test_echo(void **st)
     (void)st;
     static char a[1 << 20], b[1 << 20];
     char cmd[512];
-    snprintf(cmd, sizeof cmd, "%s check --echo decks/cards/transient_nl.bdf 2>/dev/null | tee build/tests/echo1.bdf", bin());
+    snprintf(cmd, sizeof cmd,
+             "%s check --echo decks/cards/transient_nl.bdf 2>/dev/null | tee build/tests/echo1.bdf",
+             bin());
     assert_int_equal(run(cmd, a, sizeof a), 0);
     assert_non_null(strstr(a, "TSTEPNL*"));
     snprintf(cmd, sizeof cmd, "%s check --bulk --echo build/tests/echo1.bdf 2>/dev/null", bin());

@@ -17,15 +17,19 @@ static void expect(const char *text, const char *msg)
 static void test_field_types(void **st)
 {
     (void)st;
-    expect("GRID,1.5,,0.,0.,0.\n", "t.bdf:1: GRID 1.5 field 2 (ID): expected an integer, got \"1.5\"");
-    expect("GRID,1,,5,0.,0.\n", "t.bdf:1: GRID 1 field 4 (X1): expected a real, got the integer \"5\"");
+    expect("GRID,1.5,,0.,0.,0.\n",
+           "t.bdf:1: GRID 1.5 field 2 (ID): expected an integer, got \"1.5\"");
+    expect("GRID,1,,5,0.,0.\n",
+           "t.bdf:1: GRID 1 field 4 (X1): expected a real, got the integer \"5\"");
     expect("GRID,1,,1.2.3\n", "t.bdf:1: GRID 1 field 4 (X1): unreadable number \"1.2.3\"");
     expect("GRID,1,,ABC\n", "t.bdf:1: GRID 1 field 4 (X1): expected a real, got \"ABC\"");
     expect("CBEAM,7,1,1,2,0.,1.,0.,GGG\n,0,0,0.,0.,0.,0.,0.,1.5E\n",
            "t.bdf:2: CBEAM 7 field 9 (W3B): unreadable number \"1.5E\"");
     expect("GRID,1,,1+5\n", "t.bdf:1: GRID 1 field 4 (X1): \"1+5\" has no decimal point");
-    expect("SPC1,1,127,5\n", "t.bdf:1: SPC1 1 field 3 (C): expected unique digits 1-6 or 0, got 127");
-    expect("GRID           1             1.0     2 3\n", "t.bdf:1: GRID 1 field 5: embedded blank in \"2 3\"");
+    expect("SPC1,1,127,5\n",
+           "t.bdf:1: SPC1 1 field 3 (C): expected unique digits 1-6 or 0, got 127");
+    expect("GRID           1             1.0     2 3\n",
+           "t.bdf:1: GRID 1 field 5: embedded blank in \"2 3\"");
 }
 
 static void test_tolerant(void **st)
@@ -34,8 +38,10 @@ static void test_tolerant(void **st)
     rf_read_opts o = {.tolerant = 1};
     rf_deck *d = bulk_opts("GRID,1,,1+5,7,0.\n", o);
     assert_clean(d);
-    assert_diag(d, "t.bdf:1: warning: GRID 1 field 4 (X1): \"1+5\" has no decimal point; read as 100000");
-    assert_diag(d, "warning: GRID 1 field 5 (X2): expected a real, got the integer \"7\"; read as 7.");
+    assert_diag(
+        d, "t.bdf:1: warning: GRID 1 field 4 (X1): \"1+5\" has no decimal point; read as 100000");
+    assert_diag(d,
+                "warning: GRID 1 field 5 (X2): expected a real, got the integer \"7\"; read as 7.");
     assert_real_slot(card(d, RF_C_GRID, 0), RF_GRID_X1, 1e5);
     assert_real_slot(card(d, RF_C_GRID, 0), RF_GRID_X2, 7.0);
     rf_deck_destroy(&d);
@@ -49,16 +55,21 @@ static void test_structure(void **st)
     expect("CROD,1,,,4\n", "t.bdf:1: CROD 1 field 4 (G1): required field is blank");
     expect("+A,1,2\nGRID,1\n", "t.bdf:1: continuation line with no parent card: \"+A,1,2\"");
     expect("CBEAMXXXX,1\n", "t.bdf:1: card name \"CBEAMXXXX\" is longer than 8 characters");
-    expect("GRID,1,2,3.,4.,5.,6,7,8,9,10,11\n", "t.bdf:1: GRID 1: too many fields on a free-field line");
-    expect("GRID,1\nGRID,1\n", "t.bdf:2: GRID 1: duplicate grid and scalar point ID 1; first defined by "
-                               "GRID at t.bdf:1");
-    expect("SPOINT,5,THRU,9\nGRID,7\n", "t.bdf:2: GRID 7: duplicate grid and scalar point ID 7; first "
-                                        "defined by SPOINT at t.bdf:1");
+    expect("GRID,1,2,3.,4.,5.,6,7,8,9,10,11\n",
+           "t.bdf:1: GRID 1: too many fields on a free-field line");
+    expect("GRID,1\nGRID,1\n",
+           "t.bdf:2: GRID 1: duplicate grid and scalar point ID 1; first defined by "
+           "GRID at t.bdf:1");
+    expect("SPOINT,5,THRU,9\nGRID,7\n",
+           "t.bdf:2: GRID 7: duplicate grid and scalar point ID 7; first "
+           "defined by SPOINT at t.bdf:1");
     expect("MAT1,1,1.E7\nMAT1,1,2.E7\n", "t.bdf:2: MAT1 1: duplicate material ID 1");
-    expect("GRDSET,,1\nGRDSET,,2\n", "t.bdf:2: GRDSET: only one GRDSET is allowed; the first is at t.bdf:1");
+    expect("GRDSET,,1\nGRDSET,,2\n",
+           "t.bdf:2: GRDSET: only one GRDSET is allowed; the first is at t.bdf:1");
     /* a value in field 10 is the continuation marker's place: said, not read */
     d = bulk("TABLED1,3\n,0.,0.,1.,1.,2.,2.,3.,3.,ENDT\n");
-    assert_diag(d, "t.bdf:2: warning: TABLED1 3 field 10: \"ENDT\" is in the continuation-marker field");
+    assert_diag(
+        d, "t.bdf:2: warning: TABLED1 3 field 10: \"ENDT\" is in the continuation-marker field");
     rf_deck_destroy(&d);
     /* SPOINTs given twice are one set of points, as in NASTRAN */
     d = bulk("SPOINT,1,2,3\nSPOINT,2,THRU,4\n");
@@ -74,27 +85,35 @@ static void test_ranges(void **st)
     expect("TABLED1,5\n,0.,0.,1.,1.,0.5,2.,ENDT\n",
            "t.bdf:2: TABLED1 5 field 6 (x): x values must be monotonic: 0.5 follows 1");
     expect("TABLED1,5\n,0.,0.,1.,1.\n", "t.bdf:1: TABLED1 5: no ENDT: the table does not end");
-    expect("TABLED1,5\n,0.,0.,ENDT\n", "t.bdf:1: TABLED1 5: a table needs at least 2 points, got 1");
+    expect("TABLED1,5\n,0.,0.,ENDT\n",
+           "t.bdf:1: TABLED1 5: a table needs at least 2 points, got 1");
     expect("TSTEPNL,1,100,-0.01\n", "t.bdf:1: TSTEPNL 1 field 4 (DT): must be > 0, got -0.01");
     expect("TSTEPNL,1,100,0.01,,FAST\n",
            "t.bdf:1: TSTEPNL 1 field 6 (METHOD): expected ADAPT, AUTO or TSTEP, got \"FAST\"");
     expect("MAT1,1\n", "t.bdf:1: MAT1 1 field 3 (E): E and G are both blank");
     /* found by the fuzzer: NU = E/(2G) - 1 with G = 0 was infinite */
-    expect("MAT1,1,3.E7,0.\n", "t.bdf:1: MAT1 1 field 4 (G): E = 3e+07 and G = 0 give no Poisson's ratio");
+    expect("MAT1,1,3.E7,0.\n",
+           "t.bdf:1: MAT1 1 field 4 (G): E = 3e+07 and G = 0 give no Poisson's ratio");
     expect("CBEAM,1,1,2,2,0.,1.,0.\n", "t.bdf:1: CBEAM 1 field 5 (GB): GB must differ from GA");
-    expect("CBEAM,1,1,1,2,3,1.,0.\n", "t.bdf:1: CBEAM 1 field 7 (X2): must be blank when field 6 is G0");
-    expect("PARAM,LGDISP,3\n", "t.bdf:1: PARAM LGDISP field 3 (V1): expected -1, 0, 1, 2, 11 or 12, got 3");
+    expect("CBEAM,1,1,1,2,3,1.,0.\n",
+           "t.bdf:1: CBEAM 1 field 7 (X2): must be blank when field 6 is G0");
+    expect("PARAM,LGDISP,3\n",
+           "t.bdf:1: PARAM LGDISP field 3 (V1): expected -1, 0, 1, 2, 11 or 12, got 3");
     expect("PARAM,WTMASS,0.\n", "t.bdf:1: PARAM WTMASS field 3 (V1): must be > 0, got 0");
-    expect("PBEAML,1,2,,PIPE\n,1.\n", "t.bdf:1: PBEAML 1 field 5 (TYPE): section type \"PIPE\" is not supported");
-    expect("PBARL,1,2,,TUBE\n,1.,2.\n", "t.bdf:2: PBARL 1 field 3 (DIM): inner radius must be less than the outer");
-    expect("TLOAD2,1,2,,,1.,0.5\n", "t.bdf:1: TLOAD2 1 field 7 (T2): must be greater than T1 = 1, got 0.5");
+    expect("PBEAML,1,2,,PIPE\n,1.\n",
+           "t.bdf:1: PBEAML 1 field 5 (TYPE): section type \"PIPE\" is not supported");
+    expect("PBARL,1,2,,TUBE\n,1.,2.\n",
+           "t.bdf:2: PBARL 1 field 3 (DIM): inner radius must be less than the outer");
+    expect("TLOAD2,1,2,,,1.,0.5\n",
+           "t.bdf:1: TLOAD2 1 field 7 (T2): must be greater than T1 = 1, got 0.5");
 }
 
 static void test_limit_and_unknown(void **st)
 {
     (void)st;
     char text[200 * 16] = "";
-    for (int k = 0; k < 150; k++) strcat(text, "GRID,1.5\n");
+    for (int k = 0; k < 150; k++)
+        strcat(text, "GRID,1.5\n");
     rf_deck *d = bulk(text);
     /* reading stops at the limit, with a note saying where */
     assert_int_equal(d->diags.nerr, RF_DIAG_MAX_ERRORS);
@@ -157,7 +176,8 @@ static void test_include_errors(void **st)
     snprintf(b, sizeof b, "%s/b.inc", dir);
     FILE *fp = fopen(a, "w");
     fputs("SOL 101\nCEND\nBEGIN BULK\nINCLUDE 'b.inc'\nINCLUDE 'missing.inc'\nINCLUDE 'a.bdf'\n"
-          "ENDDATA\n", fp);
+          "ENDDATA\n",
+          fp);
     fclose(fp);
     fp = fopen(b, "w");
     fputs("GRID,1\nINCLUDE 'b.inc'\n", fp);
@@ -181,8 +201,8 @@ static void test_include_errors(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_field_types),  cmocka_unit_test(test_tolerant),
-        cmocka_unit_test(test_structure),    cmocka_unit_test(test_ranges),
+        cmocka_unit_test(test_field_types),       cmocka_unit_test(test_tolerant),
+        cmocka_unit_test(test_structure),         cmocka_unit_test(test_ranges),
         cmocka_unit_test(test_limit_and_unknown), cmocka_unit_test(test_files),
         cmocka_unit_test(test_include_errors),
     };

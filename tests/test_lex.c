@@ -42,17 +42,18 @@ static void test_continuations(void **st)
 {
     (void)st;
     /* explicit markers, blank field 1, '*' large continuation, free ',' and '+x,' */
-    const char *text = "CBEAM   1       10      1       2       0.      1.      0.              +C1\n"
-                       "+C1     0       0       0.1     0.      0.      0.2     0.      0.\n"
-                       "CBAR    2       20      2       3       0.      0.      1.\n"
-                       "        1       2\n"
-                       "CBEAM*  3               10              3               4\n"
-                       "*       0.              1.              0.\n"
-                       "*       0               0               0.5\n"
-                       "CONM2,4,1,,2.5,,,,,+M\n"
-                       "+M,1.,0.,2.,0.,0.,3.\n"
-                       "CONM2,5,1,,1.0\n"
-                       ",1.,,1.,,,1.\n";
+    const char *text =
+        "CBEAM   1       10      1       2       0.      1.      0.              +C1\n"
+        "+C1     0       0       0.1     0.      0.      0.2     0.      0.\n"
+        "CBAR    2       20      2       3       0.      0.      1.\n"
+        "        1       2\n"
+        "CBEAM*  3               10              3               4\n"
+        "*       0.              1.              0.\n"
+        "*       0               0               0.5\n"
+        "CONM2,4,1,,2.5,,,,,+M\n"
+        "+M,1.,0.,2.,0.,0.,3.\n"
+        "CONM2,5,1,,1.0\n"
+        ",1.,,1.,,,1.\n";
     rf_deck *d = bulk(text);
     assert_clean(d);
     const rf_card *b = card(d, RF_C_CBEAM, 0);
@@ -170,8 +171,8 @@ static void test_include(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_three_formats), cmocka_unit_test(test_continuations),
-        cmocka_unit_test(test_tabs_comments_case), cmocka_unit_test(test_sections),
+        cmocka_unit_test(test_three_formats),           cmocka_unit_test(test_continuations),
+        cmocka_unit_test(test_tabs_comments_case),      cmocka_unit_test(test_sections),
         cmocka_unit_test_setup(test_include, make_tmp),
     };
     return cmocka_run_group_tests_name("lex", tests, NULL, NULL);

@@ -69,8 +69,8 @@ static void test_integers_and_others(void **st)
     assert_int_equal(parse("1E5", &i, &r), RF_NUM_NOPOINT);
     assert_int_equal(parse("", &i, &r), RF_NUM_BLANK);
     assert_int_equal(parse("THRU", &i, &r), RF_NUM_STR);
-    const char *bad[] = {"1.2.3", "--1", "1.E", "1.E+", "+", ".", "1.5x", "1..", "E5", "1-",
-                         "1.-", "5.5E5.5", "1.5E99999", "1.+400"};
+    const char *bad[] = {"1.2.3", "--1", "1.E", "1.E+", "+",       ".",         "1.5x",
+                         "1..",   "E5",  "1-",  "1.-",  "5.5E5.5", "1.5E99999", "1.+400"};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         rf_numform f = parse(bad[k], &i, &r);
         if (f != RF_NUM_BAD && !(bad[k][0] == 'E' && f == RF_NUM_STR))

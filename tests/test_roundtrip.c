@@ -20,7 +20,8 @@ static int same_records(const rf_deck *a, const rf_deck *b)
         uint32_t n = x->n > y->n ? x->n : y->n;
         for (uint32_t s = 0; s < n; s++) {
             rf_kind kx = rf_card_kind(x, s), ky = rf_card_kind(y, s);
-            int eq = kx == ky && (kx == RF_BLANK || memcmp(&x->v[s], &y->v[s], sizeof x->v[s]) == 0);
+            int eq =
+                kx == ky && (kx == RF_BLANK || memcmp(&x->v[s], &y->v[s], sizeof x->v[s]) == 0);
             if (!eq) {
                 fprintf(stderr, "%s:%u: %s slot %u differs after the round trip\n",
                         a->files[x->file], x->line, rf_card_name(x->type), s);
@@ -89,8 +90,10 @@ static int walk(const char *dir, int must_be_clean)
         snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
         struct stat sb;
         if (stat(path, &sb)) continue;
-        if (S_ISDIR(sb.st_mode)) n += walk(path, must_be_clean);
-        else if (is_deck(de->d_name)) n += round_trip(path, must_be_clean);
+        if (S_ISDIR(sb.st_mode))
+            n += walk(path, must_be_clean);
+        else if (is_deck(de->d_name))
+            n += round_trip(path, must_be_clean);
     }
     closedir(dp);
     return n;

@@ -56,38 +56,38 @@ static inline void print_diags(const rf_deck *d)
 }
 
 /* The deck has no errors (prints them when it has). */
-#define assert_clean(d)                                                                         \
-    do {                                                                                        \
-        if ((d)->diags.nerr) print_diags(d);                                                    \
-        assert_int_equal((d)->diags.nerr, 0);                                                   \
+#define assert_clean(d)                                                                            \
+    do {                                                                                           \
+        if ((d)->diags.nerr) print_diags(d);                                                       \
+        assert_int_equal((d)->diags.nerr, 0);                                                      \
     } while (0)
 
 /* Some message contains the text (prints all of them when none does). */
-#define assert_diag(d, text)                                                                    \
-    do {                                                                                        \
-        if (!rf_diags_find(&(d)->diags, text)) {                                                \
-            print_diags(d);                                                                     \
-            fail_msg("no message contains: %s", text);                                          \
-        }                                                                                       \
+#define assert_diag(d, text)                                                                       \
+    do {                                                                                           \
+        if (!rf_diags_find(&(d)->diags, text)) {                                                   \
+            print_diags(d);                                                                        \
+            fail_msg("no message contains: %s", text);                                             \
+        }                                                                                          \
     } while (0)
 
-#define assert_int_slot(c, s, v)                                                                \
-    do {                                                                                        \
-        assert_int_equal(rf_card_kind(c, s), RF_INT);                                           \
-        assert_int_equal(rf_card_int(c, s), v);                                                 \
+#define assert_int_slot(c, s, v)                                                                   \
+    do {                                                                                           \
+        assert_int_equal(rf_card_kind(c, s), RF_INT);                                              \
+        assert_int_equal(rf_card_int(c, s), v);                                                    \
     } while (0)
 /* Reals read from decimal text are compared exactly: the reader rounds
  * correctly, so the double is the one the C compiler makes of the literal. */
-#define assert_real_slot(c, s, v)                                                               \
-    do {                                                                                        \
-        assert_int_equal(rf_card_kind(c, s), RF_REAL);                                          \
-        assert_true(rf_card_real(c, s) == (v));                                                 \
+#define assert_real_slot(c, s, v)                                                                  \
+    do {                                                                                           \
+        assert_int_equal(rf_card_kind(c, s), RF_REAL);                                             \
+        assert_true(rf_card_real(c, s) == (v));                                                    \
     } while (0)
-#define assert_str_slot(c, s, v)                                                                \
-    do {                                                                                        \
-        char buf_[9];                                                                           \
-        assert_int_equal(rf_card_kind(c, s), RF_STR);                                           \
-        assert_string_equal(rf_card_str(c, s, buf_), v);                                        \
+#define assert_str_slot(c, s, v)                                                                   \
+    do {                                                                                           \
+        char buf_[9];                                                                              \
+        assert_int_equal(rf_card_kind(c, s), RF_STR);                                              \
+        assert_string_equal(rf_card_str(c, s, buf_), v);                                           \
     } while (0)
 #define assert_blank_slot(c, s) assert_int_equal(rf_card_kind(c, s), RF_BLANK)
 

@@ -43,87 +43,277 @@ typedef union rf_val {
 
 /* Every bulk-data card rflex reads. Later issues add rflex's own rocket cards
  * (RKTHRST, RKSPIN, ...) to this list and to the handler table. */
-#define RF_CARD_LIST(X)                                                                         \
-    X(GRID) X(GRDSET) X(CORD1R) X(CORD2R) X(SPOINT) X(EPOINT)                                   \
-    X(CBEAM) X(BEAMOR) X(PBEAM) X(PBEAML) X(CBAR) X(BAROR) X(PBAR) X(PBARL)                    \
-    X(CROD) X(PROD) X(CONROD) X(CONM2) X(CONM1) X(CMASS1) X(CMASS2) X(PMASS)                    \
-    X(CELAS1) X(CELAS2) X(PELAS) X(CDAMP1) X(CDAMP2) X(PDAMP) X(MAT1)                           \
-    X(SPC) X(SPC1) X(SPCD) X(MPC) X(TF) X(NOLIN1) X(NOLIN2) X(NOLIN3) X(NOLIN4)                 \
-    X(TLOAD1) X(TLOAD2) X(DAREA) X(DLOAD) X(DELAY) X(TABLED1) X(TABLED2) X(TABLED3) X(TABLED4)  \
-    X(FORCE) X(FORCE1) X(FORCE2) X(MOMENT) X(MOMENT1) X(MOMENT2) X(LOAD) X(GRAV) X(RFORCE)      \
-    X(TSTEPNL) X(TSTEP) X(TIC) X(NLPARM) X(EIGRL) X(EIGR) X(PARAM)
+#define RF_CARD_LIST(X)                                                                            \
+    X(GRID)                                                                                        \
+    X(GRDSET) X(CORD1R) X(CORD2R) X(SPOINT) X(EPOINT) X(CBEAM) X(BEAMOR) X(PBEAM) X(PBEAML)        \
+        X(CBAR) X(BAROR) X(PBAR) X(PBARL) X(CROD) X(PROD) X(CONROD) X(CONM2) X(CONM1) X(CMASS1)    \
+            X(CMASS2) X(PMASS) X(CELAS1) X(CELAS2) X(PELAS) X(CDAMP1) X(CDAMP2) X(PDAMP) X(MAT1)   \
+                X(SPC) X(SPC1) X(SPCD) X(MPC) X(TF) X(NOLIN1) X(NOLIN2) X(NOLIN3) X(NOLIN4)        \
+                    X(TLOAD1) X(TLOAD2) X(DAREA) X(DLOAD) X(DELAY) X(TABLED1) X(TABLED2)           \
+                        X(TABLED3) X(TABLED4) X(FORCE) X(FORCE1) X(FORCE2) X(MOMENT) X(MOMENT1)    \
+                            X(MOMENT2) X(LOAD) X(GRAV) X(RFORCE) X(TSTEPNL) X(TSTEP) X(TIC)        \
+                                X(NLPARM) X(EIGRL) X(EIGR) X(PARAM)
 
 typedef enum rf_card_type {
 #define RF_X_ENUM(name) RF_C_##name,
     RF_CARD_LIST(RF_X_ENUM)
 #undef RF_X_ENUM
-    RF_NCARDTYPES
+        RF_NCARDTYPES
 } rf_card_type;
 
 /* ---- slot constants of the fixed-layout cards ----------------------------
  * Names follow the MSC Quick Reference Guide. Cards with repeated groups
  * (SPC1, SPOINT, MPC, TF, DLOAD, LOAD, TABLEDi, TSTEP, PBEAM, PBEAML, PMASS,
  * PELAS, PDAMP) are described in docs/cards.md. */
-enum { RF_GRID_ID, RF_GRID_CP, RF_GRID_X1, RF_GRID_X2, RF_GRID_X3, RF_GRID_CD, RF_GRID_PS,
-       RF_GRID_SEID };
+enum {
+    RF_GRID_ID,
+    RF_GRID_CP,
+    RF_GRID_X1,
+    RF_GRID_X2,
+    RF_GRID_X3,
+    RF_GRID_CD,
+    RF_GRID_PS,
+    RF_GRID_SEID
+};
 enum { RF_GRDSET_CP = 1, RF_GRDSET_CD = 5, RF_GRDSET_PS, RF_GRDSET_SEID };
-enum { RF_CORD2R_CID, RF_CORD2R_RID, RF_CORD2R_A1, RF_CORD2R_A2, RF_CORD2R_A3, RF_CORD2R_B1,
-       RF_CORD2R_B2, RF_CORD2R_B3, RF_CORD2R_C1, RF_CORD2R_C2, RF_CORD2R_C3 };
-enum { RF_CORD1R_CIDA, RF_CORD1R_G1A, RF_CORD1R_G2A, RF_CORD1R_G3A, RF_CORD1R_CIDB,
-       RF_CORD1R_G1B, RF_CORD1R_G2B, RF_CORD1R_G3B };
+enum {
+    RF_CORD2R_CID,
+    RF_CORD2R_RID,
+    RF_CORD2R_A1,
+    RF_CORD2R_A2,
+    RF_CORD2R_A3,
+    RF_CORD2R_B1,
+    RF_CORD2R_B2,
+    RF_CORD2R_B3,
+    RF_CORD2R_C1,
+    RF_CORD2R_C2,
+    RF_CORD2R_C3
+};
+enum {
+    RF_CORD1R_CIDA,
+    RF_CORD1R_G1A,
+    RF_CORD1R_G2A,
+    RF_CORD1R_G3A,
+    RF_CORD1R_CIDB,
+    RF_CORD1R_G1B,
+    RF_CORD1R_G2B,
+    RF_CORD1R_G3B
+};
 /* CBEAM and CBAR share their first 14 slots; BEAMOR/BAROR use slots 1, 4-7. */
-enum { RF_CBEAM_EID, RF_CBEAM_PID, RF_CBEAM_GA, RF_CBEAM_GB, RF_CBEAM_X1, RF_CBEAM_X2,
-       RF_CBEAM_X3, RF_CBEAM_OFFT, RF_CBEAM_PA, RF_CBEAM_PB, RF_CBEAM_W1A, RF_CBEAM_W2A,
-       RF_CBEAM_W3A, RF_CBEAM_W1B, RF_CBEAM_W2B, RF_CBEAM_W3B, RF_CBEAM_SA, RF_CBEAM_SB };
-enum { RF_PBAR_PID, RF_PBAR_MID, RF_PBAR_A, RF_PBAR_I1, RF_PBAR_I2, RF_PBAR_J, RF_PBAR_NSM,
-       RF_PBAR_C1 = 8, RF_PBAR_C2, RF_PBAR_D1, RF_PBAR_D2, RF_PBAR_E1, RF_PBAR_E2, RF_PBAR_F1,
-       RF_PBAR_F2, RF_PBAR_K1, RF_PBAR_K2, RF_PBAR_I12 };
+enum {
+    RF_CBEAM_EID,
+    RF_CBEAM_PID,
+    RF_CBEAM_GA,
+    RF_CBEAM_GB,
+    RF_CBEAM_X1,
+    RF_CBEAM_X2,
+    RF_CBEAM_X3,
+    RF_CBEAM_OFFT,
+    RF_CBEAM_PA,
+    RF_CBEAM_PB,
+    RF_CBEAM_W1A,
+    RF_CBEAM_W2A,
+    RF_CBEAM_W3A,
+    RF_CBEAM_W1B,
+    RF_CBEAM_W2B,
+    RF_CBEAM_W3B,
+    RF_CBEAM_SA,
+    RF_CBEAM_SB
+};
+enum {
+    RF_PBAR_PID,
+    RF_PBAR_MID,
+    RF_PBAR_A,
+    RF_PBAR_I1,
+    RF_PBAR_I2,
+    RF_PBAR_J,
+    RF_PBAR_NSM,
+    RF_PBAR_C1 = 8,
+    RF_PBAR_C2,
+    RF_PBAR_D1,
+    RF_PBAR_D2,
+    RF_PBAR_E1,
+    RF_PBAR_E2,
+    RF_PBAR_F1,
+    RF_PBAR_F2,
+    RF_PBAR_K1,
+    RF_PBAR_K2,
+    RF_PBAR_I12
+};
 enum { RF_CROD_EID, RF_CROD_PID, RF_CROD_G1, RF_CROD_G2 };
 enum { RF_PROD_PID, RF_PROD_MID, RF_PROD_A, RF_PROD_J, RF_PROD_C, RF_PROD_NSM };
-enum { RF_CONROD_EID, RF_CONROD_G1, RF_CONROD_G2, RF_CONROD_MID, RF_CONROD_A, RF_CONROD_J,
-       RF_CONROD_C, RF_CONROD_NSM };
-enum { RF_CONM2_EID, RF_CONM2_G, RF_CONM2_CID, RF_CONM2_M, RF_CONM2_X1, RF_CONM2_X2,
-       RF_CONM2_X3, RF_CONM2_I11 = 8, RF_CONM2_I21, RF_CONM2_I22, RF_CONM2_I31, RF_CONM2_I32,
-       RF_CONM2_I33 };
+enum {
+    RF_CONROD_EID,
+    RF_CONROD_G1,
+    RF_CONROD_G2,
+    RF_CONROD_MID,
+    RF_CONROD_A,
+    RF_CONROD_J,
+    RF_CONROD_C,
+    RF_CONROD_NSM
+};
+enum {
+    RF_CONM2_EID,
+    RF_CONM2_G,
+    RF_CONM2_CID,
+    RF_CONM2_M,
+    RF_CONM2_X1,
+    RF_CONM2_X2,
+    RF_CONM2_X3,
+    RF_CONM2_I11 = 8,
+    RF_CONM2_I21,
+    RF_CONM2_I22,
+    RF_CONM2_I31,
+    RF_CONM2_I32,
+    RF_CONM2_I33
+};
 enum { RF_CONM1_EID, RF_CONM1_G, RF_CONM1_CID, RF_CONM1_M11 }; /* then M21 ... M66 by rows */
 /* CMASS1, CELAS1, CDAMP1: EID PID G1 C1 G2 C2. CMASS2, CDAMP2: EID value G1 C1 G2 C2;
  * CELAS2 adds GE and S. */
-enum { RF_SCAL_EID, RF_SCAL_P, RF_SCAL_G1, RF_SCAL_C1, RF_SCAL_G2, RF_SCAL_C2, RF_SCAL_GE,
-       RF_SCAL_S };
-enum { RF_MAT1_MID, RF_MAT1_E, RF_MAT1_G, RF_MAT1_NU, RF_MAT1_RHO, RF_MAT1_A, RF_MAT1_TREF,
-       RF_MAT1_GE, RF_MAT1_ST, RF_MAT1_SC, RF_MAT1_SS, RF_MAT1_MCSID };
+enum {
+    RF_SCAL_EID,
+    RF_SCAL_P,
+    RF_SCAL_G1,
+    RF_SCAL_C1,
+    RF_SCAL_G2,
+    RF_SCAL_C2,
+    RF_SCAL_GE,
+    RF_SCAL_S
+};
+enum {
+    RF_MAT1_MID,
+    RF_MAT1_E,
+    RF_MAT1_G,
+    RF_MAT1_NU,
+    RF_MAT1_RHO,
+    RF_MAT1_A,
+    RF_MAT1_TREF,
+    RF_MAT1_GE,
+    RF_MAT1_ST,
+    RF_MAT1_SC,
+    RF_MAT1_SS,
+    RF_MAT1_MCSID
+};
 /* SPC, SPCD, DAREA, DELAY: SID then up to two triples (G, C, value). */
 enum { RF_SPC_SID, RF_SPC_G1, RF_SPC_C1, RF_SPC_D1, RF_SPC_G2, RF_SPC_C2, RF_SPC_D2 };
-enum { RF_NOLIN_SID, RF_NOLIN_GI, RF_NOLIN_CI, RF_NOLIN_S, RF_NOLIN_GJ, RF_NOLIN_CJ,
-       RF_NOLIN_T, RF_NOLIN_CK }; /* NOLIN1 T = table; NOLIN2 T = GK; NOLIN3/4 T = A */
-enum { RF_TLOAD1_SID, RF_TLOAD1_EXCITEID, RF_TLOAD1_DELAY, RF_TLOAD1_TYPE, RF_TLOAD1_TID,
-       RF_TLOAD1_US0, RF_TLOAD1_VS0 };
-enum { RF_TLOAD2_SID, RF_TLOAD2_EXCITEID, RF_TLOAD2_DELAY, RF_TLOAD2_TYPE, RF_TLOAD2_T1,
-       RF_TLOAD2_T2, RF_TLOAD2_F, RF_TLOAD2_P, RF_TLOAD2_C, RF_TLOAD2_B, RF_TLOAD2_US0,
-       RF_TLOAD2_VS0 };
+enum {
+    RF_NOLIN_SID,
+    RF_NOLIN_GI,
+    RF_NOLIN_CI,
+    RF_NOLIN_S,
+    RF_NOLIN_GJ,
+    RF_NOLIN_CJ,
+    RF_NOLIN_T,
+    RF_NOLIN_CK
+}; /* NOLIN1 T = table; NOLIN2 T = GK; NOLIN3/4 T = A */
+enum {
+    RF_TLOAD1_SID,
+    RF_TLOAD1_EXCITEID,
+    RF_TLOAD1_DELAY,
+    RF_TLOAD1_TYPE,
+    RF_TLOAD1_TID,
+    RF_TLOAD1_US0,
+    RF_TLOAD1_VS0
+};
+enum {
+    RF_TLOAD2_SID,
+    RF_TLOAD2_EXCITEID,
+    RF_TLOAD2_DELAY,
+    RF_TLOAD2_TYPE,
+    RF_TLOAD2_T1,
+    RF_TLOAD2_T2,
+    RF_TLOAD2_F,
+    RF_TLOAD2_P,
+    RF_TLOAD2_C,
+    RF_TLOAD2_B,
+    RF_TLOAD2_US0,
+    RF_TLOAD2_VS0
+};
 /* FORCE, MOMENT: SID G CID F N1 N2 N3. FORCE1/2, MOMENT1/2: SID G F G1 G2 (G3 G4). */
-enum { RF_LOAD0_SID, RF_LOAD0_G, RF_LOAD0_CID, RF_LOAD0_F, RF_LOAD0_N1, RF_LOAD0_N2,
-       RF_LOAD0_N3 };
-enum { RF_LOAD1_SID, RF_LOAD1_G, RF_LOAD1_F, RF_LOAD1_G1, RF_LOAD1_G2, RF_LOAD1_G3,
-       RF_LOAD1_G4 };
+enum { RF_LOAD0_SID, RF_LOAD0_G, RF_LOAD0_CID, RF_LOAD0_F, RF_LOAD0_N1, RF_LOAD0_N2, RF_LOAD0_N3 };
+enum { RF_LOAD1_SID, RF_LOAD1_G, RF_LOAD1_F, RF_LOAD1_G1, RF_LOAD1_G2, RF_LOAD1_G3, RF_LOAD1_G4 };
 enum { RF_GRAV_SID, RF_GRAV_CID, RF_GRAV_A, RF_GRAV_N1, RF_GRAV_N2, RF_GRAV_N3, RF_GRAV_MB };
-enum { RF_RFORCE_SID, RF_RFORCE_G, RF_RFORCE_CID, RF_RFORCE_A, RF_RFORCE_R1, RF_RFORCE_R2,
-       RF_RFORCE_R3, RF_RFORCE_METHOD, RF_RFORCE_RACC, RF_RFORCE_MB, RF_RFORCE_IDRF };
-enum { RF_TSTEPNL_ID, RF_TSTEPNL_NDT, RF_TSTEPNL_DT, RF_TSTEPNL_NO, RF_TSTEPNL_METHOD,
-       RF_TSTEPNL_KSTEP, RF_TSTEPNL_MAXITER, RF_TSTEPNL_CONV, RF_TSTEPNL_EPSU,
-       RF_TSTEPNL_EPSP, RF_TSTEPNL_EPSW, RF_TSTEPNL_MAXDIV, RF_TSTEPNL_MAXQN,
-       RF_TSTEPNL_MAXLS, RF_TSTEPNL_FSTRESS, RF_TSTEPNL_MAXBIS = 16, RF_TSTEPNL_ADJUST,
-       RF_TSTEPNL_MSTEP, RF_TSTEPNL_RB, RF_TSTEPNL_MAXR, RF_TSTEPNL_UTOL, RF_TSTEPNL_RTOLB,
-       RF_TSTEPNL_MINITER };
+enum {
+    RF_RFORCE_SID,
+    RF_RFORCE_G,
+    RF_RFORCE_CID,
+    RF_RFORCE_A,
+    RF_RFORCE_R1,
+    RF_RFORCE_R2,
+    RF_RFORCE_R3,
+    RF_RFORCE_METHOD,
+    RF_RFORCE_RACC,
+    RF_RFORCE_MB,
+    RF_RFORCE_IDRF
+};
+enum {
+    RF_TSTEPNL_ID,
+    RF_TSTEPNL_NDT,
+    RF_TSTEPNL_DT,
+    RF_TSTEPNL_NO,
+    RF_TSTEPNL_METHOD,
+    RF_TSTEPNL_KSTEP,
+    RF_TSTEPNL_MAXITER,
+    RF_TSTEPNL_CONV,
+    RF_TSTEPNL_EPSU,
+    RF_TSTEPNL_EPSP,
+    RF_TSTEPNL_EPSW,
+    RF_TSTEPNL_MAXDIV,
+    RF_TSTEPNL_MAXQN,
+    RF_TSTEPNL_MAXLS,
+    RF_TSTEPNL_FSTRESS,
+    RF_TSTEPNL_MAXBIS = 16,
+    RF_TSTEPNL_ADJUST,
+    RF_TSTEPNL_MSTEP,
+    RF_TSTEPNL_RB,
+    RF_TSTEPNL_MAXR,
+    RF_TSTEPNL_UTOL,
+    RF_TSTEPNL_RTOLB,
+    RF_TSTEPNL_MINITER
+};
 enum { RF_TIC_SID, RF_TIC_G, RF_TIC_C, RF_TIC_U0, RF_TIC_V0 };
-enum { RF_NLPARM_ID, RF_NLPARM_NINC, RF_NLPARM_DT, RF_NLPARM_KMETHOD, RF_NLPARM_KSTEP,
-       RF_NLPARM_MAXITER, RF_NLPARM_CONV, RF_NLPARM_INTOUT, RF_NLPARM_EPSU, RF_NLPARM_EPSP,
-       RF_NLPARM_EPSW, RF_NLPARM_MAXDIV, RF_NLPARM_MAXQN, RF_NLPARM_MAXLS, RF_NLPARM_FSTRESS,
-       RF_NLPARM_LSTOL, RF_NLPARM_MAXBIS, RF_NLPARM_MAXR = 20, RF_NLPARM_RTOLB = 22 };
-enum { RF_EIGRL_SID, RF_EIGRL_V1, RF_EIGRL_V2, RF_EIGRL_ND, RF_EIGRL_MSGLVL, RF_EIGRL_MAXSET,
-       RF_EIGRL_SHFSCL, RF_EIGRL_NORM };
-enum { RF_EIGR_SID, RF_EIGR_METHOD, RF_EIGR_F1, RF_EIGR_F2, RF_EIGR_NE, RF_EIGR_ND,
-       RF_EIGR_NORM = 8, RF_EIGR_G, RF_EIGR_C };
+enum {
+    RF_NLPARM_ID,
+    RF_NLPARM_NINC,
+    RF_NLPARM_DT,
+    RF_NLPARM_KMETHOD,
+    RF_NLPARM_KSTEP,
+    RF_NLPARM_MAXITER,
+    RF_NLPARM_CONV,
+    RF_NLPARM_INTOUT,
+    RF_NLPARM_EPSU,
+    RF_NLPARM_EPSP,
+    RF_NLPARM_EPSW,
+    RF_NLPARM_MAXDIV,
+    RF_NLPARM_MAXQN,
+    RF_NLPARM_MAXLS,
+    RF_NLPARM_FSTRESS,
+    RF_NLPARM_LSTOL,
+    RF_NLPARM_MAXBIS,
+    RF_NLPARM_MAXR = 20,
+    RF_NLPARM_RTOLB = 22
+};
+enum {
+    RF_EIGRL_SID,
+    RF_EIGRL_V1,
+    RF_EIGRL_V2,
+    RF_EIGRL_ND,
+    RF_EIGRL_MSGLVL,
+    RF_EIGRL_MAXSET,
+    RF_EIGRL_SHFSCL,
+    RF_EIGRL_NORM
+};
+enum {
+    RF_EIGR_SID,
+    RF_EIGR_METHOD,
+    RF_EIGR_F1,
+    RF_EIGR_F2,
+    RF_EIGR_NE,
+    RF_EIGR_ND,
+    RF_EIGR_NORM = 8,
+    RF_EIGR_G,
+    RF_EIGR_C
+};
 enum { RF_PARAM_N, RF_PARAM_V1, RF_PARAM_V2 };
 
 /* ---- cards ------------------------------------------------------------- */
@@ -155,13 +345,13 @@ const char *rf_card_str(const rf_card *c, uint32_t slot, char out[9]);
 /* ---- case control and executive control --------------------------------- */
 
 /* Output requests of case control. */
-#define RF_OUT_LIST(X)                                                                          \
+#define RF_OUT_LIST(X)                                                                             \
     X(DISPLACEMENT) X(VELOCITY) X(ACCELERATION) X(OLOAD) X(SPCFORCES) X(FORCE) X(STRESS) X(NLLOAD)
 typedef enum rf_out_kind {
 #define RF_X_ENUM(name) RF_OUT_##name,
     RF_OUT_LIST(RF_X_ENUM)
 #undef RF_X_ENUM
-    RF_NOUT
+        RF_NOUT
 } rf_out_kind;
 
 enum { RF_OUT_PRINT = 1, RF_OUT_PUNCH = 2, RF_OUT_PLOT = 4 };
@@ -175,13 +365,13 @@ typedef struct rf_outreq {
 } rf_outreq;
 
 /* Single-integer selections of case control. */
-#define RF_SEL_LIST(X) X(SPC) X(MPC) X(LOAD) X(DLOAD) X(TSTEPNL) X(TSTEP) X(NONLINEAR) X(IC)   \
-    X(METHOD) X(NLPARM)
+#define RF_SEL_LIST(X)                                                                             \
+    X(SPC) X(MPC) X(LOAD) X(DLOAD) X(TSTEPNL) X(TSTEP) X(NONLINEAR) X(IC) X(METHOD) X(NLPARM)
 typedef enum rf_sel_kind {
 #define RF_X_ENUM(name) RF_SEL_##name,
     RF_SEL_LIST(RF_X_ENUM)
 #undef RF_X_ENUM
-    RF_NSEL
+        RF_NSEL
 } rf_sel_kind;
 
 typedef struct rf_range {
@@ -191,13 +381,13 @@ typedef struct rf_range {
 typedef struct rf_set {
     int32_t id;
     uint32_t line;
-    rf_range *r;    /* owned: sorted, disjoint ranges */
+    rf_range *r; /* owned: sorted, disjoint ranges */
     size_t nr;
 } rf_set;
 
 typedef struct rf_subcase {
-    int32_t id;           /* SUBCASE id; the implicit subcase of a deck without one is 1 */
-    uint32_t line;        /* line of its SUBCASE command (0 for the implicit one) */
+    int32_t id;    /* SUBCASE id; the implicit subcase of a deck without one is 1 */
+    uint32_t line; /* line of its SUBCASE command (0 for the implicit one) */
     char title[73], subtitle[73], label[73];
     int32_t sel[RF_NSEL]; /* selected set ids, 0 = none */
     int32_t *tfl;         /* owned: TFL set ids (they add up) */
@@ -206,13 +396,13 @@ typedef struct rf_subcase {
 } rf_subcase;
 
 typedef struct rf_case {
-    rf_subcase *sub;   /* owned: subcases in input order, with the defaults above the
-                          first SUBCASE applied to each */
+    rf_subcase *sub; /* owned: subcases in input order, with the defaults above the
+                        first SUBCASE applied to each */
     size_t nsub;
-    rf_set *sets;      /* owned: every SET, global and in subcases */
+    rf_set *sets; /* owned: every SET, global and in subcases */
     size_t nsets;
-    int echo;          /* ECHO request: 0 NONE, 1 SORT/UNSORT/BOTH */
-    void *priv;        /* reader state while case control is read; NULL after */
+    int echo;   /* ECHO request: 0 NONE, 1 SORT/UNSORT/BOTH */
+    void *priv; /* reader state while case control is read; NULL after */
 } rf_case;
 
 /* ---- the deck ---------------------------------------------------------- */
@@ -240,19 +430,19 @@ typedef struct rf_unknown_card {
 typedef struct rf_deck_pool rf_deck_pool; /* value storage, private */
 
 typedef struct rf_deck {
-    char **files;          /* owned: file names, as opened (top file first) */
+    char **files; /* owned: file names, as opened (top file first) */
     size_t nfiles;
-    rf_card *cards;        /* owned: bulk cards in input order */
+    rf_card *cards; /* owned: bulk cards in input order */
     size_t ncards, capcards;
-    size_t count[RF_NCARDTYPES];  /* cards of each type */
-    rf_unknown_card *unknown;     /* owned: unsupported card names with first location */
+    size_t count[RF_NCARDTYPES]; /* cards of each type */
+    rf_unknown_card *unknown;    /* owned: unsupported card names with first location */
     size_t nunknown;
-    int sol;               /* SOL number (101, 103, 106, 109, 129, ...); 0 if none */
+    int sol; /* SOL number (101, 103, 106, 109, 129, ...); 0 if none */
     uint32_t sol_line;
-    rf_case cc;            /* case control */
-    rf_diags diags;        /* everything the reader found */
-    rf_deck_pool *pool;    /* value storage */
-    size_t nlines;         /* physical lines read, all files */
+    rf_case cc;         /* case control */
+    rf_diags diags;     /* everything the reader found */
+    rf_deck_pool *pool; /* value storage */
+    size_t nlines;      /* physical lines read, all files */
 } rf_deck;
 
 /* Read path into a new deck (*out, owned by the caller, free with

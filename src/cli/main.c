@@ -42,11 +42,16 @@ static int cmd_check(int argc, char **argv)
     const char *path = NULL;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        if (strcmp(a, "--echo") == 0) echo = 1;
-        else if (strcmp(a, "--strict") == 0) opts.strict = 1;
-        else if (strcmp(a, "--tolerant") == 0) opts.tolerant = 1;
-        else if (strcmp(a, "--bulk") == 0) opts.bulk_only = 1;
-        else if (strcmp(a, "--notes") == 0) notes = 1;
+        if (strcmp(a, "--echo") == 0)
+            echo = 1;
+        else if (strcmp(a, "--strict") == 0)
+            opts.strict = 1;
+        else if (strcmp(a, "--tolerant") == 0)
+            opts.tolerant = 1;
+        else if (strcmp(a, "--bulk") == 0)
+            opts.bulk_only = 1;
+        else if (strcmp(a, "--notes") == 0)
+            notes = 1;
         else if (strcmp(a, "--max-errors") == 0 && i + 1 < argc) {
             char *end;
             long v = strtol(argv[++i], &end, 10);

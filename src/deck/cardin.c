@@ -26,7 +26,8 @@ int rf_in_reserve(rf_cardin *c, uint32_t n)
 {
     if (n > c->capv) {
         uint32_t cap = c->capv ? c->capv : 32;
-        while (cap < n) cap *= 2;
+        while (cap < n)
+            cap *= 2;
         rf_val *v = realloc(c->v, cap * sizeof *v);
         if (!v) return -1;
         c->v = v;
@@ -57,8 +58,8 @@ static void vreport(rf_cardin *c, rf_severity sev, uint32_t slot, const char *fm
     if (!fname[0] && slot < c->nv && c->names[slot]) fname = c->names[slot];
     if (!fname[0]) fname = rf_card_field_name((rf_card_type)c->type, slot);
     if (fname && fname[0])
-        rf_diag_add(&c->r->deck->diags, sev, d->files[c->file], line, "%s field %u (%s): %s",
-                    c->id, slot % 8 + 2, fname, msg);
+        rf_diag_add(&c->r->deck->diags, sev, d->files[c->file], line, "%s field %u (%s): %s", c->id,
+                    slot % 8 + 2, fname, msg);
     else
         rf_diag_add(&c->r->deck->diags, sev, d->files[c->file], line, "%s field %u: %s", c->id,
                     slot % 8 + 2, msg);
@@ -88,8 +89,8 @@ void rf_in_card_err(rf_cardin *c, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    rf_diag_add(&c->r->deck->diags, RF_ERROR, c->r->deck->files[c->file], c->line, "%s: %s",
-                c->id, msg);
+    rf_diag_add(&c->r->deck->diags, RF_ERROR, c->r->deck->files[c->file], c->line, "%s: %s", c->id,
+                msg);
     c->bad = 1;
 }
 
@@ -125,13 +126,20 @@ static int read_str(rf_cardin *c, uint32_t slot, const char *t, uint32_t n, rf_v
 static const char *type_word(int type)
 {
     switch (type) {
-    case FT_INT: return "an integer";
-    case FT_REAL: return "a real";
-    case FT_IR: return "an integer or a real";
-    case FT_STR: return "a character value";
-    case FT_IS: return "an integer or a character value";
-    case FT_COMP: return "DOF components (digits 1-6)";
-    default: return "a value";
+    case FT_INT:
+        return "an integer";
+    case FT_REAL:
+        return "a real";
+    case FT_IR:
+        return "an integer or a real";
+    case FT_STR:
+        return "a character value";
+    case FT_IS:
+        return "an integer or a character value";
+    case FT_COMP:
+        return "DOF components (digits 1-6)";
+    default:
+        return "a value";
     }
 }
 
@@ -165,12 +173,17 @@ static int check_range(rf_cardin *c, uint32_t slot, const rf_fspec *fs, int kind
 {
     double x = kind == RF_INT ? (double)v.i : v.r;
     const char *want = NULL;
-    if ((fs->flags & FF_POS) && !(x > 0)) want = "must be > 0";
-    else if ((fs->flags & FF_NNEG) && !(x >= 0)) want = "must be >= 0";
-    else if ((fs->flags & FF_NZ) && x == 0) want = "must not be zero";
+    if ((fs->flags & FF_POS) && !(x > 0))
+        want = "must be > 0";
+    else if ((fs->flags & FF_NNEG) && !(x >= 0))
+        want = "must be >= 0";
+    else if ((fs->flags & FF_NZ) && x == 0)
+        want = "must not be zero";
     if (!want) return 0;
-    if (kind == RF_INT) rf_in_err(c, slot, "%s, got %lld", want, (long long)v.i);
-    else rf_in_err(c, slot, "%s, got %.17g", want, v.r);
+    if (kind == RF_INT)
+        rf_in_err(c, slot, "%s, got %lld", want, (long long)v.i);
+    else
+        rf_in_err(c, slot, "%s, got %.17g", want, v.r);
     return -1;
 }
 
@@ -228,8 +241,9 @@ int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)
             return -1;
         }
         if (!c->r->opts.tolerant) {
-            rf_in_err(c, slot, "\"%.*s\" has no decimal point, which a NASTRAN real needs "
-                               "(write it as %s; --tolerant accepts it)",
+            rf_in_err(c, slot,
+                      "\"%.*s\" has no decimal point, which a NASTRAN real needs "
+                      "(write it as %s; --tolerant accepts it)",
                       (int)n, t, "1.+5 or 1.E5");
             return -1;
         }
@@ -263,8 +277,8 @@ int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)
                 rf_in_err(c, slot, "expected a real, got the integer \"%.*s\"", (int)n, t);
                 return -1;
             }
-            rf_in_warn(c, slot, "expected a real, got the integer \"%.*s\"; read as %lld.",
-                       (int)n, t, (long long)v.i);
+            rf_in_warn(c, slot, "expected a real, got the integer \"%.*s\"; read as %lld.", (int)n,
+                       t, (long long)v.i);
             kind = RF_REAL;
             v.r = (double)v.i;
         } else if (kind != RF_REAL) {

@@ -5,36 +5,54 @@
 /* ---- TF: (B0 + B1 p + B2 p^2) u_d + sum (A0 + A1 p + A2 p^2) u_i = 0 ---- */
 static int tf_parse(rf_cardin *c)
 {
-    static const rf_fspec head[] = {F_I("SID", FF_REQ | FF_POS, 0), F_I("GD", FF_REQ | FF_POS, 0),
-                                    F_C("CD", FF_ONE),              F_R("B0", 0, 0.0),
-                                    F_R("B1", 0, 0.0),              F_R("B2", 0, 0.0),
-                                    F_X,                            F_X};
-    static const rf_fspec line[] = {F_I("G", FF_REQ | FF_POS, 0), F_C("C", FF_ONE),
-                                    F_R("A0", 0, 0.0),            F_R("A1", 0, 0.0),
-                                    F_R("A2", 0, 0.0),            F_X, F_X, F_X};
+    static const rf_fspec head[] = {F_I("SID", FF_REQ | FF_POS, 0),
+                                    F_I("GD", FF_REQ | FF_POS, 0),
+                                    F_C("CD", FF_ONE),
+                                    F_R("B0", 0, 0.0),
+                                    F_R("B1", 0, 0.0),
+                                    F_R("B2", 0, 0.0),
+                                    F_X,
+                                    F_X};
+    static const rf_fspec line[] = {F_I("G", FF_REQ | FF_POS, 0),
+                                    F_C("C", FF_ONE),
+                                    F_R("A0", 0, 0.0),
+                                    F_R("A1", 0, 0.0),
+                                    F_R("A2", 0, 0.0),
+                                    F_X,
+                                    F_X,
+                                    F_X};
     uint32_t last = (uint32_t)rf_cards_last(c);
     if (rf_in_reserve(c, (last + 7) / 8 * 8 > 8 ? (last + 7) / 8 * 8 : 8)) return -1;
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &head[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &head[s]);
     for (uint32_t base = 8; base < last; base += 8) {
         int any = 0;
-        for (uint32_t j = 0; j < 8; j++) any |= !rf_in_blank(c, base + j);
+        for (uint32_t j = 0; j < 8; j++)
+            any |= !rf_in_blank(c, base + j);
         if (any)
-            for (uint32_t j = 0; j < 8; j++) rf_in_get(c, base + j, &line[j]);
+            for (uint32_t j = 0; j < 8; j++)
+                rf_in_get(c, base + j, &line[j]);
     }
     return 0;
 }
-const rf_cardspec rf_spec_TF = {"TF", ID_NONE, 0, NULL, tf_parse, NULL,
-                                "transfer function rows added to K, B, M of DOF GD-CD",
-    "line 1 `SID GD CD B0 B1 B2`, then one line per independent DOF `G C A0 A1 A2`; C one component 0-6 (0 or blank for scalar and extra points), coefficients real (0.)"};
+const rf_cardspec rf_spec_TF = {
+    .name = "TF",
+    .idspace = ID_NONE,
+    .parse = tf_parse,
+    .doc = "transfer function rows added to K, B, M of DOF GD-CD",
+    .layout = "line 1 `SID GD CD B0 B1 B2`, then one line per independent DOF `G C A0 A1 A2`; C "
+              "one component 0-6 (0 or blank for scalar and extra points), coefficients real (0.)",
+};
 
 /* ---- NOLIN1-4 ------------------------------------------------------------ */
-#define NOLIN_HEAD                                                                              \
-    [RF_NOLIN_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_NOLIN_GI] = F_I("GI", FF_REQ | FF_POS, 0), \
-    [RF_NOLIN_CI] = F_C("CI", FF_ONE), [RF_NOLIN_S] = F_R("S", 0, 1.0),                        \
-    [RF_NOLIN_GJ] = F_I("GJ", FF_REQ | FF_POS, 0), [RF_NOLIN_CJ] = F_I("CJ", FF_NNEG, 0)
+#define NOLIN_HEAD                                                                                 \
+    [RF_NOLIN_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                               \
+    [RF_NOLIN_GI] = F_I("GI", FF_REQ | FF_POS, 0), [RF_NOLIN_CI] = F_C("CI", FF_ONE),              \
+    [RF_NOLIN_S] = F_R("S", 0, 1.0), [RF_NOLIN_GJ] = F_I("GJ", FF_REQ | FF_POS, 0),                \
+    [RF_NOLIN_CJ] = F_I("CJ", FF_NNEG, 0)
 static const rf_fspec nolin1_f[] = {NOLIN_HEAD, [RF_NOLIN_T] = F_I("TID", FF_REQ | FF_POS, 0)};
-static const rf_fspec nolin2_f[] = {NOLIN_HEAD, [RF_NOLIN_T] = F_IB("GK", FF_POS),
-                                    [RF_NOLIN_CK] = F_I("CK", FF_NNEG, 0)};
+static const rf_fspec nolin2_f[] = {
+    NOLIN_HEAD, [RF_NOLIN_T] = F_IB("GK", FF_POS), [RF_NOLIN_CK] = F_I("CK", FF_NNEG, 0)};
 static const rf_fspec nolin34_f[] = {NOLIN_HEAD, [RF_NOLIN_T] = F_R("A", FF_REQ, 0.0)};
 
 /* CJ, CK: 0-6 displacement, 10-16 velocity (10 = scalar point velocity). */
@@ -57,14 +75,38 @@ static int nolin_check(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_NOLIN1 = {"NOLIN1", ID_NONE, NF(nolin1_f), NULL, nolin_check,
-                                    "nonlinear load S*T(x_j) at GI-CI, table TID", NULL};
-const rf_cardspec rf_spec_NOLIN2 = {"NOLIN2", ID_NONE, NF(nolin2_f), NULL, nolin_check,
-                                    "nonlinear load S*x_j*x_k at GI-CI (blank GK: x_j squared)", NULL};
-const rf_cardspec rf_spec_NOLIN3 = {"NOLIN3", ID_NONE, NF(nolin34_f), NULL, nolin_check,
-                                    "nonlinear load S*x_j^A for x_j > 0", NULL};
-const rf_cardspec rf_spec_NOLIN4 = {"NOLIN4", ID_NONE, NF(nolin34_f), NULL, nolin_check,
-                                    "nonlinear load -S*(-x_j)^A for x_j < 0", NULL};
+const rf_cardspec rf_spec_NOLIN1 = {
+    .name = "NOLIN1",
+    .idspace = ID_NONE,
+    .nf = NF_N(nolin1_f),
+    .f = nolin1_f,
+    .check = nolin_check,
+    .doc = "nonlinear load S*T(x_j) at GI-CI, table TID",
+};
+const rf_cardspec rf_spec_NOLIN2 = {
+    .name = "NOLIN2",
+    .idspace = ID_NONE,
+    .nf = NF_N(nolin2_f),
+    .f = nolin2_f,
+    .check = nolin_check,
+    .doc = "nonlinear load S*x_j*x_k at GI-CI (blank GK: x_j squared)",
+};
+const rf_cardspec rf_spec_NOLIN3 = {
+    .name = "NOLIN3",
+    .idspace = ID_NONE,
+    .nf = NF_N(nolin34_f),
+    .f = nolin34_f,
+    .check = nolin_check,
+    .doc = "nonlinear load S*x_j^A for x_j > 0",
+};
+const rf_cardspec rf_spec_NOLIN4 = {
+    .name = "NOLIN4",
+    .idspace = ID_NONE,
+    .nf = NF_N(nolin34_f),
+    .f = nolin34_f,
+    .check = nolin_check,
+    .doc = "nonlinear load -S*(-x_j)^A for x_j < 0",
+};
 
 /* ---- TABLED1-4 ----------------------------------------------------------- *
  * Header on line 1, then x y pairs (TABLED4: coefficients) from field 2 of
@@ -135,7 +177,8 @@ static int table_values(rf_cardin *c, int pairs)
         np++;
         lastpt = q;
     }
-    if (np >= 2 && ppx == px && !bad) rf_in_err(c, lastpt, "a jump (equal x = %g) at the end of the table", px);
+    if (np >= 2 && ppx == px && !bad)
+        rf_in_err(c, lastpt, "a jump (equal x = %g) at the end of the table", px);
     if (np < 2) rf_in_card_err(c, "a table needs at least 2 points, got %d", np);
     return 0;
 }
@@ -150,11 +193,17 @@ static int axes_check(rf_cardin *c)
 
 static int tabled1_parse(rf_cardin *c)
 {
-    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0), F_S("XAXIS", 0, "LINEAR"),
-                                  F_S("YAXIS", 0, "LINEAR"), F_I("EXTRAP", FF_NNEG, 0),
-                                  F_X, F_X, F_X, F_X};
+    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0),
+                                  F_S("XAXIS", 0, "LINEAR"),
+                                  F_S("YAXIS", 0, "LINEAR"),
+                                  F_I("EXTRAP", FF_NNEG, 0),
+                                  F_X,
+                                  F_X,
+                                  F_X,
+                                  F_X};
     if (rf_in_reserve(c, 8)) return -1;
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &h[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &h[s]);
     axes_check(c);
     table_values(c, 1);
     /* LOG axes need positive values */
@@ -166,43 +215,78 @@ static int tabled1_parse(rf_cardin *c)
 }
 static int tabled2_parse(rf_cardin *c)
 {
-    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0), F_R("X1", 0, 0.0),
-                                  F_X, F_X, F_X, F_X, F_X, F_X};
+    static const rf_fspec h[8] = {
+        F_I("TID", FF_REQ | FF_POS, 0), F_R("X1", 0, 0.0), F_X, F_X, F_X, F_X, F_X, F_X};
     if (rf_in_reserve(c, 8)) return -1;
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &h[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &h[s]);
     return table_values(c, 1);
 }
 static int tabled3_parse(rf_cardin *c)
 {
-    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0), F_R("X1", 0, 0.0),
-                                  F_R("X2", FF_REQ | FF_NZ, 0.0), F_X, F_X, F_X, F_X, F_X};
+    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0),
+                                  F_R("X1", 0, 0.0),
+                                  F_R("X2", FF_REQ | FF_NZ, 0.0),
+                                  F_X,
+                                  F_X,
+                                  F_X,
+                                  F_X,
+                                  F_X};
     if (rf_in_reserve(c, 8)) return -1;
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &h[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &h[s]);
     return table_values(c, 1);
 }
 static int tabled4_parse(rf_cardin *c)
 {
-    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0), F_R("X1", 0, 0.0),
-                                  F_R("X2", FF_REQ | FF_NZ, 0.0), F_R("X3", FF_REQ, 0.0),
-                                  F_R("X4", FF_REQ, 0.0), F_X, F_X, F_X};
+    static const rf_fspec h[8] = {F_I("TID", FF_REQ | FF_POS, 0),
+                                  F_R("X1", 0, 0.0),
+                                  F_R("X2", FF_REQ | FF_NZ, 0.0),
+                                  F_R("X3", FF_REQ, 0.0),
+                                  F_R("X4", FF_REQ, 0.0),
+                                  F_X,
+                                  F_X,
+                                  F_X};
     if (rf_in_reserve(c, 8)) return -1;
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &h[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &h[s]);
     if (c->k[3] == RF_REAL && c->k[4] == RF_REAL && !(c->v[3].r < c->v[4].r))
         rf_in_err(c, 4, "X4 must exceed X3 = %g, got %g", c->v[3].r, c->v[4].r);
     return table_values(c, 0);
 }
-const rf_cardspec rf_spec_TABLED1 = {"TABLED1", ID_TABLE, 0, NULL, tabled1_parse, NULL,
-                                     "y(x) table, LINEAR or LOG axes, linear extrapolation",
-    "line 1 `TID XAXIS(LINEAR|LOG) YAXIS(LINEAR|LOG) EXTRAP(0)`; from line 2 field 2 pairs `x1 y1 x2 y2 ...` ending with `ENDT`; `SKIP` drops a pair; x monotonic, a jump (equal x) allowed inside, not at the ends; at least 2 points; LOG axes need positive values"};
-const rf_cardspec rf_spec_TABLED2 = {"TABLED2", ID_TABLE, 0, NULL, tabled2_parse, NULL,
-                                     "y(x - X1) table",
-    "line 1 `TID X1(0.)`; pairs `x y ... ENDT` from line 2 as TABLED1; y = table(x - X1)"};
-const rf_cardspec rf_spec_TABLED3 = {"TABLED3", ID_TABLE, 0, NULL, tabled3_parse, NULL,
-                                     "y((x - X1)/X2) table",
-    "line 1 `TID X1(0.) X2(required, != 0)`; pairs `x y ... ENDT` from line 2 as TABLED1; y = table((x - X1)/X2)"};
-const rf_cardspec rf_spec_TABLED4 = {"TABLED4", ID_TABLE, 0, NULL, tabled4_parse, NULL,
-                                     "polynomial sum Ai ((x - X1)/X2)^i, x clamped to [X3, X4]",
-    "line 1 `TID X1(0.) X2(required, != 0) X3(required) X4(required, > X3)`; coefficients `A0 A1 ... ENDT` from line 2"};
+const rf_cardspec rf_spec_TABLED1 = {
+    .name = "TABLED1",
+    .idspace = ID_TABLE,
+    .parse = tabled1_parse,
+    .doc = "y(x) table, LINEAR or LOG axes, linear extrapolation",
+    .layout =
+        "line 1 `TID XAXIS(LINEAR|LOG) YAXIS(LINEAR|LOG) EXTRAP(0)`; from line 2 field 2 pairs `x1 "
+        "y1 x2 y2 ...` ending with `ENDT`; `SKIP` drops a pair; x monotonic, a jump (equal x) "
+        "allowed inside, not at the ends; at least 2 points; LOG axes need positive values",
+};
+const rf_cardspec rf_spec_TABLED2 = {
+    .name = "TABLED2",
+    .idspace = ID_TABLE,
+    .parse = tabled2_parse,
+    .doc = "y(x - X1) table",
+    .layout = "line 1 `TID X1(0.)`; pairs `x y ... ENDT` from line 2 as TABLED1; y = table(x - X1)",
+};
+const rf_cardspec rf_spec_TABLED3 = {
+    .name = "TABLED3",
+    .idspace = ID_TABLE,
+    .parse = tabled3_parse,
+    .doc = "y((x - X1)/X2) table",
+    .layout = "line 1 `TID X1(0.) X2(required, != 0)`; pairs `x y ... ENDT` from line 2 as "
+              "TABLED1; y = table((x - X1)/X2)",
+};
+const rf_cardspec rf_spec_TABLED4 = {
+    .name = "TABLED4",
+    .idspace = ID_TABLE,
+    .parse = tabled4_parse,
+    .doc = "polynomial sum Ai ((x - X1)/X2)^i, x clamped to [X3, X4]",
+    .layout = "line 1 `TID X1(0.) X2(required, != 0) X3(required) X4(required, > X3)`; "
+              "coefficients `A0 A1 ... ENDT` from line 2",
+};
 
 /* ---- TSTEPNL ----------------------------------------------------------- */
 static const rf_fspec tstepnl_f[] = {
@@ -249,13 +333,14 @@ static void conv_check(rf_cardin *c, uint32_t s)
 
 static int tstepnl_check(rf_cardin *c)
 {
-    if (!rf_in_is_str(c, RF_TSTEPNL_METHOD, "ADAPT") && !rf_in_is_str(c, RF_TSTEPNL_METHOD, "AUTO") &&
-        !rf_in_is_str(c, RF_TSTEPNL_METHOD, "TSTEP"))
+    if (!rf_in_is_str(c, RF_TSTEPNL_METHOD, "ADAPT") &&
+        !rf_in_is_str(c, RF_TSTEPNL_METHOD, "AUTO") && !rf_in_is_str(c, RF_TSTEPNL_METHOD, "TSTEP"))
         rf_in_err(c, RF_TSTEPNL_METHOD, "expected ADAPT, AUTO or TSTEP, got \"%.8s\"",
                   c->v[RF_TSTEPNL_METHOD].s);
     conv_check(c, RF_TSTEPNL_CONV);
     int64_t mb = c->v[RF_TSTEPNL_MAXBIS].i;
-    if (mb < -9 || mb > 9) rf_in_err(c, RF_TSTEPNL_MAXBIS, "must be in -9..9, got %lld", (long long)mb);
+    if (mb < -9 || mb > 9)
+        rf_in_err(c, RF_TSTEPNL_MAXBIS, "must be in -9..9, got %lld", (long long)mb);
     double fs = c->v[RF_TSTEPNL_FSTRESS].r;
     if (!(fs < 1.0)) rf_in_err(c, RF_TSTEPNL_FSTRESS, "must be in (0, 1), got %g", fs);
     if (c->k[RF_TSTEPNL_MSTEP] == RF_INT &&
@@ -267,13 +352,20 @@ static int tstepnl_check(rf_cardin *c)
     if (!(c->v[RF_TSTEPNL_MAXR].r >= 1.0))
         rf_in_err(c, RF_TSTEPNL_MAXR, "must be >= 1, got %g", c->v[RF_TSTEPNL_MAXR].r);
     double ut = c->v[RF_TSTEPNL_UTOL].r;
-    if (!(ut >= 0.001 && ut <= 1.0)) rf_in_err(c, RF_TSTEPNL_UTOL, "must be in [0.001, 1], got %g", ut);
+    if (!(ut >= 0.001 && ut <= 1.0))
+        rf_in_err(c, RF_TSTEPNL_UTOL, "must be in [0.001, 1], got %g", ut);
     if (!(c->v[RF_TSTEPNL_RTOLB].r > 2.0))
         rf_in_err(c, RF_TSTEPNL_RTOLB, "must be > 2, got %g", c->v[RF_TSTEPNL_RTOLB].r);
     return 0;
 }
-const rf_cardspec rf_spec_TSTEPNL = {"TSTEPNL", ID_TSTEPNL, NF(tstepnl_f), NULL, tstepnl_check,
-                                     "nonlinear transient steps, iteration and convergence", NULL};
+const rf_cardspec rf_spec_TSTEPNL = {
+    .name = "TSTEPNL",
+    .idspace = ID_TSTEPNL,
+    .nf = NF_N(tstepnl_f),
+    .f = tstepnl_f,
+    .check = tstepnl_check,
+    .doc = "nonlinear transient steps, iteration and convergence",
+};
 
 /* TSTEP SID N1 DT1 NO1 / (blank) N2 DT2 NO2 / ... */
 static int tstep_parse(rf_cardin *c)
@@ -288,34 +380,54 @@ static int tstep_parse(rf_cardin *c)
     for (uint32_t L = 0; L < nl; L++) {
         uint32_t base = 8 * L;
         if (L) rf_in_get(c, base, &blank);
-        for (uint32_t j = 0; j < 3; j++) rf_in_get(c, base + 1 + j, &g[j]);
-        for (uint32_t j = 4; j < 8; j++) rf_in_get(c, base + j, &blank);
+        for (uint32_t j = 0; j < 3; j++)
+            rf_in_get(c, base + 1 + j, &g[j]);
+        for (uint32_t j = 4; j < 8; j++)
+            rf_in_get(c, base + j, &blank);
     }
     return 0;
 }
-const rf_cardspec rf_spec_TSTEP = {"TSTEP", ID_TSTEP, 0, NULL, tstep_parse, NULL,
-                                   "linear transient steps: N steps of DT, output every NO",
-    "`SID N1 DT1 NO1(1)` then `(blank) N2 DT2 NO2` per continuation; N > 0, DT > 0 required"};
+const rf_cardspec rf_spec_TSTEP = {
+    .name = "TSTEP",
+    .idspace = ID_TSTEP,
+    .parse = tstep_parse,
+    .doc = "linear transient steps: N steps of DT, output every NO",
+    .layout =
+        "`SID N1 DT1 NO1(1)` then `(blank) N2 DT2 NO2` per continuation; N > 0, DT > 0 required",
+};
 
 /* ---- NLPARM ------------------------------------------------------------ */
 static const rf_fspec nlparm_f[] = {
-    [RF_NLPARM_ID] = F_I("ID", FF_REQ | FF_POS, 0), [RF_NLPARM_NINC] = F_I("NINC", FF_POS, 10),
-    [RF_NLPARM_DT] = F_R("DT", FF_NNEG, 0.0), [RF_NLPARM_KMETHOD] = F_S("KMETHOD", 0, "AUTO"),
-    [RF_NLPARM_KSTEP] = F_I("KSTEP", FF_POS, 5), [RF_NLPARM_MAXITER] = F_I("MAXITER", FF_NZ, 25),
-    [RF_NLPARM_CONV] = F_S("CONV", 0, "PW"), [RF_NLPARM_INTOUT] = F_S("INTOUT", 0, "NO"),
-    [RF_NLPARM_EPSU] = F_R("EPSU", FF_POS, 0.01), [RF_NLPARM_EPSP] = F_R("EPSP", FF_POS, 0.01),
-    [RF_NLPARM_EPSW] = F_R("EPSW", FF_POS, 0.01), [RF_NLPARM_MAXDIV] = F_I("MAXDIV", 0, 3),
-    [RF_NLPARM_MAXQN] = F_IB("MAXQN", FF_NNEG), [RF_NLPARM_MAXLS] = F_I("MAXLS", FF_NNEG, 4),
-    [RF_NLPARM_FSTRESS] = F_R("FSTRESS", FF_POS, 0.2), [RF_NLPARM_LSTOL] = F_R("LSTOL", FF_POS, 0.5),
-    [RF_NLPARM_MAXBIS] = F_I("MAXBIS", 0, 5), F_X, F_X, F_X,
-    [RF_NLPARM_MAXR] = F_R("MAXR", FF_POS, 20.0), F_X,
+    [RF_NLPARM_ID] = F_I("ID", FF_REQ | FF_POS, 0),
+    [RF_NLPARM_NINC] = F_I("NINC", FF_POS, 10),
+    [RF_NLPARM_DT] = F_R("DT", FF_NNEG, 0.0),
+    [RF_NLPARM_KMETHOD] = F_S("KMETHOD", 0, "AUTO"),
+    [RF_NLPARM_KSTEP] = F_I("KSTEP", FF_POS, 5),
+    [RF_NLPARM_MAXITER] = F_I("MAXITER", FF_NZ, 25),
+    [RF_NLPARM_CONV] = F_S("CONV", 0, "PW"),
+    [RF_NLPARM_INTOUT] = F_S("INTOUT", 0, "NO"),
+    [RF_NLPARM_EPSU] = F_R("EPSU", FF_POS, 0.01),
+    [RF_NLPARM_EPSP] = F_R("EPSP", FF_POS, 0.01),
+    [RF_NLPARM_EPSW] = F_R("EPSW", FF_POS, 0.01),
+    [RF_NLPARM_MAXDIV] = F_I("MAXDIV", 0, 3),
+    [RF_NLPARM_MAXQN] = F_IB("MAXQN", FF_NNEG),
+    [RF_NLPARM_MAXLS] = F_I("MAXLS", FF_NNEG, 4),
+    [RF_NLPARM_FSTRESS] = F_R("FSTRESS", FF_POS, 0.2),
+    [RF_NLPARM_LSTOL] = F_R("LSTOL", FF_POS, 0.5),
+    [RF_NLPARM_MAXBIS] = F_I("MAXBIS", 0, 5),
+    F_X,
+    F_X,
+    F_X,
+    [RF_NLPARM_MAXR] = F_R("MAXR", FF_POS, 20.0),
+    F_X,
     [RF_NLPARM_RTOLB] = F_R("RTOLB", FF_POS, 20.0),
 };
 static int nlparm_check(rf_cardin *c)
 {
     static const char *km[] = {"AUTO", "ITER", "SEMI", "FNT", "PFNT"};
     int ok = 0;
-    for (size_t j = 0; j < 5; j++) ok |= rf_in_is_str(c, RF_NLPARM_KMETHOD, km[j]);
+    for (size_t j = 0; j < 5; j++)
+        ok |= rf_in_is_str(c, RF_NLPARM_KMETHOD, km[j]);
     if (!ok)
         rf_in_err(c, RF_NLPARM_KMETHOD, "expected AUTO, ITER, SEMI, FNT or PFNT, got \"%.8s\"",
                   c->v[RF_NLPARM_KMETHOD].s);
@@ -330,15 +442,25 @@ static int nlparm_check(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_NLPARM = {"NLPARM", ID_NLPARM, NF(nlparm_f), NULL, nlparm_check,
-                                    "nonlinear static increments, iteration and convergence", NULL};
+const rf_cardspec rf_spec_NLPARM = {
+    .name = "NLPARM",
+    .idspace = ID_NLPARM,
+    .nf = NF_N(nlparm_f),
+    .f = nlparm_f,
+    .check = nlparm_check,
+    .doc = "nonlinear static increments, iteration and convergence",
+};
 
 /* ---- EIGRL, EIGR --------------------------------------------------------- */
 static const rf_fspec eigrl_f[] = {
-    [RF_EIGRL_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_EIGRL_V1] = F_RB("V1", 0),
-    [RF_EIGRL_V2] = F_RB("V2", 0), [RF_EIGRL_ND] = F_IB("ND", FF_POS),
-    [RF_EIGRL_MSGLVL] = F_I("MSGLVL", FF_NNEG, 0), [RF_EIGRL_MAXSET] = F_IB("MAXSET", FF_POS),
-    [RF_EIGRL_SHFSCL] = F_RB("SHFSCL", 0), [RF_EIGRL_NORM] = F_S("NORM", 0, "MASS"),
+    [RF_EIGRL_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_EIGRL_V1] = F_RB("V1", 0),
+    [RF_EIGRL_V2] = F_RB("V2", 0),
+    [RF_EIGRL_ND] = F_IB("ND", FF_POS),
+    [RF_EIGRL_MSGLVL] = F_I("MSGLVL", FF_NNEG, 0),
+    [RF_EIGRL_MAXSET] = F_IB("MAXSET", FF_POS),
+    [RF_EIGRL_SHFSCL] = F_RB("SHFSCL", 0),
+    [RF_EIGRL_NORM] = F_S("NORM", 0, "MASS"),
 };
 static int norm_check(rf_cardin *c, uint32_t s)
 {
@@ -356,10 +478,12 @@ static int eigrl_parse(rf_cardin *c)
 {
     static const rf_fspec opt = F_T("option", FT_IRS, 0);
     uint32_t last = (uint32_t)rf_cards_last(c);
-    for (uint32_t s = 0; s < 8; s++) rf_in_get(c, s, &eigrl_f[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rf_in_get(c, s, &eigrl_f[s]);
     if (last > 8) {
         rf_in_warn(c, 8, "EIGRL options on the continuation are kept but not used by rflex");
-        for (uint32_t s = 8; s < last; s++) rf_in_get(c, s, &opt);
+        for (uint32_t s = 8; s < last; s++)
+            rf_in_get(c, s, &opt);
     }
     return 0;
 }
@@ -368,30 +492,51 @@ static int eigrl_check(rf_cardin *c)
     range_check(c, RF_EIGRL_V1, RF_EIGRL_V2);
     return norm_check(c, RF_EIGRL_NORM);
 }
-const rf_cardspec rf_spec_EIGRL = {"EIGRL", ID_METHOD, NF(eigrl_f), eigrl_parse, eigrl_check,
-                                   "Lanczos eigenvalues: frequency range V1-V2 (Hz), ND roots", NULL};
+const rf_cardspec rf_spec_EIGRL = {
+    .name = "EIGRL",
+    .idspace = ID_METHOD,
+    .nf = NF_N(eigrl_f),
+    .f = eigrl_f,
+    .parse = eigrl_parse,
+    .check = eigrl_check,
+    .doc = "Lanczos eigenvalues: frequency range V1-V2 (Hz), ND roots",
+};
 
 static const rf_fspec eigr_f[] = {
-    [RF_EIGR_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_EIGR_METHOD] = F_S("METHOD", 0, "LAN"),
-    [RF_EIGR_F1] = F_RB("F1", FF_NNEG), [RF_EIGR_F2] = F_RB("F2", 0),
-    [RF_EIGR_NE] = F_IB("NE", FF_POS), [RF_EIGR_ND] = F_IB("ND", FF_POS),
-    F_IB("NZ", FF_NNEG), F_RB("E", 0), /* NASTRAN-95: rigid-body count, tolerance */
-    [RF_EIGR_NORM] = F_S("NORM", 0, "MASS"), [RF_EIGR_G] = F_IB("G", FF_POS),
+    [RF_EIGR_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_EIGR_METHOD] = F_S("METHOD", 0, "LAN"),
+    [RF_EIGR_F1] = F_RB("F1", FF_NNEG),
+    [RF_EIGR_F2] = F_RB("F2", 0),
+    [RF_EIGR_NE] = F_IB("NE", FF_POS),
+    [RF_EIGR_ND] = F_IB("ND", FF_POS),
+    F_IB("NZ", FF_NNEG),
+    F_RB("E", 0), /* NASTRAN-95: rigid-body count, tolerance */
+    [RF_EIGR_NORM] = F_S("NORM", 0, "MASS"),
+    [RF_EIGR_G] = F_IB("G", FF_POS),
     [RF_EIGR_C] = F_IB("C", FF_NNEG),
 };
 static int eigr_check(rf_cardin *c)
 {
     static const char *m[] = {"LAN", "AHOU", "HOU", "MHOU", "INV", "SINV", "GIV", "MGIV"};
     int ok = 0;
-    for (size_t j = 0; j < sizeof m / sizeof m[0]; j++) ok |= rf_in_is_str(c, RF_EIGR_METHOD, m[j]);
+    for (size_t j = 0; j < sizeof m / sizeof m[0]; j++)
+        ok |= rf_in_is_str(c, RF_EIGR_METHOD, m[j]);
     if (!ok)
-        rf_in_err(c, RF_EIGR_METHOD, "expected LAN, AHOU, HOU, MHOU, INV, SINV, GIV or MGIV, "
-                                     "got \"%.8s\"", c->v[RF_EIGR_METHOD].s);
+        rf_in_err(c, RF_EIGR_METHOD,
+                  "expected LAN, AHOU, HOU, MHOU, INV, SINV, GIV or MGIV, "
+                  "got \"%.8s\"",
+                  c->v[RF_EIGR_METHOD].s);
     range_check(c, RF_EIGR_F1, RF_EIGR_F2);
     return norm_check(c, RF_EIGR_NORM);
 }
-const rf_cardspec rf_spec_EIGR = {"EIGR", ID_METHOD, NF(eigr_f), NULL, eigr_check,
-                                  "eigenvalue extraction: method, frequency range F1-F2 (Hz)", NULL};
+const rf_cardspec rf_spec_EIGR = {
+    .name = "EIGR",
+    .idspace = ID_METHOD,
+    .nf = NF_N(eigr_f),
+    .f = eigr_f,
+    .check = eigr_check,
+    .doc = "eigenvalue extraction: method, frequency range F1-F2 (Hz)",
+};
 
 /* ---- PARAM ------------------------------------------------------------- *
  * Any name is accepted; the ones rflex uses are typed and range-checked. */
@@ -400,10 +545,10 @@ static const struct {
     uint8_t type; /* FT_INT, FT_REAL, FT_STR */
     uint16_t flags;
 } known_params[] = {
-    {"LGDISP", FT_INT, 0},   {"W3", FT_REAL, FF_NNEG},   {"W4", FT_REAL, FF_NNEG},
+    {"LGDISP", FT_INT, 0},   {"W3", FT_REAL, FF_NNEG},    {"W4", FT_REAL, FF_NNEG},
     {"G", FT_REAL, FF_NNEG}, {"WTMASS", FT_REAL, FF_POS}, {"COUPMASS", FT_INT, 0},
-    {"GRDPNT", FT_INT, 0},   {"POST", FT_INT, 0},        {"NDAMP", FT_REAL, FF_NNEG},
-    {"TSTATIC", FT_INT, 0},  {"AUTOSPC", FT_STR, 0},     {"FOLLOWK", FT_STR, 0},
+    {"GRDPNT", FT_INT, 0},   {"POST", FT_INT, 0},         {"NDAMP", FT_REAL, FF_NNEG},
+    {"TSTATIC", FT_INT, 0},  {"AUTOSPC", FT_STR, 0},      {"FOLLOWK", FT_STR, 0},
 };
 
 static int param_parse(rf_cardin *c)
@@ -417,7 +562,10 @@ static int param_parse(rf_cardin *c)
     for (j = 0; j < nk; j++)
         if (rf_in_is_str(c, 0, known_params[j].name)) break;
     if (j < nk) {
-        rf_fspec fs = {"V1", known_params[j].type, RF_BLANK, (uint16_t)(known_params[j].flags | FF_REQ),
+        rf_fspec fs = {"V1",
+                       known_params[j].type,
+                       RF_BLANK,
+                       (uint16_t)(known_params[j].flags | FF_REQ),
                        {.i = 0}};
         rf_in_get(c, 1, &fs);
         if (rf_in_is_str(c, 0, "LGDISP") && c->k[1] == RF_INT) {
@@ -435,10 +583,19 @@ static int param_parse(rf_cardin *c)
     uint32_t last = (uint32_t)rf_cards_last(c);
     if (rf_in_reserve(c, last > 3 ? last : 3)) return -1;
     rf_in_get(c, 1, &any);
-    for (uint32_t s = 2; s < last; s++) rf_in_get(c, s, &any2);
+    for (uint32_t s = 2; s < last; s++)
+        rf_in_get(c, s, &any2);
     return 0;
 }
-const rf_cardspec rf_spec_PARAM = {"PARAM", ID_NONE, 0, NULL, param_parse, NULL,
-                                   "parameter N = V1 (V2); LGDISP, W3, W4, G, WTMASS, COUPMASS, "
-                                   "GRDPNT, POST, NDAMP, TSTATIC, AUTOSPC, FOLLOWK are checked",
-    "`N V1 V2`. LGDISP (I: -1, 0, 1, 2, 11, 12), W3, W4, G, NDAMP (R >= 0), WTMASS (R > 0), COUPMASS, GRDPNT, POST, TSTATIC (I), AUTOSPC, FOLLOWK (YES|NO) are typed and checked; any other name is kept with its values as written. A PARAM given twice: the first is used (warning). PARAM in case control (`PARAM,name,value`) is read the same way"};
+const rf_cardspec rf_spec_PARAM = {
+    .name = "PARAM",
+    .idspace = ID_NONE,
+    .parse = param_parse,
+    .doc = "parameter N = V1 (V2); LGDISP, W3, W4, G, WTMASS, COUPMASS, GRDPNT, POST, NDAMP, "
+           "TSTATIC, AUTOSPC, FOLLOWK are checked",
+    .layout =
+        "`N V1 V2`. LGDISP (I: -1, 0, 1, 2, 11, 12), W3, W4, G, NDAMP (R >= 0), WTMASS (R > 0), "
+        "COUPMASS, GRDPNT, POST, TSTATIC (I), AUTOSPC, FOLLOWK (YES|NO) are typed and checked; any "
+        "other name is kept with its values as written. A PARAM given twice: the first is used "
+        "(warning). PARAM in case control (`PARAM,name,value`) is read the same way",
+};

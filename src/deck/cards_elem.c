@@ -3,18 +3,18 @@
 #include "cards.h"
 
 /* CBEAM and CBAR share the first 16 slots. X1 is G0 when an integer. */
-#define LINE_FIELDS                                                                        \
-    [RF_CBEAM_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CBEAM_PID] = F_I("PID", FF_DEFER, 0),  \
-    [RF_CBEAM_GA] = F_I("GA", FF_REQ | FF_POS, 0), [RF_CBEAM_GB] = F_I("GB", FF_REQ | FF_POS, 0), \
-    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, FF_DEFER), [RF_CBEAM_X2] = F_T("X2", FT_REAL, FF_DEFER), \
-    [RF_CBEAM_X3] = F_T("X3", FT_REAL, FF_DEFER), [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, FF_DEFER), \
-    [RF_CBEAM_PA] = F_I("PA", FF_NNEG, 0), [RF_CBEAM_PB] = F_I("PB", FF_NNEG, 0),              \
-    [RF_CBEAM_W1A] = F_R("W1A", 0, 0.0), [RF_CBEAM_W2A] = F_R("W2A", 0, 0.0),                 \
-    [RF_CBEAM_W3A] = F_R("W3A", 0, 0.0), [RF_CBEAM_W1B] = F_R("W1B", 0, 0.0),                 \
+#define LINE_FIELDS                                                                                \
+    [RF_CBEAM_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CBEAM_PID] = F_I("PID", FF_DEFER, 0),     \
+    [RF_CBEAM_GA] = F_I("GA", FF_REQ | FF_POS, 0), [RF_CBEAM_GB] = F_I("GB", FF_REQ | FF_POS, 0),  \
+    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, FF_DEFER), [RF_CBEAM_X2] = F_T("X2", FT_REAL, FF_DEFER),   \
+    [RF_CBEAM_X3] = F_T("X3", FT_REAL, FF_DEFER), [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, FF_DEFER),  \
+    [RF_CBEAM_PA] = F_I("PA", FF_NNEG, 0), [RF_CBEAM_PB] = F_I("PB", FF_NNEG, 0),                  \
+    [RF_CBEAM_W1A] = F_R("W1A", 0, 0.0), [RF_CBEAM_W2A] = F_R("W2A", 0, 0.0),                      \
+    [RF_CBEAM_W3A] = F_R("W3A", 0, 0.0), [RF_CBEAM_W1B] = F_R("W1B", 0, 0.0),                      \
     [RF_CBEAM_W2B] = F_R("W2B", 0, 0.0), [RF_CBEAM_W3B] = F_R("W3B", 0, 0.0)
 
-static const rf_fspec cbeam_f[] = {LINE_FIELDS, [RF_CBEAM_SA] = F_IB("SA", FF_NNEG),
-                                   [RF_CBEAM_SB] = F_IB("SB", FF_NNEG)};
+static const rf_fspec cbeam_f[] = {
+    LINE_FIELDS, [RF_CBEAM_SA] = F_IB("SA", FF_NNEG), [RF_CBEAM_SB] = F_IB("SB", FF_NNEG)};
 static const rf_fspec cbar_f[] = {LINE_FIELDS};
 
 static void pins_check(rf_cardin *c, uint32_t s)
@@ -62,7 +62,8 @@ static int line_check(rf_cardin *c)
                   (long long)c->v[RF_CBEAM_GB].i);
     if (c->k[RF_CBEAM_X1] == RF_INT) {
         int64_t g0 = c->v[RF_CBEAM_X1].i;
-        if (g0 <= 0) rf_in_err(c, RF_CBEAM_X1, "G0 must be > 0, got %lld", (long long)g0);
+        if (g0 <= 0)
+            rf_in_err(c, RF_CBEAM_X1, "G0 must be > 0, got %lld", (long long)g0);
         else if (g0 == c->v[RF_CBEAM_GA].i || g0 == c->v[RF_CBEAM_GB].i)
             rf_in_err(c, RF_CBEAM_X1, "G0 must differ from GA and GB, got %lld", (long long)g0);
         for (uint32_t s = RF_CBEAM_X2; s <= RF_CBEAM_X3; s++)
@@ -74,30 +75,61 @@ static int line_check(rf_cardin *c)
     return 0;
 }
 
-const rf_cardspec rf_spec_CBEAM = {"CBEAM", ID_ELEM, NF(cbeam_f), NULL, line_check,
-                                   "beam element; X1/G0, PID and OFFT default from BEAMOR", NULL};
-const rf_cardspec rf_spec_CBAR = {"CBAR", ID_ELEM, NF(cbar_f), NULL, line_check,
-                                  "bar element; X1/G0, PID and OFFT default from BAROR", NULL};
+const rf_cardspec rf_spec_CBEAM = {
+    .name = "CBEAM",
+    .idspace = ID_ELEM,
+    .nf = NF_N(cbeam_f),
+    .f = cbeam_f,
+    .check = line_check,
+    .doc = "beam element; X1/G0, PID and OFFT default from BEAMOR",
+};
+const rf_cardspec rf_spec_CBAR = {
+    .name = "CBAR",
+    .idspace = ID_ELEM,
+    .nf = NF_N(cbar_f),
+    .f = cbar_f,
+    .check = line_check,
+    .doc = "bar element; X1/G0, PID and OFFT default from BAROR",
+};
 
 /* BEAMOR/BAROR: defaults for PID, X1/G0, X2, X3, OFFT of every CBEAM/CBAR. */
 static const rf_fspec orient_f[] = {
-    F_X, [RF_CBEAM_PID] = F_IB("PID", FF_POS), F_X, F_X,
-    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, 0), [RF_CBEAM_X2] = F_RB("X2", 0),
-    [RF_CBEAM_X3] = F_RB("X3", 0), [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, 0),
+    F_X,
+    [RF_CBEAM_PID] = F_IB("PID", FF_POS),
+    F_X,
+    F_X,
+    [RF_CBEAM_X1] = F_T("X1/G0", FT_IR, 0),
+    [RF_CBEAM_X2] = F_RB("X2", 0),
+    [RF_CBEAM_X3] = F_RB("X3", 0),
+    [RF_CBEAM_OFFT] = F_T("OFFT", FT_IS, 0),
 };
 static int orient_check(rf_cardin *c)
 {
     offt_check(c, RF_CBEAM_OFFT);
     return 0;
 }
-const rf_cardspec rf_spec_BEAMOR = {"BEAMOR", ID_ONCE, NF(orient_f), NULL, orient_check,
-                                    "CBEAM defaults (one per deck)", NULL};
-const rf_cardspec rf_spec_BAROR = {"BAROR", ID_ONCE, NF(orient_f), NULL, orient_check,
-                                   "CBAR defaults (one per deck)", NULL};
+const rf_cardspec rf_spec_BEAMOR = {
+    .name = "BEAMOR",
+    .idspace = ID_ONCE,
+    .nf = NF_N(orient_f),
+    .f = orient_f,
+    .check = orient_check,
+    .doc = "CBEAM defaults (one per deck)",
+};
+const rf_cardspec rf_spec_BAROR = {
+    .name = "BAROR",
+    .idspace = ID_ONCE,
+    .nf = NF_N(orient_f),
+    .f = orient_f,
+    .check = orient_check,
+    .doc = "CBAR defaults (one per deck)",
+};
 
 static const rf_fspec crod_f[] = {
-    [RF_CROD_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CROD_PID] = F_I("PID", FF_DEFID, 0),
-    [RF_CROD_G1] = F_I("G1", FF_REQ | FF_POS, 0), [RF_CROD_G2] = F_I("G2", FF_REQ | FF_POS, 0),
+    [RF_CROD_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+    [RF_CROD_PID] = F_I("PID", FF_DEFID, 0),
+    [RF_CROD_G1] = F_I("G1", FF_REQ | FF_POS, 0),
+    [RF_CROD_G2] = F_I("G2", FF_REQ | FF_POS, 0),
 };
 static int two_grids(rf_cardin *c, uint32_t a, uint32_t b)
 {
@@ -109,32 +141,53 @@ static int crod_check(rf_cardin *c)
 {
     return two_grids(c, RF_CROD_G1, RF_CROD_G2);
 }
-const rf_cardspec rf_spec_CROD = {"CROD", ID_ELEM, NF(crod_f), NULL, crod_check,
-                                  "rod element (axial and torsion), property PROD", NULL};
+const rf_cardspec rf_spec_CROD = {
+    .name = "CROD",
+    .idspace = ID_ELEM,
+    .nf = NF_N(crod_f),
+    .f = crod_f,
+    .check = crod_check,
+    .doc = "rod element (axial and torsion), property PROD",
+};
 
 static const rf_fspec conrod_f[] = {
     [RF_CONROD_EID] = F_I("EID", FF_REQ | FF_POS, 0),
     [RF_CONROD_G1] = F_I("G1", FF_REQ | FF_POS, 0),
     [RF_CONROD_G2] = F_I("G2", FF_REQ | FF_POS, 0),
     [RF_CONROD_MID] = F_I("MID", FF_REQ | FF_POS, 0),
-    [RF_CONROD_A] = F_R("A", FF_REQ | FF_POS, 0.0), [RF_CONROD_J] = F_R("J", FF_NNEG, 0.0),
-    [RF_CONROD_C] = F_R("C", 0, 0.0), [RF_CONROD_NSM] = F_R("NSM", 0, 0.0),
+    [RF_CONROD_A] = F_R("A", FF_REQ | FF_POS, 0.0),
+    [RF_CONROD_J] = F_R("J", FF_NNEG, 0.0),
+    [RF_CONROD_C] = F_R("C", 0, 0.0),
+    [RF_CONROD_NSM] = F_R("NSM", 0, 0.0),
 };
 static int conrod_check(rf_cardin *c)
 {
     return two_grids(c, RF_CONROD_G1, RF_CONROD_G2);
 }
-const rf_cardspec rf_spec_CONROD = {"CONROD", ID_ELEM, NF(conrod_f), NULL, conrod_check,
-                                    "rod element with its property on the card", NULL};
+const rf_cardspec rf_spec_CONROD = {
+    .name = "CONROD",
+    .idspace = ID_ELEM,
+    .nf = NF_N(conrod_f),
+    .f = conrod_f,
+    .check = conrod_check,
+    .doc = "rod element with its property on the card",
+};
 
 static const rf_fspec conm2_f[] = {
-    [RF_CONM2_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CONM2_G] = F_I("G", FF_REQ | FF_POS, 0),
-    [RF_CONM2_CID] = F_I("CID", 0, 0), [RF_CONM2_M] = F_R("M", FF_NNEG, 0.0),
-    [RF_CONM2_X1] = F_R("X1", 0, 0.0), [RF_CONM2_X2] = F_R("X2", 0, 0.0),
-    [RF_CONM2_X3] = F_R("X3", 0, 0.0), F_X,
-    [RF_CONM2_I11] = F_R("I11", FF_NNEG, 0.0), [RF_CONM2_I21] = F_R("I21", 0, 0.0),
-    [RF_CONM2_I22] = F_R("I22", FF_NNEG, 0.0), [RF_CONM2_I31] = F_R("I31", 0, 0.0),
-    [RF_CONM2_I32] = F_R("I32", 0, 0.0), [RF_CONM2_I33] = F_R("I33", FF_NNEG, 0.0),
+    [RF_CONM2_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+    [RF_CONM2_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_CONM2_CID] = F_I("CID", 0, 0),
+    [RF_CONM2_M] = F_R("M", FF_NNEG, 0.0),
+    [RF_CONM2_X1] = F_R("X1", 0, 0.0),
+    [RF_CONM2_X2] = F_R("X2", 0, 0.0),
+    [RF_CONM2_X3] = F_R("X3", 0, 0.0),
+    F_X,
+    [RF_CONM2_I11] = F_R("I11", FF_NNEG, 0.0),
+    [RF_CONM2_I21] = F_R("I21", 0, 0.0),
+    [RF_CONM2_I22] = F_R("I22", FF_NNEG, 0.0),
+    [RF_CONM2_I31] = F_R("I31", 0, 0.0),
+    [RF_CONM2_I32] = F_R("I32", 0, 0.0),
+    [RF_CONM2_I33] = F_R("I33", FF_NNEG, 0.0),
 };
 static int conm2_check(rf_cardin *c)
 {
@@ -142,36 +195,68 @@ static int conm2_check(rf_cardin *c)
         rf_in_err(c, RF_CONM2_CID, "must be >= -1, got %lld", (long long)c->v[RF_CONM2_CID].i);
     return 0;
 }
-const rf_cardspec rf_spec_CONM2 = {"CONM2", ID_ELEM, NF(conm2_f), NULL, conm2_check,
-                                   "concentrated mass: mass, CG offset, inertia about the CG", NULL};
+const rf_cardspec rf_spec_CONM2 = {
+    .name = "CONM2",
+    .idspace = ID_ELEM,
+    .nf = NF_N(conm2_f),
+    .f = conm2_f,
+    .check = conm2_check,
+    .doc = "concentrated mass: mass, CG offset, inertia about the CG",
+};
 
 #define M(n) F_R(n, 0, 0.0)
 static const rf_fspec conm1_f[] = {
-    [RF_CONM1_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_CONM1_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_CONM1_EID] = F_I("EID", FF_REQ | FF_POS, 0),
+    [RF_CONM1_G] = F_I("G", FF_REQ | FF_POS, 0),
     [RF_CONM1_CID] = F_I("CID", FF_NNEG, 0),
-    M("M11"), M("M21"), M("M22"), M("M31"), M("M32"), M("M33"), M("M41"), M("M42"), M("M43"),
-    M("M44"), M("M51"), M("M52"), M("M53"), M("M54"), M("M55"), M("M61"), M("M62"), M("M63"),
-    M("M64"), M("M65"), M("M66"),
+    M("M11"),
+    M("M21"),
+    M("M22"),
+    M("M31"),
+    M("M32"),
+    M("M33"),
+    M("M41"),
+    M("M42"),
+    M("M43"),
+    M("M44"),
+    M("M51"),
+    M("M52"),
+    M("M53"),
+    M("M54"),
+    M("M55"),
+    M("M61"),
+    M("M62"),
+    M("M63"),
+    M("M64"),
+    M("M65"),
+    M("M66"),
 };
 #undef M
-const rf_cardspec rf_spec_CONM1 = {"CONM1", ID_ELEM, NF(conm1_f), NULL, NULL,
-                                   "6x6 mass matrix at a grid, lower triangle by rows, in CID", NULL};
+const rf_cardspec rf_spec_CONM1 = {
+    .name = "CONM1",
+    .idspace = ID_ELEM,
+    .nf = NF_N(conm1_f),
+    .f = conm1_f,
+    .doc = "6x6 mass matrix at a grid, lower triangle by rows, in CID",
+};
 
 /* Scalar elements: EID P G1 C1 G2 C2 (GE S); P is a PID (CxxxxS1) or the value. */
-#define SCAL_CONN                                                                               \
-    [RF_SCAL_G1] = F_IB("G1", FF_POS), [RF_SCAL_C1] = F_I("C1", FF_NNEG, 0),                    \
+#define SCAL_CONN                                                                                  \
+    [RF_SCAL_G1] = F_IB("G1", FF_POS), [RF_SCAL_C1] = F_I("C1", FF_NNEG, 0),                       \
     [RF_SCAL_G2] = F_IB("G2", FF_POS), [RF_SCAL_C2] = F_I("C2", FF_NNEG, 0)
 
 static const rf_fspec scal1_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
-                                   [RF_SCAL_P] = F_I("PID", FF_DEFID, 0), SCAL_CONN};
-static const rf_fspec cmass2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
-                                    [RF_SCAL_P] = F_R("M", 0, 0.0), SCAL_CONN};
+                                   [RF_SCAL_P] = F_I("PID", FF_DEFID, 0),
+                                   SCAL_CONN};
+static const rf_fspec cmass2_f[] = {
+    [RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_SCAL_P] = F_R("M", 0, 0.0), SCAL_CONN};
 static const rf_fspec celas2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
-                                    [RF_SCAL_P] = F_R("K", FF_REQ, 0.0), SCAL_CONN,
+                                    [RF_SCAL_P] = F_R("K", FF_REQ, 0.0),
+                                    SCAL_CONN,
                                     [RF_SCAL_GE] = F_R("GE", 0, 0.0),
                                     [RF_SCAL_S] = F_R("S", 0, 0.0)};
-static const rf_fspec cdamp2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
-                                    [RF_SCAL_P] = F_R("B", FF_REQ, 0.0), SCAL_CONN};
+static const rf_fspec cdamp2_f[] = {
+    [RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_SCAL_P] = F_R("B", FF_REQ, 0.0), SCAL_CONN};
 
 int rf_cards_scalar_conn(rf_cardin *c)
 {
@@ -187,15 +272,51 @@ int rf_cards_scalar_conn(rf_cardin *c)
     return 0;
 }
 
-const rf_cardspec rf_spec_CMASS1 = {"CMASS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar mass between two DOFs, property PMASS", NULL};
-const rf_cardspec rf_spec_CMASS2 = {"CMASS2", ID_ELEM, NF(cmass2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar mass between two DOFs, value on the card", NULL};
-const rf_cardspec rf_spec_CELAS1 = {"CELAS1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar spring between two DOFs, property PELAS", NULL};
-const rf_cardspec rf_spec_CELAS2 = {"CELAS2", ID_ELEM, NF(celas2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar spring between two DOFs, K, GE and S on the card", NULL};
-const rf_cardspec rf_spec_CDAMP1 = {"CDAMP1", ID_ELEM, NF(scal1_f), NULL, rf_cards_scalar_conn,
-                                    "scalar damper between two DOFs, property PDAMP", NULL};
-const rf_cardspec rf_spec_CDAMP2 = {"CDAMP2", ID_ELEM, NF(cdamp2_f), NULL, rf_cards_scalar_conn,
-                                    "scalar damper between two DOFs, B on the card", NULL};
+const rf_cardspec rf_spec_CMASS1 = {
+    .name = "CMASS1",
+    .idspace = ID_ELEM,
+    .nf = NF_N(scal1_f),
+    .f = scal1_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar mass between two DOFs, property PMASS",
+};
+const rf_cardspec rf_spec_CMASS2 = {
+    .name = "CMASS2",
+    .idspace = ID_ELEM,
+    .nf = NF_N(cmass2_f),
+    .f = cmass2_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar mass between two DOFs, value on the card",
+};
+const rf_cardspec rf_spec_CELAS1 = {
+    .name = "CELAS1",
+    .idspace = ID_ELEM,
+    .nf = NF_N(scal1_f),
+    .f = scal1_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar spring between two DOFs, property PELAS",
+};
+const rf_cardspec rf_spec_CELAS2 = {
+    .name = "CELAS2",
+    .idspace = ID_ELEM,
+    .nf = NF_N(celas2_f),
+    .f = celas2_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar spring between two DOFs, K, GE and S on the card",
+};
+const rf_cardspec rf_spec_CDAMP1 = {
+    .name = "CDAMP1",
+    .idspace = ID_ELEM,
+    .nf = NF_N(scal1_f),
+    .f = scal1_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar damper between two DOFs, property PDAMP",
+};
+const rf_cardspec rf_spec_CDAMP2 = {
+    .name = "CDAMP2",
+    .idspace = ID_ELEM,
+    .nf = NF_N(cdamp2_f),
+    .f = cdamp2_f,
+    .check = rf_cards_scalar_conn,
+    .doc = "scalar damper between two DOFs, B on the card",
+};

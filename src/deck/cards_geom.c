@@ -19,22 +19,44 @@ static int grid_check(rf_cardin *c)
     return 0;
 }
 
-const rf_cardspec rf_spec_GRID = {"GRID", ID_GRID, NF(grid_f), NULL, grid_check,
-                                  "grid point: location in CP, displacement system CD", NULL};
+const rf_cardspec rf_spec_GRID = {
+    .name = "GRID",
+    .idspace = ID_GRID,
+    .nf = NF_N(grid_f),
+    .f = grid_f,
+    .check = grid_check,
+    .doc = "grid point: location in CP, displacement system CD",
+};
 
 static const rf_fspec grdset_f[] = {
-    F_X, [RF_GRDSET_CP] = F_IB("CP", FF_NNEG), F_X, F_X, F_X, [RF_GRDSET_CD] = F_IB("CD", 0),
-    [RF_GRDSET_PS] = F_C("PS", 0), [RF_GRDSET_SEID] = F_IB("SEID", FF_NNEG),
+    F_X,
+    [RF_GRDSET_CP] = F_IB("CP", FF_NNEG),
+    F_X,
+    F_X,
+    F_X,
+    [RF_GRDSET_CD] = F_IB("CD", 0),
+    [RF_GRDSET_PS] = F_C("PS", 0),
+    [RF_GRDSET_SEID] = F_IB("SEID", FF_NNEG),
 };
-const rf_cardspec rf_spec_GRDSET = {"GRDSET", ID_ONCE, NF(grdset_f), NULL, NULL,
-                                    "defaults for blank GRID CP, CD, PS, SEID (one per deck)", NULL};
+const rf_cardspec rf_spec_GRDSET = {
+    .name = "GRDSET",
+    .idspace = ID_ONCE,
+    .nf = NF_N(grdset_f),
+    .f = grdset_f,
+    .doc = "defaults for blank GRID CP, CD, PS, SEID (one per deck)",
+};
 
 static const rf_fspec cord2r_f[] = {
-    [RF_CORD2R_CID] = F_I("CID", FF_REQ | FF_POS, 0), [RF_CORD2R_RID] = F_I("RID", FF_NNEG, 0),
-    [RF_CORD2R_A1] = F_R("A1", 0, 0.0), [RF_CORD2R_A2] = F_R("A2", 0, 0.0),
-    [RF_CORD2R_A3] = F_R("A3", 0, 0.0), [RF_CORD2R_B1] = F_R("B1", 0, 0.0),
-    [RF_CORD2R_B2] = F_R("B2", 0, 0.0), [RF_CORD2R_B3] = F_R("B3", 0, 0.0),
-    [RF_CORD2R_C1] = F_R("C1", 0, 0.0), [RF_CORD2R_C2] = F_R("C2", 0, 0.0),
+    [RF_CORD2R_CID] = F_I("CID", FF_REQ | FF_POS, 0),
+    [RF_CORD2R_RID] = F_I("RID", FF_NNEG, 0),
+    [RF_CORD2R_A1] = F_R("A1", 0, 0.0),
+    [RF_CORD2R_A2] = F_R("A2", 0, 0.0),
+    [RF_CORD2R_A3] = F_R("A3", 0, 0.0),
+    [RF_CORD2R_B1] = F_R("B1", 0, 0.0),
+    [RF_CORD2R_B2] = F_R("B2", 0, 0.0),
+    [RF_CORD2R_B3] = F_R("B3", 0, 0.0),
+    [RF_CORD2R_C1] = F_R("C1", 0, 0.0),
+    [RF_CORD2R_C2] = F_R("C2", 0, 0.0),
     [RF_CORD2R_C3] = F_R("C3", 0, 0.0),
 };
 
@@ -45,17 +67,24 @@ static int cord2r_check(rf_cardin *c)
                   (long long)c->v[RF_CORD2R_CID].i);
     return 0;
 }
-const rf_cardspec rf_spec_CORD2R = {"CORD2R", ID_CORD, NF(cord2r_f), NULL, cord2r_check,
-                                    "rectangular system from origin A, z-axis point B, xz-plane "
-                                    "point C, given in RID", NULL};
+const rf_cardspec rf_spec_CORD2R = {
+    .name = "CORD2R",
+    .idspace = ID_CORD,
+    .nf = NF_N(cord2r_f),
+    .f = cord2r_f,
+    .check = cord2r_check,
+    .doc = "rectangular system from origin A, z-axis point B, xz-plane point C, given in RID",
+};
 
 static const rf_fspec cord1r_f[] = {
     [RF_CORD1R_CIDA] = F_I("CIDA", FF_REQ | FF_POS, 0),
     [RF_CORD1R_G1A] = F_I("G1A", FF_REQ | FF_POS, 0),
     [RF_CORD1R_G2A] = F_I("G2A", FF_REQ | FF_POS, 0),
     [RF_CORD1R_G3A] = F_I("G3A", FF_REQ | FF_POS, 0),
-    [RF_CORD1R_CIDB] = F_IB("CIDB", FF_POS), [RF_CORD1R_G1B] = F_IB("G1B", FF_POS),
-    [RF_CORD1R_G2B] = F_IB("G2B", FF_POS), [RF_CORD1R_G3B] = F_IB("G3B", FF_POS),
+    [RF_CORD1R_CIDB] = F_IB("CIDB", FF_POS),
+    [RF_CORD1R_G1B] = F_IB("G1B", FF_POS),
+    [RF_CORD1R_G2B] = F_IB("G2B", FF_POS),
+    [RF_CORD1R_G3B] = F_IB("G3B", FF_POS),
 };
 
 static int cord1r_check(rf_cardin *c)
@@ -64,13 +93,11 @@ static int cord1r_check(rf_cardin *c)
         int s = b * 4;
         if (b == 1 && c->k[RF_CORD1R_CIDB] == RF_BLANK) {
             for (int j = 1; j < 4; j++)
-                if (c->k[s + j] != RF_BLANK)
-                    rf_in_err(c, (uint32_t)(s + j), "given without CIDB");
+                if (c->k[s + j] != RF_BLANK) rf_in_err(c, (uint32_t)(s + j), "given without CIDB");
             break;
         }
         for (int j = 1; j < 4; j++) {
-            if (c->k[s + j] == RF_BLANK)
-                rf_in_err(c, (uint32_t)(s + j), "required field is blank");
+            if (c->k[s + j] == RF_BLANK) rf_in_err(c, (uint32_t)(s + j), "required field is blank");
             for (int q = j + 1; q < 4; q++)
                 if (c->k[s + j] == RF_INT && c->v[s + j].i == c->v[s + q].i)
                     rf_in_err(c, (uint32_t)(s + q), "the three grids must differ, got %lld twice",
@@ -80,8 +107,14 @@ static int cord1r_check(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_CORD1R = {"CORD1R", ID_CORD, NF(cord1r_f), NULL, cord1r_check,
-                                    "one or two rectangular systems from three grids each", NULL};
+const rf_cardspec rf_spec_CORD1R = {
+    .name = "CORD1R",
+    .idspace = ID_CORD,
+    .nf = NF_N(cord1r_f),
+    .f = cord1r_f,
+    .check = cord1r_check,
+    .doc = "one or two rectangular systems from three grids each",
+};
 
 /* SPOINT/EPOINT: ID1 ID2 ... (any number of lines) or ID1 THRU ID2. */
 static int points_parse(rf_cardin *c)
@@ -124,9 +157,19 @@ static int points_parse(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_SPOINT = {"SPOINT", ID_NONE, 0, NULL, points_parse, NULL,
-                                    "scalar points: ID list or ID1 THRU ID2",
-    "`SPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `SPOINT ID1 THRU ID2`; IDs > 0, shared with GRID IDs"};
-const rf_cardspec rf_spec_EPOINT = {"EPOINT", ID_NONE, 0, NULL, points_parse, NULL,
-                                    "extra points (dynamic analysis): ID list or ID1 THRU ID2",
-    "`EPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `EPOINT ID1 THRU ID2`; IDs > 0, shared with GRID IDs"};
+const rf_cardspec rf_spec_SPOINT = {
+    .name = "SPOINT",
+    .idspace = ID_NONE,
+    .parse = points_parse,
+    .doc = "scalar points: ID list or ID1 THRU ID2",
+    .layout = "`SPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `SPOINT ID1 THRU "
+              "ID2`; IDs > 0, shared with GRID IDs",
+};
+const rf_cardspec rf_spec_EPOINT = {
+    .name = "EPOINT",
+    .idspace = ID_NONE,
+    .parse = points_parse,
+    .doc = "extra points (dynamic analysis): ID list or ID1 THRU ID2",
+    .layout = "`EPOINT ID1 ID2 ... ID8` (any number of continuation lines) or `EPOINT ID1 THRU "
+              "ID2`; IDs > 0, shared with GRID IDs",
+};

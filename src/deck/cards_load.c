@@ -3,12 +3,12 @@
 #include "cards.h"
 
 /* SID G1 C1 X1 G2 C2 X2: SPC, SPCD (C = components), DAREA, DELAY (one component). */
-#define TRIPLES(cflag, xname)                                                                   \
-    {                                                                                           \
-        [RF_SPC_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                          \
-        [RF_SPC_G1] = F_I("G1", FF_REQ | FF_POS, 0), [RF_SPC_C1] = F_C("C1", cflag),            \
-        [RF_SPC_D1] = F_R(xname "1", 0, 0.0), [RF_SPC_G2] = F_IB("G2", FF_POS),                 \
-        [RF_SPC_C2] = F_C("C2", cflag), [RF_SPC_D2] = F_R(xname "2", 0, 0.0),                   \
+#define TRIPLES(cflag, xname)                                                                      \
+    {                                                                                              \
+        [RF_SPC_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                             \
+        [RF_SPC_G1] = F_I("G1", FF_REQ | FF_POS, 0), [RF_SPC_C1] = F_C("C1", cflag),               \
+        [RF_SPC_D1] = F_R(xname "1", 0, 0.0), [RF_SPC_G2] = F_IB("G2", FF_POS),                    \
+        [RF_SPC_C2] = F_C("C2", cflag), [RF_SPC_D2] = F_R(xname "2", 0, 0.0),                      \
     }
 static const rf_fspec spc_f[] = TRIPLES(0, "D");
 static const rf_fspec darea_f[] = TRIPLES(FF_ONE, "A");
@@ -20,14 +20,38 @@ static int triples_check(rf_cardin *c)
         rf_in_err(c, RF_SPC_C2, "given without G2");
     return 0;
 }
-const rf_cardspec rf_spec_SPC = {"SPC", ID_NONE, NF(spc_f), NULL, triples_check,
-                                 "single-point constraints with enforced values D (statics)", NULL};
-const rf_cardspec rf_spec_SPCD = {"SPCD", ID_NONE, NF(spc_f), NULL, triples_check,
-                                  "enforced motion values, referenced as a TLOADi EXCITEID", NULL};
-const rf_cardspec rf_spec_DAREA = {"DAREA", ID_NONE, NF(darea_f), NULL, triples_check,
-                                   "dynamic load scale factors A at DOFs", NULL};
-const rf_cardspec rf_spec_DELAY = {"DELAY", ID_NONE, NF(delay_f), NULL, triples_check,
-                                   "dynamic load time delays T at DOFs", NULL};
+const rf_cardspec rf_spec_SPC = {
+    .name = "SPC",
+    .idspace = ID_NONE,
+    .nf = NF_N(spc_f),
+    .f = spc_f,
+    .check = triples_check,
+    .doc = "single-point constraints with enforced values D (statics)",
+};
+const rf_cardspec rf_spec_SPCD = {
+    .name = "SPCD",
+    .idspace = ID_NONE,
+    .nf = NF_N(spc_f),
+    .f = spc_f,
+    .check = triples_check,
+    .doc = "enforced motion values, referenced as a TLOADi EXCITEID",
+};
+const rf_cardspec rf_spec_DAREA = {
+    .name = "DAREA",
+    .idspace = ID_NONE,
+    .nf = NF_N(darea_f),
+    .f = darea_f,
+    .check = triples_check,
+    .doc = "dynamic load scale factors A at DOFs",
+};
+const rf_cardspec rf_spec_DELAY = {
+    .name = "DELAY",
+    .idspace = ID_NONE,
+    .nf = NF_N(delay_f),
+    .f = delay_f,
+    .check = triples_check,
+    .doc = "dynamic load time delays T at DOFs",
+};
 
 /* SPC1 SID C G1 G2 ... (any number of lines), or SID C G1 THRU G2. */
 static int spc1_parse(rf_cardin *c)
@@ -56,9 +80,14 @@ static int spc1_parse(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_SPC1 = {"SPC1", ID_NONE, 0, NULL, spc1_parse, NULL,
-                                  "components C constrained at a list or THRU range of grids",
-    "`SID C G1 G2 ... G6` then `G7 ... G14` on continuations, or `SID C G1 THRU G2`; C = components (digits 1-6, or 0)"};
+const rf_cardspec rf_spec_SPC1 = {
+    .name = "SPC1",
+    .idspace = ID_NONE,
+    .parse = spc1_parse,
+    .doc = "components C constrained at a list or THRU range of grids",
+    .layout = "`SID C G1 G2 ... G6` then `G7 ... G14` on continuations, or `SID C G1 THRU G2`; C = "
+              "components (digits 1-6, or 0)",
+};
 
 /* MPC SID G1 C1 A1 G2 C2 A2 / (blank) G C A G C A / ... ; the first term is
  * the dependent DOF and needs A1 != 0. */
@@ -76,9 +105,11 @@ static int mpc_parse(rf_cardin *c)
     if (rf_in_reserve(c, (uint32_t)(last + 7) / 8 * 8)) return -1;
     for (uint32_t L = 0; 8 * L < (uint32_t)last; L++) {
         uint32_t base = 8 * L, t[2] = {base + 1, base + 4};
-        if (L == 0) t[0] = 4, t[1] = 0;
-        else rf_in_get(c, base, &blank); /* field 2 of a continuation */
-        rf_in_get(c, base + 7, &blank);  /* field 9 */
+        if (L == 0)
+            t[0] = 4, t[1] = 0;
+        else
+            rf_in_get(c, base, &blank); /* field 2 of a continuation */
+        rf_in_get(c, base + 7, &blank); /* field 9 */
         for (int j = 0; j < 2 && t[j]; j++) {
             uint32_t q = t[j];
             if (rf_in_blank(c, q) && rf_in_blank(c, q + 1) && rf_in_blank(c, q + 2)) continue;
@@ -89,42 +120,71 @@ static int mpc_parse(rf_cardin *c)
     }
     return 0;
 }
-const rf_cardspec rf_spec_MPC = {"MPC", ID_NONE, 0, NULL, mpc_parse, NULL,
-                                 "linear multipoint constraint; the first term is dependent",
-    "`SID G1 C1 A1(req, != 0) G2 C2 A2` then continuations `(blank) G C A G C A (blank)`; the first term is the dependent DOF; C one component 0-6, A real (0.)"};
+const rf_cardspec rf_spec_MPC = {
+    .name = "MPC",
+    .idspace = ID_NONE,
+    .parse = mpc_parse,
+    .doc = "linear multipoint constraint; the first term is dependent",
+    .layout = "`SID G1 C1 A1(req, != 0) G2 C2 A2` then continuations `(blank) G C A G C A "
+              "(blank)`; the first term is the dependent DOF; C one component 0-6, A real (0.)",
+};
 
 static const rf_fspec tic_f[] = {
-    [RF_TIC_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_TIC_G] = F_I("G", FF_REQ | FF_POS, 0),
-    [RF_TIC_C] = F_C("C", FF_ONE), [RF_TIC_U0] = F_R("U0", 0, 0.0), [RF_TIC_V0] = F_R("V0", 0, 0.0),
+    [RF_TIC_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_TIC_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_TIC_C] = F_C("C", FF_ONE),
+    [RF_TIC_U0] = F_R("U0", 0, 0.0),
+    [RF_TIC_V0] = F_R("V0", 0, 0.0),
 };
-const rf_cardspec rf_spec_TIC = {"TIC", ID_NONE, NF(tic_f), NULL, NULL,
-                                 "transient initial displacement U0 and velocity V0", NULL};
+const rf_cardspec rf_spec_TIC = {
+    .name = "TIC",
+    .idspace = ID_NONE,
+    .nf = NF_N(tic_f),
+    .f = tic_f,
+    .doc = "transient initial displacement U0 and velocity V0",
+};
 
 /* ---- static loads ------------------------------------------------------ */
 
 static const rf_fspec load0_f[] = {
-    [RF_LOAD0_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_LOAD0_G] = F_I("G", FF_REQ | FF_POS, 0),
-    [RF_LOAD0_CID] = F_I("CID", FF_NNEG, 0), [RF_LOAD0_F] = F_R("F", 0, 0.0),
-    [RF_LOAD0_N1] = F_R("N1", 0, 0.0), [RF_LOAD0_N2] = F_R("N2", 0, 0.0),
+    [RF_LOAD0_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_LOAD0_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_LOAD0_CID] = F_I("CID", FF_NNEG, 0),
+    [RF_LOAD0_F] = F_R("F", 0, 0.0),
+    [RF_LOAD0_N1] = F_R("N1", 0, 0.0),
+    [RF_LOAD0_N2] = F_R("N2", 0, 0.0),
     [RF_LOAD0_N3] = F_R("N3", 0, 0.0),
 };
 static const rf_fspec moment0_f[] = {
-    [RF_LOAD0_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_LOAD0_G] = F_I("G", FF_REQ | FF_POS, 0),
-    [RF_LOAD0_CID] = F_I("CID", FF_NNEG, 0), [RF_LOAD0_F] = F_R("M", 0, 0.0),
-    [RF_LOAD0_N1] = F_R("N1", 0, 0.0), [RF_LOAD0_N2] = F_R("N2", 0, 0.0),
+    [RF_LOAD0_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_LOAD0_G] = F_I("G", FF_REQ | FF_POS, 0),
+    [RF_LOAD0_CID] = F_I("CID", FF_NNEG, 0),
+    [RF_LOAD0_F] = F_R("M", 0, 0.0),
+    [RF_LOAD0_N1] = F_R("N1", 0, 0.0),
+    [RF_LOAD0_N2] = F_R("N2", 0, 0.0),
     [RF_LOAD0_N3] = F_R("N3", 0, 0.0),
 };
-const rf_cardspec rf_spec_FORCE = {"FORCE", ID_NONE, NF(load0_f), NULL, NULL,
-                                   "force F*(N1,N2,N3) in CID, fixed direction", NULL};
-const rf_cardspec rf_spec_MOMENT = {"MOMENT", ID_NONE, NF(moment0_f), NULL, NULL,
-                                    "moment M*(N1,N2,N3) in CID, fixed direction", NULL};
+const rf_cardspec rf_spec_FORCE = {
+    .name = "FORCE",
+    .idspace = ID_NONE,
+    .nf = NF_N(load0_f),
+    .f = load0_f,
+    .doc = "force F*(N1,N2,N3) in CID, fixed direction",
+};
+const rf_cardspec rf_spec_MOMENT = {
+    .name = "MOMENT",
+    .idspace = ID_NONE,
+    .nf = NF_N(moment0_f),
+    .f = moment0_f,
+    .doc = "moment M*(N1,N2,N3) in CID, fixed direction",
+};
 
-#define LOAD12(fname, n)                                                                        \
-    {                                                                                           \
-        [RF_LOAD1_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                        \
-        [RF_LOAD1_G] = F_I("G", FF_REQ | FF_POS, 0), [RF_LOAD1_F] = F_R(fname, 0, 0.0),         \
-        [RF_LOAD1_G1] = F_I("G1", FF_REQ | FF_POS, 0),                                          \
-        [RF_LOAD1_G2] = F_I("G2", FF_REQ | FF_POS, 0), n                                        \
+#define LOAD12(fname, n)                                                                           \
+    {                                                                                              \
+        [RF_LOAD1_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                           \
+        [RF_LOAD1_G] = F_I("G", FF_REQ | FF_POS, 0), [RF_LOAD1_F] = F_R(fname, 0, 0.0),            \
+        [RF_LOAD1_G1] = F_I("G1", FF_REQ | FF_POS, 0),                                             \
+        [RF_LOAD1_G2] = F_I("G2", FF_REQ | FF_POS, 0), n                                           \
     }
 #define G34 [RF_LOAD1_G3] = F_I("G3", FF_REQ | FF_POS, 0), [RF_LOAD1_G4] = F_IB("G4", FF_POS)
 static const rf_fspec force1_f[] = LOAD12("F", );
@@ -143,19 +203,46 @@ static int load12_check(rf_cardin *c)
                   (long long)c->v[RF_LOAD1_G4].i);
     return 0;
 }
-const rf_cardspec rf_spec_FORCE1 = {"FORCE1", ID_NONE, NF(force1_f), NULL, load12_check,
-                                    "force F along G1->G2 (a follower force under LGDISP)", NULL};
-const rf_cardspec rf_spec_MOMENT1 = {"MOMENT1", ID_NONE, NF(moment1_f), NULL, load12_check,
-                                     "moment M about G1->G2 (a follower under LGDISP)", NULL};
-const rf_cardspec rf_spec_FORCE2 = {"FORCE2", ID_NONE, NF(force2_f), NULL, load12_check,
-                                    "force F along (G2-G1)x(G4-G3) (a follower under LGDISP)", NULL};
-const rf_cardspec rf_spec_MOMENT2 = {"MOMENT2", ID_NONE, NF(moment2_f), NULL, load12_check,
-                                     "moment M about (G2-G1)x(G4-G3) (a follower under LGDISP)", NULL};
+const rf_cardspec rf_spec_FORCE1 = {
+    .name = "FORCE1",
+    .idspace = ID_NONE,
+    .nf = NF_N(force1_f),
+    .f = force1_f,
+    .check = load12_check,
+    .doc = "force F along G1->G2 (a follower force under LGDISP)",
+};
+const rf_cardspec rf_spec_MOMENT1 = {
+    .name = "MOMENT1",
+    .idspace = ID_NONE,
+    .nf = NF_N(moment1_f),
+    .f = moment1_f,
+    .check = load12_check,
+    .doc = "moment M about G1->G2 (a follower under LGDISP)",
+};
+const rf_cardspec rf_spec_FORCE2 = {
+    .name = "FORCE2",
+    .idspace = ID_NONE,
+    .nf = NF_N(force2_f),
+    .f = force2_f,
+    .check = load12_check,
+    .doc = "force F along (G2-G1)x(G4-G3) (a follower under LGDISP)",
+};
+const rf_cardspec rf_spec_MOMENT2 = {
+    .name = "MOMENT2",
+    .idspace = ID_NONE,
+    .nf = NF_N(moment2_f),
+    .f = moment2_f,
+    .check = load12_check,
+    .doc = "moment M about (G2-G1)x(G4-G3) (a follower under LGDISP)",
+};
 
 static const rf_fspec grav_f[] = {
-    [RF_GRAV_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_GRAV_CID] = F_I("CID", FF_NNEG, 0),
-    [RF_GRAV_A] = F_R("A", FF_REQ, 0.0), [RF_GRAV_N1] = F_R("N1", 0, 0.0),
-    [RF_GRAV_N2] = F_R("N2", 0, 0.0), [RF_GRAV_N3] = F_R("N3", 0, 0.0),
+    [RF_GRAV_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_GRAV_CID] = F_I("CID", FF_NNEG, 0),
+    [RF_GRAV_A] = F_R("A", FF_REQ, 0.0),
+    [RF_GRAV_N1] = F_R("N1", 0, 0.0),
+    [RF_GRAV_N2] = F_R("N2", 0, 0.0),
+    [RF_GRAV_N3] = F_R("N3", 0, 0.0),
     [RF_GRAV_MB] = F_I("MB", 0, 0),
 };
 static int direction_check(rf_cardin *c, uint32_t n1)
@@ -168,15 +255,26 @@ static int grav_check(rf_cardin *c)
 {
     return direction_check(c, RF_GRAV_N1);
 }
-const rf_cardspec rf_spec_GRAV = {"GRAV", ID_NONE, NF(grav_f), NULL, grav_check,
-                                  "acceleration A*(N1,N2,N3) in CID applied to all masses", NULL};
+const rf_cardspec rf_spec_GRAV = {
+    .name = "GRAV",
+    .idspace = ID_NONE,
+    .nf = NF_N(grav_f),
+    .f = grav_f,
+    .check = grav_check,
+    .doc = "acceleration A*(N1,N2,N3) in CID applied to all masses",
+};
 
 static const rf_fspec rforce_f[] = {
-    [RF_RFORCE_SID] = F_I("SID", FF_REQ | FF_POS, 0), [RF_RFORCE_G] = F_I("G", FF_NNEG, 0),
-    [RF_RFORCE_CID] = F_I("CID", FF_NNEG, 0), [RF_RFORCE_A] = F_R("A", FF_REQ, 0.0),
-    [RF_RFORCE_R1] = F_R("R1", 0, 0.0), [RF_RFORCE_R2] = F_R("R2", 0, 0.0),
-    [RF_RFORCE_R3] = F_R("R3", 0, 0.0), [RF_RFORCE_METHOD] = F_I("METHOD", FF_POS, 1),
-    [RF_RFORCE_RACC] = F_R("RACC", 0, 0.0), [RF_RFORCE_MB] = F_I("MB", 0, 0),
+    [RF_RFORCE_SID] = F_I("SID", FF_REQ | FF_POS, 0),
+    [RF_RFORCE_G] = F_I("G", FF_NNEG, 0),
+    [RF_RFORCE_CID] = F_I("CID", FF_NNEG, 0),
+    [RF_RFORCE_A] = F_R("A", FF_REQ, 0.0),
+    [RF_RFORCE_R1] = F_R("R1", 0, 0.0),
+    [RF_RFORCE_R2] = F_R("R2", 0, 0.0),
+    [RF_RFORCE_R3] = F_R("R3", 0, 0.0),
+    [RF_RFORCE_METHOD] = F_I("METHOD", FF_POS, 1),
+    [RF_RFORCE_RACC] = F_R("RACC", 0, 0.0),
+    [RF_RFORCE_MB] = F_I("MB", 0, 0),
     [RF_RFORCE_IDRF] = F_I("IDRF", FF_NNEG, 0),
 };
 static int rforce_check(rf_cardin *c)
@@ -186,8 +284,14 @@ static int rforce_check(rf_cardin *c)
                   (long long)c->v[RF_RFORCE_METHOD].i);
     return direction_check(c, RF_RFORCE_R1);
 }
-const rf_cardspec rf_spec_RFORCE = {"RFORCE", ID_NONE, NF(rforce_f), NULL, rforce_check,
-                                    "centrifugal load: A rev/time about axis R through G", NULL};
+const rf_cardspec rf_spec_RFORCE = {
+    .name = "RFORCE",
+    .idspace = ID_NONE,
+    .nf = NF_N(rforce_f),
+    .f = rforce_f,
+    .check = rforce_check,
+    .doc = "centrifugal load: A rev/time about axis R through G",
+};
 
 /* LOAD and DLOAD: SID S S1 L1 S2 L2 ... */
 static int combo_parse(rf_cardin *c)
@@ -206,29 +310,46 @@ static int combo_parse(rf_cardin *c)
                 rf_in_err(c, b, "L%u = %lld appears twice", (b - 1) / 2, (long long)c->v[b].i);
     return 0;
 }
-const rf_cardspec rf_spec_LOAD = {"LOAD", ID_LOAD, 0, NULL, combo_parse, NULL,
-                                  "static load combination S * sum(Si * load set Li)",
-    "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals (required), Li load set IDs > 0, each Li once"};
-const rf_cardspec rf_spec_DLOAD = {"DLOAD", ID_DYNLOAD, 0, NULL, combo_parse, NULL,
-                                   "dynamic load combination S * sum(Si * TLOADi set Li)",
-    "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals (required), Li TLOAD1/TLOAD2 set IDs > 0, each once; SID shares the TLOAD SID space"};
+const rf_cardspec rf_spec_LOAD = {
+    .name = "LOAD",
+    .idspace = ID_LOAD,
+    .parse = combo_parse,
+    .doc = "static load combination S * sum(Si * load set Li)",
+    .layout = "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals "
+              "(required), Li load set IDs > 0, each Li once",
+};
+const rf_cardspec rf_spec_DLOAD = {
+    .name = "DLOAD",
+    .idspace = ID_DYNLOAD,
+    .parse = combo_parse,
+    .doc = "dynamic load combination S * sum(Si * TLOADi set Li)",
+    .layout = "`SID S S1 L1 S2 L2 S3 L3` then `S4 L4 ...` four pairs per continuation; S, Si reals "
+              "(required), Li TLOAD1/TLOAD2 set IDs > 0, each once; SID shares the TLOAD SID space",
+};
 
 /* ---- TLOAD1, TLOAD2 ------------------------------------------------------ */
 
-#define TLOAD_HEAD                                                                              \
-    [RF_TLOAD1_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                           \
-    [RF_TLOAD1_EXCITEID] = F_I("EXCITEID", FF_REQ | FF_POS, 0),                                 \
+#define TLOAD_HEAD                                                                                 \
+    [RF_TLOAD1_SID] = F_I("SID", FF_REQ | FF_POS, 0),                                              \
+    [RF_TLOAD1_EXCITEID] = F_I("EXCITEID", FF_REQ | FF_POS, 0),                                    \
     [RF_TLOAD1_DELAY] = F_T("DELAY", FT_IR, 0), [RF_TLOAD1_TYPE] = F_T("TYPE", FT_IS, 0)
 
 static const rf_fspec tload1_f[] = {
-    TLOAD_HEAD, [RF_TLOAD1_TID] = F_T("TID", FT_IR, FF_REQ),
-    [RF_TLOAD1_US0] = F_R("US0", 0, 0.0), [RF_TLOAD1_VS0] = F_R("VS0", 0, 0.0),
+    TLOAD_HEAD,
+    [RF_TLOAD1_TID] = F_T("TID", FT_IR, FF_REQ),
+    [RF_TLOAD1_US0] = F_R("US0", 0, 0.0),
+    [RF_TLOAD1_VS0] = F_R("VS0", 0, 0.0),
 };
 static const rf_fspec tload2_f[] = {
-    TLOAD_HEAD, [RF_TLOAD2_T1] = F_R("T1", FF_NNEG, 0.0), [RF_TLOAD2_T2] = F_R("T2", FF_REQ, 0.0),
-    [RF_TLOAD2_F] = F_R("F", FF_NNEG, 0.0), [RF_TLOAD2_P] = F_R("P", 0, 0.0),
-    [RF_TLOAD2_C] = F_R("C", 0, 0.0), [RF_TLOAD2_B] = F_R("B", 0, 0.0),
-    [RF_TLOAD2_US0] = F_R("US0", 0, 0.0), [RF_TLOAD2_VS0] = F_R("VS0", 0, 0.0),
+    TLOAD_HEAD,
+    [RF_TLOAD2_T1] = F_R("T1", FF_NNEG, 0.0),
+    [RF_TLOAD2_T2] = F_R("T2", FF_REQ, 0.0),
+    [RF_TLOAD2_F] = F_R("F", FF_NNEG, 0.0),
+    [RF_TLOAD2_P] = F_R("P", 0, 0.0),
+    [RF_TLOAD2_C] = F_R("C", 0, 0.0),
+    [RF_TLOAD2_B] = F_R("B", 0, 0.0),
+    [RF_TLOAD2_US0] = F_R("US0", 0, 0.0),
+    [RF_TLOAD2_VS0] = F_R("VS0", 0, 0.0),
 };
 
 /* DELAY: integer DELAY set (>= 0) or real delay; TYPE: 0-3 or its name,
@@ -239,8 +360,7 @@ static int tload_head_check(rf_cardin *c)
         c->k[RF_TLOAD1_DELAY] = RF_INT;
         c->v[RF_TLOAD1_DELAY].i = 0;
     } else if (c->k[RF_TLOAD1_DELAY] == RF_INT && c->v[RF_TLOAD1_DELAY].i < 0) {
-        rf_in_err(c, RF_TLOAD1_DELAY, "must be >= 0, got %lld",
-                  (long long)c->v[RF_TLOAD1_DELAY].i);
+        rf_in_err(c, RF_TLOAD1_DELAY, "must be >= 0, got %lld", (long long)c->v[RF_TLOAD1_DELAY].i);
     }
     uint32_t s = RF_TLOAD1_TYPE;
     if (c->k[s] == RF_BLANK) {
@@ -259,8 +379,7 @@ static int tload_head_check(rf_cardin *c)
             for (int j = 0; names[t][j][0]; j++)
                 if (rf_in_is_str(c, s, names[t][j])) found = t;
         if (found < 0) {
-            rf_in_err(c, s, "expected LOAD, DISP, VELO or ACCE (or 0-3), got \"%.8s\"",
-                      c->v[s].s);
+            rf_in_err(c, s, "expected LOAD, DISP, VELO or ACCE (or 0-3), got \"%.8s\"", c->v[s].s);
         } else {
             c->k[s] = RF_INT;
             c->v[s].i = found;
@@ -283,7 +402,19 @@ static int tload2_check(rf_cardin *c)
                   c->v[RF_TLOAD2_T2].r);
     return 0;
 }
-const rf_cardspec rf_spec_TLOAD1 = {"TLOAD1", ID_DYNLOAD, NF(tload1_f), NULL, tload1_check,
-                                    "dynamic load A*F(t - tau), F from table TID (or a real)", NULL};
-const rf_cardspec rf_spec_TLOAD2 = {"TLOAD2", ID_DYNLOAD, NF(tload2_f), NULL, tload2_check,
-                                    "dynamic load A t^B e^(Ct) cos(2 pi F t + P) on [T1, T2]", NULL};
+const rf_cardspec rf_spec_TLOAD1 = {
+    .name = "TLOAD1",
+    .idspace = ID_DYNLOAD,
+    .nf = NF_N(tload1_f),
+    .f = tload1_f,
+    .check = tload1_check,
+    .doc = "dynamic load A*F(t - tau), F from table TID (or a real)",
+};
+const rf_cardspec rf_spec_TLOAD2 = {
+    .name = "TLOAD2",
+    .idspace = ID_DYNLOAD,
+    .nf = NF_N(tload2_f),
+    .f = tload2_f,
+    .check = tload2_check,
+    .doc = "dynamic load A t^B e^(Ct) cos(2 pi F t + P) on [T1, T2]",
+};

@@ -16,10 +16,12 @@ int rf_cards_groups(rf_cardin *c, uint32_t from, const rf_fspec *g, int ng, int 
     if (rf_in_reserve(c, (uint32_t)(last > (int)from ? last : (int)from))) return -1;
     for (uint32_t s = from; (int)s < last; s += (uint32_t)ng) {
         int any = 0;
-        for (int j = 0; j < ng; j++) any |= !rf_in_blank(c, s + (uint32_t)j);
+        for (int j = 0; j < ng; j++)
+            any |= !rf_in_blank(c, s + (uint32_t)j);
         if (!any) continue;
         int bad = 0;
-        for (int j = 0; j < ng; j++) bad |= rf_in_get(c, s + (uint32_t)j, &g[j]);
+        for (int j = 0; j < ng; j++)
+            bad |= rf_in_get(c, s + (uint32_t)j, &g[j]);
         if (!bad && idspace) rf_in_id(c, idspace, c->v[s].i, c->v[s].i);
     }
     return 0;
@@ -28,15 +30,24 @@ int rf_cards_groups(rf_cardin *c, uint32_t from, const rf_fspec *g, int ng, int 
 /* ---- PBAR, PROD -------------------------------------------------------- */
 
 static const rf_fspec pbar_f[] = {
-    [RF_PBAR_PID] = F_I("PID", FF_REQ | FF_POS, 0), [RF_PBAR_MID] = F_I("MID", FF_REQ | FF_POS, 0),
-    [RF_PBAR_A] = F_R("A", FF_NNEG, 0.0), [RF_PBAR_I1] = F_R("I1", FF_NNEG, 0.0),
-    [RF_PBAR_I2] = F_R("I2", FF_NNEG, 0.0), [RF_PBAR_J] = F_R("J", FF_NNEG, 0.0),
-    [RF_PBAR_NSM] = F_R("NSM", 0, 0.0), F_X,
-    [RF_PBAR_C1] = F_R("C1", 0, 0.0), [RF_PBAR_C2] = F_R("C2", 0, 0.0),
-    [RF_PBAR_D1] = F_R("D1", 0, 0.0), [RF_PBAR_D2] = F_R("D2", 0, 0.0),
-    [RF_PBAR_E1] = F_R("E1", 0, 0.0), [RF_PBAR_E2] = F_R("E2", 0, 0.0),
-    [RF_PBAR_F1] = F_R("F1", 0, 0.0), [RF_PBAR_F2] = F_R("F2", 0, 0.0),
-    [RF_PBAR_K1] = F_RB("K1", FF_NNEG), [RF_PBAR_K2] = F_RB("K2", FF_NNEG),
+    [RF_PBAR_PID] = F_I("PID", FF_REQ | FF_POS, 0),
+    [RF_PBAR_MID] = F_I("MID", FF_REQ | FF_POS, 0),
+    [RF_PBAR_A] = F_R("A", FF_NNEG, 0.0),
+    [RF_PBAR_I1] = F_R("I1", FF_NNEG, 0.0),
+    [RF_PBAR_I2] = F_R("I2", FF_NNEG, 0.0),
+    [RF_PBAR_J] = F_R("J", FF_NNEG, 0.0),
+    [RF_PBAR_NSM] = F_R("NSM", 0, 0.0),
+    F_X,
+    [RF_PBAR_C1] = F_R("C1", 0, 0.0),
+    [RF_PBAR_C2] = F_R("C2", 0, 0.0),
+    [RF_PBAR_D1] = F_R("D1", 0, 0.0),
+    [RF_PBAR_D2] = F_R("D2", 0, 0.0),
+    [RF_PBAR_E1] = F_R("E1", 0, 0.0),
+    [RF_PBAR_E2] = F_R("E2", 0, 0.0),
+    [RF_PBAR_F1] = F_R("F1", 0, 0.0),
+    [RF_PBAR_F2] = F_R("F2", 0, 0.0),
+    [RF_PBAR_K1] = F_RB("K1", FF_NNEG),
+    [RF_PBAR_K2] = F_RB("K2", FF_NNEG),
     [RF_PBAR_I12] = F_R("I12", 0, 0.0),
 };
 
@@ -53,15 +64,30 @@ static int pbar_check(rf_cardin *c)
     inertia_check(c, RF_PBAR_I1, RF_PBAR_I2, RF_PBAR_I12);
     return 0;
 }
-const rf_cardspec rf_spec_PBAR = {"PBAR", ID_PROP, NF(pbar_f), NULL, pbar_check,
-                                  "CBAR property; blank K1/K2 = rigid in shear", NULL};
+const rf_cardspec rf_spec_PBAR = {
+    .name = "PBAR",
+    .idspace = ID_PROP,
+    .nf = NF_N(pbar_f),
+    .f = pbar_f,
+    .check = pbar_check,
+    .doc = "CBAR property; blank K1/K2 = rigid in shear",
+};
 
 static const rf_fspec prod_f[] = {
-    [RF_PROD_PID] = F_I("PID", FF_REQ | FF_POS, 0), [RF_PROD_MID] = F_I("MID", FF_REQ | FF_POS, 0),
-    [RF_PROD_A] = F_R("A", FF_REQ | FF_POS, 0.0), [RF_PROD_J] = F_R("J", FF_NNEG, 0.0),
-    [RF_PROD_C] = F_R("C", 0, 0.0), [RF_PROD_NSM] = F_R("NSM", 0, 0.0),
+    [RF_PROD_PID] = F_I("PID", FF_REQ | FF_POS, 0),
+    [RF_PROD_MID] = F_I("MID", FF_REQ | FF_POS, 0),
+    [RF_PROD_A] = F_R("A", FF_REQ | FF_POS, 0.0),
+    [RF_PROD_J] = F_R("J", FF_NNEG, 0.0),
+    [RF_PROD_C] = F_R("C", 0, 0.0),
+    [RF_PROD_NSM] = F_R("NSM", 0, 0.0),
 };
-const rf_cardspec rf_spec_PROD = {"PROD", ID_PROP, NF(prod_f), NULL, NULL, "CROD property", NULL};
+const rf_cardspec rf_spec_PROD = {
+    .name = "PROD",
+    .idspace = ID_PROP,
+    .nf = NF_N(prod_f),
+    .f = prod_f,
+    .doc = "CROD property",
+};
 
 /* ---- PBEAM ------------------------------------------------------------- *
  * Line 1: PID MID A I1 I2 I12 J NSM (end A).
@@ -72,20 +98,21 @@ const rf_cardspec rf_spec_PROD = {"PROD", ID_PROP, NF(prod_f), NULL, NULL, "CROD
  * Then: K1 K2 S1 S2 NSI(A) NSI(B) CW(A) CW(B), and M1(A) M2(A) M1(B) M2(B)
  * N1(A) N2(A) N1(B) N2(B). */
 static const rf_fspec pbeam_l1[] = {
-    F_I("PID", FF_REQ | FF_POS, 0), F_I("MID", FF_REQ | FF_POS, 0), F_R("A", FF_REQ | FF_POS, 0),
-    F_R("I1", FF_NNEG, 0.0),         F_R("I2", FF_NNEG, 0.0),        F_R("I12", 0, 0.0),
-    F_R("J", FF_NNEG, 0.0),          F_R("NSM", 0, 0.0),
+    F_I("PID", FF_REQ | FF_POS, 0), F_I("MID", FF_REQ | FF_POS, 0),
+    F_R("A", FF_REQ | FF_POS, 0),   F_R("I1", FF_NNEG, 0.0),
+    F_R("I2", FF_NNEG, 0.0),        F_R("I12", 0, 0.0),
+    F_R("J", FF_NNEG, 0.0),         F_R("NSM", 0, 0.0),
 };
 static const rf_fspec pbeam_stress[] = {
     F_R("C1", 0, 0.0), F_R("C2", 0, 0.0), F_R("D1", 0, 0.0), F_R("D2", 0, 0.0),
     F_R("E1", 0, 0.0), F_R("E2", 0, 0.0), F_R("F1", 0, 0.0), F_R("F2", 0, 0.0),
 };
 static const rf_fspec pbeam_station[] = {
-    F_S("SO", 0, "YES"), F_R("X/XB", FF_REQ, 0.0), F_RB("A", FF_POS), F_RB("I1", FF_NNEG),
-    F_RB("I2", FF_NNEG), F_RB("I12", 0),          F_RB("J", FF_NNEG), F_RB("NSM", 0),
+    F_S("SO", 0, "YES"), F_R("X/XB", FF_REQ, 0.0), F_RB("A", FF_POS),  F_RB("I1", FF_NNEG),
+    F_RB("I2", FF_NNEG), F_RB("I12", 0),           F_RB("J", FF_NNEG), F_RB("NSM", 0),
 };
 static const rf_fspec pbeam_k[] = {
-    F_R("K1", FF_NNEG, 1.0), F_R("K2", FF_NNEG, 1.0), F_R("S1", 0, 0.0),  F_R("S2", 0, 0.0),
+    F_R("K1", FF_NNEG, 1.0), F_R("K2", FF_NNEG, 1.0), F_R("S1", 0, 0.0),    F_R("S2", 0, 0.0),
     F_R("NSI(A)", 0, 0.0),   F_RB("NSI(B)", 0),       F_R("CW(A)", 0, 0.0), F_RB("CW(B)", 0),
 };
 static const rf_fspec pbeam_mn[] = {
@@ -96,7 +123,8 @@ static const rf_fspec pbeam_mn[] = {
 static int read_line(rf_cardin *c, uint32_t base, const rf_fspec *f)
 {
     int rc = 0;
-    for (uint32_t j = 0; j < 8; j++) rc |= rf_in_get(c, base + j, &f[j]);
+    for (uint32_t j = 0; j < 8; j++)
+        rc |= rf_in_get(c, base + j, &f[j]);
     return rc;
 }
 
@@ -139,8 +167,10 @@ static int pbeam_parse(rf_cardin *c)
         if (c->k[base + 1] == RF_REAL && !(x > prevx && x <= 1.0))
             rf_in_err(c, base + 1, "X/XB must increase within (0, 1], got %g after %g", x, prevx);
         prevx = x;
-        if (nst < 16) st[nst++] = base;
-        else rf_in_err(c, base, "more than 10 stations");
+        if (nst < 16)
+            st[nst++] = base;
+        else
+            rf_in_err(c, base, "more than 10 stations");
         endb = x == 1.0;
         L++;
         if (yes && L < nlines) read_line(c, 8 * L++, pbeam_stress);
@@ -150,17 +180,20 @@ static int pbeam_parse(rf_cardin *c)
     /* fill blank station values: end B from end A, intermediate by interpolation */
     if (nst && endb) {
         uint32_t b = st[nst - 1];
-        for (uint32_t j = 2; j < 8; j++) copy_blank(c, b + j, j);
+        for (uint32_t j = 2; j < 8; j++)
+            copy_blank(c, b + j, j);
         for (uint32_t s = 0; s + 1 < nst; s++) {
             double x = rf_in_real(c, st[s] + 1);
             for (uint32_t j = 2; j < 8; j++)
                 if (c->k[st[s] + j] == RF_BLANK) {
                     c->k[st[s] + j] = RF_REAL;
-                    c->v[st[s] + j].r = rf_in_real(c, j) + x * (rf_in_real(c, b + j) - rf_in_real(c, j));
+                    c->v[st[s] + j].r =
+                        rf_in_real(c, j) + x * (rf_in_real(c, b + j) - rf_in_real(c, j));
                 }
         }
     }
-    for (uint32_t s = 0; s < nst; s++) inertia_check(c, st[s] + 3, st[s] + 4, st[s] + 5);
+    for (uint32_t s = 0; s < nst; s++)
+        inertia_check(c, st[s] + 3, st[s] + 4, st[s] + 5);
     inertia_check(c, 3, 4, 5);
     if (L < nlines) {
         uint32_t base = 8 * L++;
@@ -179,10 +212,21 @@ static int pbeam_parse(rf_cardin *c)
     rf_in_no_more(c, 8 * L);
     return 0;
 }
-const rf_cardspec rf_spec_PBEAM = {"PBEAM", ID_PROP, 0, NULL, pbeam_parse, NULL,
-                                   "CBEAM property, prismatic or with stations; K1/K2 default 1.0 "
-                                   "(shear flexible), 0.0 = rigid in shear",
-    "line 1 `PID MID A(req, >0) I1 I2 I12 J NSM` (end A; reals default 0.); line 2 end-A stress points `C1 C2 D1 D2 E1 E2 F1 F2` (0.) unless it is a station line; station lines `SO(YES|YESA|NO) X/XB A I1 I2 I12 J NSM`, each followed by its stress points when SO = YES, X/XB increasing in (0, 1], the last = 1.0 (end B); blank station values: end B copies end A, intermediate stations interpolate linearly; then `K1(1.0) K2(1.0) S1(0.) S2(0.) NSI(A)(0.) NSI(B)(=A) CW(A)(0.) CW(B)(=A)` and `M1(A) M2(A) M1(B)(=A) M2(B)(=A) N1(A) N2(A) N1(B)(=A) N2(B)(=A)` (0.). K = 0.0 means rigid in shear"};
+const rf_cardspec rf_spec_PBEAM = {
+    .name = "PBEAM",
+    .idspace = ID_PROP,
+    .parse = pbeam_parse,
+    .doc = "CBEAM property, prismatic or with stations; K1/K2 default 1.0 (shear flexible), 0.0 = "
+           "rigid in shear",
+    .layout =
+        "line 1 `PID MID A(req, >0) I1 I2 I12 J NSM` (end A; reals default 0.); line 2 end-A "
+        "stress points `C1 C2 D1 D2 E1 E2 F1 F2` (0.) unless it is a station line; station lines "
+        "`SO(YES|YESA|NO) X/XB A I1 I2 I12 J NSM`, each followed by its stress points when SO = "
+        "YES, X/XB increasing in (0, 1], the last = 1.0 (end B); blank station values: end B "
+        "copies end A, intermediate stations interpolate linearly; then `K1(1.0) K2(1.0) S1(0.) "
+        "S2(0.) NSI(A)(0.) NSI(B)(=A) CW(A)(0.) CW(B)(=A)` and `M1(A) M2(A) M1(B)(=A) M2(B)(=A) "
+        "N1(A) N2(A) N1(B)(=A) N2(B)(=A)` (0.). K = 0.0 means rigid in shear",
+};
 
 /* ---- PBEAML, PBARL: library cross-sections ----------------------------- */
 
@@ -201,8 +245,14 @@ static int section_ndims(rf_cardin *c, uint32_t slot)
 }
 
 static const rf_fspec lib_l1[] = {
-    F_I("PID", FF_REQ | FF_POS, 0), F_I("MID", FF_REQ | FF_POS, 0), F_S("GROUP", 0, "MSCBML0"),
-    F_S("TYPE", FF_REQ, ""),        F_X, F_X, F_X, F_X,
+    F_I("PID", FF_REQ | FF_POS, 0),
+    F_I("MID", FF_REQ | FF_POS, 0),
+    F_S("GROUP", 0, "MSCBML0"),
+    F_S("TYPE", FF_REQ, ""),
+    F_X,
+    F_X,
+    F_X,
+    F_X,
 };
 
 static void dims_check(rf_cardin *c, uint32_t s, int nd)
@@ -219,16 +269,18 @@ static void dims_check(rf_cardin *c, uint32_t s, int nd)
 static int libsec_parse(rf_cardin *c, int stations)
 {
     static const rf_fspec dim = F_R("DIM", FF_REQ | FF_POS, 0.0), dimb = F_RB("DIM", FF_POS),
-                          nsm = F_R("NSM", 0, 0.0), nsmb = F_RB("NSM", 0),
-                          so = F_S("SO", 0, "YES"), xxb = F_R("X/XB", 0, 1.0);
+                          nsm = F_R("NSM", 0, 0.0), nsmb = F_RB("NSM", 0), so = F_S("SO", 0, "YES"),
+                          xxb = F_R("X/XB", 0, 1.0);
     if (rf_in_reserve(c, 8)) return -1;
     int rc = 0;
-    for (uint32_t s = 0; s < 8; s++) rc |= rf_in_get(c, s, &lib_l1[s]);
+    for (uint32_t s = 0; s < 8; s++)
+        rc |= rf_in_get(c, s, &lib_l1[s]);
     int nd = section_ndims(c, 3);
     if (!nd) return -1;
     uint32_t s = 8, last = (uint32_t)rf_cards_last(c);
     if (rf_in_reserve(c, s + (uint32_t)nd + 1)) return -1;
-    for (int j = 0; j < nd; j++) rf_in_get(c, s + (uint32_t)j, &dim);
+    for (int j = 0; j < nd; j++)
+        rf_in_get(c, s + (uint32_t)j, &dim);
     rf_in_get(c, s + (uint32_t)nd, &nsm);
     dims_check(c, s, nd);
     s += (uint32_t)nd + 1;
@@ -246,7 +298,8 @@ static int libsec_parse(rf_cardin *c, int stations)
         if (!(x > prevx && x <= 1.0))
             rf_in_err(c, g + 1, "X/XB must increase within (0, 1], got %g after %g", x, prevx);
         prevx = x;
-        for (int j = 0; j < nd; j++) rf_in_get(c, g + 2 + (uint32_t)j, &dimb);
+        for (int j = 0; j < nd; j++)
+            rf_in_get(c, g + 2 + (uint32_t)j, &dimb);
         rf_in_get(c, g + 2 + (uint32_t)nd, &nsmb);
         s = g + (uint32_t)nd + 3;
     }
@@ -277,12 +330,24 @@ static int pbarl_parse(rf_cardin *c)
 {
     return libsec_parse(c, 0);
 }
-const rf_cardspec rf_spec_PBEAML = {"PBEAML", ID_PROP, 0, NULL, pbeaml_parse, NULL,
-                                    "CBEAM library section ROD, TUBE, TUBE2, BAR, with stations",
-    "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; from line 2 field 2 a continuous list: `DIM1 ... DIMn NSM(0.)` for end A (ROD n = 1: R; TUBE: R_outer R_inner; TUBE2: R_outer t; BAR: b h), then stations `SO(YES) X/XB(1.0) DIM1 ... DIMn NSM`; blank station values copy end A (end B) or interpolate"};
-const rf_cardspec rf_spec_PBARL = {"PBARL", ID_PROP, 0, NULL, pbarl_parse, NULL,
-                                   "CBAR library section ROD, TUBE, TUBE2, BAR",
-    "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; line 2 `DIM1 ... DIMn NSM(0.)` (ROD: R; TUBE: R_outer R_inner; TUBE2: R_outer t; BAR: b h)"};
+const rf_cardspec rf_spec_PBEAML = {
+    .name = "PBEAML",
+    .idspace = ID_PROP,
+    .parse = pbeaml_parse,
+    .doc = "CBEAM library section ROD, TUBE, TUBE2, BAR, with stations",
+    .layout = "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; from line 2 field 2 a "
+              "continuous list: `DIM1 ... DIMn NSM(0.)` for end A (ROD n = 1: R; TUBE: R_outer "
+              "R_inner; TUBE2: R_outer t; BAR: b h), then stations `SO(YES) X/XB(1.0) DIM1 ... "
+              "DIMn NSM`; blank station values copy end A (end B) or interpolate",
+};
+const rf_cardspec rf_spec_PBARL = {
+    .name = "PBARL",
+    .idspace = ID_PROP,
+    .parse = pbarl_parse,
+    .doc = "CBAR library section ROD, TUBE, TUBE2, BAR",
+    .layout = "line 1 `PID MID GROUP(MSCBML0) TYPE(ROD|TUBE|TUBE2|BAR)`; line 2 `DIM1 ... DIMn "
+              "NSM(0.)` (ROD: R; TUBE: R_outer R_inner; TUBE2: R_outer t; BAR: b h)",
+};
 
 /* ---- scalar properties: (PID value ...) groups ------------------------- */
 
@@ -305,25 +370,43 @@ static int pelas_parse(rf_cardin *c)
     if (rf_in_blank(c, 0)) rf_in_err(c, 0, "required field is blank");
     return rf_cards_groups(c, 0, g, 4, ID_PROP);
 }
-const rf_cardspec rf_spec_PMASS = {"PMASS", ID_NONE, 0, NULL, pmass_parse, NULL,
-                                   "CMASS1 values: up to four (PID, M) pairs per line",
-    "`PID1 M1 PID2 M2 PID3 M3 PID4 M4`; each PID > 0 is a property ID, M real (0.)"};
-const rf_cardspec rf_spec_PELAS = {"PELAS", ID_NONE, 0, NULL, pelas_parse, NULL,
-                                   "CELAS1 values: up to two (PID, K, GE, S) per line",
-    "`PID1 K1 GE1 S1 PID2 K2 GE2 S2`; K, GE, S reals (0.)"};
-const rf_cardspec rf_spec_PDAMP = {"PDAMP", ID_NONE, 0, NULL, pdamp_parse, NULL,
-                                   "CDAMP1 values: up to four (PID, B) pairs per line",
-    "`PID1 B1 PID2 B2 PID3 B3 PID4 B4`; B real (0.)"};
+const rf_cardspec rf_spec_PMASS = {
+    .name = "PMASS",
+    .idspace = ID_NONE,
+    .parse = pmass_parse,
+    .doc = "CMASS1 values: up to four (PID, M) pairs per line",
+    .layout = "`PID1 M1 PID2 M2 PID3 M3 PID4 M4`; each PID > 0 is a property ID, M real (0.)",
+};
+const rf_cardspec rf_spec_PELAS = {
+    .name = "PELAS",
+    .idspace = ID_NONE,
+    .parse = pelas_parse,
+    .doc = "CELAS1 values: up to two (PID, K, GE, S) per line",
+    .layout = "`PID1 K1 GE1 S1 PID2 K2 GE2 S2`; K, GE, S reals (0.)",
+};
+const rf_cardspec rf_spec_PDAMP = {
+    .name = "PDAMP",
+    .idspace = ID_NONE,
+    .parse = pdamp_parse,
+    .doc = "CDAMP1 values: up to four (PID, B) pairs per line",
+    .layout = "`PID1 B1 PID2 B2 PID3 B3 PID4 B4`; B real (0.)",
+};
 
 /* ---- MAT1 -------------------------------------------------------------- */
 
 static const rf_fspec mat1_f[] = {
-    [RF_MAT1_MID] = F_I("MID", FF_REQ | FF_POS, 0), [RF_MAT1_E] = F_RB("E", FF_NNEG),
-    [RF_MAT1_G] = F_RB("G", FF_NNEG),                [RF_MAT1_NU] = F_RB("NU", 0),
-    [RF_MAT1_RHO] = F_R("RHO", 0, 0.0),              [RF_MAT1_A] = F_R("A", 0, 0.0),
-    [RF_MAT1_TREF] = F_R("TREF", 0, 0.0),            [RF_MAT1_GE] = F_R("GE", 0, 0.0),
-    [RF_MAT1_ST] = F_RB("ST", 0),                    [RF_MAT1_SC] = F_RB("SC", 0),
-    [RF_MAT1_SS] = F_RB("SS", 0),                    [RF_MAT1_MCSID] = F_IB("MCSID", FF_NNEG),
+    [RF_MAT1_MID] = F_I("MID", FF_REQ | FF_POS, 0),
+    [RF_MAT1_E] = F_RB("E", FF_NNEG),
+    [RF_MAT1_G] = F_RB("G", FF_NNEG),
+    [RF_MAT1_NU] = F_RB("NU", 0),
+    [RF_MAT1_RHO] = F_R("RHO", 0, 0.0),
+    [RF_MAT1_A] = F_R("A", 0, 0.0),
+    [RF_MAT1_TREF] = F_R("TREF", 0, 0.0),
+    [RF_MAT1_GE] = F_R("GE", 0, 0.0),
+    [RF_MAT1_ST] = F_RB("ST", 0),
+    [RF_MAT1_SC] = F_RB("SC", 0),
+    [RF_MAT1_SS] = F_RB("SS", 0),
+    [RF_MAT1_MCSID] = F_IB("MCSID", FF_NNEG),
 };
 
 /* Blank E, G, NU follow G = E / (2 (1 + NU)); E and G may not both be blank. */
@@ -331,7 +414,8 @@ static int mat1_check(rf_cardin *c)
 {
     int e = c->k[RF_MAT1_E] == RF_REAL, g = c->k[RF_MAT1_G] == RF_REAL,
         nu = c->k[RF_MAT1_NU] == RF_REAL;
-    double E = rf_in_real(c, RF_MAT1_E), G = rf_in_real(c, RF_MAT1_G), NU = rf_in_real(c, RF_MAT1_NU);
+    double E = rf_in_real(c, RF_MAT1_E), G = rf_in_real(c, RF_MAT1_G),
+           NU = rf_in_real(c, RF_MAT1_NU);
     if (!e && !g) {
         rf_in_err(c, RF_MAT1_E, "E and G are both blank");
         return 0;
@@ -344,16 +428,25 @@ static int mat1_check(rf_cardin *c)
             rf_in_err(c, RF_MAT1_G, "E = %g and G = %g give no Poisson's ratio in (-1, 0.5]", E, G);
             return 0;
         }
-    }
-    else if (e && !g && nu) G = E / (2.0 * (1.0 + NU));
-    else if (!e && g && nu) E = 2.0 * (1.0 + NU) * G;
-    else if (e && !g && !nu) G = NU = 0.0;
-    else if (!e && g && !nu) E = NU = 0.0;
+    } else if (e && !g && nu)
+        G = E / (2.0 * (1.0 + NU));
+    else if (!e && g && nu)
+        E = 2.0 * (1.0 + NU) * G;
+    else if (e && !g && !nu)
+        G = NU = 0.0;
+    else if (!e && g && !nu)
+        E = NU = 0.0;
     c->v[RF_MAT1_E].r = E;
     c->v[RF_MAT1_G].r = G;
     c->v[RF_MAT1_NU].r = NU;
     c->k[RF_MAT1_E] = c->k[RF_MAT1_G] = c->k[RF_MAT1_NU] = RF_REAL;
     return 0;
 }
-const rf_cardspec rf_spec_MAT1 = {"MAT1", ID_MAT, NF(mat1_f), NULL, mat1_check,
-                                  "isotropic material; blank E, G or NU derived from the others", NULL};
+const rf_cardspec rf_spec_MAT1 = {
+    .name = "MAT1",
+    .idspace = ID_MAT,
+    .nf = NF_N(mat1_f),
+    .f = mat1_f,
+    .check = mat1_check,
+    .doc = "isotropic material; blank E, G or NU derived from the others",
+};

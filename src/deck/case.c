@@ -5,9 +5,9 @@
  * shorter name), as NASTRAN does. */
 #include <ctype.h>
 #include <stdarg.h>
-#include <strings.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "deck_impl.h"
 
@@ -61,7 +61,8 @@ static void cc_err(rf_reader *r, rf_severity sev, uint16_t file, uint32_t line, 
 
 static const char *skipb(const char *s)
 {
-    while (*s == ' ' || *s == '\t') s++;
+    while (*s == ' ' || *s == '\t')
+        s++;
     return s;
 }
 
@@ -92,7 +93,8 @@ static int parse_int(const char *s, const char **end, int64_t *v)
     s = skipb(s);
     const char *e = s;
     if (*e == '+' || *e == '-') e++;
-    while (isdigit((unsigned char)*e)) e++;
+    while (isdigit((unsigned char)*e))
+        e++;
     double r;
     if (e == s || rf_num_parse(s, (size_t)(e - s), v, &r) != RF_NUM_INT) return -1;
     *end = e;
@@ -129,7 +131,8 @@ static void set_parse(rf_reader *r, const char *s, uint16_t file, uint32_t line)
     size_t nx = 0, capx = 0;
     for (;;) {
         p = skipb(p);
-        while (*p == ',') p = skipb(p + 1);
+        while (*p == ',')
+            p = skipb(p + 1);
         if (!*p) break;
         char w[16];
         if (isalpha((unsigned char)*p)) {
@@ -246,11 +249,16 @@ static const struct {
     const char *name;
     int kind;
 } outs[] = {
-    {"DISPLACEMENT", RF_OUT_DISPLACEMENT}, {"VECTOR", RF_OUT_DISPLACEMENT},
-    {"VELOCITY", RF_OUT_VELOCITY},         {"ACCELERATION", RF_OUT_ACCELERATION},
-    {"OLOAD", RF_OUT_OLOAD},               {"SPCFORCES", RF_OUT_SPCFORCES},
-    {"FORCE", RF_OUT_FORCE},               {"ELFORCE", RF_OUT_FORCE},
-    {"STRESS", RF_OUT_STRESS},             {"ELSTRESS", RF_OUT_STRESS},
+    {"DISPLACEMENT", RF_OUT_DISPLACEMENT},
+    {"VECTOR", RF_OUT_DISPLACEMENT},
+    {"VELOCITY", RF_OUT_VELOCITY},
+    {"ACCELERATION", RF_OUT_ACCELERATION},
+    {"OLOAD", RF_OUT_OLOAD},
+    {"SPCFORCES", RF_OUT_SPCFORCES},
+    {"FORCE", RF_OUT_FORCE},
+    {"ELFORCE", RF_OUT_FORCE},
+    {"STRESS", RF_OUT_STRESS},
+    {"ELSTRESS", RF_OUT_STRESS},
     {"NLLOAD", RF_OUT_NLLOAD},
 };
 
@@ -267,18 +275,24 @@ static void out_parse(rf_reader *r, int kind, const char *cmd, const char *p, ui
         }
         p++;
         while (p < e) {
-            while (p < e && (*p == ',' || *p == ' ')) p++;
+            while (p < e && (*p == ',' || *p == ' '))
+                p++;
             char w[16];
             size_t k = word(p, w, sizeof w);
             if (!k) {
                 if (p < e) p++;
                 continue;
             }
-            if (strcmp(w, "SORT1") == 0) o.sort = 1;
-            else if (strcmp(w, "SORT2") == 0) o.sort = 2;
-            else if (strcmp(w, "PRINT") == 0) o.media |= RF_OUT_PRINT;
-            else if (strcmp(w, "PUNCH") == 0) o.media |= RF_OUT_PUNCH;
-            else if (strcmp(w, "PLOT") == 0) o.media |= RF_OUT_PLOT;
+            if (strcmp(w, "SORT1") == 0)
+                o.sort = 1;
+            else if (strcmp(w, "SORT2") == 0)
+                o.sort = 2;
+            else if (strcmp(w, "PRINT") == 0)
+                o.media |= RF_OUT_PRINT;
+            else if (strcmp(w, "PUNCH") == 0)
+                o.media |= RF_OUT_PUNCH;
+            else if (strcmp(w, "PLOT") == 0)
+                o.media |= RF_OUT_PLOT;
             else if (strcmp(w, "REAL") && strcmp(w, "IMAG") && strcmp(w, "PHASE") &&
                      strcmp(w, "CENTER") && strcmp(w, "BILIN") && strcmp(w, "NOZPRINT"))
                 cc_err(r, RF_WARNING, file, line, "%s: option %s ignored", cmd, w);
@@ -297,16 +311,20 @@ static void out_parse(rf_reader *r, int kind, const char *cmd, const char *p, ui
     const char *q;
     if (isalpha((unsigned char)*p)) {
         word(p, w, sizeof w);
-        if (strcmp(w, "ALL") == 0) o.set = RF_OUT_ALL;
-        else if (strcmp(w, "NONE") == 0) o.set = RF_OUT_NONE;
+        if (strcmp(w, "ALL") == 0)
+            o.set = RF_OUT_ALL;
+        else if (strcmp(w, "NONE") == 0)
+            o.set = RF_OUT_NONE;
         else {
-            cc_err(r, RF_ERROR, file, line, "%s: expected ALL, NONE or a SET id, got \"%s\"", cmd, w);
+            cc_err(r, RF_ERROR, file, line, "%s: expected ALL, NONE or a SET id, got \"%s\"", cmd,
+                   w);
             return;
         }
     } else if (!parse_int(p, &q, &v) && v > 0) {
         o.set = (int32_t)v;
     } else {
-        cc_err(r, RF_ERROR, file, line, "%s: expected ALL, NONE or a SET id, got \"%.20s\"", cmd, p);
+        cc_err(r, RF_ERROR, file, line, "%s: expected ALL, NONE or a SET id, got \"%.20s\"", cmd,
+               p);
         return;
     }
     current(r)->out[kind] = o;
@@ -426,7 +444,8 @@ int rf_case_statement(rf_reader *r, const char *s, uint16_t file, uint32_t line)
         return 0;
     }
     for (size_t j = 0; j < sizeof outs / sizeof outs[0]; j++)
-        if (is_cmd(w, outs[j].name)) return out_parse(r, outs[j].kind, outs[j].name, p, file, line), 0;
+        if (is_cmd(w, outs[j].name))
+            return out_parse(r, outs[j].kind, outs[j].name, p, file, line), 0;
     if (strcmp(w, "ECHO") == 0) {
         char v[16];
         word(skipb(skipb(p) + 1), v, sizeof v);
@@ -490,9 +509,11 @@ void rf_case_finish(rf_reader *r)
 
 void rf_case_free(rf_case *cc)
 {
-    for (size_t j = 0; j < cc->nsub; j++) free(cc->sub[j].tfl);
+    for (size_t j = 0; j < cc->nsub; j++)
+        free(cc->sub[j].tfl);
     free(cc->sub);
-    for (size_t j = 0; j < cc->nsets; j++) free(cc->sets[j].r);
+    for (size_t j = 0; j < cc->nsets; j++)
+        free(cc->sets[j].r);
     free(cc->sets);
     if (cc->priv) {
         free(((cc_state *)cc->priv)->global.tfl);

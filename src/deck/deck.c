@@ -65,8 +65,8 @@ int rf_deck_commit(rf_reader *r, rf_cardin *c)
         memcpy(v, c->v, n * sizeof *v);
         memcpy((uint8_t *)(v + n), c->k, n);
     }
-    d->cards[d->ncards++] = (rf_card){
-        .v = v, .n = n, .line = c->line, .type = (uint16_t)c->type, .file = c->file};
+    d->cards[d->ncards++] =
+        (rf_card){.v = v, .n = n, .line = c->line, .type = (uint16_t)c->type, .file = c->file};
     d->count[c->type]++;
     return 0;
 }
@@ -148,12 +148,18 @@ static int idrec_cmp(const void *a, const void *b)
 static const char *space_name(int space)
 {
     static const char *names[ID_NSPACES] = {
-        [ID_GRID] = "grid and scalar point",  [ID_ELEM] = "element",
-        [ID_PROP] = "property",               [ID_MAT] = "material",
-        [ID_CORD] = "coordinate system",      [ID_TABLE] = "TABLEDi",
-        [ID_DYNLOAD] = "TLOADi/DLOAD",        [ID_LOAD] = "LOAD",
-        [ID_TSTEPNL] = "TSTEPNL",             [ID_TSTEP] = "TSTEP",
-        [ID_NLPARM] = "NLPARM",               [ID_METHOD] = "EIGRL/EIGR",
+        [ID_GRID] = "grid and scalar point",
+        [ID_ELEM] = "element",
+        [ID_PROP] = "property",
+        [ID_MAT] = "material",
+        [ID_CORD] = "coordinate system",
+        [ID_TABLE] = "TABLEDi",
+        [ID_DYNLOAD] = "TLOADi/DLOAD",
+        [ID_LOAD] = "LOAD",
+        [ID_TSTEPNL] = "TSTEPNL",
+        [ID_TSTEP] = "TSTEP",
+        [ID_NLPARM] = "NLPARM",
+        [ID_METHOD] = "EIGRL/EIGR",
     };
     return space > 0 && space < ID_NSPACES && names[space] ? names[space] : "";
 }
@@ -211,7 +217,8 @@ void rf_deck_check_ids(rf_reader *r)
         last[space] = r->ids[j].key;
     }
     if (!sorted) qsort(r->ids, r->nids, sizeof *r->ids, idrec_cmp);
-    for (size_t j = 0; j < r->nids; j++) sweep(d, &r->ids[j], run);
+    for (size_t j = 0; j < r->nids; j++)
+        sweep(d, &r->ids[j], run);
 }
 
 /* ---- lifetime and summary ----------------------------------------------- */
@@ -220,7 +227,8 @@ void rf_deck_destroy(rf_deck **deck)
 {
     if (!deck || !*deck) return;
     rf_deck *d = *deck;
-    for (size_t j = 0; j < d->nfiles; j++) free(d->files[j]);
+    for (size_t j = 0; j < d->nfiles; j++)
+        free(d->files[j]);
     free(d->files);
     free(d->cards);
     free(d->unknown);
@@ -259,11 +267,13 @@ void rf_deck_summary(const rf_deck *d, FILE *fp)
         };
         for (int k = 0; k < RF_NSEL; k++)
             if (s->sel[k]) fprintf(fp, " %s=%d", selname[k], s->sel[k]);
-        for (size_t k = 0; k < s->ntfl; k++) fprintf(fp, " TFL=%d", s->tfl[k]);
+        for (size_t k = 0; k < s->ntfl; k++)
+            fprintf(fp, " TFL=%d", s->tfl[k]);
         fputc('\n', fp);
     }
     size_t total = 0;
-    for (int t = 0; t < RF_NCARDTYPES; t++) total += d->count[t];
+    for (int t = 0; t < RF_NCARDTYPES; t++)
+        total += d->count[t];
     fprintf(fp, "bulk data %zu card(s)\n", total);
     for (int t = 0; t < RF_NCARDTYPES; t++)
         if (d->count[t]) fprintf(fp, "  %-8s %10zu\n", rf_card_name(t), d->count[t]);

@@ -37,33 +37,100 @@ typedef struct rf_fspec {
     rf_val def;       /* default value for a blank field */
 } rf_fspec;
 
-#define F_I(n, fl, d) {n, FT_INT, RF_INT, (fl), {.i = (d)}}
-#define F_R(n, fl, d) {n, FT_REAL, RF_REAL, (fl), {.r = (d)}}
-#define F_IB(n, fl) {n, FT_INT, RF_BLANK, (fl) | FF_BLANK, {.i = 0}}
-#define F_RB(n, fl) {n, FT_REAL, RF_BLANK, (fl) | FF_BLANK, {.i = 0}}
-#define F_S(n, fl, d) {n, FT_STR, RF_STR, (fl), {.s = d}}
-#define F_SB(n, fl) {n, FT_STR, RF_BLANK, (fl) | FF_BLANK, {.i = 0}}
-#define F_T(n, t, fl) {n, (t), RF_BLANK, (fl) | FF_BLANK, {.i = 0}}
-#define F_C(n, fl) {n, FT_COMP, RF_BLANK, (fl) | FF_BLANK, {.i = 0}}
-#define F_X {"", FT_NONE, RF_BLANK, FF_BLANK, {.i = 0}}
+#define F_I(n, fl, d)                                                                              \
+    {                                                                                              \
+        n, FT_INT, RF_INT, (fl),                                                                   \
+        {                                                                                          \
+            .i = (d)                                                                               \
+        }                                                                                          \
+    }
+#define F_R(n, fl, d)                                                                              \
+    {                                                                                              \
+        n, FT_REAL, RF_REAL, (fl),                                                                 \
+        {                                                                                          \
+            .r = (d)                                                                               \
+        }                                                                                          \
+    }
+#define F_IB(n, fl)                                                                                \
+    {                                                                                              \
+        n, FT_INT, RF_BLANK, (fl) | FF_BLANK,                                                      \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
+#define F_RB(n, fl)                                                                                \
+    {                                                                                              \
+        n, FT_REAL, RF_BLANK, (fl) | FF_BLANK,                                                     \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
+#define F_S(n, fl, d)                                                                              \
+    {                                                                                              \
+        n, FT_STR, RF_STR, (fl),                                                                   \
+        {                                                                                          \
+            .s = d                                                                                 \
+        }                                                                                          \
+    }
+#define F_SB(n, fl)                                                                                \
+    {                                                                                              \
+        n, FT_STR, RF_BLANK, (fl) | FF_BLANK,                                                      \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
+#define F_T(n, t, fl)                                                                              \
+    {                                                                                              \
+        n, (t), RF_BLANK, (fl) | FF_BLANK,                                                         \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
+#define F_C(n, fl)                                                                                 \
+    {                                                                                              \
+        n, FT_COMP, RF_BLANK, (fl) | FF_BLANK,                                                     \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
+#define F_X                                                                                        \
+    {                                                                                              \
+        "", FT_NONE, RF_BLANK, FF_BLANK,                                                           \
+        {                                                                                          \
+            .i = 0                                                                                 \
+        }                                                                                          \
+    }
 
 /* ID name spaces for the duplicate check */
 enum rf_idspace {
-    ID_NONE = 0, ID_GRID, ID_ELEM, ID_PROP, ID_MAT, ID_CORD, ID_TABLE, ID_DYNLOAD, ID_LOAD,
-    ID_TSTEPNL, ID_TSTEP, ID_NLPARM, ID_METHOD, ID_ONCE, ID_NSPACES
+    ID_NONE = 0,
+    ID_GRID,
+    ID_ELEM,
+    ID_PROP,
+    ID_MAT,
+    ID_CORD,
+    ID_TABLE,
+    ID_DYNLOAD,
+    ID_LOAD,
+    ID_TSTEPNL,
+    ID_TSTEP,
+    ID_NLPARM,
+    ID_METHOD,
+    ID_ONCE,
+    ID_NSPACES
 };
 
 typedef struct rf_cardin rf_cardin;
 
 typedef struct rf_cardspec {
     const char *name;
-    uint8_t idspace;          /* enum rf_idspace of slot 0; ID_NONE for set cards */
-    uint16_t nf;              /* fixed fields in f */
-    const rf_fspec *f;        /* fixed-layout fields, by slot */
+    uint8_t idspace;            /* enum rf_idspace of slot 0; ID_NONE for set cards */
+    uint16_t nf;                /* fixed fields in f */
+    const rf_fspec *f;          /* fixed-layout fields, by slot */
     int (*parse)(rf_cardin *c); /* custom parser, or NULL: the fields in f */
     int (*check)(rf_cardin *c); /* cross-field checks after parsing, or NULL */
-    const char *doc;          /* one line for docs/cards.md */
-    const char *layout;       /* field layout of a card with repeated groups (docs) */
+    const char *doc;            /* one line for docs/cards.md */
+    const char *layout;         /* field layout of a card with repeated groups (docs) */
 } rf_cardspec;
 
 /* The handler table, indexed by rf_card_type (src/deck/cards_*.c). */
@@ -90,17 +157,17 @@ typedef struct rf_reader rf_reader;
 struct rf_cardin {
     rf_reader *r;
     const rf_cardspec *spec;
-    int type;          /* rf_card_type */
-    char name[10];     /* as written, upper case */
-    char id[24];       /* "CBEAM 1001": how messages name this card */
+    int type;      /* rf_card_type */
+    char name[10]; /* as written, upper case */
+    char id[24];   /* "CBEAM 1001": how messages name this card */
     uint16_t file;
     uint32_t line;
-    rf_field *f;       /* slots as written */
+    rf_field *f; /* slots as written */
     uint32_t nf, capf;
-    char *text;        /* field texts */
+    char *text; /* field texts */
     size_t ntext, captext;
-    rf_val *v;         /* values being built, by slot */
-    uint8_t *k;        /* their kinds */
+    rf_val *v;          /* values being built, by slot */
+    uint8_t *k;         /* their kinds */
     const char **names; /* the field name each slot was read as */
     uint32_t nv, capv;
     const char *fname; /* name of the field being read, for messages */
@@ -144,17 +211,17 @@ int rf_in_is_str(const rf_cardin *c, uint32_t s, const char *str);
 struct rf_reader {
     rf_deck *deck;
     rf_read_opts opts;
-    rf_cardin cin;       /* the card being assembled */
-    int have_card;       /* cin holds a card awaiting its continuations */
-    int half;            /* the last large-field line filled only half a line */
+    rf_cardin cin; /* the card being assembled */
+    int have_card; /* cin holds a card awaiting its continuations */
+    int half;      /* the last large-field line filled only half a line */
     rf_idrec *ids;
     size_t nids, capids;
-    uint32_t *params;    /* cards of the PARAMs read, for the duplicate warning */
+    uint32_t *params; /* cards of the PARAMs read, for the duplicate warning */
     size_t nparams, capparams;
-    char *lbuf;          /* one physical line, tabs expanded */
+    char *lbuf; /* one physical line, tabs expanded */
     size_t lcap;
-    int orphan;          /* the last line was a continuation with no parent */
-    int last_type;       /* card type of the last card, -1 at first */
+    int orphan;    /* the last line was a continuation with no parent */
+    int last_type; /* card type of the last card, -1 at first */
 };
 
 /* Store the parsed card; 0 or -1 when out of memory. */

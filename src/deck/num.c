@@ -134,7 +134,8 @@ static void digits_of(double x, int p, char *dig, int *nd, int *e10)
     int j = 0;
     for (const char *q = buf; *q && *q != 'e'; q++)
         if (is_digit(*q)) dig[j++] = *q;
-    while (j > 1 && dig[j - 1] == '0') j--; /* trailing zeros carry no information */
+    while (j > 1 && dig[j - 1] == '0')
+        j--; /* trailing zeros carry no information */
     dig[j] = 0;
     *nd = j;
     *e10 = atoi(strchr(buf, 'e') + 1);
@@ -173,7 +174,8 @@ int rf_num_format(double x, char *out, int width)
         *f = 0;
     } else if (e10 < 0 && e10 > -20) {
         char *f = fixed + snprintf(fixed, sizeof fixed, "%s0.", sign);
-        for (int i = 0; i < -e10 - 1; i++) *f++ = '0';
+        for (int i = 0; i < -e10 - 1; i++)
+            *f++ = '0';
         memcpy(f, dig, (size_t)nd + 1);
     }
     /* exponent form: 1.5E-7 */

@@ -12,8 +12,8 @@
  * stops; $ starts a comment; wholly blank lines are ignored.
  */
 #include <errno.h>
-#include <stddef.h>
 #include <limits.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -24,39 +24,39 @@ enum { SEC_EXEC, SEC_CASE, SEC_BULK, SEC_END };
 #define MAX_INCLUDE_DEPTH 10
 
 typedef struct src {
-    FILE *fp;           /* NULL for a memory source */
+    FILE *fp; /* NULL for a memory source */
     const char *mem;
     size_t memlen, mempos;
-    char *buf;          /* stream buffer */
+    char *buf; /* stream buffer */
     size_t cap, beg, end;
     int eof;
-    uint16_t file;      /* index in deck->files */
-    uint32_t line;      /* current line number */
-    char *dir;          /* directory of the file, for relative INCLUDEs */
-    char *real;         /* canonical path, for INCLUDE cycles */
-    size_t nbytes;      /* bytes read */
-    int any;            /* a non-comment line was seen */
-    int toolong;        /* stopped at a line longer than RF_MAX_LINE */
+    uint16_t file; /* index in deck->files */
+    uint32_t line; /* current line number */
+    char *dir;     /* directory of the file, for relative INCLUDEs */
+    char *real;    /* canonical path, for INCLUDE cycles */
+    size_t nbytes; /* bytes read */
+    int any;       /* a non-comment line was seen */
+    int toolong;   /* stopped at a line longer than RF_MAX_LINE */
 } src;
 
 typedef struct rdr {
     rf_reader r;
     int sec;
-    int alter;          /* inside an ALTER/COMPILE block */
+    int alter; /* inside an ALTER/COMPILE block */
     int saw_cend, saw_bulk, saw_enddata;
-    int bulk_in_exec;   /* reported a bulk card before BEGIN BULK */
+    int bulk_in_exec; /* reported a bulk card before BEGIN BULK */
     src *stack[MAX_INCLUDE_DEPTH + 1];
     int depth;
-    char *inc;          /* INCLUDE path being collected over lines */
+    char *inc; /* INCLUDE path being collected over lines */
     size_t ninc, capinc;
     uint16_t inc_file;
     uint32_t inc_line;
-    int inc_open;       /* the quote is still open */
-    char *stmt;         /* case-control statement joined over lines */
+    int inc_open; /* the quote is still open */
+    char *stmt;   /* case-control statement joined over lines */
     size_t nstmt, capstmt;
     uint32_t stmt_line;
     uint16_t stmt_file;
-    int stop;           /* too many errors */
+    int stop; /* too many errors */
 } rdr;
 
 /* ---- small helpers ----------------------------------------------------- */
@@ -65,7 +65,8 @@ static int grow(char **p, size_t *cap, size_t need)
 {
     if (need <= *cap) return 0;
     size_t c = *cap ? *cap : 256;
-    while (c < need) c *= 2;
+    while (c < need)
+        c *= 2;
     char *q = realloc(*p, c);
     if (!q) return -1;
     *p = q;
@@ -93,7 +94,8 @@ static int starts_word(const char *s, size_t n, const char *w)
 
 static const char *skip_blanks(const char *s, const char *e)
 {
-    while (s < e && (*s == ' ' || *s == '\t')) s++;
+    while (s < e && (*s == ' ' || *s == '\t'))
+        s++;
     return s;
 }
 
@@ -258,14 +260,17 @@ static void flush_card(rdr *R)
     c->bad = 0;
     c->fname = NULL;
     size_t ids0 = r->nids;
-    if (c->spec->parse) c->spec->parse(c);
-    else rf_in_fixed(c);
+    if (c->spec->parse)
+        c->spec->parse(c);
+    else
+        rf_in_fixed(c);
     if (!c->bad && c->spec->check) c->spec->check(c);
     if (c->bad) {
         r->nids = ids0;
         return;
     }
-    if (c->spec->idspace == ID_ONCE) rf_in_id(c, ID_ONCE, t, t);
+    if (c->spec->idspace == ID_ONCE)
+        rf_in_id(c, ID_ONCE, t, t);
     else if (c->spec->idspace && c->nv && c->k[0] == RF_INT)
         rf_in_id(c, c->spec->idspace, c->v[0].i, c->v[0].i);
     if (rf_deck_commit(r, c)) {
@@ -281,8 +286,10 @@ static void flush_card(rdr *R)
 
 static int add_field(rf_cardin *c, const char *p, size_t n, uint32_t line)
 {
-    while (n && (*p == ' ')) p++, n--;
-    while (n && p[n - 1] == ' ') n--;
+    while (n && (*p == ' '))
+        p++, n--;
+    while (n && p[n - 1] == ' ')
+        n--;
     if (c->nf == c->capf) {
         uint32_t cap = c->capf ? 2 * c->capf : 64;
         rf_field *f = realloc(c->f, cap * sizeof *f);
@@ -344,8 +351,10 @@ static void check_embedded(rdr *R, uint32_t from)
 static void marker_check(rdr *R, const char *p, size_t n, uint32_t line)
 {
     rf_cardin *c = &R->r.cin;
-    while (n && *p == ' ') p++, n--;
-    while (n && p[n - 1] == ' ') n--;
+    while (n && *p == ' ')
+        p++, n--;
+    while (n && p[n - 1] == ' ')
+        n--;
     if (!n) return;
     int64_t iv;
     double rv;
@@ -380,8 +389,10 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
     const char *comma = freef ? memchr(s, ',', n) : NULL;
     size_t f1n = freef ? (size_t)(comma - s) : (n < 8 ? n : 8);
     const char *f1 = s;
-    while (f1n && *f1 == ' ') f1++, f1n--;
-    while (f1n && f1[f1n - 1] == ' ') f1n--;
+    while (f1n && *f1 == ' ')
+        f1++, f1n--;
+    while (f1n && f1[f1n - 1] == ' ')
+        f1n--;
     int cont = f1n == 0 || f1[0] == '+' || f1[0] == '*';
     int large;
 
@@ -390,8 +401,8 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
         size_t k = 0;
         while ((size_t)(f1 - s) + k < n) {
             char ch = f1[k];
-            if (!((ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
-                  ch == '_'))
+            if (!((ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') ||
+                  (ch >= '0' && ch <= '9') || ch == '_'))
                 break;
             k++;
         }
@@ -409,7 +420,8 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
         large = (size_t)(f1 - s) + k < n && f1[k] == '*';
         if (k > 8) {
             rf_diag_add(&d->diags, RF_ERROR, fname, line,
-                        "card name \"%.*s\" is longer than 8 characters", (int)(k > 40 ? 40 : k), f1);
+                        "card name \"%.*s\" is longer than 8 characters", (int)(k > 40 ? 40 : k),
+                        f1);
             c->skip = 1;
             return;
         }
@@ -437,7 +449,8 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
             c->skip = 1;
             return;
         }
-        for (size_t j = 0; j < k; j++) c->name[j] = (char)upper((unsigned char)f1[j]);
+        for (size_t j = 0; j < k; j++)
+            c->name[j] = (char)upper((unsigned char)f1[j]);
         c->name[k] = 0;
         snprintf(c->id, sizeof c->id, "%s", c->name);
     } else {
@@ -456,7 +469,8 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
     uint32_t from = c->nf;
     /* a large-field half line followed by anything but its '*' half */
     if (r->half && !large)
-        for (int j = 0; j < 4; j++) add_field(c, "", 0, line);
+        for (int j = 0; j < 4; j++)
+            add_field(c, "", 0, line);
     int per = large ? 4 : 8;
     if (freef) {
         const char *p = comma + 1, *e = s + n;
@@ -480,7 +494,8 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
             k++;
             p = q + 1;
         }
-        for (; k < per; k++) add_field(c, "", 0, line);
+        for (; k < per; k++)
+            add_field(c, "", 0, line);
     } else {
         int w = large ? 16 : 8;
         for (int j = 0; j < per; j++) {
@@ -502,9 +517,9 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
 static const struct {
     const char *name;
     int sol;
-} sol_names[] = {{"SESTATIC", 101}, {"STATICS", 101},  {"SEMODES", 103}, {"MODES", 103},
+} sol_names[] = {{"SESTATIC", 101}, {"STATICS", 101},   {"SEMODES", 103}, {"MODES", 103},
                  {"NLSTATIC", 106}, {"NLSTATICS", 106}, {"SEDTRAN", 109}, {"NLTRAN", 129},
-                 {"SEBUCKL", 105},  {"SEDFREQ", 108},  {"SEMFREQ", 111}, {"SEMTRAN", 112},
+                 {"SEBUCKL", 105},  {"SEDFREQ", 108},   {"SEMFREQ", 111}, {"SEMTRAN", 112},
                  {"NONLIN", 400}};
 
 static void exec_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t line)
@@ -515,8 +530,10 @@ static void exec_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
     s = skip_blanks(s, e);
     n = (size_t)(e - s);
     if (R->alter) {
-        if (starts_word(s, n, "ENDALTER") || starts_word(s, n, "ENDCOMPILE")) R->alter = 0;
-        else if (!starts_word(s, n, "CEND")) return;
+        if (starts_word(s, n, "ENDALTER") || starts_word(s, n, "ENDCOMPILE"))
+            R->alter = 0;
+        else if (!starts_word(s, n, "CEND"))
+            return;
         if (R->alter == 0) return;
     }
     if (starts_word(s, n, "CEND")) {
@@ -528,14 +545,16 @@ static void exec_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
     if (starts_word(s, n, "SOL")) {
         const char *q = skip_blanks(s + 3, e);
         size_t k = 0;
-        while (q + k < e && q[k] != ' ' && q[k] != ',' && q[k] != '\t') k++;
+        while (q + k < e && q[k] != ' ' && q[k] != ',' && q[k] != '\t')
+            k++;
         int64_t iv;
         double rv;
         if (rf_num_parse(q, k, &iv, &rv) == RF_NUM_INT && iv > 0) {
             d->sol = (int)iv;
             if (q + k < e && *skip_blanks(q + k, e) == ',')
                 rf_diag_add(&d->diags, RF_WARNING, fname, line,
-                            "SOL %d,n is a NASTRAN-95 rigid format; read as SOL %d", d->sol, d->sol);
+                            "SOL %d,n is a NASTRAN-95 rigid format; read as SOL %d", d->sol,
+                            d->sol);
         } else {
             size_t j;
             for (j = 0; j < sizeof sol_names / sizeof sol_names[0]; j++) {
@@ -554,10 +573,10 @@ static void exec_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
                         "SOL %d: rflex runs SOL 101, 103, 106, 109 and 129", d->sol);
         return;
     }
-    static const char *ignored[] = {"ID",     "TIME",    "DIAG",    "ECHOON", "ECHOOFF",
-                                    "NASTRAN", "ASSIGN", "INIT",    "RESTART", "DBLOCATE",
-                                    "EXPAND", "DBSETDEL", "DBCLEAN", "GEOMCHECK", "APP",
-                                    "LINK",   "SOL600"};
+    static const char *ignored[] = {"ID",      "TIME",     "DIAG",    "ECHOON",    "ECHOOFF",
+                                    "NASTRAN", "ASSIGN",   "INIT",    "RESTART",   "DBLOCATE",
+                                    "EXPAND",  "DBSETDEL", "DBCLEAN", "GEOMCHECK", "APP",
+                                    "LINK",    "SOL600"};
     for (size_t j = 0; j < sizeof ignored / sizeof ignored[0]; j++)
         if (starts_word(s, n, ignored[j])) {
             rf_diag_add(&d->diags, RF_NOTE, fname, line, "%s statement accepted and ignored",
@@ -623,7 +642,8 @@ static void case_flush(rdr *R)
 
 static void case_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t line)
 {
-    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t')) n--;
+    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t'))
+        n--;
     if (!R->nstmt) {
         R->stmt_line = line;
         R->stmt_file = file;
@@ -682,7 +702,8 @@ static void include_text(rdr *R, const char *s, size_t n)
             }
             /* unquoted path: the rest of the line */
             const char *q = e;
-            while (q > s && (q[-1] == ' ' || q[-1] == '\t')) q--;
+            while (q > s && (q[-1] == ' ' || q[-1] == '\t'))
+                q--;
             grow(&R->inc, &R->capinc, R->ninc + (size_t)(q - s) + 1);
             memcpy(R->inc + R->ninc, s, (size_t)(q - s));
             R->ninc += (size_t)(q - s);
@@ -694,7 +715,8 @@ static void include_text(rdr *R, const char *s, size_t n)
         /* inside quotes a line's trailing blanks are not part of the path */
         const char *t = stop;
         if (!q)
-            while (t > s && (t[-1] == ' ' || t[-1] == '\t')) t--;
+            while (t > s && (t[-1] == ' ' || t[-1] == '\t'))
+                t--;
         const char *b = skip_blanks(s, t); /* each line's piece, indentation dropped */
         grow(&R->inc, &R->capinc, R->ninc + (size_t)(t - b) + 1);
         memcpy(R->inc + R->ninc, b, (size_t)(t - b));
@@ -715,7 +737,8 @@ static const char *clean_line(rdr *R, const char *s, size_t n, size_t *out)
     const char *dollar = memchr(s, '$', n);
     if (dollar) n = (size_t)(dollar - s);
     if (!memchr(s, '\t', n)) {
-        while (n && (s[n - 1] == ' ' || s[n - 1] == '\r' || s[n - 1] == '\f')) n--;
+        while (n && (s[n - 1] == ' ' || s[n - 1] == '\r' || s[n - 1] == '\f'))
+            n--;
         *out = n;
         return s;
     }
@@ -727,13 +750,15 @@ static const char *clean_line(rdr *R, const char *s, size_t n, size_t *out)
     }
     for (size_t j = 0; j < n; j++) {
         if (s[j] == '\t') {
-            do r->lbuf[k++] = ' ';
+            do
+                r->lbuf[k++] = ' ';
             while (k % 8);
         } else {
             r->lbuf[k++] = s[j];
         }
     }
-    while (k && (r->lbuf[k - 1] == ' ' || r->lbuf[k - 1] == '\r')) k--;
+    while (k && (r->lbuf[k - 1] == ' ' || r->lbuf[k - 1] == '\r'))
+        k--;
     *out = k;
     return r->lbuf;
 }
@@ -780,10 +805,17 @@ static void one_line(rdr *R, const char *raw, size_t rawn, uint16_t file, uint32
         return;
     }
     switch (R->sec) {
-    case SEC_EXEC: exec_line(R, s, n, file, line); break;
-    case SEC_CASE: case_line(R, s, n, file, line); break;
-    case SEC_BULK: bulk_line(R, s, n, file, line); break;
-    default: break;
+    case SEC_EXEC:
+        exec_line(R, s, n, file, line);
+        break;
+    case SEC_CASE:
+        case_line(R, s, n, file, line);
+        break;
+    case SEC_BULK:
+        bulk_line(R, s, n, file, line);
+        break;
+    default:
+        break;
     }
 }
 
@@ -829,7 +861,7 @@ static int push_src(rdr *R, src *S)
 {
     R->stack[R->depth++] = S;
     read_src(R, S);
-    if (R->stop) R->r.have_card = 0;      /* the card after the error limit is not read */
+    if (R->stop) R->r.have_card = 0;       /* the card after the error limit is not read */
     if (R->sec == SEC_BULK) flush_card(R); /* a card does not continue past its file */
     R->depth--;
     return 0;

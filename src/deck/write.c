@@ -10,17 +10,21 @@
 static int slot_text(const rf_card *c, uint32_t s, char *out, int width)
 {
     switch (rf_card_kind(c, s)) {
-    case RF_INT: return snprintf(out, (size_t)width + 1, "%lld", (long long)c->v[s].i) <= width
-                            ? (int)strlen(out)
-                            : 0;
-    case RF_REAL: return rf_num_format(c->v[s].r, out, width);
+    case RF_INT:
+        return snprintf(out, (size_t)width + 1, "%lld", (long long)c->v[s].i) <= width
+                   ? (int)strlen(out)
+                   : 0;
+    case RF_REAL:
+        return rf_num_format(c->v[s].r, out, width);
     case RF_STR: {
         char tmp[9];
         rf_card_str(c, s, tmp);
         strcpy(out, tmp);
         return (int)strlen(out);
     }
-    default: out[0] = 0; return 0;
+    default:
+        out[0] = 0;
+        return 0;
     }
 }
 
@@ -28,7 +32,8 @@ static int slot_text(const rf_card *c, uint32_t s, char *out, int width)
 static uint32_t used_slots(const rf_card *c)
 {
     uint32_t n = c->n;
-    while (n && rf_card_kind(c, n - 1) == RF_BLANK) n--;
+    while (n && rf_card_kind(c, n - 1) == RF_BLANK)
+        n--;
     return n;
 }
 
@@ -46,11 +51,15 @@ int rf_card_write(const rf_card *c, FILE *fp)
         for (int half = 0; half < 2; half++) {
             if (half == 1 && 8 * L + 4 >= n && !(L == 0 && n == 0)) break; /* nothing left */
             if (fits) {
-                if (L == 0 && half == 0) fprintf(fp, "%-8s", strcat(strcpy(buf, name), "*"));
-                else fprintf(fp, "%-8s", "*");
+                if (L == 0 && half == 0)
+                    fprintf(fp, "%-8s", strcat(strcpy(buf, name), "*"));
+                else
+                    fprintf(fp, "%-8s", "*");
             } else {
-                if (L == 0 && half == 0) fprintf(fp, "%s*", name);
-                else fputs("*", fp);
+                if (L == 0 && half == 0)
+                    fprintf(fp, "%s*", name);
+                else
+                    fputs("*", fp);
             }
             for (uint32_t j = 0; j < 4; j++) {
                 uint32_t s = 8 * L + 4 * (uint32_t)half + j;
@@ -58,8 +67,10 @@ int rf_card_write(const rf_card *c, FILE *fp)
                 if (s < n && rf_card_kind(c, s) != RF_BLANK) {
                     if (!slot_text(c, s, t, fits ? 16 : 40)) return -1; /* cannot be written */
                 }
-                if (fits) fprintf(fp, "%16s", t);
-                else fprintf(fp, ",%s", t);
+                if (fits)
+                    fprintf(fp, "%16s", t);
+                else
+                    fprintf(fp, ",%s", t);
             }
             fputc('\n', fp);
         }

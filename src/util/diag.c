@@ -13,7 +13,8 @@ void rf_diags_init(rf_diags *d, size_t max_errors)
 void rf_diags_free(rf_diags *d)
 {
     if (!d) return;
-    for (size_t i = 0; i < d->n; i++) free(d->v[i].text);
+    for (size_t i = 0; i < d->n; i++)
+        free(d->v[i].text);
     free(d->v);
     memset(d, 0, sizeof *d);
 }
@@ -21,23 +22,31 @@ void rf_diags_free(rf_diags *d)
 static const char *sev_prefix(rf_severity sev)
 {
     switch (sev) {
-    case RF_NOTE: return "note: ";
-    case RF_WARNING: return "warning: ";
-    default: return "";
+    case RF_NOTE:
+        return "note: ";
+    case RF_WARNING:
+        return "warning: ";
+    default:
+        return "";
     }
 }
 
 void rf_diag_vadd(rf_diags *d, rf_severity sev, const char *file, uint32_t line, const char *fmt,
                   va_list ap)
 {
-    if (sev == RF_ERROR) d->nerr++;
-    else if (sev == RF_WARNING) d->nwarn++;
-    else d->nnote++;
+    if (sev == RF_ERROR)
+        d->nerr++;
+    else if (sev == RF_WARNING)
+        d->nwarn++;
+    else
+        d->nnote++;
     if (sev == RF_ERROR && d->max_errors && d->nerr > d->max_errors) return;
 
     char loc[600] = "";
-    if (file && line) snprintf(loc, sizeof loc, "%s:%u: ", file, (unsigned)line);
-    else if (file) snprintf(loc, sizeof loc, "%s: ", file);
+    if (file && line)
+        snprintf(loc, sizeof loc, "%s:%u: ", file, (unsigned)line);
+    else if (file)
+        snprintf(loc, sizeof loc, "%s: ", file);
 
     char body[1024];
     vsnprintf(body, sizeof body, fmt, ap);
