@@ -27,18 +27,22 @@ static const char *type_name(int t)
     }
 }
 
-static void default_text(const rf_fspec *f, char *out, size_t n)
+static void default_text(int type, const rf_fspec *f, char *out, size_t n)
 {
     if (f->flags & FF_REQ)
         snprintf(out, n, "required");
     else if (f->flags & FF_DEFID)
         snprintf(out, n, "= field 2");
-    else if (f->flags & FF_DEFER)
-        snprintf(out, n, "from GRDSET/BEAMOR/BAROR, else %s",
-                 f->defkind == RF_INT ? "0"
-                 : f->type == FT_COMP ? "blank"
-                                      : "see remarks");
-    else if (f->defkind == RF_INT)
+    else if (f->flags & FF_DEFER) {
+        /* the defaults card, then rflex's value when it gives none */
+        const char *from = type == RF_C_GRID ? "GRDSET" : type == RF_C_CBEAM ? "BEAMOR" : "BAROR";
+        const char *own = !strcmp(f->name, "PID")    ? "EID"
+                          : !strcmp(f->name, "OFFT") ? "GGG"
+                          : !strcmp(f->name, "PS")   ? "blank"
+                          : f->type == FT_INT        ? "0"
+                                                     : "0. (from it only when X1-X3 are all blank)";
+        snprintf(out, n, "%s, else %s", from, own);
+    } else if (f->defkind == RF_INT)
         snprintf(out, n, "%lld", (long long)f->def.i);
     else if (f->defkind == RF_REAL) {
         char b[32];
@@ -86,7 +90,7 @@ void rf_deck_card_doc(FILE *fp)
             const rf_fspec *f = &sp->f[s];
             if (f->type == FT_NONE) continue;
             char def[80], rng[32];
-            default_text(f, def, sizeof def);
+            default_text(t, f, def, sizeof def);
             range_text(f, rng, sizeof rng);
             fprintf(fp, "| %u | %u | %s | %s | %s | %s |\n", s / 8 + 1, s % 8 + 2, f->name,
                     type_name(f->type), def, rng);

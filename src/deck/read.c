@@ -189,15 +189,17 @@ static int src_getline(src *s, const char **line, size_t *len)
 
 /* ---- logical cards: flush the card being assembled --------------------- */
 
+/* Unsupported cards are counted by name with their first location; under
+ * --strict each one is also an error. */
 static void report_unknown(rf_reader *r, rf_cardin *c)
 {
     rf_deck *d = r->deck;
+    if (r->opts.strict)
+        rf_diag_add(&d->diags, RF_ERROR, d->files[c->file], c->line,
+                    "%s: card not supported by rflex (--strict)", c->name);
     for (size_t j = 0; j < d->nunknown; j++)
         if (strcmp(d->unknown[j].name, c->name) == 0) {
             d->unknown[j].count++;
-            if (r->opts.strict)
-                rf_diag_add(&d->diags, RF_ERROR, d->files[c->file], c->line,
-                            "%s: card not supported by rflex (--strict)", c->name);
             return;
         }
     rf_unknown_card *u = realloc(d->unknown, (d->nunknown + 1) * sizeof *u);
@@ -209,9 +211,6 @@ static void report_unknown(rf_reader *r, rf_cardin *c)
     u->file = c->file;
     u->line = c->line;
     u->count = 1;
-    if (r->opts.strict)
-        rf_diag_add(&d->diags, RF_ERROR, d->files[c->file], c->line,
-                    "%s: card not supported by rflex (--strict)", c->name);
 }
 
 static void param_duplicates(rf_reader *r)
