@@ -11,12 +11,12 @@ CC      ?= cc
 CFLAGS  ?= -O2 -g
 WARN    := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror=implicit-function-declaration
 CPPFLAGS := -Iinclude -D_XOPEN_SOURCE=700
-LDLIBS  := -lm
+LDLIBS  := -llapacke -llapack -lblas -lm
 
 DEB_PKGS := libcmocka-dev libsuitesparse-dev libopenblas-dev liblapacke-dev libnlopt-dev
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-LIB_SRC := $(wildcard src/util/*.c src/deck/*.c)
+LIB_SRC := $(wildcard src/util/*.c src/deck/*.c src/model/*.c src/elem/*.c src/solve/*.c src/output/*.c)
 CLI_SRC := src/cli/main.c
 TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
@@ -70,6 +70,8 @@ check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
 # ---- the main job -----------------------------------------------------------
 demo: build/rflex
 	build/rflex check decks/gr1/gr1_c1.bdf
+	build/rflex run --out build decks/gr1/gr1_c1.bdf
+	@sed -n "/MASS AXIS/,/I(S)/p;/E I G E N/,/END OF JOB/p" build/gr1_c1.f06
 
 validate: build/rflex
 	sh validation/run.sh

@@ -5,11 +5,15 @@
  *
  * Exit status: 0 the deck reads cleanly (warnings allowed), 1 it has errors,
  * 2 the command line is wrong. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "rflex/deck.h"
+#include "rflex/model.h"
+#include "rflex/output.h"
+#include "rflex/solve.h"
 
 #define RFLEX_VERSION "0.1.0"
 
@@ -18,6 +22,7 @@ static void usage(FILE *fp)
     fprintf(fp,
             "usage: rflex check [--echo] [--strict] [--tolerant] [--bulk] [--notes]\n"
             "                   [--max-errors N] DECK\n"
+            "       rflex run [--out DIR] [--strict] [--tolerant] DECK\n"
             "       rflex cards     (the card reference, Markdown)\n"
             "       rflex --version\n"
             "\n"
@@ -93,6 +98,110 @@ static int cmd_check(int argc, char **argv)
     return rc == 0 ? 0 : 1;
 }
 
+/* One SOL 103 subcase: model, GPWG (PARAM,GRDPNT), modes, output. */
+static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done)
+{
+    const rf_subcase *sc = &deck->cc.sub[k];
+    rf_model *m = NULL;
+    double *K = NULL, *M = NULL;
+    rf_modes md = {0};
+    int rc = rf_model_build(deck, k, dg, &m);
+    if (rc) goto done;
+    rc = -1;
+    if (rf_assemble_dense(m, &K, &M)) goto done;
+    if (m->grdpnt >= 0 && !*gpwg_done) {
+        rf_gpwg g;
+        rf_gpwg_compute(m, M, &g);
+        rf_out_gpwg(out, &g, dg);
+        *gpwg_done = 1;
+    }
+    rf_eigopts eo;
+    if (!sc->sel[RF_SEL_METHOD]) {
+        rf_diag_add(dg, RF_ERROR, deck->files[0], sc->line,
+                    "SUBCASE %d: SOL 103 needs METHOD = n selecting an EIGRL or EIGR", sc->id);
+        goto done;
+    }
+    if (rf_eigopts_of(deck, sc->sel[RF_SEL_METHOD], dg, &eo)) goto done;
+    rc = rf_sol103(m, K, M, &eo, dg, &md);
+    if (rc) goto done;
+    rf_out_modes(out, m, sc, &md, dg);
+    fprintf(stderr, "SUBCASE %d: %zu modes", sc->id, md.n);
+    for (size_t q = 0; q < md.n && q < 10; q++)
+        fprintf(stderr, "%s%.6g",
+                q ? ", " : " (Hz: ", sqrt(md.lambda[q] > 0 ? md.lambda[q] : 0) / (2 * M_PI));
+    fprintf(stderr, "%s\n", md.n ? (md.n > 10 ? ", ...)" : ")") : "");
+done:
+    rf_modes_free(&md);
+    free(K);
+    free(M);
+    rf_model_destroy(&m);
+    return rc;
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    rf_read_opts opts = {0};
+    const char *path = NULL, *outdir = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--strict") == 0)
+            opts.strict = 1;
+        else if (strcmp(a, "--tolerant") == 0)
+            opts.tolerant = 1;
+        else if (strcmp(a, "--out") == 0 && i + 1 < argc)
+            outdir = argv[++i];
+        else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "rflex run: unknown option %s\n", a);
+            usage(stderr);
+            return 2;
+        } else if (!path)
+            path = a;
+        else {
+            fprintf(stderr, "rflex run: one deck at a time (got %s and %s)\n", path, a);
+            return 2;
+        }
+    }
+    if (!path) {
+        usage(stderr);
+        return 2;
+    }
+    rf_deck *deck = NULL;
+    int rc = rf_deck_read(path, &opts, &deck);
+    if (!deck) return 1;
+    rf_diags_print(&deck->diags, stderr, RF_WARNING);
+    if (rc) {
+        fprintf(stderr, "rflex run: %zu error(s) in the deck; nothing run\n", deck->diags.nerr);
+        rf_deck_destroy(&deck);
+        return 1;
+    }
+    rf_diags dg;
+    rf_diags_init(&dg, RF_DIAG_MAX_ERRORS);
+    rf_out out;
+    if (rf_out_open(&out, deck, path, outdir, &dg)) {
+        rf_diags_print(&dg, stderr, RF_WARNING);
+        rf_diags_free(&dg);
+        rf_deck_destroy(&deck);
+        return 1;
+    }
+    rf_out_diags(&out, &deck->diags);
+    rc = 0;
+    if (deck->sol != 103) {
+        rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
+                    "SOL %d: rflex run solves SOL 103 so far (SOL 101, 106, 109 and 129 follow)",
+                    deck->sol);
+        rc = -1;
+    }
+    int gpwg_done = 0;
+    for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
+        rc = run_modes(deck, k, &out, &dg, &gpwg_done);
+    rf_diags_print(&dg, stderr, RF_WARNING);
+    rf_out_diags(&out, &dg);
+    rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");
+    rf_diags_free(&dg);
+    rf_deck_destroy(&deck);
+    return rc ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -108,6 +217,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "check") == 0) return cmd_check(argc - 2, argv + 2);
+    if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 2, argv + 2);
     if (strcmp(argv[1], "cards") == 0) {
         rf_deck_card_doc(stdout);
         return ferror(stdout) ? 1 : 0;

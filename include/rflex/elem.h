@@ -1,0 +1,29 @@
+/* rflex element library: element matrices in the displacement (CD) systems
+ * of their grids, ready to add to the global matrices.
+ *
+ * Beam (CBEAM, CBAR), linear: 12 DOFs (6 per grid). Axial EA/L, torsion GJ/L,
+ * bending in plane 1 (element x-y, I1) and plane 2 (x-z, I2) by the two-node
+ * Timoshenko element with exact shear correction phi = 12 EI / (K A G L^2)
+ * (Przemieniecki 1968; phi = 0 is Euler-Bernoulli), so static deflections are
+ * exact for end loads. Mass: lumped (m L/2 at each end, translations; NASTRAN's
+ * default) or coupled (PARAM,COUPMASS,1: Hermite consistent bending, linear
+ * axial and torsion). Offsets WA/WB are rigid links. Element frame as
+ * NASTRAN's: x from end A to end B, z = x cross v, y = z cross x. */
+#ifndef RFLEX_ELEM_H
+#define RFLEX_ELEM_H
+
+#include "rflex/model.h"
+
+/* 12x12 row-major stiffness and mass of beam e of model m. */
+void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144]);
+
+/* 12x12 of a rod (axial and torsion; mass on translations). */
+void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144]);
+
+/* 6x6 of a CONM2 in the CD system of its grid. */
+void rf_conm_matrix(const rf_model *m, const rf_conm *e, double M[36]);
+
+/* The element frame of a beam: rows x, y, z in basic, and its length. */
+double rf_beam_frame(const rf_model *m, const rf_beam *e, double R[9]);
+
+#endif

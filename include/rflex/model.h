@@ -1,0 +1,107 @@
+/* rflex model: a read deck turned into geometry, DOFs, elements and
+ * constraints for one subcase. Built once, then read-only.
+ *
+ * Positions are in the basic system. Each grid has its displacement system
+ * (CD): its six DOFs are translations and rotations along the CD axes, as in
+ * NASTRAN's g-set, and results are reported in CD. Scalar and extra points
+ * have one DOF. Element matrices are computed in basic and rotated into the
+ * CD systems of their grids by the assembly. */
+#ifndef RFLEX_MODEL_H
+#define RFLEX_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rflex/deck.h"
+#include "rflex/diag.h"
+
+typedef struct rf_grid {
+    int32_t id;
+    uint8_t scalar; /* 1 for an SPOINT or EPOINT (one DOF) */
+    int32_t cd;     /* displacement system id (0 basic) */
+    double x[3];    /* position in basic */
+    double T[9];    /* CD axes in basic, row-major: u_basic = T u_cd */
+    int32_t dof;    /* index of its first DOF */
+    uint32_t card;  /* index of its card in the deck */
+} rf_grid;
+
+/* CBEAM and CBAR, prismatic, linear (Euler-Bernoulli or Timoshenko). */
+typedef struct rf_beam {
+    int32_t id;
+    uint32_t card;
+    int32_t ga, gb; /* grid indices */
+    double v[3];    /* orientation vector, basic */
+    double wa[3];   /* offset vectors from the grids to the beam ends, basic */
+    double wb[3];
+    double E, G; /* MAT1 */
+    double A, I1, I2, I12, J;
+    double phi_k1, phi_k2; /* shear-area factors K1, K2; 0 = rigid in shear */
+    double m;              /* mass per length, WTMASS applied: rho A + NSM */
+    double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
+} rf_beam;
+
+/* CROD, CONROD: axial and torsion. */
+typedef struct rf_rod {
+    int32_t id;
+    uint32_t card;
+    int32_t ga, gb;
+    double E, G, A, J, m;
+} rf_rod;
+
+/* CONM2 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */
+typedef struct rf_conm {
+    int32_t id;
+    uint32_t card;
+    int32_t g;
+    double M[36];
+} rf_conm;
+
+typedef struct rf_model {
+    const rf_deck *deck;
+    int32_t subcase; /* the subcase it was built for */
+    rf_grid *grids;  /* owned, sorted by id */
+    size_t ngrids;
+    size_t ndof;
+    rf_beam *beams;
+    size_t nbeams;
+    rf_rod *rods;
+    size_t nrods;
+    rf_conm *conms;
+    size_t nconms;
+    uint8_t *spc;   /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
+    double *spcval; /* owned, ndof: enforced value (SPC D), 0 elsewhere */
+    double wtmass;  /* PARAM,WTMASS (1.0) */
+    int coupmass;   /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
+    int grdpnt;     /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
+} rf_model;
+
+/* Build the model of one subcase (index into deck->cc.sub). Every problem is
+ * reported in diags with the file and line of the card that causes it.
+ * Returns 0, or a negative value when the model cannot be used (errors). */
+int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
+void rf_model_destroy(rf_model **m);
+
+/* The index of grid or scalar point id, or -1. */
+long rf_model_grid(const rf_model *m, int32_t id);
+
+/* The file and line of card k of the deck, for messages. */
+const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);
+
+/* ---- grid point weight generator ----------------------------------------- */
+
+typedef struct rf_gpwg {
+    double ref[3];     /* reference point, basic */
+    int32_t ref_id;    /* its grid id, 0 for the basic origin */
+    double MO[36];     /* rigid-body mass matrix about ref, basic, row-major */
+    double mass;       /* total mass (MO[0][0]; the three directions agree) */
+    double cg[3];      /* centre of gravity, basic */
+    double inertia[9]; /* inertia tensor about the CG, basic (off-diagonals -sum m x y) */
+    double Ip[3];      /* principal inertias, ascending */
+    double Q[9];       /* principal axes: column j is the axis of Ip[j] */
+} rf_gpwg;
+
+/* GPWG from a global mass matrix (dense, ndof x ndof, row-major, in the CD
+ * systems of the grids). */
+void rf_gpwg_compute(const rf_model *m, const double *M, rf_gpwg *out);
+
+#endif

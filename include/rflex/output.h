@@ -1,0 +1,33 @@
+/* rflex output: the .f06 listing and the CSV files of docs/output.md, each
+ * written as results are computed and flushed, so that a run that stops
+ * keeps what it had. Files are DECK.f06 and DECK.<kind>.csv beside the deck,
+ * or in the --out directory. */
+#ifndef RFLEX_OUTPUT_H
+#define RFLEX_OUTPUT_H
+
+#include <stdio.h>
+
+#include "rflex/deck.h"
+#include "rflex/model.h"
+#include "rflex/solve.h"
+
+typedef struct rf_out {
+    char *base; /* owned: path prefix, "dir/deck" */
+    FILE *f06;
+    int page;
+    const rf_deck *deck;
+    const char *title;
+} rf_out;
+
+/* Open DECK.f06; 0 or -1 with a message in diags. */
+int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char *outdir,
+                rf_diags *diags);
+/* Write the messages of the run into the .f06 (warnings and errors). */
+void rf_out_diags(rf_out *o, const rf_diags *d);
+void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
+void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
+                  rf_diags *diags);
+/* Close with the closing summary (status 0 = completed). */
+void rf_out_close(rf_out *o, int status, const char *summary);
+
+#endif

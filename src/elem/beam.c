@@ -1,0 +1,230 @@
+/* Linear beam, rod and concentrated mass matrices (see include/rflex/elem.h).
+ * Local DOF order: u1 v1 w1 rx1 ry1 rz1 u2 v2 w2 rx2 ry2 rz2. */
+#include <math.h>
+#include <string.h>
+
+#include "rflex/elem.h"
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double unit(double v[3])
+{
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (n > 0)
+        for (int i = 0; i < 3; i++)
+            v[i] /= n;
+    return n;
+}
+
+/* x = unit(b - a) between the offset ends, z = unit(x cross v), y = z cross x */
+static double frame(const rf_grid *A, const rf_grid *B, const double wa[3], const double wb[3],
+                    const double v[3], double R[9])
+{
+    double x[3], y[3], z[3];
+    for (int i = 0; i < 3; i++)
+        x[i] = (B->x[i] + wb[i]) - (A->x[i] + wa[i]);
+    double L = unit(x);
+    cross(x, v, z);
+    if (unit(z) == 0.0) { /* v along the axis: any perpendicular (the model rejects this) */
+        double t[3] = {fabs(x[0]) < 0.9 ? 1.0 : 0.0, fabs(x[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+        cross(x, t, z);
+        unit(z);
+    }
+    cross(z, x, y);
+    for (int i = 0; i < 3; i++)
+        R[i] = x[i], R[3 + i] = y[i], R[6 + i] = z[i];
+    return L;
+}
+
+double rf_beam_frame(const rf_model *m, const rf_beam *e, double R[9])
+{
+    return frame(&m->grids[e->ga], &m->grids[e->gb], e->wa, e->wb, e->v, R);
+}
+
+/* T (12x12) from the grids' CD DOFs to the local end DOFs:
+ * u_end = R (T_g u - [w]x T_g theta), theta_end = R T_g theta. */
+static void transform(const rf_grid *A, const rf_grid *B, const double wa[3], const double wb[3],
+                      const double R[9], double T[144])
+{
+    memset(T, 0, 144 * sizeof *T);
+    for (int end = 0; end < 2; end++) {
+        const rf_grid *g = end ? B : A;
+        const double *w = end ? wb : wa;
+        double W[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
+        double RT[9], RWT[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = 0, t = 0;
+                for (int k = 0; k < 3; k++) {
+                    s += R[3 * i + k] * g->T[3 * k + j];
+                    double wt = 0;
+                    for (int l = 0; l < 3; l++)
+                        wt += W[3 * k + l] * g->T[3 * l + j];
+                    t += R[3 * i + k] * wt;
+                }
+                RT[3 * i + j] = s;
+                RWT[3 * i + j] = -t;
+            }
+        int o = 6 * end;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                T[12 * (o + i) + o + j] = RT[3 * i + j];
+                T[12 * (o + i) + o + 3 + j] = RWT[3 * i + j];
+                T[12 * (o + 3 + i) + o + 3 + j] = RT[3 * i + j];
+            }
+    }
+}
+
+/* K_g = T^T K_l T */
+static void congruence(const double T[144], const double L[144], double G[144])
+{
+    double LT[144];
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++) {
+            double s = 0;
+            for (int k = 0; k < 12; k++)
+                s += L[12 * i + k] * T[12 * k + j];
+            LT[12 * i + j] = s;
+        }
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++) {
+            double s = 0;
+            for (int k = 0; k < 12; k++)
+                s += T[12 * k + i] * LT[12 * k + j];
+            G[12 * i + j] = s;
+        }
+}
+
+static void put(double *K, int i, int j, double v)
+{
+    K[12 * i + j] += v;
+    if (i != j) K[12 * j + i] += v;
+}
+
+/* Two-node bar: k at (a, a), (b, b), -k at (a, b). */
+static void bar2(double *K, int a, int b, double k)
+{
+    put(K, a, a, k);
+    put(K, b, b, k);
+    put(K, a, b, -k);
+}
+
+/* Bending in one plane: DOFs (t1, r1, t2, r2); s = +1 for plane 1 (v, rz),
+ * -1 for plane 2 (w, ry) whose rotation is -dw/dx. Timoshenko stiffness with
+ * phi = 12 EI/(K A G L^2) (Przemieniecki, Theory of Matrix Structural
+ * Analysis, 1968, eq. 5.116). */
+static void bend_k(double *K, const int d[4], double EI, double phi, double L, double s)
+{
+    double c = EI / ((1.0 + phi) * L * L * L);
+    put(K, d[0], d[0], 12 * c);
+    put(K, d[0], d[1], s * 6 * L * c);
+    put(K, d[0], d[2], -12 * c);
+    put(K, d[0], d[3], s * 6 * L * c);
+    put(K, d[1], d[1], (4 + phi) * L * L * c);
+    put(K, d[1], d[2], -s * 6 * L * c);
+    put(K, d[1], d[3], (2 - phi) * L * L * c);
+    put(K, d[2], d[2], 12 * c);
+    put(K, d[2], d[3], -s * 6 * L * c);
+    put(K, d[3], d[3], (4 + phi) * L * L * c);
+}
+
+/* Hermite consistent mass m L / 420 [156 22L 54 -13L; 4L^2 13L -3L^2; 156 -22L; 4L^2] */
+static void bend_m(double *M, const int d[4], double mL, double L, double s)
+{
+    double c = mL / 420.0;
+    put(M, d[0], d[0], 156 * c);
+    put(M, d[0], d[1], s * 22 * L * c);
+    put(M, d[0], d[2], 54 * c);
+    put(M, d[0], d[3], -s * 13 * L * c);
+    put(M, d[1], d[1], 4 * L * L * c);
+    put(M, d[1], d[2], s * 13 * L * c);
+    put(M, d[1], d[3], -3 * L * L * c);
+    put(M, d[2], d[2], 156 * c);
+    put(M, d[2], d[3], -s * 22 * L * c);
+    put(M, d[3], d[3], 4 * L * L * c);
+}
+
+/* Two-node consistent line mass c/6 [2 1; 1 2] */
+static void line_m(double *M, int a, int b, double c)
+{
+    put(M, a, a, c / 3.0);
+    put(M, b, b, c / 3.0);
+    put(M, a, b, c / 6.0);
+}
+
+static double shear_phi(double EI, double k, double A, double G, double L)
+{
+    return (k > 0.0 && G > 0.0 && A > 0.0) ? 12.0 * EI / (k * A * G * L * L) : 0.0;
+}
+
+void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144])
+{
+    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
+    double R[9], Kl[144] = {0}, Ml[144] = {0}, T[144];
+    double L = frame(A, B, e->wa, e->wb, e->v, R);
+    bar2(Kl, 0, 6, e->E * e->A / L);
+    bar2(Kl, 3, 9, e->G * e->J / L);
+    static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
+    bend_k(Kl, p1, e->E * e->I1, shear_phi(e->E * e->I1, e->phi_k1, e->A, e->G, L), L, 1.0);
+    bend_k(Kl, p2, e->E * e->I2, shear_phi(e->E * e->I2, e->phi_k2, e->A, e->G, L), L, -1.0);
+    double mL = e->m * L;
+    if (m->coupmass > 0) {
+        line_m(Ml, 0, 6, mL);
+        line_m(Ml, 3, 9, e->rhoJ * L);
+        bend_m(Ml, p1, mL, L, 1.0);
+        bend_m(Ml, p2, mL, L, -1.0);
+    } else {
+        for (int i = 0; i < 3; i++)
+            Ml[13 * i] = Ml[13 * (6 + i)] = mL / 2.0;
+    }
+    transform(A, B, e->wa, e->wb, R, T);
+    congruence(T, Kl, K);
+    congruence(T, Ml, M);
+}
+
+void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144])
+{
+    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
+    static const double zero[3] = {0, 0, 0};
+    double R[9], Kl[144] = {0}, Ml[144] = {0}, T[144];
+    double v[3] = {0, 0, 0}, x[3];
+    for (int i = 0; i < 3; i++)
+        x[i] = B->x[i] - A->x[i];
+    v[fabs(x[0]) <= fabs(x[1]) && fabs(x[0]) <= fabs(x[2]) ? 0
+      : fabs(x[1]) <= fabs(x[2])                           ? 1
+                                                           : 2] = 1;
+    double L = frame(A, B, zero, zero, v, R);
+    bar2(Kl, 0, 6, e->E * e->A / L);
+    bar2(Kl, 3, 9, e->G * e->J / L);
+    double mL = e->m * L;
+    for (int i = 0; i < 3; i++) {
+        if (m->coupmass > 0)
+            line_m(Ml, i, 6 + i, mL);
+        else
+            Ml[13 * i] = Ml[13 * (6 + i)] = mL / 2.0;
+    }
+    transform(A, B, zero, zero, R, T);
+    congruence(T, Kl, K);
+    congruence(T, Ml, M);
+}
+
+void rf_conm_matrix(const rf_model *m, const rf_conm *e, double M[36])
+{
+    const rf_grid *g = &m->grids[e->g];
+    /* M_cd = Tg6^T M_basic Tg6, Tg6 = diag(Tg, Tg) */
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double s = 0;
+            for (int k = 0; k < 6; k++)
+                for (int l = 0; l < 6; l++) {
+                    if ((k < 3) != (i < 3) || (l < 3) != (j < 3)) continue;
+                    s += g->T[3 * (k % 3) + i % 3] * e->M[6 * k + l] * g->T[3 * (l % 3) + j % 3];
+                }
+            M[6 * i + j] = s;
+        }
+}

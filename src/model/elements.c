@@ -1,0 +1,397 @@
+/* Elements of the model: CBEAM/CBAR with PBEAM, PBEAML, PBAR, PBARL; CROD
+ * with PROD and CONROD; CONM2. Properties and materials are looked up by ID;
+ * a missing one is an error naming the element's card. Orientation vectors
+ * and offsets are brought into basic here, so elements see one system. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_impl.h"
+
+typedef struct idx {
+    int32_t id;
+    uint32_t card;
+} idx;
+
+static int idx_cmp(const void *a, const void *b)
+{
+    const idx *x = a, *y = b;
+    return (x->id > y->id) - (x->id < y->id);
+}
+
+/* Sorted (id, card) of the cards of the given types; slot 0 holds the ID. */
+static idx *index_of(const rf_deck *d, const int *types, int ntypes, size_t *n)
+{
+    size_t cnt = 0;
+    for (int t = 0; t < ntypes; t++)
+        cnt += d->count[types[t]];
+    idx *v = malloc((cnt ? cnt : 1) * sizeof *v);
+    if (!v) return NULL;
+    *n = 0;
+    for (size_t j = 0; j < d->ncards; j++)
+        for (int t = 0; t < ntypes; t++)
+            if (d->cards[j].type == types[t])
+                v[(*n)++] = (idx){(int32_t)rf_card_int(&d->cards[j], 0), (uint32_t)j};
+    qsort(v, *n, sizeof *v, idx_cmp);
+    return v;
+}
+
+static const rf_card *lookup(const rf_deck *d, const idx *v, size_t n, int32_t id)
+{
+    idx key = {id, 0};
+    const idx *p = bsearch(&key, v, n, sizeof *v, idx_cmp);
+    return p ? &d->cards[p->card] : NULL;
+}
+
+typedef struct sec {
+    double A, I1, I2, I12, J, nsm, K1, K2;
+} sec;
+
+/* Cowper's shear coefficients of the library sections (nu from MAT1). */
+static double cowper(const char *type, double nu, double ro, double ri)
+{
+    if (!strcmp(type, "BAR")) return 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+    double m2 = ri > 0 ? (ri / ro) * (ri / ro) : 0.0, a = (1.0 + m2) * (1.0 + m2);
+    return 6.0 * (1.0 + nu) * a / ((7.0 + 6.0 * nu) * a + (20.0 + 12.0 * nu) * m2);
+}
+
+/* ROD, TUBE, TUBE2, BAR: section constants from the dimensions at slot s. */
+static void library_section(const rf_card *p, uint32_t s, double nu, sec *o)
+{
+    char type[9];
+    rf_card_str(p, 3, type);
+    double d1 = rf_card_real(p, s), d2 = rf_card_real(p, s + 1);
+    int nd = !strcmp(type, "ROD") ? 1 : 2;
+    o->nsm = rf_card_real(p, s + (uint32_t)nd);
+    if (!strcmp(type, "BAR")) {
+        /* DIM1 = b along element z, DIM2 = h along element y (plane 1) */
+        double b = d1, h = d2, lo = b < h ? b : h, hi = b < h ? h : b;
+        o->A = b * h;
+        o->I1 = b * h * h * h / 12.0;
+        o->I2 = h * b * b * b / 12.0;
+        /* thin-rectangle series (Roark): J = a b^3 (1/3 - 0.21 (b/a)(1 - b^4/(12 a^4))) */
+        o->J = hi * lo * lo * lo * (1.0 / 3.0 - 0.21 * (lo / hi) * (1.0 - pow(lo / hi, 4) / 12.0));
+        o->K1 = o->K2 = cowper(type, nu, 0, 0);
+        return;
+    }
+    double ro = d1, ri = 0.0;
+    if (!strcmp(type, "TUBE")) ri = d2;
+    if (!strcmp(type, "TUBE2")) ri = d1 - d2;
+    o->A = M_PI * (ro * ro - ri * ri);
+    o->I1 = o->I2 = M_PI * (pow(ro, 4) - pow(ri, 4)) / 4.0;
+    o->J = 2.0 * o->I1;
+    o->K1 = o->K2 = cowper(type, nu, ro, ri);
+}
+
+/* PBEAM lines after the first: stations (field 2 a character value), the
+ * end-A stress line, the K1 line. Returns the K1 slot (0 if none) and the
+ * number of stations. */
+static uint32_t pbeam_kslot(const rf_card *p, int *nst)
+{
+    uint32_t nl = (p->n + 7) / 8;
+    *nst = 0;
+    for (uint32_t L = 1; L < nl; L++) {
+        if (rf_card_kind(p, 8 * L) == RF_STR) {
+            char so[9];
+            (*nst)++;
+            if (!strcmp(rf_card_str(p, 8 * L, so), "YES")) L++;
+            continue;
+        }
+        if (L == 1) continue; /* end-A stress points */
+        return 8 * L;
+    }
+    return 0;
+}
+
+static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, sec *o)
+{
+    memset(o, 0, sizeof *o);
+    const rf_card *e = &b->deck->cards[ecard];
+    switch (p->type) {
+    case RF_C_PBEAM: {
+        int nst;
+        uint32_t k = pbeam_kslot(p, &nst);
+        if (nst) {
+            rf_build_err(b, ecard,
+                         "%s %lld: PBEAM %lld is tapered (stations); the beam element "
+                         "takes prismatic sections only so far",
+                         rf_card_name(e->type), (long long)rf_card_int(e, 0),
+                         (long long)rf_card_int(p, 0));
+            return -1;
+        }
+        *o = (sec){rf_card_real(p, 2),
+                   rf_card_real(p, 3),
+                   rf_card_real(p, 4),
+                   rf_card_real(p, 5),
+                   rf_card_real(p, 6),
+                   rf_card_real(p, 7),
+                   1.0,
+                   1.0};
+        if (k) o->K1 = rf_card_real(p, k), o->K2 = rf_card_real(p, k + 1);
+        return 0;
+    }
+    case RF_C_PBAR:
+        *o = (sec){rf_card_real(p, RF_PBAR_A),  rf_card_real(p, RF_PBAR_I1),
+                   rf_card_real(p, RF_PBAR_I2), rf_card_real(p, RF_PBAR_I12),
+                   rf_card_real(p, RF_PBAR_J),  rf_card_real(p, RF_PBAR_NSM),
+                   rf_card_real(p, RF_PBAR_K1), rf_card_real(p, RF_PBAR_K2)};
+        return 0; /* blank K (0.) = rigid in shear */
+    case RF_C_PBEAML:
+    case RF_C_PBARL:
+        library_section(p, 8, nu, o);
+        return 0;
+    default:
+        rf_build_err(b, ecard, "%s %lld: property %lld is a %s, not a beam property",
+                     rf_card_name(e->type), (long long)rf_card_int(e, 0),
+                     (long long)rf_card_int(p, 0), rf_card_name(p->type));
+        return -1;
+    }
+}
+
+/* A grid (not a scalar point) for slot s of element card c, or -1. */
+static long elem_grid(rf_build *b, uint32_t card, uint32_t s, const char *what)
+{
+    const rf_card *c = &b->deck->cards[card];
+    int32_t id = (int32_t)rf_card_int(c, s);
+    long g = rf_build_grid(b, id);
+    if (g < 0 || b->m->grids[g].scalar) {
+        rf_build_err(b, card, "%s %lld: %s %d is %s", rf_card_name(c->type),
+                     (long long)rf_card_int(c, 0), what, id,
+                     g < 0 ? "not defined" : "a scalar point, not a grid");
+        return -1;
+    }
+    return g;
+}
+
+static const rf_card *material(rf_build *b, uint32_t ecard, const idx *mats, size_t nm, int32_t mid)
+{
+    const rf_card *mat = lookup(b->deck, mats, nm, mid);
+    if (!mat) {
+        const rf_card *e = &b->deck->cards[ecard];
+        rf_build_err(b, ecard, "%s %lld: material %d is not defined", rf_card_name(e->type),
+                     (long long)rf_card_int(e, 0), mid);
+    }
+    return mat;
+}
+
+/* A vector of a CBEAM/CBAR in basic: components in basic ('B'), or in the
+ * displacement system of grid g ('G'). */
+static void vec_basic(const rf_grid *g, char sys, const double in[3], double out[3])
+{
+    if (sys == 'B')
+        memcpy(out, in, 3 * sizeof *out);
+    else
+        rf_mat3_apply(g->T, in, out);
+}
+
+static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, const idx *mats,
+                   size_t nm, rf_beam *e)
+{
+    const rf_deck *d = b->deck;
+    const rf_card *c = &d->cards[card];
+    memset(e, 0, sizeof *e);
+    e->id = (int32_t)rf_card_int(c, RF_CBEAM_EID);
+    e->card = card;
+    long ga = elem_grid(b, card, RF_CBEAM_GA, "GA"), gb = elem_grid(b, card, RF_CBEAM_GB, "GB");
+    if (ga < 0 || gb < 0) return -1;
+    e->ga = (int32_t)ga;
+    e->gb = (int32_t)gb;
+    const rf_grid *A = &b->m->grids[ga], *B = &b->m->grids[gb];
+    if (rf_card_int(c, RF_CBEAM_PA) || rf_card_int(c, RF_CBEAM_PB)) {
+        rf_build_err(b, card, "%s %d: pin flags PA/PB are not supported yet", rf_card_name(c->type),
+                     e->id);
+        return -1;
+    }
+    char offt[9];
+    rf_card_str(c, RF_CBEAM_OFFT, offt);
+    /* orientation: G0, or X in the CD of GA (or basic with OFFT B..) */
+    if (rf_card_kind(c, RF_CBEAM_X1) == RF_INT) {
+        long g0 = elem_grid(b, card, RF_CBEAM_X1, "G0");
+        if (g0 < 0) return -1;
+        for (int i = 0; i < 3; i++)
+            e->v[i] = b->m->grids[g0].x[i] - A->x[i];
+    } else {
+        double x[3] = {rf_card_real(c, RF_CBEAM_X1), rf_card_real(c, RF_CBEAM_X2),
+                       rf_card_real(c, RF_CBEAM_X3)};
+        vec_basic(A, offt[0], x, e->v);
+    }
+    /* offsets: in the grid's CD (G) or the element system (O) */
+    double x0[3], y0[3], z0[3];
+    for (int i = 0; i < 3; i++)
+        x0[i] = B->x[i] - A->x[i];
+    if (rf_vnorm(x0) == 0.0) {
+        rf_build_err(b, card, "%s %d: GA and GB are at the same point", rf_card_name(c->type),
+                     e->id);
+        return -1;
+    }
+    rf_vcross(x0, e->v, z0);
+    if (rf_vnorm(z0) == 0.0) {
+        rf_build_err(b, card,
+                     "%s %d: the orientation vector is zero or parallel to the element "
+                     "axis",
+                     rf_card_name(c->type), e->id);
+        return -1;
+    }
+    rf_vcross(z0, x0, y0);
+    for (int end = 0; end < 2; end++) {
+        const rf_grid *g = end ? B : A;
+        double w[3] = {rf_card_real(c, (uint32_t)(RF_CBEAM_W1A + 3 * end)),
+                       rf_card_real(c, (uint32_t)(RF_CBEAM_W2A + 3 * end)),
+                       rf_card_real(c, (uint32_t)(RF_CBEAM_W3A + 3 * end))};
+        double *out = end ? e->wb : e->wa;
+        if (offt[1 + end] == 'O')
+            for (int i = 0; i < 3; i++)
+                out[i] = w[0] * x0[i] + w[1] * y0[i] + w[2] * z0[i];
+        else
+            vec_basic(g, 'G', w, out);
+    }
+    int32_t pid = (int32_t)rf_card_int(c, RF_CBEAM_PID);
+    const rf_card *p = lookup(d, props, np, pid);
+    if (!p) {
+        rf_build_err(b, card, "%s %d: property %d is not defined", rf_card_name(c->type), e->id,
+                     pid);
+        return -1;
+    }
+    const rf_card *mat = material(b, card, mats, nm, (int32_t)rf_card_int(p, 1));
+    if (!mat) return -1;
+    sec s;
+    if (section_of(b, card, p, rf_card_real(mat, RF_MAT1_NU), &s)) return -1;
+    if (s.I12 != 0.0) {
+        rf_build_err(b, card, "%s %d: I12 != 0 (unsymmetric section) is not supported yet",
+                     rf_card_name(c->type), e->id);
+        return -1;
+    }
+    double rho = rf_card_real(mat, RF_MAT1_RHO), w = b->m->wtmass;
+    e->E = rf_card_real(mat, RF_MAT1_E);
+    e->G = rf_card_real(mat, RF_MAT1_G);
+    e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J;
+    e->phi_k1 = s.K1, e->phi_k2 = s.K2;
+    e->m = w * (rho * s.A + s.nsm);
+    e->rhoJ = w * rho * (s.I1 + s.I2);
+    return 0;
+}
+
+static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const idx *mats,
+                  size_t nm, rf_rod *e)
+{
+    const rf_card *c = &b->deck->cards[card];
+    memset(e, 0, sizeof *e);
+    e->id = (int32_t)rf_card_int(c, 0);
+    e->card = card;
+    int conrod = c->type == RF_C_CONROD;
+    long ga = elem_grid(b, card, conrod ? RF_CONROD_G1 : RF_CROD_G1, "G1");
+    long gb = elem_grid(b, card, conrod ? RF_CONROD_G2 : RF_CROD_G2, "G2");
+    if (ga < 0 || gb < 0) return -1;
+    e->ga = (int32_t)ga, e->gb = (int32_t)gb;
+    const rf_card *p = c; /* CONROD carries its property */
+    uint32_t mid = RF_CONROD_MID, sa = RF_CONROD_A, sj = RF_CONROD_J, sn = RF_CONROD_NSM;
+    if (!conrod) {
+        int32_t pid = (int32_t)rf_card_int(c, RF_CROD_PID);
+        p = lookup(b->deck, props, np, pid);
+        if (!p || p->type != RF_C_PROD) {
+            rf_build_err(b, card, "CROD %d: PROD %d is not defined", e->id, pid);
+            return -1;
+        }
+        mid = RF_PROD_MID, sa = RF_PROD_A, sj = RF_PROD_J, sn = RF_PROD_NSM;
+    }
+    const rf_card *mat = material(b, card, mats, nm, (int32_t)rf_card_int(p, mid));
+    if (!mat) return -1;
+    e->E = rf_card_real(mat, RF_MAT1_E);
+    e->G = rf_card_real(mat, RF_MAT1_G);
+    e->A = rf_card_real(p, sa);
+    e->J = rf_card_real(p, sj);
+    e->m = b->m->wtmass * (rf_card_real(mat, RF_MAT1_RHO) * e->A + rf_card_real(p, sn));
+    return 0;
+}
+
+/* CONM2: M = [[m I, -m [r]x], [m [r]x, I_cg + m (|r|^2 I - r r^T)]] about the
+ * grid, in basic, r the offset of the CG from the grid. */
+static int conm2_of(rf_build *b, uint32_t card, rf_conm *e)
+{
+    const rf_card *c = &b->deck->cards[card];
+    memset(e, 0, sizeof *e);
+    e->id = (int32_t)rf_card_int(c, RF_CONM2_EID);
+    e->card = card;
+    long g = elem_grid(b, card, RF_CONM2_G, "G");
+    if (g < 0) return -1;
+    e->g = (int32_t)g;
+    double w = b->m->wtmass, m = w * rf_card_real(c, RF_CONM2_M);
+    double x[3] = {rf_card_real(c, RF_CONM2_X1), rf_card_real(c, RF_CONM2_X2),
+                   rf_card_real(c, RF_CONM2_X3)};
+    double i11 = rf_card_real(c, RF_CONM2_I11), i21 = rf_card_real(c, RF_CONM2_I21),
+           i22 = rf_card_real(c, RF_CONM2_I22), i31 = rf_card_real(c, RF_CONM2_I31),
+           i32 = rf_card_real(c, RF_CONM2_I32), i33 = rf_card_real(c, RF_CONM2_I33);
+    double Ic[9] = {i11, -i21, -i31, -i21, i22, -i32, -i31, -i32, i33};
+    int32_t cid = (int32_t)rf_card_int(c, RF_CONM2_CID);
+    double r[3], I[9];
+    const rf_grid *gr = &b->m->grids[g];
+    if (cid == -1) {
+        for (int i = 0; i < 3; i++)
+            r[i] = x[i] - gr->x[i];
+        memcpy(I, Ic, sizeof I);
+    } else {
+        const rf_csys *cs = rf_csys_find(b, cid);
+        if (!cs) {
+            rf_build_err(b, card, "CONM2 %d: CID %d is not defined", e->id, cid);
+            return -1;
+        }
+        rf_mat3_apply(cs->T, x, r);
+        /* I_basic = T I_cid T^T */
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = 0;
+                for (int k = 0; k < 3; k++)
+                    for (int l = 0; l < 3; l++)
+                        s += cs->T[3 * i + k] * Ic[3 * k + l] * cs->T[3 * j + l];
+                I[3 * i + j] = s;
+            }
+    }
+    double R[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0},
+           rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            e->M[6 * i + j] = i == j ? m : 0.0;
+            e->M[6 * i + 3 + j] = -m * R[3 * i + j];
+            e->M[6 * (3 + i) + j] = m * R[3 * i + j];
+            e->M[6 * (3 + i) + 3 + j] = w * I[3 * i + j] + m * ((i == j ? rr : 0.0) - r[i] * r[j]);
+        }
+    return 0;
+}
+
+int rf_build_elements(rf_build *b)
+{
+    const rf_deck *d = b->deck;
+    rf_model *m = b->m;
+    static const int ptypes[] = {RF_C_PBEAM, RF_C_PBEAML, RF_C_PBAR, RF_C_PBARL, RF_C_PROD};
+    static const int mtypes[] = {RF_C_MAT1};
+    size_t np = 0, nm = 0;
+    idx *props = index_of(d, ptypes, 5, &np), *mats = index_of(d, mtypes, 1, &nm);
+    m->beams = calloc(d->count[RF_C_CBEAM] + d->count[RF_C_CBAR] + 1, sizeof *m->beams);
+    m->rods = calloc(d->count[RF_C_CROD] + d->count[RF_C_CONROD] + 1, sizeof *m->rods);
+    m->conms = calloc(d->count[RF_C_CONM2] + 1, sizeof *m->conms);
+    if (!props || !mats || !m->beams || !m->rods || !m->conms) {
+        free(props);
+        free(mats);
+        return -1;
+    }
+    for (size_t j = 0; j < d->ncards; j++) {
+        int t = d->cards[j].type;
+        if (t == RF_C_CBEAM || t == RF_C_CBAR) {
+            if (!beam_of(b, (uint32_t)j, props, np, mats, nm, &m->beams[m->nbeams])) m->nbeams++;
+        } else if (t == RF_C_CROD || t == RF_C_CONROD) {
+            if (!rod_of(b, (uint32_t)j, props, np, mats, nm, &m->rods[m->nrods])) m->nrods++;
+        } else if (t == RF_C_CONM2) {
+            if (!conm2_of(b, (uint32_t)j, &m->conms[m->nconms])) m->nconms++;
+        } else if (t == RF_C_CONM1 || t == RF_C_CMASS1 || t == RF_C_CMASS2 || t == RF_C_CELAS1 ||
+                   t == RF_C_CELAS2 || t == RF_C_CDAMP1 || t == RF_C_CDAMP2) {
+            /* read, but a run without them would be another model: say so once a type */
+            if (!b->unsupported[t]++)
+                rf_build_err(b, (uint32_t)j,
+                             "%s: the element library does not have this element "
+                             "yet; the model cannot be run with it",
+                             rf_card_name(t));
+        }
+    }
+    free(props);
+    free(mats);
+    return 0;
+}

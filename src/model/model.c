@@ -1,0 +1,258 @@
+/* Model build: grids and scalar points in ID order with their DOFs, PARAMs,
+ * the subcase's single-point constraints; elements in elements.c and
+ * coordinate systems in coord.c. Every dangling reference is an error that
+ * names the referring card. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_impl.h"
+
+const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line)
+{
+    const rf_card *c = &m->deck->cards[card];
+    *line = c->line;
+    return m->deck->files[c->file];
+}
+
+void rf_build_err(rf_build *b, uint32_t card, const char *fmt, ...)
+{
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    uint32_t line;
+    const char *file = rf_model_where(b->m, card, &line);
+    rf_diag_add(b->diags, RF_ERROR, file, line, "%s", msg);
+    b->nerr++;
+}
+
+static int grid_cmp(const void *a, const void *b)
+{
+    const rf_grid *x = a, *y = b;
+    return (x->id > y->id) - (x->id < y->id);
+}
+
+long rf_model_grid(const rf_model *m, int32_t id)
+{
+    size_t lo = 0, hi = m->ngrids;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (m->grids[mid].id < id)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < m->ngrids && m->grids[lo].id == id ? (long)lo : -1;
+}
+
+long rf_build_grid(const rf_build *b, int32_t id)
+{
+    return rf_model_grid(b->m, id);
+}
+
+/* GRID, SPOINT and EPOINT, sorted by ID; DOFs numbered in that order. */
+static int build_grids(rf_build *b)
+{
+    const rf_deck *d = b->deck;
+    rf_model *m = b->m;
+    size_t n = d->count[RF_C_GRID];
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        if (c->type != RF_C_SPOINT && c->type != RF_C_EPOINT) continue;
+        for (uint32_t s = 0; s < c->n; s++) {
+            if (rf_card_kind(c, s) != RF_INT) continue;
+            if (s + 2 < c->n && rf_card_kind(c, s + 1) == RF_STR) {
+                n += (size_t)(rf_card_int(c, s + 2) - rf_card_int(c, s) + 1);
+                s += 2;
+            } else {
+                n++;
+            }
+        }
+    }
+    m->grids = calloc(n ? n : 1, sizeof *m->grids);
+    if (!m->grids) return -1;
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        if (c->type == RF_C_GRID) {
+            rf_grid *g = &m->grids[m->ngrids++];
+            g->id = (int32_t)rf_card_int(c, RF_GRID_ID);
+            g->cd = (int32_t)rf_card_int(c, RF_GRID_CD);
+            g->card = (uint32_t)j;
+        } else if (c->type == RF_C_SPOINT || c->type == RF_C_EPOINT) {
+            for (uint32_t s = 0; s < c->n; s++) {
+                if (rf_card_kind(c, s) != RF_INT) continue;
+                int64_t lo = rf_card_int(c, s), hi = lo;
+                if (s + 2 < c->n && rf_card_kind(c, s + 1) == RF_STR) {
+                    hi = rf_card_int(c, s + 2);
+                    s += 2;
+                }
+                for (int64_t id = lo; id <= hi; id++)
+                    m->grids[m->ngrids++] =
+                        (rf_grid){.id = (int32_t)id, .scalar = 1, .card = (uint32_t)j};
+            }
+        }
+    }
+    qsort(m->grids, m->ngrids, sizeof *m->grids, grid_cmp);
+    /* SPOINTs listed twice are one point */
+    size_t k = 0;
+    for (size_t j = 0; j < m->ngrids; j++)
+        if (k == 0 || m->grids[j].id != m->grids[k - 1].id) m->grids[k++] = m->grids[j];
+    m->ngrids = k;
+    size_t dof = 0;
+    for (size_t j = 0; j < m->ngrids; j++) {
+        m->grids[j].dof = (int32_t)dof;
+        dof += m->grids[j].scalar ? 1 : 6;
+    }
+    m->ndof = dof;
+    return 0;
+}
+
+/* The first PARAM of a name (later ones were warned about by the reader). */
+static const rf_card *param(const rf_deck *d, const char *name)
+{
+    char buf[9];
+    for (size_t j = 0; j < d->ncards; j++)
+        if (d->cards[j].type == RF_C_PARAM &&
+            strcmp(rf_card_str(&d->cards[j], RF_PARAM_N, buf), name) == 0)
+            return &d->cards[j];
+    return NULL;
+}
+
+static void build_params(rf_build *b)
+{
+    rf_model *m = b->m;
+    const rf_card *p;
+    m->wtmass = 1.0;
+    m->coupmass = -1;
+    m->grdpnt = -1;
+    if ((p = param(b->deck, "WTMASS"))) m->wtmass = rf_card_real(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "COUPMASS"))) m->coupmass = (int)rf_card_int(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "GRDPNT"))) m->grdpnt = (int)rf_card_int(p, RF_PARAM_V1);
+}
+
+/* Constrain the components (digits of comp) of grid index g. */
+static void constrain(rf_build *b, uint32_t card, long g, int64_t comp, double value)
+{
+    rf_model *m = b->m;
+    const rf_grid *gr = &m->grids[g];
+    if (gr->scalar) {
+        if (comp > 1) {
+            rf_build_err(b, card,
+                         "point %d is a scalar point: its component is 0 or blank, "
+                         "got %lld",
+                         gr->id, (long long)comp);
+            return;
+        }
+        m->spc[gr->dof] = 1;
+        m->spcval[gr->dof] = value;
+        return;
+    }
+    if (comp == 0) {
+        rf_build_err(b, card, "grid %d needs components 1-6, got 0", gr->id);
+        return;
+    }
+    for (int64_t x = comp; x > 0; x /= 10) {
+        int c = (int)(x % 10);
+        m->spc[gr->dof + c - 1] = 1;
+        m->spcval[gr->dof + c - 1] = value;
+    }
+}
+
+static void spc_point(rf_build *b, uint32_t card, int64_t id, int64_t comp, double value)
+{
+    long g = rf_build_grid(b, (int32_t)id);
+    if (g < 0) {
+        const rf_card *c = &b->deck->cards[card];
+        rf_build_err(b, card, "%s %lld: grid %lld is not defined", rf_card_name(c->type),
+                     (long long)rf_card_int(c, 0), (long long)id);
+        return;
+    }
+    constrain(b, card, g, comp, value);
+}
+
+static int build_spc(rf_build *b, int32_t sid)
+{
+    rf_model *m = b->m;
+    m->spc = calloc(m->ndof ? m->ndof : 1, 1);
+    m->spcval = calloc(m->ndof ? m->ndof : 1, sizeof *m->spcval);
+    if (!m->spc || !m->spcval) return -1;
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_card *c = &b->deck->cards[m->grids[g].card];
+        if (c->type == RF_C_GRID && rf_card_kind(c, RF_GRID_PS) == RF_INT)
+            constrain(b, m->grids[g].card, (long)g, rf_card_int(c, RF_GRID_PS), 0.0);
+    }
+    if (!sid) return 0;
+    int found = 0;
+    for (size_t j = 0; j < b->deck->ncards; j++) {
+        const rf_card *c = &b->deck->cards[j];
+        if ((c->type != RF_C_SPC && c->type != RF_C_SPC1) || rf_card_int(c, 0) != sid) continue;
+        found = 1;
+        if (c->type == RF_C_SPC) {
+            for (uint32_t s = RF_SPC_G1; s <= RF_SPC_G2; s += 3)
+                if (rf_card_kind(c, s) == RF_INT)
+                    spc_point(b, (uint32_t)j, rf_card_int(c, s), rf_card_int(c, s + 1),
+                              rf_card_real(c, s + 2));
+            continue;
+        }
+        int64_t comp = rf_card_int(c, 1);
+        if (rf_card_kind(c, 3) == RF_STR) { /* G1 THRU G2: the grids that exist in the range */
+            for (size_t g = 0; g < m->ngrids; g++)
+                if (m->grids[g].id >= rf_card_int(c, 2) && m->grids[g].id <= rf_card_int(c, 4))
+                    constrain(b, (uint32_t)j, (long)g, comp, 0.0);
+            continue;
+        }
+        for (uint32_t s = 2; s < c->n; s++)
+            if (rf_card_kind(c, s) == RF_INT)
+                spc_point(b, (uint32_t)j, rf_card_int(c, s), comp, 0.0);
+    }
+    if (!found) {
+        rf_diag_add(b->diags, RF_ERROR, b->deck->files[0], 0,
+                    "SPC = %d is selected in case control but no SPC or SPC1 has SID %d", sid, sid);
+        b->nerr++;
+    }
+    return 0;
+}
+
+int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out)
+{
+    *out = NULL;
+    rf_model *m = calloc(1, sizeof *m);
+    if (!m) return -1;
+    rf_build b = {.deck = deck, .diags = diags, .m = m};
+    m->deck = deck;
+    const rf_subcase *sc = subcase < deck->cc.nsub ? &deck->cc.sub[subcase] : NULL;
+    m->subcase = sc ? sc->id : 0;
+    int rc = -1;
+    if (build_grids(&b)) goto done;
+    build_params(&b);
+    if (rf_build_coords(&b)) goto done;
+    if (rf_build_elements(&b)) goto done;
+    if (build_spc(&b, sc ? sc->sel[RF_SEL_SPC] : 0)) goto done;
+    rc = b.nerr ? -2 : 0;
+done:
+    free(b.cs);
+    free(b.grid_done);
+    if (rc == -1) {
+        rf_diag_add(diags, RF_ERROR, deck->nfiles ? deck->files[0] : NULL, 0,
+                    "out of memory building the model");
+    }
+    *out = m;
+    return rc;
+}
+
+void rf_model_destroy(rf_model **pm)
+{
+    if (!pm || !*pm) return;
+    rf_model *m = *pm;
+    free(m->grids);
+    free(m->beams);
+    free(m->rods);
+    free(m->conms);
+    free(m->spc);
+    free(m->spcval);
+    free(m);
+    *pm = NULL;
+}

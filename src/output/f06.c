@@ -1,0 +1,207 @@
+/* The .f06 listing, laid out like NASTRAN's so a user finds each table where
+ * they look for it, and the CSV contract (docs/output.md): numbers in %.10e,
+ * one header row, files written and flushed table by table. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/output.h"
+
+#define RF_VERSION "0.1.0"
+
+static void page(rf_out *o, const char *sub)
+{
+    const rf_subcase *s0 = o->deck->cc.nsub ? &o->deck->cc.sub[0] : NULL;
+    fprintf(o->f06, "\f1    %-72s rflex %s   PAGE %5d\n", s0 ? s0->title : "", RF_VERSION,
+            ++o->page);
+    fprintf(o->f06, "     %-72s\n", s0 ? s0->subtitle : "");
+    fprintf(o->f06, "0    %-72s\n\n", sub ? sub : "");
+}
+
+static FILE *csv_open(rf_out *o, const char *kind, rf_diags *diags)
+{
+    size_t n = strlen(o->base) + strlen(kind) + 8;
+    char *path = malloc(n);
+    if (!path) return NULL;
+    snprintf(path, n, "%s.%s.csv", o->base, kind);
+    FILE *fp = fopen(path, "w");
+    if (!fp) rf_diag_add(diags, RF_ERROR, path, 0, "cannot write: %s", "open failed");
+    free(path);
+    return fp;
+}
+
+int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char *outdir,
+                rf_diags *diags)
+{
+    memset(o, 0, sizeof *o);
+    o->deck = deck;
+    const char *name = strrchr(deckpath, '/');
+    name = name ? name + 1 : deckpath;
+    size_t stem = strlen(name);
+    const char *dot = strrchr(name, '.');
+    if (dot && dot != name) stem = (size_t)(dot - name);
+    size_t dirlen = outdir ? strlen(outdir) : (size_t)(name - deckpath);
+    o->base = malloc(dirlen + stem + 2);
+    if (!o->base) return -1;
+    if (outdir)
+        snprintf(o->base, dirlen + stem + 2, "%s/%.*s", outdir, (int)stem, name);
+    else
+        snprintf(o->base, dirlen + stem + 2, "%.*s%.*s", (int)dirlen, deckpath, (int)stem, name);
+    size_t n = strlen(o->base) + 5;
+    char *path = malloc(n);
+    if (!path) return -1;
+    snprintf(path, n, "%s.f06", o->base);
+    o->f06 = fopen(path, "w");
+    if (!o->f06) {
+        rf_diag_add(diags, RF_ERROR, path, 0, "cannot write the listing");
+        free(path);
+        return -1;
+    }
+    free(path);
+    page(o, "rflex: nonlinear transient and linear solutions for flexible rockets");
+    fprintf(o->f06, "     deck %s, SOL %d, %zu bulk card(s), %zu subcase(s)\n\n", deckpath,
+            deck->sol, deck->ncards, deck->cc.nsub);
+    fflush(o->f06);
+    return 0;
+}
+
+void rf_out_diags(rf_out *o, const rf_diags *d)
+{
+    if (!o->f06 || !d->n) return;
+    fprintf(o->f06, "\n *** MESSAGES\n");
+    for (size_t j = 0; j < d->n; j++)
+        if (d->v[j].sev >= RF_WARNING) fprintf(o->f06, " *** %s\n", d->v[j].text);
+    fflush(o->f06);
+}
+
+static void mat_row(FILE *fp, const double *v, int n)
+{
+    fprintf(fp, "                      *");
+    for (int i = 0; i < n; i++)
+        fprintf(fp, " %13.6E", v[i]);
+    fprintf(fp, " *\n");
+}
+
+void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags)
+{
+    FILE *fp = o->f06;
+    page(o, "");
+    fprintf(fp, "                           O U T P U T   F R O M   G R I D   P O I N T   W E I G "
+                "H T   G E N E R A T O R\n");
+    fprintf(fp, "0                                                     REFERENCE POINT =  %8d\n",
+            g->ref_id);
+    fprintf(fp, "                                                                M O\n");
+    for (int i = 0; i < 6; i++)
+        mat_row(fp, g->MO + 6 * i, 6);
+    fprintf(fp, "                                                                 S\n");
+    static const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (int i = 0; i < 3; i++)
+        mat_row(fp, id + 3 * i, 3);
+    fprintf(fp, "                               DIRECTION\n");
+    fprintf(fp, "                          MASS AXIS SYSTEM (S)     MASS              X-C.G.       "
+                " Y-C.G.        Z-C.G.\n");
+    static const char ax[3] = {'X', 'Y', 'Z'};
+    for (int i = 0; i < 3; i++)
+        fprintf(fp,
+                "                                  %c          %13.6E     %13.6E %13.6E %13.6E\n",
+                ax[i], g->MO[7 * i], g->cg[0], g->cg[1], g->cg[2]);
+    fprintf(fp, "                                                                I(S)\n");
+    for (int i = 0; i < 3; i++)
+        mat_row(fp, g->inertia + 3 * i, 3);
+    fprintf(fp, "                                                                I(Q)\n");
+    for (int i = 0; i < 3; i++) {
+        double r[3] = {0, 0, 0};
+        r[i] = g->Ip[i];
+        mat_row(fp, r, 3);
+    }
+    fprintf(fp, "                                                                 Q\n");
+    for (int i = 0; i < 3; i++)
+        mat_row(fp, g->Q + 3 * i, 3);
+    fflush(fp);
+
+    FILE *c = csv_open(o, "gpwg", diags);
+    if (!c) return;
+    const double *I = g->inertia;
+    fprintf(c, "mass,cg_x,cg_y,cg_z,ixx,iyy,izz,ixy,ixz,iyz\n");
+    fprintf(c, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", g->mass, g->cg[0],
+            g->cg[1], g->cg[2], I[0], I[4], I[8], I[1], I[2], I[5]);
+    fclose(c);
+}
+
+static const char *comp_name[6] = {"T1", "T2", "T3", "R1", "R2", "R3"};
+
+/* DECK.disp.csv of the mode shapes: one row per mode, columns <grid>.<T1..R3>
+ * of the grids the DISPLACEMENT request selects. */
+static int selected(const rf_deck *d, const rf_outreq *r, int32_t id)
+{
+    if (r->set == RF_OUT_ALL) return 1;
+    for (size_t j = 0; j < d->cc.nsets; j++)
+        if (d->cc.sets[j].id == r->set)
+            for (size_t k = 0; k < d->cc.sets[j].nr; k++)
+                if (id >= d->cc.sets[j].r[k].lo && id <= d->cc.sets[j].r[k].hi) return 1;
+    return 0;
+}
+
+static void mode_shapes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
+                        rf_diags *diags)
+{
+    const rf_outreq *r = &sc->out[RF_OUT_DISPLACEMENT];
+    if (!r->given || r->set == RF_OUT_NONE) return;
+    FILE *c = csv_open(o, "disp", diags);
+    if (!c) return;
+    fprintf(c, "mode");
+    for (size_t g = 0; g < m->ngrids; g++) {
+        if (!selected(m->deck, r, m->grids[g].id)) continue;
+        if (m->grids[g].scalar)
+            fprintf(c, ",%d.S", m->grids[g].id);
+        else
+            for (int k = 0; k < 6; k++)
+                fprintf(c, ",%d.%s", m->grids[g].id, comp_name[k]);
+    }
+    fputc('\n', c);
+    for (size_t q = 0; q < md->n; q++) {
+        fprintf(c, "%zu", q + 1);
+        for (size_t g = 0; g < m->ngrids; g++) {
+            if (!selected(m->deck, r, m->grids[g].id)) continue;
+            int nd = m->grids[g].scalar ? 1 : 6;
+            for (int k = 0; k < nd; k++)
+                fprintf(c, ",%.10e", md->phi[q * md->ndof + (size_t)m->grids[g].dof + (size_t)k]);
+        }
+        fputc('\n', c);
+    }
+    fclose(c);
+}
+
+void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
+                  rf_diags *diags)
+{
+    FILE *fp = o->f06;
+    page(o, sc->label);
+    fprintf(fp, "                                              R E A L   E I G E N V A L U E S\n");
+    fprintf(fp, "   MODE    EXTRACTION      EIGENVALUE            RADIANS             CYCLES       "
+                "     GENERALIZED         GENERALIZED\n");
+    fprintf(fp, "    NO.       ORDER                                                               "
+                "        MASS              STIFFNESS\n");
+    FILE *c = csv_open(o, "eig", diags);
+    if (c) fprintf(c, "mode,eigenvalue,radians,cycles,genmass\n");
+    for (size_t q = 0; q < md->n; q++) {
+        double l = md->lambda[q], rad = sqrt(fabs(l)), cyc = rad / (2.0 * M_PI);
+        fprintf(fp,
+                " %8zu  %8zu       %13.6E       %13.6E       %13.6E       %13.6E       %13.6E\n",
+                q + 1, q + 1, l, rad, cyc, md->mgen[q], md->kgen[q]);
+        if (c) fprintf(c, "%zu,%.10e,%.10e,%.10e,%.10e\n", q + 1, l, rad, cyc, md->mgen[q]);
+    }
+    if (c) fclose(c);
+    fflush(fp);
+    mode_shapes(o, m, sc, md, diags);
+}
+
+void rf_out_close(rf_out *o, int status, const char *summary)
+{
+    if (o->f06) {
+        fprintf(o->f06, "\n *** %s: %s\n", status ? "RUN STOPPED" : "END OF JOB", summary);
+        fclose(o->f06);
+    }
+    free(o->base);
+    memset(o, 0, sizeof *o);
+}

@@ -1,0 +1,189 @@
+/* SOL 103 normal modes, dense (LAPACK dsygvd), see include/rflex/solve.h. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/solve.h"
+
+int rf_eigopts_of(const rf_deck *d, int32_t method, rf_diags *diags, rf_eigopts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->f2 = -1.0;
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        if ((c->type != RF_C_EIGRL && c->type != RF_C_EIGR) || rf_card_int(c, 0) != method)
+            continue;
+        if (c->type == RF_C_EIGRL) {
+            o->f1 = rf_card_real(c, RF_EIGRL_V1);
+            o->f2 = rf_card_kind(c, RF_EIGRL_V2) == RF_REAL ? rf_card_real(c, RF_EIGRL_V2) : -1.0;
+            o->nd = (int)rf_card_int(c, RF_EIGRL_ND);
+        } else {
+            o->f1 = rf_card_real(c, RF_EIGR_F1);
+            o->f2 = rf_card_kind(c, RF_EIGR_F2) == RF_REAL ? rf_card_real(c, RF_EIGR_F2) : -1.0;
+            o->nd = (int)(rf_card_kind(c, RF_EIGR_ND) == RF_INT ? rf_card_int(c, RF_EIGR_ND)
+                                                                : rf_card_int(c, RF_EIGR_NE));
+        }
+        return 0;
+    }
+    rf_diag_add(diags, RF_ERROR, d->nfiles ? d->files[0] : NULL, 0,
+                "METHOD = %d: no EIGRL or EIGR with that SID", method);
+    return -1;
+}
+
+void rf_modes_free(rf_modes *md)
+{
+    free(md->lambda);
+    free(md->phi);
+    free(md->kgen);
+    free(md->mgen);
+    memset(md, 0, sizeof *md);
+}
+
+static int dbl_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Grid id and component of global DOF k, for messages. */
+static void dof_name(const rf_model *m, size_t k, int32_t *id, int *comp)
+{
+    size_t lo = 0, hi = m->ngrids;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if ((size_t)m->grids[mid].dof <= k)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *id = m->grids[lo].id;
+    *comp = m->grids[lo].scalar ? 0 : (int)(k - (size_t)m->grids[lo].dof) + 1;
+}
+
+/* The shift sigma: a millionth of the median K_ii/M_ii, near the low modes
+ * and far below the element-level stiffness-to-mass ratios. */
+static double shift_of(const double *K, const double *M, const size_t *f, size_t nf, size_t n)
+{
+    double *r = malloc((nf ? nf : 1) * sizeof *r);
+    size_t k = 0;
+    if (!r) return 1.0;
+    for (size_t i = 0; i < nf; i++) {
+        double mi = M[f[i] * n + f[i]], ki = K[f[i] * n + f[i]];
+        if (mi > 0 && ki > 0) r[k++] = ki / mi;
+    }
+    double s = 1.0;
+    if (k) {
+        qsort(r, k, sizeof *r, dbl_cmp);
+        s = 1e-6 * r[k / 2];
+    }
+    free(r);
+    return s > 0 ? s : 1.0;
+}
+
+int rf_sol103(const rf_model *m, const double *K, const double *M, const rf_eigopts *o,
+              rf_diags *diags, rf_modes *out)
+{
+    memset(out, 0, sizeof *out);
+    size_t n = m->ndof, nf = 0;
+    const char *top = m->deck->nfiles ? m->deck->files[0] : NULL;
+    size_t *f = malloc((n ? n : 1) * sizeof *f);
+    if (!f) return -1;
+    for (size_t k = 0; k < n; k++)
+        if (!m->spc[k]) f[nf++] = k;
+    double sigma = shift_of(K, M, f, nf, n);
+    size_t nn = nf ? nf * nf : 1;
+    double *A = malloc(nn * sizeof *A), *B = malloc(nn * sizeof *B);
+    double *w = malloc((nf ? nf : 1) * sizeof *w);
+    int rc = -1;
+    if (!A || !B || !w) goto done;
+    /* DOFs with neither stiffness nor mass make K + sigma M singular */
+    size_t nsing = 0;
+    for (size_t i = 0; i < nf; i++) {
+        double d = K[f[i] * n + f[i]] + sigma * M[f[i] * n + f[i]];
+        if (!(d > 0.0)) {
+            int32_t id;
+            int comp;
+            dof_name(m, f[i], &id, &comp);
+            if (nsing++ < 20)
+                rf_diag_add(diags, RF_ERROR, top, 0,
+                            "singular model: grid %d component %d has neither stiffness nor mass "
+                            "(constrain it with SPC, or connect it)",
+                            id, comp);
+        }
+    }
+    if (nsing) {
+        if (nsing > 20) rf_diag_add(diags, RF_ERROR, top, 0, "... %zu singular DOFs in all", nsing);
+        rc = -2;
+        goto done;
+    }
+    for (size_t i = 0; i < nf; i++)
+        for (size_t j = 0; j < nf; j++) {
+            double kij = K[f[i] * n + f[j]], mij = M[f[i] * n + f[j]];
+            A[i * nf + j] = mij;
+            B[i * nf + j] = kij + sigma * mij;
+        }
+    lapack_int info = LAPACKE_dsygvd(LAPACK_ROW_MAJOR, 1, 'V', 'U', (lapack_int)nf, A,
+                                     (lapack_int)nf, B, (lapack_int)nf, w);
+    if (info > (lapack_int)nf) {
+        rf_diag_add(diags, RF_ERROR, top, 0,
+                    "singular model: K + sigma M is not positive definite (a mechanism: a set of "
+                    "DOFs that moves without stiffness and without mass)");
+        rc = -2;
+        goto done;
+    }
+    if (info != 0) {
+        rf_diag_add(diags, RF_ERROR, top, 0, "eigenvalue solution failed (LAPACK dsygvd info %d)",
+                    (int)info);
+        rc = -2;
+        goto done;
+    }
+    /* mu descending = lambda ascending; mu ~ 0 is a massless DOF */
+    double mumax = nf ? fabs(w[nf - 1]) : 0.0;
+    out->ndof = n;
+    out->lambda = malloc((nf ? nf : 1) * sizeof *out->lambda);
+    out->kgen = malloc((nf ? nf : 1) * sizeof *out->kgen);
+    out->mgen = malloc((nf ? nf : 1) * sizeof *out->mgen);
+    out->phi = calloc((nf ? nf : 1) * n, sizeof *out->phi);
+    if (!out->lambda || !out->kgen || !out->mgen || !out->phi) goto done;
+    double *z = malloc((nf ? nf : 1) * sizeof *z);
+    if (!z) goto done;
+    for (size_t q = nf; q-- > 0;) {
+        double mu = w[q];
+        if (!(mu > 1e-12 * mumax)) break;
+        double lambda = 1.0 / mu - sigma;
+        double fr = lambda > 0 ? sqrt(lambda) / (2.0 * M_PI) : 0.0;
+        if (fr < o->f1 || (o->f2 > 0 && fr > o->f2)) continue;
+        if (o->nd > 0 && out->n >= (size_t)o->nd) break;
+        for (size_t i = 0; i < nf; i++)
+            z[i] = A[i * nf + q];
+        /* mass-normalise: phi = z / sqrt(z^T M z) */
+        double mz = 0.0, kz = 0.0;
+        for (size_t i = 0; i < nf; i++) {
+            double si = 0.0, ti = 0.0;
+            for (size_t j = 0; j < nf; j++) {
+                si += M[f[i] * n + f[j]] * z[j];
+                ti += K[f[i] * n + f[j]] * z[j];
+            }
+            mz += z[i] * si;
+            kz += z[i] * ti;
+        }
+        double s = 1.0 / sqrt(mz);
+        double *phi = out->phi + out->n * n;
+        for (size_t i = 0; i < nf; i++)
+            phi[f[i]] = s * z[i];
+        out->lambda[out->n] = lambda;
+        out->kgen[out->n] = kz * s * s;
+        out->mgen[out->n] = 1.0;
+        out->n++;
+    }
+    free(z);
+    rc = 0;
+done:
+    free(f);
+    free(A);
+    free(B);
+    free(w);
+    if (rc == -1) rf_diag_add(diags, RF_ERROR, top, 0, "out of memory in the eigenvalue solution");
+    return rc;
+}

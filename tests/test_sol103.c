@@ -1,0 +1,240 @@
+/* Normal modes and mass properties against closed forms: Euler-Bernoulli
+ * beam frequencies omega_n = (beta_n L)^2 sqrt(EI / (m L^4)) for free-free
+ * and cantilever beams (beta_n L from cos(bL) cosh(bL) = +1 and -1), six
+ * rigid-body modes of a free model, and the grid point weight generator on
+ * offset CONM2 masses (parallel-axis theorem). A failure means the beam
+ * element, the mass, the constraints or the eigen-solution is wrong. */
+#include <math.h>
+
+#include "rflex/elem.h"
+#include "rflex/model.h"
+#include "rflex/solve.h"
+#include "testutil.h"
+
+/* A uniform steel-like beam along x: n CBEAM, E = 7e10, rho = 2700, a solid
+ * square 0.02 m (I = h^4/12), length 1 m, Euler-Bernoulli (K = 0). */
+static char *beam_deck(int n, int coupled, const char *spc)
+{
+    size_t cap = 4096 + (size_t)n * 160;
+    char *s = malloc(cap), *p = s;
+    p += sprintf(p,
+                 "SOL 103\nCEND\nMETHOD = 1\n%sBEGIN BULK\nEIGRL,1,,,12\nMAT1,1,7.E10,,0.3,2700.\n",
+                 spc ? "SPC = 1\n" : "");
+    p += sprintf(p, "PBEAM,1,1,4.E-4,1.3333333333333E-8,1.3333333333333E-8,,2.2E-8\n,\n,0.,0.\n");
+    if (coupled) p += sprintf(p, "PARAM,COUPMASS,1\n");
+    if (spc) p += sprintf(p, "%s\n", spc);
+    for (int i = 0; i <= n; i++)
+        p += sprintf(p, "GRID,%d,,%#.17g,0.,0.\n", i + 1, (double)i / n);
+    for (int i = 1; i <= n; i++)
+        p += sprintf(p, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i, i, i + 1);
+    p += sprintf(p, "ENDDATA\n");
+    return s;
+}
+
+typedef struct run {
+    rf_deck *d;
+    rf_model *m;
+    double *K, *M;
+    rf_modes md;
+} run;
+
+static void solve(run *r, const char *text)
+{
+    memset(r, 0, sizeof *r);
+    r->d = whole(text);
+    assert_clean(r->d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    int rc = rf_model_build(r->d, 0, &dg, &r->m);
+    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    assert_int_equal(rf_assemble_dense(r->m, &r->K, &r->M), 0);
+    rf_eigopts eo;
+    assert_int_equal(rf_eigopts_of(r->d, 1, &dg, &eo), 0);
+    rc = rf_sol103(r->m, r->K, r->M, &eo, &dg, &r->md);
+    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    rf_diags_free(&dg);
+}
+
+static void done(run *r)
+{
+    rf_modes_free(&r->md);
+    free(r->K);
+    free(r->M);
+    rf_model_destroy(&r->m);
+    rf_deck_destroy(&r->d);
+}
+
+static double omega_exact(double betaL)
+{
+    double EI = 7.e10 * 1.3333333333333e-8, m = 2700.0 * 4.e-4;
+    return betaL * betaL * sqrt(EI / m);
+}
+
+/* Free-free, coupled mass, 20 elements: 6 rigid-body modes below 1e-3 of the
+ * first elastic one, then the bending pairs (both planes, same section) at
+ * beta L = 4.7300, 7.8532, 10.9956 to within the Hermite element's
+ * discretisation error: relative error of order (h beta)^4, under 1e-5 for
+ * mode 1 and 1e-4 for mode 3 with h = L/20 (Zienkiewicz). */
+static void test_free_free_beam(void **st)
+{
+    (void)st;
+    char *text = beam_deck(20, 1, NULL);
+    run r;
+    solve(&r, text);
+    free(text);
+    assert_true(r.md.n >= 12);
+    double w1 = omega_exact(4.73004074);
+    for (int q = 0; q < 6; q++)
+        assert_true(sqrt(fabs(r.md.lambda[q])) < 1e-3 * w1);
+    const double bl[3] = {4.73004074, 7.85320462, 10.99560784}, tol[3] = {1e-5, 3e-5, 1e-4};
+    for (int k = 0; k < 3; k++) {
+        double want = omega_exact(bl[k]);
+        for (int pl = 0; pl < 2; pl++) {
+            double got = sqrt(r.md.lambda[6 + 2 * k + pl]);
+            double err = fabs(got - want) / want;
+            if (err > tol[k])
+                fail_msg("free-free mode %d: %.8g rad/s, exact %.8g (error %.2e)", k + 1, got, want,
+                         err);
+        }
+    }
+    /* mass normalisation: phi^T M phi = 1, phi^T K phi = lambda */
+    assert_true(fabs(r.md.kgen[6] - r.md.lambda[6]) < 1e-8 * r.md.lambda[6]);
+    done(&r);
+}
+
+/* Cantilever: SPC1 123456 at the root; beta L = 1.8751, 4.6941, 7.8548. The
+ * error converges at the fourth order: halving h cuts it about 16 times. */
+static void test_cantilever_convergence(void **st)
+{
+    (void)st;
+    const double bl[3] = {1.87510407, 4.69409113, 7.85475744};
+    double err[2][3];
+    for (int lev = 0; lev < 2; lev++) {
+        char *text = beam_deck(lev ? 16 : 8, 1, "SPC1,1,123456,1");
+        run r;
+        solve(&r, text);
+        free(text);
+        for (int k = 0; k < 3; k++) {
+            double want = omega_exact(bl[k]), got = sqrt(r.md.lambda[2 * k]);
+            err[lev][k] = (got - want) / want;
+            assert_true(err[lev][k] > 0); /* consistent mass: an upper bound */
+        }
+        if (lev == 1)
+            for (int k = 0; k < 3; k++)
+                assert_true(err[1][k] < 2e-4);
+        done(&r);
+    }
+    for (int k = 0; k < 3; k++) {
+        double ratio = err[0][k] / err[1][k];
+        if (ratio < 12.0 || ratio > 20.0)
+            fail_msg("cantilever mode %d: error ratio %.2f on halving h (fourth order gives 16)",
+                     k + 1, ratio);
+    }
+}
+
+/* Lumped mass (NASTRAN's default) gives lower frequencies than the exact ones. */
+static void test_lumped_lower(void **st)
+{
+    (void)st;
+    char *text = beam_deck(10, 0, "SPC1,1,123456,1");
+    run r;
+    solve(&r, text);
+    free(text);
+    double want = omega_exact(7.85475744), got = sqrt(r.md.lambda[4]);
+    assert_true(got < want && got > 0.97 * want);
+    done(&r);
+}
+
+/* GPWG: two CONM2, one offset in basic (CID 0), one given by its CG in basic
+ * (CID -1); mass, CG and inertia about the CG by the parallel-axis theorem. */
+static void test_gpwg(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 103\nCEND\nBEGIN BULK\nPARAM,GRDPNT,0\nGRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\n"
+        "CONM2,1,1,,2.,0.,0.5,0.\n,1.,,0.,,,0.\n"
+        "CONM2,2,2,-1,3.,2.,0.,1.\n,0.5,,0.5,,,0.5\nENDDATA\n";
+    rf_deck *d = whole(text);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    double *K, *M;
+    assert_int_equal(rf_assemble_dense(m, &K, &M), 0);
+    rf_gpwg g;
+    rf_gpwg_compute(m, M, &g);
+    /* masses 2 at (0, .5, 0) and 3 at (2, 0, 1): total 5, CG (1.2, 0.2, 0.6) */
+    assert_true(fabs(g.mass - 5.0) < 1e-14);
+    assert_true(fabs(g.cg[0] - 1.2) < 1e-14 && fabs(g.cg[1] - 0.2) < 1e-14 &&
+                fabs(g.cg[2] - 0.6) < 1e-14);
+    /* Ixx about CG: own 1 + 0.5, plus 2 ((.5-.2)^2 + .6^2) + 3 ((.2)^2 + (.4)^2) */
+    double ixx = 1.5 + 2.0 * (0.09 + 0.36) + 3.0 * (0.04 + 0.16);
+    assert_true(fabs(g.inertia[0] - ixx) < 1e-13);
+    /* Ixy = -sum m dx dy: 2 (-1.2)(0.3) + 3 (0.8)(-0.2), negated */
+    double ixy = -(2.0 * (-1.2) * 0.3 + 3.0 * 0.8 * (-0.2));
+    assert_true(fabs(g.inertia[1] - ixy) < 1e-13);
+    free(K);
+    free(M);
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
+/* A grid with no element and no mass is a singular model, named by DOF. */
+static void test_singular(void **st)
+{
+    (void)st;
+    const char *text = "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1\nCONM2,1,1,,1.\n"
+                       "ENDDATA\n";
+    rf_deck *d = whole(text);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    double *K, *M;
+    assert_int_equal(rf_assemble_dense(m, &K, &M), 0);
+    rf_eigopts eo;
+    assert_int_equal(rf_eigopts_of(d, 1, &dg, &eo), 0);
+    rf_modes md;
+    assert_int_equal(rf_sol103(m, K, M, &eo, &dg, &md), -2);
+    assert_non_null(
+        rf_diags_find(&dg, "singular model: grid 1 component 4 has neither stiffness nor mass"));
+    free(K);
+    free(M);
+    rf_modes_free(&md);
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
+/* Dangling references name the referring card. */
+static void test_cross_reference(void **st)
+{
+    (void)st;
+    const char *text = "SOL 103\nCEND\nBEGIN BULK\nGRID,1\nGRID,2,,1.\nCBEAM,1,9,1,2,0.,1.,0.\n"
+                       "CBEAM,2,1,1,3,0.,1.,0.\nPBEAM,1,7,1.,1.,1.\nCONM2,5,4,,1.\nENDDATA\n";
+    rf_deck *d = whole(text);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(rf_diags_find(&dg, "t.bdf:6: CBEAM 1: property 9 is not defined"));
+    assert_non_null(rf_diags_find(&dg, "t.bdf:7: CBEAM 2: GB 3 is not defined"));
+    assert_non_null(rf_diags_find(&dg, "t.bdf:9: CONM2 5: G 4 is not defined"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_free_free_beam), cmocka_unit_test(test_cantilever_convergence),
+        cmocka_unit_test(test_lumped_lower),   cmocka_unit_test(test_gpwg),
+        cmocka_unit_test(test_singular),       cmocka_unit_test(test_cross_reference),
+    };
+    return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);
+}
