@@ -17,6 +17,14 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static void cpu_times(double *user, double *sys)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    *user = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec;
+    *sys = (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static long maxrss_kb(void)
 {
     struct rusage ru;
@@ -48,12 +56,16 @@ int main(int argc, char **argv)
     double t = 1e30;
     rf_deck *d = NULL;
     int rc = 0;
+    double ubest = 0, sbest = 0;
     for (int rep = 0; rep < 3; rep++) {
         rf_deck_destroy(&d);
+        double u0, s0, u1, s1;
+        cpu_times(&u0, &s0);
         double t0 = now();
         rc = rf_deck_read(path, NULL, &d);
         double dt = now() - t0;
-        if (dt < t) t = dt;
+        cpu_times(&u1, &s1);
+        if (dt < t) t = dt, ubest = u1 - u0, sbest = s1 - s0;
         if (rep == 0) rss1 = maxrss_kb();
     }
     unlink(path);
@@ -70,6 +82,8 @@ int main(int argc, char **argv)
     printf("  peak memory   %12.1f bytes/card (goal <= 300, ratio %.2f; RSS growth %ld KiB)\n",
            bytes, bytes / 300.0, rss1 - rss0);
     printf("  card storage  %12.1f bytes/card\n", (double)rf_deck_bytes(d) / (double)cards);
+    printf("  cpu           %12.3f s user, %.3f s system (page faults of the new memory)\n", ubest,
+           sbest);
     rf_deck_destroy(&d);
     return 0;
 }
