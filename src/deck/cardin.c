@@ -189,7 +189,7 @@ static int check_range(rf_cardin *c, uint32_t slot, const rf_fspec *fs, int kind
 
 int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)
 {
-    if (rf_in_reserve(c, slot + 1)) return -1;
+    if (slot >= c->nv && rf_in_reserve(c, slot + 1)) return -1;
     c->fname = fs->name;
     c->fslot = slot;
     c->names[slot] = fs->name;
@@ -331,6 +331,7 @@ int rf_in_no_more(rf_cardin *c, uint32_t from)
 int rf_in_fixed(rf_cardin *c)
 {
     int rc = 0;
+    if (rf_in_reserve(c, c->spec->nf)) return -1;
     for (uint32_t s = 0; s < c->spec->nf; s++)
         if (rf_in_get(c, s, &c->spec->f[s])) rc = -1;
     if (rf_in_no_more(c, c->spec->nf)) rc = -1;

@@ -451,7 +451,7 @@ static void bulk_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
         for (size_t j = 0; j < k; j++)
             c->name[j] = (char)upper((unsigned char)f1[j]);
         c->name[k] = 0;
-        snprintf(c->id, sizeof c->id, "%s", c->name);
+        memcpy(c->id, c->name, k + 1);
     } else {
         if (!r->have_card) {
             if (!r->orphan)
