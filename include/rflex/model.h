@@ -56,10 +56,19 @@ typedef struct rf_conm {
     double M[36];
 } rf_conm;
 
+/* A resolved rectangular coordinate system. */
+typedef struct rf_coord {
+    int32_t id;
+    double o[3]; /* origin in basic */
+    double T[9]; /* axes in basic, row-major: x_basic = o + T x_local */
+} rf_coord;
+
 typedef struct rf_model {
     const rf_deck *deck;
-    int32_t subcase; /* the subcase it was built for */
-    rf_grid *grids;  /* owned, sorted by id */
+    int32_t subcase;  /* the subcase it was built for */
+    rf_coord *coords; /* owned: basic (id 0) and every resolved CORD2R/CORD1R */
+    size_t ncoords;
+    rf_grid *grids; /* owned, sorted by id */
     size_t ngrids;
     size_t ndof;
     rf_beam *beams;
@@ -80,6 +89,9 @@ typedef struct rf_model {
  * Returns 0, or a negative value when the model cannot be used (errors). */
 int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
 void rf_model_destroy(rf_model **m);
+
+/* A coordinate system by id, or NULL. */
+const rf_coord *rf_model_coord(const rf_model *m, int32_t id);
 
 /* The index of grid or scalar point id, or -1. */
 long rf_model_grid(const rf_model *m, int32_t id);

@@ -17,6 +17,10 @@ typedef struct rf_out {
     int page;
     const rf_deck *deck;
     const char *title;
+    FILE *csv_disp; /* SOL 101: one row per subcase, opened at the first */
+    FILE *csv_spcf;
+    int32_t disp_set; /* the request whose grids are the columns */
+    int32_t spcf_set;
 } rf_out;
 
 /* Open DECK.f06; 0 or -1 with a message in diags. */
@@ -27,6 +31,10 @@ void rf_out_diags(rf_out *o, const rf_diags *d);
 void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
 void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
                   rf_diags *diags);
+/* SOL 101 results of one subcase: DISPLACEMENT, SPCFORCES and OLOAD tables
+ * as requested, and rows of DECK.disp.csv and DECK.spcf.csv. */
+void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
+                    rf_diags *diags);
 /* Close with the closing summary (status 0 = completed). */
 void rf_out_close(rf_out *o, int status, const char *summary);
 

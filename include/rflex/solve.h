@@ -10,9 +10,59 @@
 #include "rflex/diag.h"
 #include "rflex/model.h"
 
+/* Every element's matrices with its global DOFs: fn(ctx, dof, nd, K, M)
+ * for each beam, rod and CONM2 (K NULL for a mass). One mechanism for every
+ * assembly, dense or sparse, and for element-level products. */
+typedef void (*rf_elem_fn)(void *ctx, const int32_t *dof, int nd, const double *K, const double *M);
+void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
+
 /* Global stiffness and mass, ndof x ndof, row-major (owned by the caller,
  * free()). Returns 0 or -1 when memory runs out. */
 int rf_assemble_dense(const rf_model *m, double **K, double **M);
+
+/* ---- sparse matrices and linear systems ----------------------------------- */
+
+typedef struct rf_csc {
+    size_t n, nnz;
+    int *p;    /* n + 1 column pointers */
+    int *i;    /* nnz row indices, sorted within each column */
+    double *x; /* nnz values */
+    int upper; /* 1: the upper triangle of a symmetric matrix */
+} rf_csc;
+
+/* The pattern of the stiffness on the DOFs with map[g] >= 0 (n of them), from
+ * the grids each element connects: analysed once, filled many times. */
+int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A);
+/* Add v at (i, j); entries below the diagonal of an upper matrix are skipped. */
+void rf_csc_add(rf_csc *A, int i, int j, double v);
+void rf_csc_free(rf_csc *A);
+
+enum { RF_LS_CHOLMOD, RF_LS_UMFPACK };
+typedef struct rf_linsys rf_linsys;
+int rf_linsys_create(int kind, rf_linsys **ls);
+/* Factor A (0), or 1 when it is singular or not positive definite, with the
+ * column where that was found in *bad (-1 if unknown), or -1 on failure. */
+int rf_linsys_factor(rf_linsys *ls, const rf_csc *A, long *bad);
+int rf_linsys_solve(rf_linsys *ls, const double *b, double *x);
+void rf_linsys_destroy(rf_linsys **ls);
+
+/* ---- SOL 101 --------------------------------------------------------------- */
+
+typedef struct rf_statics {
+    size_t ndof;
+    double *u;    /* displacements, g-set, in the grids' CD systems */
+    double *p;    /* applied loads (OLOAD) */
+    double *spcf; /* single-point constraint forces, nonzero at constrained DOFs */
+} rf_statics;
+
+/* The load vector of a LOAD selection: a LOAD combination or a set of
+ * FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV with that SID; 0 or -1. */
+int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *diags, double *p);
+
+/* Linear statics K u = P with the subcase's SPCs (enforced values too),
+ * CHOLMOD; a singular model is reported by grid and component. */
+int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *diags, rf_statics *out);
+void rf_statics_free(rf_statics *s);
 
 typedef struct rf_eigopts {
     double f1, f2; /* frequency range in Hz (f2 <= 0: no upper bound) */

@@ -138,6 +138,38 @@ done:
     return rc;
 }
 
+/* One SOL 101 subcase: model, GPWG (PARAM,GRDPNT), K u = P, output. */
+static int run_statics(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done)
+{
+    const rf_subcase *sc = &deck->cc.sub[k];
+    rf_model *m = NULL;
+    rf_statics st = {0};
+    int rc = rf_model_build(deck, k, dg, &m);
+    if (rc) goto done;
+    if (m->grdpnt >= 0 && !*gpwg_done) {
+        double *K = NULL, *M = NULL;
+        rc = -1;
+        if (rf_assemble_dense(m, &K, &M)) goto done;
+        rf_gpwg g;
+        rf_gpwg_compute(m, M, &g);
+        rf_out_gpwg(out, &g, dg);
+        free(K);
+        free(M);
+        *gpwg_done = 1;
+    }
+    rc = rf_sol101(m, sc, dg, &st);
+    if (rc) goto done;
+    rf_out_statics(out, m, sc, &st, dg);
+    double umax = 0;
+    for (size_t i = 0; i < st.ndof; i++)
+        umax = fabs(st.u[i]) > umax ? fabs(st.u[i]) : umax;
+    fprintf(stderr, "SUBCASE %d: solved, largest displacement component %.6g\n", sc->id, umax);
+done:
+    rf_statics_free(&st);
+    rf_model_destroy(&m);
+    return rc;
+}
+
 static int cmd_run(int argc, char **argv)
 {
     rf_read_opts opts = {0};
@@ -185,15 +217,16 @@ static int cmd_run(int argc, char **argv)
     }
     rf_out_diags(&out, &deck->diags);
     rc = 0;
-    if (deck->sol != 103) {
+    if (deck->sol != 101 && deck->sol != 103) {
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
-                    "SOL %d: rflex run solves SOL 103 so far (SOL 101, 106, 109 and 129 follow)",
+                    "SOL %d: rflex run solves SOL 101 and 103 so far (106, 109 and 129 follow)",
                     deck->sol);
         rc = -1;
     }
     int gpwg_done = 0;
     for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
-        rc = run_modes(deck, k, &out, &dg, &gpwg_done);
+        rc = deck->sol == 101 ? run_statics(deck, k, &out, &dg, &gpwg_done)
+                              : run_modes(deck, k, &out, &dg, &gpwg_done);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_out_diags(&out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");

@@ -176,6 +176,16 @@ int rf_build_coords(rf_build *b)
         if (!b->grid_done[g])
             rf_build_err(b, m->grids[g].card, "GRID %d: its CP system cannot be resolved",
                          m->grids[g].id);
+    /* the resolved systems stay with the model (loads and outputs use them) */
+    m->coords = calloc(b->ncs, sizeof *m->coords);
+    if (!m->coords) return -1;
+    for (size_t j = 0; j < b->ncs; j++) {
+        if (!b->cs[j].resolved || b->cs[j].bad) continue;
+        rf_coord *c = &m->coords[m->ncoords++];
+        c->id = b->cs[j].id;
+        memcpy(c->o, b->cs[j].o, sizeof c->o);
+        memcpy(c->T, b->cs[j].T, sizeof c->T);
+    }
     /* displacement systems */
     for (size_t g = 0; g < m->ngrids; g++) {
         rf_grid *gr = &m->grids[g];
@@ -192,4 +202,11 @@ int rf_build_coords(rf_build *b)
         }
     }
     return 0;
+}
+
+const rf_coord *rf_model_coord(const rf_model *m, int32_t id)
+{
+    for (size_t j = 0; j < m->ncoords; j++)
+        if (m->coords[j].id == id) return &m->coords[j];
+    return NULL;
 }

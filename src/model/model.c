@@ -248,6 +248,7 @@ void rf_model_destroy(rf_model **pm)
     if (!pm || !*pm) return;
     rf_model *m = *pm;
     free(m->grids);
+    free(m->coords);
     free(m->beams);
     free(m->rods);
     free(m->conms);

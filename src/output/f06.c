@@ -1,6 +1,7 @@
 /* The .f06 listing, laid out like NASTRAN's so a user finds each table where
  * they look for it, and the CSV contract (docs/output.md): numbers in %.10e,
  * one header row, files written and flushed table by table. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +26,7 @@ static FILE *csv_open(rf_out *o, const char *kind, rf_diags *diags)
     if (!path) return NULL;
     snprintf(path, n, "%s.%s.csv", o->base, kind);
     FILE *fp = fopen(path, "w");
-    if (!fp) rf_diag_add(diags, RF_ERROR, path, 0, "cannot write: %s", "open failed");
+    if (!fp) rf_diag_add(diags, RF_ERROR, path, 0, "cannot write: %s", strerror(errno));
     free(path);
     return fp;
 }
@@ -196,8 +197,99 @@ void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_m
     mode_shapes(o, m, sc, md, diags);
 }
 
+/* A g-set vector as a NASTRAN table: POINT ID, TYPE (G grid, S scalar), six
+ * components in the point's CD system. Only the requested points; rows that
+ * are all zero are left out of SPC-force tables, as NASTRAN does. */
+static void vector_table(rf_out *o, const rf_model *m, const rf_outreq *r, const char *title,
+                         const double *v, int skip_zero)
+{
+    FILE *fp = o->f06;
+    fprintf(fp, "\n%s\n", title);
+    fprintf(fp, "      POINT ID.   TYPE          T1             T2             T3             R1   "
+                "          R2             R3\n");
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (!selected(m->deck, r, gr->id)) continue;
+        int nd = gr->scalar ? 1 : 6, nz = 0;
+        for (int k = 0; k < nd; k++)
+            nz |= v[gr->dof + k] != 0.0;
+        if (skip_zero && !nz) continue;
+        fprintf(fp, "%14d      %c  ", gr->id, gr->scalar ? 'S' : 'G');
+        for (int k = 0; k < nd; k++)
+            fprintf(fp, " %14.6E", v[gr->dof + k]);
+        fputc('\n', fp);
+    }
+}
+
+static FILE *row_csv(rf_out *o, const rf_model *m, const rf_outreq *r, const char *kind,
+                     FILE **keep, int32_t *set, rf_diags *diags)
+{
+    if (*keep) return *keep;
+    FILE *c = csv_open(o, kind, diags);
+    if (!c) return NULL;
+    *set = r->set;
+    fprintf(c, "subcase");
+    for (size_t g = 0; g < m->ngrids; g++) {
+        if (!selected(m->deck, r, m->grids[g].id)) continue;
+        if (m->grids[g].scalar)
+            fprintf(c, ",%d.S", m->grids[g].id);
+        else
+            for (int k = 0; k < 6; k++)
+                fprintf(c, ",%d.%s", m->grids[g].id, comp_name[k]);
+    }
+    fputc('\n', c);
+    *keep = c;
+    return c;
+}
+
+static void csv_row(FILE *c, const rf_model *m, int32_t set, int sub, const double *v)
+{
+    rf_outreq r = {.given = 1, .set = set};
+    fprintf(c, "%d", sub);
+    for (size_t g = 0; g < m->ngrids; g++) {
+        if (!selected(m->deck, &r, m->grids[g].id)) continue;
+        int nd = m->grids[g].scalar ? 1 : 6;
+        for (int k = 0; k < nd; k++)
+            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
+    }
+    fputc('\n', c);
+    fflush(c);
+}
+
+void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
+                    rf_diags *diags)
+{
+    page(o, sc->label);
+    fprintf(o->f06, "      SUBCASE %d\n", sc->id);
+    const rf_outreq *d = &sc->out[RF_OUT_DISPLACEMENT], *s = &sc->out[RF_OUT_SPCFORCES],
+                    *l = &sc->out[RF_OUT_OLOAD];
+    if (d->given && d->set != RF_OUT_NONE) {
+        vector_table(
+            o, m, d,
+            "                                             D I S P L A C E M E N T   V E C T O R",
+            st->u, 0);
+        FILE *c = row_csv(o, m, d, "disp", &o->csv_disp, &o->disp_set, diags);
+        if (c) csv_row(c, m, o->disp_set, sc->id, st->u);
+    }
+    if (l->given && l->set != RF_OUT_NONE)
+        vector_table(o, m, l,
+                     "                                               L O A D   V E C T O R", st->p,
+                     1);
+    if (s->given && s->set != RF_OUT_NONE) {
+        vector_table(o, m, s,
+                     "                               F O R C E S   O F   S I N G L E - P O I N T   "
+                     "C O N S T R A I N T",
+                     st->spcf, 1);
+        FILE *c = row_csv(o, m, s, "spcf", &o->csv_spcf, &o->spcf_set, diags);
+        if (c) csv_row(c, m, o->spcf_set, sc->id, st->spcf);
+    }
+    fflush(o->f06);
+}
+
 void rf_out_close(rf_out *o, int status, const char *summary)
 {
+    if (o->csv_disp) fclose(o->csv_disp);
+    if (o->csv_spcf) fclose(o->csv_spcf);
     if (o->f06) {
         fprintf(o->f06, "\n *** %s: %s\n", status ? "RUN STOPPED" : "END OF JOB", summary);
         fclose(o->f06);

@@ -1,17 +1,10 @@
-/* Dense assembly of the global stiffness and mass (row-major), each element
- * matrix added at the DOFs of its grids. */
+/* Element iteration and dense assembly of the global stiffness and mass
+ * (row-major). */
 #include <stdlib.h>
 #include <string.h>
 
 #include "rflex/elem.h"
 #include "rflex/solve.h"
-
-static void scatter(double *G, size_t n, const int32_t *dof, int nd, const double *e)
-{
-    for (int i = 0; i < nd; i++)
-        for (int j = 0; j < nd; j++)
-            G[(size_t)dof[i] * n + (size_t)dof[j]] += e[nd * i + j];
-}
 
 static void two_grid_dofs(const rf_model *m, int32_t ga, int32_t gb, int32_t dof[12])
 {
@@ -21,37 +14,55 @@ static void two_grid_dofs(const rf_model *m, int32_t ga, int32_t gb, int32_t dof
     }
 }
 
-int rf_assemble_dense(const rf_model *m, double **pK, double **pM)
+void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx)
 {
-    size_t n = m->ndof, nn = n ? n * n : 1;
-    double *K = calloc(nn, sizeof *K), *M = calloc(nn, sizeof *M);
-    if (!K || !M) {
-        free(K);
-        free(M);
-        return -1;
-    }
     double ke[144], me[144];
     int32_t dof[12];
     for (size_t j = 0; j < m->nbeams; j++) {
         rf_beam_matrices(m, &m->beams[j], ke, me);
         two_grid_dofs(m, m->beams[j].ga, m->beams[j].gb, dof);
-        scatter(K, n, dof, 12, ke);
-        scatter(M, n, dof, 12, me);
+        fn(ctx, dof, 12, ke, me);
     }
     for (size_t j = 0; j < m->nrods; j++) {
         rf_rod_matrices(m, &m->rods[j], ke, me);
         two_grid_dofs(m, m->rods[j].ga, m->rods[j].gb, dof);
-        scatter(K, n, dof, 12, ke);
-        scatter(M, n, dof, 12, me);
+        fn(ctx, dof, 12, ke, me);
     }
     for (size_t j = 0; j < m->nconms; j++) {
-        double mc[36];
-        rf_conm_matrix(m, &m->conms[j], mc);
+        rf_conm_matrix(m, &m->conms[j], me);
         for (int i = 0; i < 6; i++)
             dof[i] = m->grids[m->conms[j].g].dof + i;
-        scatter(M, n, dof, 6, mc);
+        fn(ctx, dof, 6, NULL, me);
     }
-    *pK = K;
-    *pM = M;
+}
+
+typedef struct dense_ctx {
+    size_t n;
+    double *K, *M;
+} dense_ctx;
+
+static void dense_add(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    dense_ctx *c = vc;
+    for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++) {
+            size_t at = (size_t)dof[i] * c->n + (size_t)dof[j];
+            if (K) c->K[at] += K[nd * i + j];
+            c->M[at] += M[nd * i + j];
+        }
+}
+
+int rf_assemble_dense(const rf_model *m, double **pK, double **pM)
+{
+    size_t n = m->ndof, nn = n ? n * n : 1;
+    dense_ctx c = {n, calloc(nn, sizeof(double)), calloc(nn, sizeof(double))};
+    if (!c.K || !c.M) {
+        free(c.K);
+        free(c.M);
+        return -1;
+    }
+    rf_elem_each(m, dense_add, &c);
+    *pK = c.K;
+    *pM = c.M;
     return 0;
 }

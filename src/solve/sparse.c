@@ -1,0 +1,111 @@
+/* Compressed-column matrices on a DOF subset, with the pattern built once
+ * from grid connectivity: two grids that share an element couple all their
+ * DOFs. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/solve.h"
+
+typedef struct gpair {
+    int32_t a, b;
+} gpair;
+
+static int gpair_cmp(const void *x, const void *y)
+{
+    const gpair *p = x, *q = y;
+    if (p->a != q->a) return p->a < q->a ? -1 : 1;
+    return (p->b > q->b) - (p->b < q->b);
+}
+
+static int ndof_of(const rf_model *m, size_t g)
+{
+    return m->grids[g].scalar ? 1 : 6;
+}
+
+int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A)
+{
+    memset(A, 0, sizeof *A);
+    A->n = n;
+    A->upper = upper;
+    size_t np = m->ngrids + 2 * (m->nbeams + m->nrods), k = 0;
+    gpair *pr = malloc((np ? np : 1) * sizeof *pr);
+    size_t *start = calloc(m->ngrids + 1, sizeof *start);
+    if (!pr || !start) goto fail;
+    for (size_t g = 0; g < m->ngrids; g++)
+        pr[k++] = (gpair){(int32_t)g, (int32_t)g};
+    for (size_t j = 0; j < m->nbeams; j++) {
+        pr[k++] = (gpair){m->beams[j].ga, m->beams[j].gb};
+        pr[k++] = (gpair){m->beams[j].gb, m->beams[j].ga};
+    }
+    for (size_t j = 0; j < m->nrods; j++) {
+        pr[k++] = (gpair){m->rods[j].ga, m->rods[j].gb};
+        pr[k++] = (gpair){m->rods[j].gb, m->rods[j].ga};
+    }
+    qsort(pr, k, sizeof *pr, gpair_cmp);
+    size_t u = 0;
+    for (size_t j = 0; j < k; j++)
+        if (!u || pr[j].a != pr[u - 1].a || pr[j].b != pr[u - 1].b) pr[u++] = pr[j];
+    for (size_t j = 0; j < u; j++)
+        start[pr[j].a + 1]++;
+    for (size_t g = 0; g < m->ngrids; g++)
+        start[g + 1] += start[g];
+    /* column c of grid b's DOF: rows of its neighbours a (pairs (b, a), sorted by a) */
+    A->p = calloc(n + 1, sizeof *A->p);
+    if (!A->p) goto fail;
+    for (int pass = 0; pass < 2; pass++) {
+        size_t nnz = 0;
+        for (size_t b = 0; b < m->ngrids; b++)
+            for (int db = 0; db < ndof_of(m, b); db++) {
+                int32_t c = map[m->grids[b].dof + db];
+                if (c < 0) continue;
+                if (pass) A->p[c] = (int)nnz;
+                for (size_t q = start[b]; q < start[b + 1]; q++) {
+                    size_t a = (size_t)pr[q].b;
+                    for (int da = 0; da < ndof_of(m, a); da++) {
+                        int32_t r = map[m->grids[a].dof + da];
+                        if (r < 0 || (upper && r > c)) continue;
+                        if (pass) A->i[nnz] = r;
+                        nnz++;
+                    }
+                }
+            }
+        if (!pass) {
+            A->nnz = nnz;
+            A->i = malloc((nnz ? nnz : 1) * sizeof *A->i);
+            A->x = calloc(nnz ? nnz : 1, sizeof *A->x);
+            if (!A->i || !A->x) goto fail;
+        } else {
+            A->p[n] = (int)nnz;
+        }
+    }
+    free(pr);
+    free(start);
+    return 0;
+fail:
+    free(pr);
+    free(start);
+    rf_csc_free(A);
+    return -1;
+}
+
+void rf_csc_add(rf_csc *A, int i, int j, double v)
+{
+    if (A->upper && i > j) return;
+    int lo = A->p[j], hi = A->p[j + 1];
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (A->i[mid] < i)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo < A->p[j + 1] && A->i[lo] == i) A->x[lo] += v;
+}
+
+void rf_csc_free(rf_csc *A)
+{
+    free(A->p);
+    free(A->i);
+    free(A->x);
+    memset(A, 0, sizeof *A);
+}

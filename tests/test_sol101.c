@@ -1,0 +1,236 @@
+/* Linear statics against closed forms. The two-node beam is exact for end
+ * loads (cubic Hermite, and the Timoshenko element with the exact shear
+ * correction), so cantilever tip deflections must match PL^3/(3EI) and
+ * PL^3/(3EI) + PL/(kGA) to round-off; rods match PL/(EA) and TL/(GJ); SPC
+ * forces balance the applied loads. A failure means the element, the load,
+ * the constraint handling or the sparse solution is wrong. */
+#include <math.h>
+
+#include "rflex/model.h"
+#include "rflex/solve.h"
+#include "testutil.h"
+
+/* Relative round-off allowance: a 10-element chain accumulates a few hundred
+ * ulps through assembly and the Cholesky solution. */
+#define ROUND 1e-10
+
+typedef struct run {
+    rf_deck *d;
+    rf_model *m;
+    rf_statics st;
+    rf_diags dg;
+} run;
+
+static int solve(run *r, const char *text)
+{
+    memset(r, 0, sizeof *r);
+    r->d = whole(text);
+    assert_clean(r->d);
+    rf_diags_init(&r->dg, 100);
+    int rc = rf_model_build(r->d, 0, &r->dg, &r->m);
+    if (rc) rf_diags_print(&r->dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    return rf_sol101(r->m, &r->d->cc.sub[0], &r->dg, &r->st);
+}
+
+static void done(run *r)
+{
+    rf_statics_free(&r->st);
+    rf_model_destroy(&r->m);
+    rf_diags_free(&r->dg);
+    rf_deck_destroy(&r->d);
+}
+
+static double at(const run *r, int32_t grid, int comp)
+{
+    long g = rf_model_grid(r->m, grid);
+    assert_true(g >= 0);
+    return r->st.u[r->m->grids[g].dof + comp - 1];
+}
+
+/* A cantilever along x, 10 elements of 0.2 m, clamped at grid 1, a tip
+ * FORCE P = 100 N along y; card is the element (CBEAM or CBAR), prop its
+ * property lines. E = 2e11, G = 8e10 (nu from them), A = 1e-3, I1 = 2e-7. */
+static char *cantilever(const char *card, const char *prop, const char *extra)
+{
+    char *s = malloc(8192), *p = s;
+    p += sprintf(p,
+                 "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10,,7800.\n%s\n%s"
+                 "SPC1,1,123456,1\nFORCE,2,11,,100.,0.,1.,0.\n",
+                 prop, extra ? extra : "");
+    for (int i = 0; i <= 10; i++)
+        p += sprintf(p, "GRID,%d,,%#.17g,0.,0.\n", i + 1, 0.2 * i);
+    for (int i = 1; i <= 10; i++)
+        p += sprintf(p, "%s,%d,1,%d,%d,0.,1.,0.\n", card, i, i, i + 1);
+    p += sprintf(p, "ENDDATA\n");
+    return s;
+}
+
+static void close_to(double got, double want, double tol, const char *what)
+{
+    if (!(fabs(got - want) <= tol * fabs(want)))
+        fail_msg("%s: %.17g, expected %.17g (relative %.2e)", what, got, want,
+                 fabs(got - want) / fabs(want));
+}
+
+static void test_cantilever_euler_bernoulli(void **st)
+{
+    (void)st;
+    double P = 100.0, L = 2.0, E = 2e11, I = 2e-7;
+    /* PBEAM with K1 = K2 = 0: no shear flexibility; PBAR with blank K: the same */
+    const char *props[2] = {"PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,\n,0.,0.",
+                            "PBAR,1,1,1.E-3,2.E-7,3.E-7,4.E-7"};
+    const char *cards[2] = {"CBEAM", "CBAR"};
+    for (int k = 0; k < 2; k++) {
+        char *text = cantilever(cards[k], props[k], NULL);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        free(text);
+        close_to(at(&r, 11, 2), P * L * L * L / (3 * E * I), ROUND, cards[k]);
+        close_to(at(&r, 11, 6), P * L * L / (2 * E * I), ROUND, "tip rotation");
+        /* SPC forces balance: reaction -P, root moment -P L */
+        close_to(r.st.spcf[1], -P, ROUND, "root shear");
+        close_to(r.st.spcf[5], -P * L, ROUND, "root moment");
+        done(&r);
+    }
+}
+
+static void test_cantilever_timoshenko(void **st)
+{
+    (void)st;
+    double P = 100.0, L = 2.0, E = 2e11, G = 8e10, A = 1e-3, I = 2e-7, k = 0.85;
+    /* PBEAM K1 = 0.85: shear area k A; PBAR K1 = 0.85 likewise */
+    const char *props[2] = {"PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,\n,0.85,0.85",
+                            "PBAR,1,1,1.E-3,2.E-7,3.E-7,4.E-7\n,\n,0.85,0.85"};
+    const char *cards[2] = {"CBEAM", "CBAR"};
+    for (int q = 0; q < 2; q++) {
+        char *text = cantilever(cards[q], props[q], NULL);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        free(text);
+        close_to(at(&r, 11, 2), P * L * L * L / (3 * E * I) + P * L / (k * A * G), ROUND, cards[q]);
+        done(&r);
+    }
+}
+
+/* Gravity along -y on the beam's lumped mass (rho A L/2 per element end,
+ * rho = 7800, A = 1e-3) and a tip CONM2 of 5 kg: the tip deflection is the
+ * sum of point-load deflections F x^2 (3L - x) / (6 E I), exact for lumped
+ * loads at the nodes. */
+static void test_gravity(void **st)
+{
+    (void)st;
+    char *text = cantilever("CBEAM", "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,\n,0.,0.",
+                            "CONM2,99,11,,5.\nGRAV,3,,9.81,0.,-1.,0.\nLOAD,2,1.,1.,3\n");
+    /* LOAD 2 now combines GRAV 3 only (the FORCE with SID 2 is not part of it) */
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    free(text);
+    double L = 2.0, EI = 2e11 * 2e-7, me = 7800.0 * 1e-3 * 0.2, w = 0.0;
+    for (int i = 1; i <= 10; i++) {
+        double x = 0.2 * i, F = -9.81 * (i < 10 ? me : me / 2 + 5.0);
+        w += F * x * x * (3 * L - x) / (6 * EI);
+    }
+    close_to(at(&r, 11, 2), w, ROUND, "gravity tip deflection");
+    done(&r);
+}
+
+/* A rod: axial P L / (E A), torsion T L / (G J); and an enforced axial
+ * displacement delta at the free end gives the reaction E A delta / L. */
+static void test_rod(void **st)
+{
+    (void)st;
+    const char *text = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\n"
+                       "GRID,1\nGRID,2,,3.\nCROD,1,5,1,2\nPROD,5,1,2.E-4,3.E-8\n"
+                       "SPC1,1,123456,1\nSPC1,1,23456,2\nSPC,1,2,4,0.\n"
+                       "FORCE,2,2,,1000.,1.\nMOMENT,2,2,,10.,1.\nENDDATA\n";
+    run r;
+    /* component 4 of grid 2 is constrained by the SPC: torsion shows as its SPC force */
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 2, 1), 1000.0 * 3.0 / (7e10 * 2e-4), ROUND, "axial");
+    close_to(r.st.spcf[6 + 3], -10.0, ROUND, "torsion reaction");
+    done(&r);
+    const char *enforced =
+        "SOL 101\nCEND\nSPC = 1\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\nGRID,1\nGRID,2,,3.\n"
+        "CONROD,1,1,2,1,2.E-4,3.E-8\nSPC1,1,123456,1\nSPC1,1,23456,2\n"
+        "SPC,1,2,1,0.001\nENDDATA\n";
+    assert_int_equal(solve(&r, enforced), 0);
+    close_to(at(&r, 2, 1), 0.001, 0.0, "enforced value");
+    close_to(r.st.spcf[6], 7e10 * 2e-4 * 0.001 / 3.0, ROUND, "reaction of the enforced DOF");
+    done(&r);
+}
+
+/* CHOLMOD and UMFPACK behind one interface give the same solution. */
+static void test_backends_agree(void **st)
+{
+    (void)st;
+    char *text = cantilever("CBEAM", "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7", NULL);
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    free(text);
+    size_t n = r.m->ndof, nf = 0;
+    int32_t *map = malloc(n * sizeof *map);
+    for (size_t k = 0; k < n; k++)
+        map[k] = r.m->spc[k] ? -1 : (int32_t)nf++;
+    double *K, *M;
+    assert_int_equal(rf_assemble_dense(r.m, &K, &M), 0);
+    rf_csc up, full;
+    assert_int_equal(rf_csc_pattern(r.m, map, nf, 1, &up), 0);
+    assert_int_equal(rf_csc_pattern(r.m, map, nf, 0, &full), 0);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            if (map[i] >= 0 && map[j] >= 0 && K[i * n + j] != 0.0) {
+                rf_csc_add(&up, map[i], map[j], K[i * n + j]);
+                rf_csc_add(&full, map[i], map[j], K[i * n + j]);
+            }
+    double *b = calloc(nf, sizeof *b), *x1 = calloc(nf, sizeof *x1), *x2 = calloc(nf, sizeof *x2);
+    for (size_t i = 0; i < nf; i++)
+        b[i] = sin(1.0 + (double)i);
+    rf_linsys *a, *u;
+    long bad;
+    assert_int_equal(rf_linsys_create(RF_LS_CHOLMOD, &a), 0);
+    assert_int_equal(rf_linsys_create(RF_LS_UMFPACK, &u), 0);
+    assert_int_equal(rf_linsys_factor(a, &up, &bad), 0);
+    assert_int_equal(rf_linsys_factor(u, &full, &bad), 0);
+    /* a second factorisation reuses the analysis */
+    assert_int_equal(rf_linsys_factor(a, &up, &bad), 0);
+    assert_int_equal(rf_linsys_solve(a, b, x1), 0);
+    assert_int_equal(rf_linsys_solve(u, b, x2), 0);
+    double nx = 0, nd = 0;
+    for (size_t i = 0; i < nf; i++)
+        nx += x1[i] * x1[i], nd += (x1[i] - x2[i]) * (x1[i] - x2[i]);
+    /* both backward stable: differences of order cond(K) eps */
+    assert_true(sqrt(nd) <= 1e-6 * sqrt(nx));
+    rf_linsys_destroy(&a);
+    rf_linsys_destroy(&u);
+    rf_csc_free(&up);
+    rf_csc_free(&full);
+    free(b), free(x1), free(x2), free(K), free(M), free(map);
+    done(&r);
+}
+
+/* Without constraints the stiffness is singular; the message names a DOF. */
+static void test_singular(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nLOAD = 2\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\nGRID,1\nGRID,2,,3.\n"
+        "CONROD,1,1,2,1,2.E-4,3.E-8\nFORCE,2,2,,1.,1.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), -2);
+    assert_non_null(rf_diags_find(&r.dg, "the stiffness matrix is singular at grid"));
+    done(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cantilever_euler_bernoulli),
+        cmocka_unit_test(test_cantilever_timoshenko),
+        cmocka_unit_test(test_gravity),
+        cmocka_unit_test(test_rod),
+        cmocka_unit_test(test_backends_agree),
+        cmocka_unit_test(test_singular),
+    };
+    return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
+}
