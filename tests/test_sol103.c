@@ -165,7 +165,7 @@ static void test_gpwg(void **st)
     double *K, *M;
     assert_int_equal(rf_assemble_dense(m, &K, &M), 0);
     rf_gpwg g;
-    rf_gpwg_compute(m, M, &g);
+    rf_gpwg_compute(m, &g);
     /* masses 2 at (0, .5, 0) and 3 at (2, 0, 1): total 5, CG (1.2, 0.2, 0.6) */
     assert_true(fabs(g.mass - 5.0) < 1e-14);
     assert_true(fabs(g.cg[0] - 1.2) < 1e-14 && fabs(g.cg[1] - 0.2) < 1e-14 &&

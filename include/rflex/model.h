@@ -99,21 +99,4 @@ long rf_model_grid(const rf_model *m, int32_t id);
 /* The file and line of card k of the deck, for messages. */
 const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);
 
-/* ---- grid point weight generator ----------------------------------------- */
-
-typedef struct rf_gpwg {
-    double ref[3];     /* reference point, basic */
-    int32_t ref_id;    /* its grid id, 0 for the basic origin */
-    double MO[36];     /* rigid-body mass matrix about ref, basic, row-major */
-    double mass;       /* total mass (MO[0][0]; the three directions agree) */
-    double cg[3];      /* centre of gravity, basic */
-    double inertia[9]; /* inertia tensor about the CG, basic (off-diagonals -sum m x y) */
-    double Ip[3];      /* principal inertias, ascending */
-    double Q[9];       /* principal axes: column j is the axis of Ip[j] */
-} rf_gpwg;
-
-/* GPWG from a global mass matrix (dense, ndof x ndof, row-major, in the CD
- * systems of the grids). */
-void rf_gpwg_compute(const rf_model *m, const double *M, rf_gpwg *out);
-
 #endif

@@ -91,4 +91,20 @@ int rf_sol103(const rf_model *m, const double *K, const double *M, const rf_eigo
               rf_diags *diags, rf_modes *out);
 void rf_modes_free(rf_modes *md);
 
+/* ---- grid point weight generator ----------------------------------------- */
+
+typedef struct rf_gpwg {
+    double ref[3];     /* reference point, basic */
+    int32_t ref_id;    /* its grid id, 0 for the basic origin */
+    double MO[36];     /* rigid-body mass matrix about ref, basic, row-major */
+    double mass;       /* total mass (MO[0][0]; the three directions agree) */
+    double cg[3];      /* centre of gravity, basic */
+    double inertia[9]; /* inertia tensor about the CG, basic (off-diagonals -sum m x y) */
+    double Ip[3];      /* principal inertias, ascending */
+    double Q[9];       /* principal axes: column j is the axis of Ip[j] */
+} rf_gpwg;
+
+/* GPWG of the model's mass, element by element (no global matrix). */
+void rf_gpwg_compute(const rf_model *m, rf_gpwg *out);
+
 #endif

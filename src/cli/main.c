@@ -111,7 +111,7 @@ static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, i
     if (rf_assemble_dense(m, &K, &M)) goto done;
     if (m->grdpnt >= 0 && !*gpwg_done) {
         rf_gpwg g;
-        rf_gpwg_compute(m, M, &g);
+        rf_gpwg_compute(m, &g);
         rf_out_gpwg(out, &g, dg);
         *gpwg_done = 1;
     }
@@ -147,14 +147,9 @@ static int run_statics(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg,
     int rc = rf_model_build(deck, k, dg, &m);
     if (rc) goto done;
     if (m->grdpnt >= 0 && !*gpwg_done) {
-        double *K = NULL, *M = NULL;
-        rc = -1;
-        if (rf_assemble_dense(m, &K, &M)) goto done;
         rf_gpwg g;
-        rf_gpwg_compute(m, M, &g);
+        rf_gpwg_compute(m, &g);
         rf_out_gpwg(out, &g, dg);
-        free(K);
-        free(M);
         *gpwg_done = 1;
     }
     rc = rf_sol101(m, sc, dg, &st);

@@ -6,7 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_impl.h"
+#include "rflex/solve.h"
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
 
 /* Rigid motion k (0-2 translation, 3-5 rotation about ref) at grid g, in CD. */
 static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
@@ -19,7 +26,7 @@ static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
         w[k - 3] = 1.0;
         for (int i = 0; i < 3; i++)
             r[i] = g->x[i] - ref[i];
-        rf_vcross(w, r, u); /* u = omega x (x - ref) */
+        cross3(w, r, u); /* u = omega x (x - ref) */
         for (int i = 0; i < 3; i++)
             ub[i] = u[i];
         ub[k] = 1.0;
@@ -31,7 +38,28 @@ static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
     }
 }
 
-void rf_gpwg_compute(const rf_model *m, const double *M, rf_gpwg *o)
+typedef struct gp_ctx {
+    const rf_model *m;
+    const double *D; /* ndof x 6 rigid-body motions */
+    double *MO;
+} gp_ctx;
+
+/* MO += D_e^T M_e D_e, element by element: no global matrix is formed */
+static void gp_add(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    (void)K;
+    gp_ctx *c = vc;
+    for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++) {
+            double mij = M[nd * i + j];
+            if (mij == 0.0) continue;
+            const double *di = c->D + 6 * (size_t)dof[i], *dj = c->D + 6 * (size_t)dof[j];
+            for (int k = 0; k < 6; k++)
+                for (int l = 0; l < 6; l++) c->MO[6 * k + l] += di[k] * mij * dj[l];
+        }
+}
+
+void rf_gpwg_compute(const rf_model *m, rf_gpwg *o)
 {
     memset(o, 0, sizeof *o);
     if (m->grdpnt > 0) {
@@ -49,18 +77,11 @@ void rf_gpwg_compute(const rf_model *m, const double *M, rf_gpwg *o)
         for (int k = 0; k < 6; k++) {
             double r[6];
             rigid(&m->grids[g], o->ref, k, r);
-            for (int i = 0; i < 6; i++)
-                D[((size_t)m->grids[g].dof + (size_t)i) * 6 + (size_t)k] = r[i];
+            for (int i = 0; i < 6; i++) D[((size_t)m->grids[g].dof + (size_t)i) * 6 + (size_t)k] = r[i];
         }
     }
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++) {
-            double mij = M[i * n + j];
-            if (mij == 0.0) continue;
-            for (int k = 0; k < 6; k++)
-                for (int l = 0; l < 6; l++)
-                    o->MO[6 * k + l] += D[i * 6 + (size_t)k] * mij * D[j * 6 + (size_t)l];
-        }
+    gp_ctx c = {m, D, o->MO};
+    rf_elem_each(m, gp_add, &c);
     free(D);
     o->mass = o->MO[0];
     if (o->mass > 0) {
