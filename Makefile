@@ -11,9 +11,9 @@ CC      ?= cc
 CFLAGS  ?= -O2 -g
 WARN    := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror=implicit-function-declaration
 CPPFLAGS := -Iinclude -D_XOPEN_SOURCE=700
-LDLIBS  := -lcholmod -lumfpack -llapacke -llapack -lblas -lm
+LDLIBS  := -larpack -lcholmod -lumfpack -llapacke -llapack -lblas -lm
 
-DEB_PKGS := libcmocka-dev libsuitesparse-dev libopenblas-dev liblapacke-dev libnlopt-dev
+DEB_PKGS := libcmocka-dev libsuitesparse-dev libarpack2-dev libopenblas-dev liblapacke-dev libnlopt-dev
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
 LIB_SRC := $(wildcard src/util/*.c src/deck/*.c src/model/*.c src/elem/*.c src/solve/*.c src/output/*.c)

@@ -34,13 +34,14 @@ static char *beam_deck(int n, int coupled, const char *spc)
 typedef struct run {
     rf_deck *d;
     rf_model *m;
-    double *K, *M;
     rf_modes md;
+    int path; /* RF_EIG_DENSE or RF_EIG_SPARSE */
 } run;
 
-static void solve(run *r, const char *text)
+static void solve_path(run *r, const char *text, int path)
 {
     memset(r, 0, sizeof *r);
+    r->path = path;
     r->d = whole(text);
     assert_clean(r->d);
     rf_diags dg;
@@ -48,20 +49,23 @@ static void solve(run *r, const char *text)
     int rc = rf_model_build(r->d, 0, &dg, &r->m);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
-    assert_int_equal(rf_assemble_dense(r->m, &r->K, &r->M), 0);
     rf_eigopts eo;
     assert_int_equal(rf_eigopts_of(r->d, 1, &dg, &eo), 0);
-    rc = rf_sol103(r->m, r->K, r->M, &eo, &dg, &r->md);
+    eo.path = r->path;
+    rc = rf_sol103(r->m, &eo, &dg, &r->md);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     rf_diags_free(&dg);
 }
 
+static void solve(run *r, const char *text)
+{
+    solve_path(r, text, RF_EIG_DENSE);
+}
+
 static void done(run *r)
 {
     rf_modes_free(&r->md);
-    free(r->K);
-    free(r->M);
     rf_model_destroy(&r->m);
     rf_deck_destroy(&r->d);
 }
@@ -102,6 +106,30 @@ static void test_free_free_beam(void **st)
     /* mass normalisation: phi^T M phi = 1, phi^T K phi = lambda */
     assert_true(fabs(r.md.kgen[6] - r.md.lambda[6]) < 1e-8 * r.md.lambda[6]);
     done(&r);
+}
+
+/* The sparse Lanczos path (ARPACK on CHOLMOD) finds the same modes as the
+ * dense one: rigid-body modes at zero, elastic eigenvalues to 1e-9. */
+static void test_sparse_matches_dense(void **st)
+{
+    (void)st;
+    char *text = beam_deck(20, 1, NULL);
+    run a, b;
+    solve_path(&a, text, RF_EIG_DENSE);
+    solve_path(&b, text, RF_EIG_SPARSE);
+    free(text);
+    assert_int_equal(b.md.n, 12);
+    double w1 = sqrt(a.md.lambda[6]);
+    for (int q = 0; q < 6; q++)
+        assert_true(sqrt(fabs(b.md.lambda[q])) < 1e-3 * w1);
+    for (int q = 6; q < 12; q++) {
+        double e = fabs(b.md.lambda[q] - a.md.lambda[q]) / a.md.lambda[q];
+        if (e > 1e-9)
+            fail_msg("mode %d: sparse %.12g, dense %.12g", q + 1, b.md.lambda[q], a.md.lambda[q]);
+        assert_true(fabs(b.md.kgen[q] - b.md.lambda[q]) < 1e-8 * b.md.lambda[q]);
+    }
+    done(&a);
+    done(&b);
 }
 
 /* Cantilever: SPC1 123456 at the root; beta L = 1.8751, 4.6941, 7.8548. The
@@ -162,8 +190,6 @@ static void test_gpwg(void **st)
     rf_diags_init(&dg, 100);
     rf_model *m = NULL;
     assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
-    double *K, *M;
-    assert_int_equal(rf_assemble_dense(m, &K, &M), 0);
     rf_gpwg g;
     rf_gpwg_compute(m, &g);
     /* masses 2 at (0, .5, 0) and 3 at (2, 0, 1): total 5, CG (1.2, 0.2, 0.6) */
@@ -176,8 +202,6 @@ static void test_gpwg(void **st)
     /* Ixy = -sum m dx dy: 2 (-1.2)(0.3) + 3 (0.8)(-0.2), negated */
     double ixy = -(2.0 * (-1.2) * 0.3 + 3.0 * 0.8 * (-0.2));
     assert_true(fabs(g.inertia[1] - ixy) < 1e-13);
-    free(K);
-    free(M);
     rf_model_destroy(&m);
     rf_diags_free(&dg);
     rf_deck_destroy(&d);
@@ -194,16 +218,12 @@ static void test_singular(void **st)
     rf_diags_init(&dg, 100);
     rf_model *m = NULL;
     assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
-    double *K, *M;
-    assert_int_equal(rf_assemble_dense(m, &K, &M), 0);
     rf_eigopts eo;
     assert_int_equal(rf_eigopts_of(d, 1, &dg, &eo), 0);
     rf_modes md;
-    assert_int_equal(rf_sol103(m, K, M, &eo, &dg, &md), -2);
+    assert_int_equal(rf_sol103(m, &eo, &dg, &md), -2);
     assert_non_null(
         rf_diags_find(&dg, "singular model: grid 1 component 4 has neither stiffness nor mass"));
-    free(K);
-    free(M);
     rf_modes_free(&md);
     rf_model_destroy(&m);
     rf_diags_free(&dg);
@@ -232,9 +252,13 @@ static void test_cross_reference(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_free_free_beam), cmocka_unit_test(test_cantilever_convergence),
-        cmocka_unit_test(test_lumped_lower),   cmocka_unit_test(test_gpwg),
-        cmocka_unit_test(test_singular),       cmocka_unit_test(test_cross_reference),
+        cmocka_unit_test(test_free_free_beam),
+        cmocka_unit_test(test_sparse_matches_dense),
+        cmocka_unit_test(test_cantilever_convergence),
+        cmocka_unit_test(test_lumped_lower),
+        cmocka_unit_test(test_gpwg),
+        cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);
 }

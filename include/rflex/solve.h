@@ -66,8 +66,13 @@ void rf_statics_free(rf_statics *s);
 
 typedef struct rf_eigopts {
     double f1, f2; /* frequency range in Hz (f2 <= 0: no upper bound) */
-    int nd;        /* roots wanted (0: all in the range) */
+    int nd;        /* roots wanted (0: all in the range; the sparse path finds 20) */
+    int path;      /* RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE */
 } rf_eigopts;
+
+/* Dense LAPACK up to this many unconstrained DOFs, sparse Lanczos above. */
+#define RF_EIG_DENSE_MAX 2000
+enum { RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE };
 
 /* Eigen-options of the METHOD a subcase selects (EIGRL or EIGR); 0 or -1
  * with a located error. */
@@ -83,12 +88,12 @@ typedef struct rf_modes {
 } rf_modes;
 
 /* SOL 103 normal modes of K phi = lambda M phi on the unconstrained DOFs.
- * Free-free models are solved through the shifted pencil
- * M phi = mu (K + sigma M) phi, lambda = 1/mu - sigma, so rigid-body modes
- * come out at lambda = 0 and massless DOFs drop out (mu = 0). A DOF with
- * neither stiffness nor mass is reported by grid and component. */
-int rf_sol103(const rf_model *m, const double *K, const double *M, const rf_eigopts *o,
-              rf_diags *diags, rf_modes *out);
+ * Dense (up to RF_EIG_DENSE_MAX DOFs): the shifted pencil
+ * M phi = mu (K + sigma M) phi, lambda = 1/mu - sigma, by LAPACK dsygvd, so
+ * rigid-body modes come out at lambda = 0 and massless DOFs drop out (mu = 0);
+ * a DOF with neither stiffness nor mass is reported by grid and component.
+ * Sparse: Lanczos (ARPACK) in shift-invert about -sigma on CHOLMOD. */
+int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes *out);
 void rf_modes_free(rf_modes *md);
 
 /* ---- grid point weight generator ----------------------------------------- */

@@ -103,12 +103,10 @@ static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, i
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
-    double *K = NULL, *M = NULL;
     rf_modes md = {0};
     int rc = rf_model_build(deck, k, dg, &m);
     if (rc) goto done;
     rc = -1;
-    if (rf_assemble_dense(m, &K, &M)) goto done;
     if (m->grdpnt >= 0 && !*gpwg_done) {
         rf_gpwg g;
         rf_gpwg_compute(m, &g);
@@ -122,7 +120,7 @@ static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, i
         goto done;
     }
     if (rf_eigopts_of(deck, sc->sel[RF_SEL_METHOD], dg, &eo)) goto done;
-    rc = rf_sol103(m, K, M, &eo, dg, &md);
+    rc = rf_sol103(m, &eo, dg, &md);
     if (rc) goto done;
     rf_out_modes(out, m, sc, &md, dg);
     fprintf(stderr, "SUBCASE %d: %zu modes", sc->id, md.n);
@@ -132,8 +130,6 @@ static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, i
     fprintf(stderr, "%s\n", md.n ? (md.n > 10 ? ", ...)" : ")") : "");
 done:
     rf_modes_free(&md);
-    free(K);
-    free(M);
     rf_model_destroy(&m);
     return rc;
 }

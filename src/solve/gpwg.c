@@ -55,7 +55,8 @@ static void gp_add(void *vc, const int32_t *dof, int nd, const double *K, const 
             if (mij == 0.0) continue;
             const double *di = c->D + 6 * (size_t)dof[i], *dj = c->D + 6 * (size_t)dof[j];
             for (int k = 0; k < 6; k++)
-                for (int l = 0; l < 6; l++) c->MO[6 * k + l] += di[k] * mij * dj[l];
+                for (int l = 0; l < 6; l++)
+                    c->MO[6 * k + l] += di[k] * mij * dj[l];
         }
 }
 
@@ -77,7 +78,8 @@ void rf_gpwg_compute(const rf_model *m, rf_gpwg *o)
         for (int k = 0; k < 6; k++) {
             double r[6];
             rigid(&m->grids[g], o->ref, k, r);
-            for (int i = 0; i < 6; i++) D[((size_t)m->grids[g].dof + (size_t)i) * 6 + (size_t)k] = r[i];
+            for (int i = 0; i < 6; i++)
+                D[((size_t)m->grids[g].dof + (size_t)i) * 6 + (size_t)k] = r[i];
         }
     }
     gp_ctx c = {m, D, o->MO};

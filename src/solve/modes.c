@@ -81,8 +81,8 @@ static double shift_of(const double *K, const double *M, const size_t *f, size_t
     return s > 0 ? s : 1.0;
 }
 
-int rf_sol103(const rf_model *m, const double *K, const double *M, const rf_eigopts *o,
-              rf_diags *diags, rf_modes *out)
+static int sol103_dense(const rf_model *m, const double *K, const double *M, const rf_eigopts *o,
+                        rf_diags *diags, rf_modes *out)
 {
     memset(out, 0, sizeof *out);
     size_t n = m->ndof, nf = 0;
@@ -185,5 +185,26 @@ done:
     free(B);
     free(w);
     if (rc == -1) rf_diag_add(diags, RF_ERROR, top, 0, "out of memory in the eigenvalue solution");
+    return rc;
+}
+
+int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_modes *out);
+
+int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes *out)
+{
+    size_t nf = 0;
+    for (size_t k = 0; k < m->ndof; k++)
+        nf += !m->spc[k];
+    int sparse = o->path == RF_EIG_SPARSE || (o->path == RF_EIG_AUTO && nf > RF_EIG_DENSE_MAX);
+    if (sparse) return rf_sol103_sparse(m, o, diags, out);
+    double *K = NULL, *M = NULL;
+    memset(out, 0, sizeof *out);
+    if (rf_assemble_dense(m, &K, &M)) {
+        rf_diag_add(diags, RF_ERROR, NULL, 0, "out of memory assembling %zu DOFs densely", m->ndof);
+        return -1;
+    }
+    int rc = sol103_dense(m, K, M, o, diags, out);
+    free(K);
+    free(M);
     return rc;
 }
