@@ -81,8 +81,9 @@ build/bench/%: bench/%.c build/librflex.a
 	@mkdir -p build/bench
 	$(CC) $(CPPFLAGS) $(WARN) -O2 -g $< build/librflex.a $(LDLIBS) -o $@
 
-bench: build/bench/bench_deck
+bench: build/bench/bench_deck build/bench/bench_solve
 	build/bench/bench_deck 1000000
+	build/bench/bench_solve
 
 # ---- fuzzing ------------------------------------------------------------------
 FUZZ_SECONDS ?= 600

@@ -5,6 +5,7 @@
  * lowest elastic ones. OP = (K - sigma M)^-1 M, inner product of M. */
 #include <arpack/arpack.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -75,8 +76,146 @@ static double shift_of(const rf_csc *K, const rf_csc *M)
     return s > 0 ? s : 1.0;
 }
 
+/* Implicitly restarted Lanczos on the factored A = K - shift M: the nev
+ * eigenvalues nearest shift into d (ascending) and their vectors into z
+ * (nf x nev, M-orthonormal). Returns the number converged, or -1. */
+/* y -= R (R^T M y): keep y M-orthogonal to the rigid-body modes R */
+static void deflate(const rf_csc *M, const double *R, size_t nr, size_t nf, double *y, double *t)
+{
+    if (!nr) return;
+    symv(M, y, t);
+    for (size_t k = 0; k < nr; k++) {
+        const double *r = R + k * nf;
+        double c = 0;
+        for (size_t i = 0; i < nf; i++)
+            c += r[i] * t[i];
+        for (size_t i = 0; i < nf; i++)
+            y[i] -= c * r[i];
+    }
+}
+
+static long lanczos(rf_linsys *ls, const rf_csc *M, const double *R, size_t nr, size_t nf,
+                    a_int nev, double shift, double tol, double *d, double *z, rf_diags *dg,
+                    const char *top)
+{
+    a_int ncv = 2 * nev + 1 > 20 ? 2 * nev + 1 : 20;
+    if ((size_t)ncv > nf) ncv = (a_int)nf;
+    a_int lworkl = ncv * (ncv + 8), iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 1;
+    double *resid = calloc(nf, sizeof *resid), *v = calloc((size_t)ncv * nf, sizeof *v);
+    double *workd = calloc(3 * nf, sizeof *workd), *workl = calloc((size_t)lworkl, sizeof *workl);
+    double *tmp = calloc(nf, sizeof *tmp), *t2 = calloc(nf, sizeof *t2);
+    a_int *select = calloc((size_t)ncv, sizeof *select);
+    long rc = -1;
+    if (!resid || !v || !workd || !workl || !tmp || !t2 || !select) goto done;
+    /* a deterministic start vector, free of rigid-body motion */
+    for (size_t i = 0; i < nf; i++)
+        resid[i] = 1.0 + 0.5 * sin(0.7 * (double)i);
+    deflate(M, R, nr, nf, resid, t2);
+    iparam[0] = 1;   /* exact shifts */
+    iparam[2] = 500; /* restarts */
+    iparam[6] = 3;   /* shift-invert */
+    for (;;) {
+        dsaupd_c(&ido, "G", (a_int)nf, "LM", nev, tol, resid, ncv, v, (a_int)nf, iparam, ipntr,
+                 workd, workl, lworkl, &info);
+        double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
+        if (ido == -1) { /* y = (K - shift M)^-1 M x */
+            symv(M, x, tmp);
+            if (rf_linsys_solve(ls, tmp, y)) goto done;
+            deflate(M, R, nr, nf, y, t2);
+        } else if (ido == 1) { /* y = (K - shift M)^-1 (M x), M x given */
+            if (rf_linsys_solve(ls, workd + ipntr[2] - 1, y)) goto done;
+            deflate(M, R, nr, nf, y, t2);
+        } else if (ido == 2) {
+            symv(M, x, y);
+        } else {
+            break;
+        }
+    }
+    if (info < 0 || info == 1) {
+        rf_diag_add(dg, RF_ERROR, top, 0,
+                    "Lanczos (ARPACK dsaupd) did not converge (info %d): the spread of the "
+                    "model's eigenvalues may exceed what double precision resolves (elements far "
+                    "shorter than the structure)",
+                    (int)info);
+        goto done;
+    }
+    dseupd_c(1, "A", select, d, z, (a_int)nf, shift, "G", (a_int)nf, "LM", nev, tol, resid, ncv, v,
+             (a_int)nf, iparam, ipntr, workd, workl, lworkl, &info);
+    if (info != 0) {
+        rf_diag_add(dg, RF_ERROR, top, 0, "Lanczos (ARPACK dseupd) failed: info %d", (int)info);
+        goto done;
+    }
+    rc = iparam[4];
+    if (getenv("RFLEX_DEBUG_LANCZOS"))
+        fprintf(stderr, "lanczos: shift %g, %d restarts, %ld converged\n", shift, (int)iparam[2],
+                rc);
+done:
+    free(resid), free(v), free(workd), free(workl), free(tmp), free(t2), free(select);
+    return rc;
+}
+
+/* The geometric rigid-body motions (about the basic origin) that are free of
+ * strain in this model (x^T K x ~ 0: not held by SPCs), M-orthonormalised;
+ * returns how many (0-6) into R (6 x nf). */
+static size_t rigid_basis(const rf_model *m, const int32_t *map, size_t nf, const rf_csc *K,
+                          const rf_csc *M, double scale, double *R, double *t)
+{
+    size_t nr = 0;
+    for (int k = 0; k < 6; k++) {
+        double *r = R + nr * nf;
+        memset(r, 0, nf * sizeof *r);
+        for (size_t g = 0; g < m->ngrids; g++) {
+            const rf_grid *gr = &m->grids[g];
+            if (gr->scalar) continue;
+            double ub[6] = {0};
+            if (k < 3)
+                ub[k] = 1.0;
+            else {
+                double w[3] = {0}, *x = (double *)gr->x;
+                w[k - 3] = 1.0;
+                ub[0] = w[1] * x[2] - w[2] * x[1];
+                ub[1] = w[2] * x[0] - w[0] * x[2];
+                ub[2] = w[0] * x[1] - w[1] * x[0];
+                ub[k] = 1.0;
+            }
+            for (int i = 0; i < 6; i++) {
+                int32_t f = map[gr->dof + i];
+                int b = i < 3 ? 0 : 3, c = i % 3;
+                if (f >= 0)
+                    r[f] = gr->T[c] * ub[b] + gr->T[3 + c] * ub[b + 1] + gr->T[6 + c] * ub[b + 2];
+            }
+        }
+        /* Gram-Schmidt in M against the ones kept */
+        for (size_t j = 0; j < nr; j++) {
+            symv(M, R + j * nf, t);
+            double c = 0;
+            for (size_t i = 0; i < nf; i++)
+                c += r[i] * t[i];
+            for (size_t i = 0; i < nf; i++)
+                r[i] -= c * R[j * nf + i];
+        }
+        symv(M, r, t);
+        double mm = 0, kk = 0;
+        for (size_t i = 0; i < nf; i++)
+            mm += r[i] * t[i];
+        symv(K, r, t);
+        for (size_t i = 0; i < nf; i++)
+            kk += r[i] * t[i];
+        if (!(mm > 0) || kk > 1e-9 * scale * mm) continue; /* massless, or strained: not rigid */
+        for (size_t i = 0; i < nf; i++)
+            r[i] /= sqrt(mm);
+        nr++;
+    }
+    return nr;
+}
+
 int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_modes *out);
 
+/* Rigid-body modes are taken out of the Krylov space (Lanczos works on the
+ * M-orthogonal complement) and reported with the elastic ones. The shift sigma of A = K + sigma M
+ * is refined: a first one from the diagonals keeps A definite but may lie far above the low modes
+ * of a fine mesh, where Lanczos cannot tell them apart; each pass moves sigma to a tenth of the
+ * lowest elastic eigenvalue found, until it stops moving. */
 int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_modes *out)
 {
     memset(out, 0, sizeof *out);
@@ -85,96 +224,88 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     int32_t *map = malloc((n ? n : 1) * sizeof *map);
     rf_csc K = {0}, M = {0}, A = {0};
     rf_linsys *ls = NULL;
-    double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *tmp = NULL;
-    a_int *select = NULL;
+    double *d = NULL, *z = NULL, *tmp = NULL, *R = NULL;
     int rc = -1;
     if (!map) return -1;
     for (size_t k = 0; k < n; k++)
         map[k] = m->spc[k] ? -1 : (int32_t)nf++;
+    if (nf < 2) {
+        rf_diag_add(dg, RF_ERROR, top, 0, "SOL 103: fewer than two free DOFs");
+        free(map);
+        return -2;
+    }
     if (rf_csc_pattern(m, map, nf, 1, &K) || rf_csc_pattern(m, map, nf, 1, &M) ||
         rf_csc_pattern(m, map, nf, 1, &A))
         goto done;
-    /* K and M first, then the shift from their diagonals, then A = K + s M */
     kms_ctx c = {map, &K, &M, &A, 0.0};
     rf_elem_each(m, kms_add, &c);
     double sigma = shift_of(&K, &M);
-    for (size_t q = 0; q < A.nnz; q++)
-        A.x[q] = K.x[q] + sigma * M.x[q];
-    if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
-    long bad;
-    int st = rf_linsys_factor(ls, &A, &bad);
-    if (st > 0) {
-        rf_diag_add(dg, RF_ERROR, top, 0,
-                    "singular model: K + sigma M is not positive definite near f-set DOF %ld (a "
-                    "DOF or mechanism without stiffness and mass)",
-                    bad);
-        rc = -2;
-        goto done;
-    }
-    if (st < 0) goto done;
-    a_int nev = o->nd > 0 ? o->nd : 20;
-    if ((size_t)nev >= nf) nev = (a_int)nf - 1;
-    a_int ncv = 2 * nev + 1 > 20 ? 2 * nev + 1 : 20;
-    if ((size_t)ncv > nf) ncv = (a_int)nf;
-    a_int lworkl = ncv * (ncv + 8), iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 0;
-    resid = calloc(nf, sizeof *resid);
-    v = calloc((size_t)ncv * nf, sizeof *v);
-    workd = calloc(3 * nf, sizeof *workd);
-    workl = calloc((size_t)lworkl, sizeof *workl);
-    d = calloc((size_t)nev, sizeof *d);
+    R = calloc(6 * nf, sizeof *R);
     tmp = calloc(nf, sizeof *tmp);
-    select = calloc((size_t)ncv, sizeof *select);
-    if (!resid || !v || !workd || !workl || !d || !tmp || !select) goto done;
-    iparam[0] = 1;                            /* exact shifts */
-    iparam[2] = 500;                          /* restarts */
-    iparam[6] = 3;                            /* shift-invert */
-    const double tol = 1e-12, shift = -sigma; /* eigenvalues near -sigma < 0 */
-    for (;;) {
-        dsaupd_c(&ido, "G", (a_int)nf, "LM", nev, tol, resid, ncv, v, (a_int)nf, iparam, ipntr,
-                 workd, workl, lworkl, &info);
-        double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
-        if (ido == -1) { /* y = (K - shift M)^-1 M x */
-            symv(&M, x, tmp);
-            if (rf_linsys_solve(ls, tmp, y)) goto done;
-        } else if (ido == 1) { /* y = (K - shift M)^-1 (M x), M x given */
-            if (rf_linsys_solve(ls, workd + ipntr[2] - 1, y)) goto done;
-        } else if (ido == 2) {
-            symv(&M, x, y);
-        } else {
-            break;
+    if (!R || !tmp) goto done;
+    size_t nr = rigid_basis(m, map, nf, &K, &M, 1e6 * sigma, R, tmp);
+    a_int nev = (o->nd > 0 ? o->nd : 20) - (a_int)nr;
+    if (nev < 1) nev = 1;
+    if ((size_t)nev + nr >= nf) nev = (a_int)(nf - nr) - 1;
+    d = calloc((size_t)nev, sizeof *d);
+    z = calloc((size_t)nev * nf, sizeof *z);
+    if (!d || !z || rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
+    /* estimate passes: the lowest three roots to 1e-4, to move the shift near
+       them; then the roots asked for at full accuracy */
+    long nconv = 0;
+    for (int pass = 0; pass < 7; pass++) {
+        int final = pass == 6;
+        for (size_t q = 0; q < A.nnz; q++)
+            A.x[q] = K.x[q] + sigma * M.x[q];
+        long bad;
+        int st = rf_linsys_factor(ls, &A, &bad);
+        if (st > 0) {
+            rf_diag_add(dg, RF_ERROR, top, 0,
+                        "singular model: K + sigma M is not positive definite near f-set DOF %ld "
+                        "(a DOF or mechanism without stiffness and mass)",
+                        bad);
+            rc = -2;
+            goto done;
         }
+        if (st < 0) goto done;
+        a_int ne = final ? nev : (nev < 3 ? nev : 3);
+        nconv = lanczos(ls, &M, R, nr, nf, ne, -sigma, final ? 1e-12 : 1e-4, d, z, dg, top);
+        if (nconv < 0) {
+            rc = -2;
+            goto done;
+        }
+        if (final) break;
+        double low = 0.0; /* the lowest eigenvalue found: elastic, the rigid ones are out */
+        for (long q = 0; q < nconv; q++)
+            if (d[q] > 0 && (low == 0.0 || d[q] < low)) low = d[q];
+        if (low > 0.0 && 0.1 * low < 0.5 * sigma) {
+            sigma = 0.1 * low;
+            continue;
+        }
+        pass = 5; /* the shift has settled: the final pass */
     }
-    if (info < 0 || info == 1) {
-        rf_diag_add(dg, RF_ERROR, top, 0, "Lanczos (ARPACK dsaupd) did not converge: info %d",
-                    (int)info);
-        rc = -2;
-        goto done;
-    }
-    double *z = calloc((size_t)nev * nf, sizeof *z);
-    if (!z) goto done;
-    dseupd_c(1, "A", select, d, z, (a_int)nf, shift, "G", (a_int)nf, "LM", nev, tol, resid, ncv, v,
-             (a_int)nf, iparam, ipntr, workd, workl, lworkl, &info);
-    if (info != 0) {
-        free(z);
-        rf_diag_add(dg, RF_ERROR, top, 0, "Lanczos (ARPACK dseupd) failed: info %d", (int)info);
-        rc = -2;
-        goto done;
-    }
-    size_t nconv = (size_t)iparam[4];
+    if (nconv < nev)
+        rf_diag_add(dg, RF_WARNING, top, 0, "Lanczos converged %ld of the %d roots asked for",
+                    nconv, (int)nev);
     out->ndof = n;
-    out->lambda = malloc((nconv ? nconv : 1) * sizeof *out->lambda);
-    out->kgen = malloc((nconv ? nconv : 1) * sizeof *out->kgen);
-    out->mgen = malloc((nconv ? nconv : 1) * sizeof *out->mgen);
-    out->phi = calloc((nconv ? nconv : 1) * n, sizeof *out->phi);
-    if (!out->lambda || !out->kgen || !out->mgen || !out->phi) {
-        free(z);
-        goto done;
-    }
-    /* d ascending; each vector normalised to phi^T M phi = 1 */
-    for (size_t q = 0; q < nconv; q++) {
-        double lambda = d[q], fr = lambda > 0 ? sqrt(lambda) / (2.0 * M_PI) : 0.0;
+    size_t nc = (nconv > 0 ? (size_t)nconv : 0) + nr + 1;
+    out->lambda = malloc(nc * sizeof *out->lambda);
+    out->kgen = malloc(nc * sizeof *out->kgen);
+    out->mgen = malloc(nc * sizeof *out->mgen);
+    out->phi = calloc(nc * n, sizeof *out->phi);
+    if (!out->lambda || !out->kgen || !out->mgen || !out->phi) goto done;
+    /* rigid-body modes first, then d ascending; each phi^T M phi = 1 */
+    for (long q = -(long)nr; q < nconv; q++) {
+        double *zq = q < 0 ? R + (size_t)(q + (long)nr) * nf : z + (size_t)q * nf, mz = 0, kz = 0;
+        double lambda = q < 0 ? 0.0 : d[q];
+        if (q < 0) { /* its Rayleigh quotient: zero to round-off */
+            symv(&K, zq, tmp);
+            for (size_t i = 0; i < nf; i++)
+                lambda += zq[i] * tmp[i];
+        }
+        double fr = lambda > 0 ? sqrt(lambda) / (2.0 * M_PI) : 0.0;
         if (fr < o->f1 || (o->f2 > 0 && fr > o->f2)) continue;
-        double *zq = z + q * nf, mz = 0, kz = 0;
+        if (o->nd > 0 && out->n >= (size_t)o->nd) break;
         symv(&M, zq, tmp);
         for (size_t i = 0; i < nf; i++)
             mz += zq[i] * tmp[i];
@@ -190,7 +321,6 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
         out->mgen[out->n] = 1.0;
         out->n++;
     }
-    free(z);
     rc = 0;
 done:
     if (rc == -1) rf_diag_add(dg, RF_ERROR, top, 0, "out of memory or solver failure in SOL 103");
@@ -198,6 +328,6 @@ done:
     rf_csc_free(&K);
     rf_csc_free(&M);
     rf_csc_free(&A);
-    free(map), free(resid), free(v), free(workd), free(workl), free(d), free(tmp), free(select);
+    free(map), free(d), free(z), free(tmp), free(R);
     return rc;
 }
