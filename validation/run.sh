@@ -1,19 +1,130 @@
 #!/bin/sh
-# make validate: physics validation cases. The deck-reader issue adds none
-# (its evidence is the test suite, the corpus round trip, the fuzzer and the
-# benchmark); the cases of the solution issues are added here.
-set -eu
-out=validation/REPORT.md
+# make validate: every validation case run through build/rflex exactly as a
+# user runs it, its CSV results compared with an independent reference (a
+# closed form, or the design data), written to validation/REPORT.md.
+set -u
+out=build/validation
+mkdir -p "$out"
+report=validation/REPORT.md
+fails=0
+
+# csv FILE ROW COLUMN: a value of a CSV file by row number (1 = first data
+# row) and column name
+csv() {
+    awk -F, -v row="$2" -v col="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
+        NR == row + 1 { print $c }' "$1"
+}
+
+# check NAME RESULT REFERENCE RELTOL SOURCE
+check() {
+    st=$(awk -v r="$2" -v x="$3" -v t="$4" 'BEGIN { e = (r - x) / x; if (e < 0) e = -e;
+        printf "%s %.2e", (e <= t ? "pass" : "FAIL"), e }')
+    case "$st" in FAIL*) fails=$((fails + 1)) ;; esac
+    printf '| %s | %.10g | %.10g | %s | %s | %s |\n' "$1" "$2" "$3" "${st#* }" "$4" "${st%% *}" >> "$report"
+    printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
+}
+
+run() {
+    build/rflex run --out "$out" "$1" > /dev/null 2> "$out/$(basename "$1" .bdf).log" || {
+        echo "rflex run $1 failed:"; cat "$out/$(basename "$1" .bdf).log"; fails=$((fails + 1)); }
+}
+
+cat > "$report" <<EOF
+# rflex validation report
+
+Written by \`make validate\` ($(date -u +%Y-%m-%d)). Each result is read from the CSV files
+\`build/rflex run\` wrote for the case's deck in \`validation/\`; the reference is an
+independent closed form or the design data, named under the table.
+
+| case | rflex | reference | relative error | tolerance | status |
+|---|---|---|---|---|---|
+EOF
+: > "$out/sources.txt"
+
+# ---- cantilever statics: the two-node beam is exact for an end load ----------
+# P = 100 N at x = 2 m, E = 2e11, G = 8e10, A = 1e-3, I1 = 2e-7, K = 0.85
+eb=$(awk 'BEGIN { printf "%.17g", 100 * 8 / (3 * 2e11 * 2e-7) }')
+tim=$(awk 'BEGIN { printf "%.17g", 100 * 8 / (3 * 2e11 * 2e-7) + 100 * 2 / (0.85 * 1e-3 * 8e10) }')
+for c in cbeam_eb cbar_eb cbeam_timo cbar_timo; do
+    run validation/cantilever_static/$c.bdf
+    ref=$eb
+    case $c in *timo) ref=$tim ;; esac
+    check "cantilever $c tip deflection" "$(csv $out/$c.disp.csv 1 11.T2)" "$ref" 1e-10 \
+        "PL^3/(3EI) (+ PL/(kGA) for Timoshenko): exact for the element, round-off only"
+    check "cantilever $c root moment" "$(csv $out/$c.spcf.csv 1 1.R3)" -200 1e-10 "-P L: statics"
+done
+
+# ---- beam frequencies: omega_n = (beta_n L)^2 sqrt(EI / (m L^4)) ---------------
+w() { awk -v b="$1" 'BEGIN { printf "%.17g", b * b * sqrt(7e10 * 1.3333333333333e-8 / (2700 * 4e-4)) }'; }
+for n in 10 20; do
+    run validation/beam_modes/freefree_$n.bdf
+    run validation/beam_modes/cantilever_$n.bdf
+    k=0
+    for b in 4.73004074 7.85320462 10.99560784; do
+        row=$((7 + 2 * k))
+        check "free-free beam, $n elements, mode $((k + 1))" "$(csv $out/freefree_$n.eig.csv $row radians)" \
+            "$(w $b)" "$( [ $n = 10 ] && echo 2e-3 || echo 2e-4 )" \
+            "beta_n L from cos(bL)cosh(bL) = 1 (Blevins); tolerance: Hermite discretisation error, 4th order"
+        k=$((k + 1))
+    done
+    k=0
+    for b in 1.87510407 4.69409113 7.85475744; do
+        row=$((1 + 2 * k))
+        check "cantilever beam, $n elements, mode $((k + 1))" "$(csv $out/cantilever_$n.eig.csv $row radians)" \
+            "$(w $b)" "$( [ $n = 10 ] && echo 2e-3 || echo 2e-4 )" "beta_n L from cos(bL)cosh(bL) = -1 (Blevins)"
+        k=$((k + 1))
+    done
+done
+# convergence order: the error of mode 3 falls by about 2^4 when h halves
+e10=$(awk -v a="$(csv $out/cantilever_10.eig.csv 5 radians)" -v x="$(w 7.85475744)" 'BEGIN { print (a - x) / x }')
+e20=$(awk -v a="$(csv $out/cantilever_20.eig.csv 5 radians)" -v x="$(w 7.85475744)" 'BEGIN { print (a - x) / x }')
+check "cantilever mode 3: error ratio 10 -> 20 elements" "$(awk -v a="$e10" -v b="$e20" 'BEGIN { print a / b }')" 16 0.25 \
+    "fourth-order convergence of the cubic element: ratio 2^4"
+
+# ---- bars ----------------------------------------------------------------------
+run validation/bars/rod.bdf
+check "rod axial tip displacement" "$(csv $out/rod.disp.csv 1 3.T1)" \
+    "$(awk 'BEGIN { printf "%.17g", 1000 * 3 / (7e10 * 2e-4) }')" 1e-10 "P L / (E A)"
+check "rod torsion tip rotation" "$(csv $out/rod.disp.csv 1 3.R1)" \
+    "$(awk 'BEGIN { printf "%.17g", 10 * 3 / (2.6e10 * 3e-8) }')" 1e-10 "T L / (G J)"
+
+# ---- GPWG of offset CONM2s -----------------------------------------------------
+run validation/conm2_gpwg/conm2.bdf
+g=$out/conm2.gpwg.csv
+check "CONM2 GPWG mass" "$(csv $g 1 mass)" 5 1e-14 "2 + 3 kg"
+check "CONM2 GPWG CG x" "$(csv $g 1 cg_x)" 1.2 1e-14 "(2*0 + 3*2)/5"
+check "CONM2 GPWG Ixx about CG" "$(csv $g 1 ixx)" 3 1e-13 \
+    "1 + 0.5 + 2((0.5-0.2)^2 + 0.6^2) + 3(0.2^2 + 0.4^2): parallel-axis theorem"
+
+# ---- GR-1: the customer's rocket ---------------------------------------------------
+# mass and CG against the generator's own sums over decks/gr1/data/structure.csv
+for cfg in c1 c2 c3; do
+    run decks/gr1/gr1_$cfg.bdf
+    d=decks/gr1/gr1_$cfg.bdf
+    m=$(awk '/total mass/ { print $(NF-1); exit }' $d)
+    x=$(awk '/centre of mass/ { for (i = 1; i < NF; i++) if ($i == "=") { print $(i + 1); exit } }' $d)
+    check "GR-1 $cfg GPWG mass" "$(csv $out/gr1_$cfg.gpwg.csv 1 mass)" "$m" 1e-8 \
+        "sum of structure.csv strip masses (tools/gr1deck.c header)"
+    check "GR-1 $cfg GPWG CG x" "$(csv $out/gr1_$cfg.gpwg.csv 1 cg_x)" "$x" 1e-8 \
+        "mass-weighted strip centres (tools/gr1deck.c header)"
+done
+
 {
-  echo "# rflex validation report"
-  echo
-  echo "Generated by \`make validate\` on $(date -u +%Y-%m-%d)."
-  echo
-  echo "| case | reference | result | status |"
-  echo "|---|---|---|---|"
-  for f in decks/gr1/gr1_c1.bdf decks/gr1/gr1_c2.bdf decks/gr1/gr1_c3.bdf; do
-    if build/rflex check "$f" >/dev/null 2>&1; then s=pass; else s=FAIL; fi
-    echo "| read $f | 0 errors | $(build/rflex check "$f" 2>/dev/null | tail -1) | $s |"
-  done
-} > "$out"
-cat "$out"
+    echo
+    echo "GR-1 free-free bending frequencies (SOL 103, no independent reference yet; reported):"
+    echo
+    echo "| config | f1 [Hz] | f2 [Hz] | f3 [Hz] |"
+    echo "|---|---|---|---|"
+    for cfg in c1 c2 c3; do
+        e=$out/gr1_$cfg.eig.csv
+        echo "| $cfg | $(csv $e 7 cycles) | $(csv $e 9 cycles) | $(csv $e 11 cycles) |"
+    done
+    echo
+    echo "References:"
+    echo
+    sort -u "$out/sources.txt"
+    echo
+    echo "$fails failure(s)."
+} >> "$report"
+cat "$report"
+[ "$fails" -eq 0 ]
