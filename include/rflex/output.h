@@ -19,8 +19,8 @@ typedef struct rf_out {
     const char *title;
     FILE *csv_disp; /* SOL 101: one row per subcase, opened at the first */
     FILE *csv_spcf;
-    int32_t disp_set; /* the request whose grids are the columns */
-    int32_t spcf_set;
+    rf_outreq disp_cols; /* the request whose grids are the columns */
+    rf_outreq spcf_cols;
 } rf_out;
 
 /* Open DECK.f06; 0 or -1 with a message in diags. */

@@ -143,14 +143,11 @@ static int selected(const rf_deck *d, const rf_outreq *r, int32_t id)
     return 0;
 }
 
-static void mode_shapes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
-                        rf_diags *diags)
+/* A CSV header: the label column, then <grid>.<T1..R3> (or <point>.S) of the
+ * points the request selects; and a row of a g-set vector under it. */
+static void csv_header(FILE *c, const rf_model *m, const rf_outreq *r, const char *label)
 {
-    const rf_outreq *r = &sc->out[RF_OUT_DISPLACEMENT];
-    if (!r->given || r->set == RF_OUT_NONE) return;
-    FILE *c = csv_open(o, "disp", diags);
-    if (!c) return;
-    fprintf(c, "mode");
+    fprintf(c, "%s", label);
     for (size_t g = 0; g < m->ngrids; g++) {
         if (!selected(m->deck, r, m->grids[g].id)) continue;
         if (m->grids[g].scalar)
@@ -160,16 +157,32 @@ static void mode_shapes(rf_out *o, const rf_model *m, const rf_subcase *sc, cons
                 fprintf(c, ",%d.%s", m->grids[g].id, comp_name[k]);
     }
     fputc('\n', c);
-    for (size_t q = 0; q < md->n; q++) {
-        fprintf(c, "%zu", q + 1);
-        for (size_t g = 0; g < m->ngrids; g++) {
-            if (!selected(m->deck, r, m->grids[g].id)) continue;
-            int nd = m->grids[g].scalar ? 1 : 6;
-            for (int k = 0; k < nd; k++)
-                fprintf(c, ",%.10e", md->phi[q * md->ndof + (size_t)m->grids[g].dof + (size_t)k]);
-        }
-        fputc('\n', c);
+}
+
+static void csv_row(FILE *c, const rf_model *m, const rf_outreq *r, long label, const double *v)
+{
+    fprintf(c, "%ld", label);
+    for (size_t g = 0; g < m->ngrids; g++) {
+        if (!selected(m->deck, r, m->grids[g].id)) continue;
+        int nd = m->grids[g].scalar ? 1 : 6;
+        for (int k = 0; k < nd; k++)
+            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
     }
+    fputc('\n', c);
+    fflush(c);
+}
+
+/* DECK.disp.csv of the mode shapes: one row per mode. */
+static void mode_shapes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
+                        rf_diags *diags)
+{
+    const rf_outreq *r = &sc->out[RF_OUT_DISPLACEMENT];
+    if (!r->given || r->set == RF_OUT_NONE) return;
+    FILE *c = csv_open(o, "disp", diags);
+    if (!c) return;
+    csv_header(c, m, r, "mode");
+    for (size_t q = 0; q < md->n; q++)
+        csv_row(c, m, r, (long)q + 1, md->phi + q * md->ndof);
     fclose(c);
 }
 
@@ -221,39 +234,18 @@ static void vector_table(rf_out *o, const rf_model *m, const rf_outreq *r, const
     }
 }
 
+/* The CSV of a SOL 101 kind, opened at its first subcase with the columns of
+ * that subcase's request; later subcases add rows under the same columns. */
 static FILE *row_csv(rf_out *o, const rf_model *m, const rf_outreq *r, const char *kind,
-                     FILE **keep, int32_t *set, rf_diags *diags)
+                     FILE **keep, rf_outreq *cols, rf_diags *diags)
 {
     if (*keep) return *keep;
     FILE *c = csv_open(o, kind, diags);
     if (!c) return NULL;
-    *set = r->set;
-    fprintf(c, "subcase");
-    for (size_t g = 0; g < m->ngrids; g++) {
-        if (!selected(m->deck, r, m->grids[g].id)) continue;
-        if (m->grids[g].scalar)
-            fprintf(c, ",%d.S", m->grids[g].id);
-        else
-            for (int k = 0; k < 6; k++)
-                fprintf(c, ",%d.%s", m->grids[g].id, comp_name[k]);
-    }
-    fputc('\n', c);
+    *cols = *r;
+    csv_header(c, m, r, "subcase");
     *keep = c;
     return c;
-}
-
-static void csv_row(FILE *c, const rf_model *m, int32_t set, int sub, const double *v)
-{
-    rf_outreq r = {.given = 1, .set = set};
-    fprintf(c, "%d", sub);
-    for (size_t g = 0; g < m->ngrids; g++) {
-        if (!selected(m->deck, &r, m->grids[g].id)) continue;
-        int nd = m->grids[g].scalar ? 1 : 6;
-        for (int k = 0; k < nd; k++)
-            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
-    }
-    fputc('\n', c);
-    fflush(c);
 }
 
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
@@ -268,8 +260,8 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
             o, m, d,
             "                                             D I S P L A C E M E N T   V E C T O R",
             st->u, 0);
-        FILE *c = row_csv(o, m, d, "disp", &o->csv_disp, &o->disp_set, diags);
-        if (c) csv_row(c, m, o->disp_set, sc->id, st->u);
+        FILE *c = row_csv(o, m, d, "disp", &o->csv_disp, &o->disp_cols, diags);
+        if (c) csv_row(c, m, &o->disp_cols, sc->id, st->u);
     }
     if (l->given && l->set != RF_OUT_NONE)
         vector_table(o, m, l,
@@ -280,8 +272,8 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
                      "                               F O R C E S   O F   S I N G L E - P O I N T   "
                      "C O N S T R A I N T",
                      st->spcf, 1);
-        FILE *c = row_csv(o, m, s, "spcf", &o->csv_spcf, &o->spcf_set, diags);
-        if (c) csv_row(c, m, o->spcf_set, sc->id, st->spcf);
+        FILE *c = row_csv(o, m, s, "spcf", &o->csv_spcf, &o->spcf_cols, diags);
+        if (c) csv_row(c, m, &o->spcf_cols, sc->id, st->spcf);
     }
     fflush(o->f06);
 }
