@@ -550,10 +550,18 @@ static void exec_line(rdr *R, const char *s, size_t n, uint16_t file, uint32_t l
         double rv;
         if (rf_num_parse(q, k, &iv, &rv) == RF_NUM_INT && iv > 0) {
             d->sol = (int)iv;
-            if (q + k < e && *skip_blanks(q + k, e) == ',')
+            /* rigid formats of NASTRAN-95 (and MYSTRAN): 1 statics, 3 modes, 9 direct transient */
+            int rigid = d->sol == 1 ? 101 : d->sol == 3 ? 103 : d->sol == 9 ? 109 : 0;
+            if (rigid) {
+                rf_diag_add(&d->diags, RF_NOTE, fname, line,
+                            "SOL %d is the rigid format of SOL %d; run as SOL %d", d->sol, rigid,
+                            rigid);
+                d->sol = rigid;
+            } else if (q + k < e && *skip_blanks(q + k, e) == ',') {
                 rf_diag_add(&d->diags, RF_WARNING, fname, line,
                             "SOL %d,n is a NASTRAN-95 rigid format; read as SOL %d", d->sol,
                             d->sol);
+            }
         } else {
             size_t j;
             for (j = 0; j < sizeof sol_names / sizeof sol_names[0]; j++) {

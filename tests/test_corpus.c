@@ -1,0 +1,106 @@
+/* Decks written by others, solved by rflex and compared with the results
+ * their authors published: MYSTRAN 12.0's benchmark bars (free-free and
+ * clamped-clamped CBAR, SOL 3 = 103) against the eigenvalues of its archived
+ * output, to the printed digits. Skips, saying so, when ../shared/corpus is
+ * not there. A failure means rflex gives another answer than an
+ * independent NASTRAN-dialect solver on the same deck. */
+#include <math.h>
+#include <sys/stat.h>
+
+#include "rflex/model.h"
+#include "rflex/solve.h"
+#include "testutil.h"
+
+#define MYSTRAN "../shared/corpus/mystran"
+#define ARCHIVE                                                                                    \
+    MYSTRAN "/Archive/Benchmark_Runs_12.0/MYSTRAN_12.0_TestRuns.zip.d/TestRuns/Eigen/Sparse/"      \
+            "Archive"
+
+/* The eigenvalues of the first REAL EIGENVALUES table of a MYSTRAN output. */
+static int archived(const char *path, double *ev, int max)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[512];
+    int n = 0, in = 0;
+    while (fgets(line, sizeof line, fp) && n < max) {
+        if (strstr(line, "R E A L   E I G E N V A L U E S"))
+            in = 1;
+        else if (in) {
+            int mode, order;
+            double e;
+            if (sscanf(line, "%d %d %lf", &mode, &order, &e) == 3)
+                ev[n++] = e;
+            else if (n > 0)
+                break;
+        }
+    }
+    fclose(fp);
+    return n;
+}
+
+static void compare(const char *deck, const char *arc)
+{
+    double ref[16];
+    int nref = archived(arc, ref, 16);
+    assert_true(nref >= 4);
+    /* MYSTRAN's decks write components with blanks ("12 4 6"): --tolerant */
+    rf_read_opts o = {.tolerant = 1};
+    rf_deck *d = NULL;
+    rf_deck_read(deck, &o, &d);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    rf_eigopts eo;
+    assert_int_equal(rf_eigopts_of(d, d->cc.sub[0].sel[RF_SEL_METHOD], &dg, &eo), 0);
+    rf_modes md;
+    assert_int_equal(rf_sol103(m, &eo, &dg, &md), 0);
+    assert_true((int)md.n >= nref);
+    for (int q = 0; q < nref; q++) {
+        if (fabs(ref[q]) < 1e-3) { /* a rigid-body mode: zero to round-off in both */
+            assert_true(fabs(md.lambda[q]) < 1e-6 * ref[nref - 1]);
+            continue;
+        }
+        /* 7 printed digits: half a unit of the last is 5e-7 relative; MYSTRAN adds an
+           artificial rotational mass of 1e-6 (PARAM,ART_MASS), worth another 1e-7 */
+        double e = fabs(md.lambda[q] - ref[q]) / ref[q];
+        if (e > 1e-6) fail_msg("%s mode %d: %.7e, MYSTRAN %.7e", deck, q + 1, md.lambda[q], ref[q]);
+    }
+    rf_modes_free(&md);
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
+static int have_corpus(void)
+{
+    struct stat sb;
+    if (stat(MYSTRAN, &sb) == 0 && S_ISDIR(sb.st_mode)) return 1;
+    fprintf(stderr, "%s not found: corpus comparisons skipped\n", MYSTRAN);
+    return 0;
+}
+
+static void test_mystran_bar_free_free(void **st)
+{
+    (void)st;
+    if (!have_corpus()) skip();
+    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-FF-GIV.DAT", ARCHIVE "/BAR-FF-GIV.arc");
+}
+
+static void test_mystran_bar_clamped(void **st)
+{
+    (void)st;
+    if (!have_corpus()) skip();
+    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-CC-GIV.DAT", ARCHIVE "/BAR-CC-GIV.arc");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mystran_bar_free_free),
+        cmocka_unit_test(test_mystran_bar_clamped),
+    };
+    return cmocka_run_group_tests_name("corpus", tests, NULL, NULL);
+}
