@@ -74,6 +74,82 @@ static void compare(const char *deck, const char *arc)
     rf_deck_destroy(&d);
 }
 
+/* pyNastran's OP2 dump: "nan <grid> t1 t2 t3 r1 r2 r3" rows under a header. */
+static int op2_rows(const char *path, const char *table, int32_t *ids, double (*v)[6], int max)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[512];
+    int n = 0, in = 0;
+    while (fgets(line, sizeof line, fp) && n < max) {
+        if (line[0] == '#' && line[1] == '#')
+            in = strstr(line, table) != NULL;
+        else if (in && !strncmp(line, "nan ", 4)) {
+            double *r = v[n];
+            if (sscanf(line + 4, "%d %lf %lf %lf %lf %lf %lf", &ids[n], &r[0], &r[1], &r[2], &r[3],
+                       &r[4], &r[5]) == 7)
+                n++;
+        }
+    }
+    fclose(fp);
+    return n;
+}
+
+/* MSC Nastran 2014.1, a Patran cantilever of 10 CBEAMs (channel section,
+ * offsets, shear factors, SPCADD): every displacement and SPC force against
+ * the OP2 results, to the 7 digits of the dump (relative 1e-6 of each value
+ * above 1e-9 of the largest). */
+static void test_msc_cantilever(void **st)
+{
+    (void)st;
+    const char *deck = "../shared/corpus/pynastran/models/msc/cantilever_2014.1.bdf";
+    const char *op2 = "../shared/corpus/pynastran/op2_text/msc_cantilever_2014.1.txt";
+    struct stat sb;
+    if (stat(deck, &sb)) {
+        fprintf(stderr, "%s not found: skipped\n", deck);
+        skip();
+    }
+    int32_t ids[64];
+    double ref[64][6], refs[64][6];
+    int n = op2_rows(op2, "displacements", ids, ref, 64);
+    assert_int_equal(op2_rows(op2, "spc_forces", ids, refs, 64), n);
+    assert_true(n == 11);
+    rf_deck *d = NULL;
+    rf_deck_read(deck, NULL, &d);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    rf_statics res;
+    assert_int_equal(rf_sol101(m, &d->cc.sub[0], &dg, &res), 0);
+    for (int pass = 0; pass < 2; pass++) {
+        double(*want)[6] = pass ? refs : ref, big = 0;
+        const double *got = pass ? res.spcf : res.u;
+        for (int i = 0; i < n; i++)
+            for (int k = 0; k < 6; k++)
+                big = fabs(want[i][k]) > big ? fabs(want[i][k]) : big;
+        for (int i = 0; i < n; i++) {
+            long g = rf_model_grid(m, ids[i]);
+            assert_true(g >= 0);
+            for (int k = 0; k < 6; k++) {
+                double w = want[i][k], x = got[m->grids[g].dof + k];
+                if (fabs(w) < 1e-9 * big) {
+                    assert_true(fabs(x) < 1e-6 * big);
+                    continue;
+                }
+                if (fabs(x - w) > 1e-6 * fabs(w))
+                    fail_msg("%s grid %d component %d: %.7e, MSC %.7e",
+                             pass ? "SPC force" : "displacement", ids[i], k + 1, x, w);
+            }
+        }
+    }
+    rf_statics_free(&res);
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 static int have_corpus(void)
 {
     struct stat sb;
@@ -101,6 +177,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mystran_bar_free_free),
         cmocka_unit_test(test_mystran_bar_clamped),
+        cmocka_unit_test(test_msc_cantilever),
     };
     return cmocka_run_group_tests_name("corpus", tests, NULL, NULL);
 }

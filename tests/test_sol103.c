@@ -207,6 +207,28 @@ static void test_gpwg(void **st)
     rf_deck_destroy(&d);
 }
 
+/* Two masses on springs, on scalar points: CELAS2 k1 to ground, CELAS1/PELAS
+ * k2 between them, CMASS2 and CMASS1/PMASS; the eigenvalues of
+ * [k1+k2 -k2; -k2 k2] x = lambda diag(m1, m2) x in closed form. */
+static void test_spring_mass(void **st)
+{
+    (void)st;
+    const char *text = "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,2\nSPOINT,1,2\n"
+                       "CELAS2,1,1000.,1\nCELAS1,2,7,1,,2\nPELAS,7,500.\n"
+                       "CMASS2,3,2.,1\nCMASS1,4,8,2\nPMASS,8,3.\nENDDATA\n";
+    run r;
+    solve(&r, text);
+    double k1 = 1000, k2 = 500, m1 = 2, m2 = 3;
+    /* det([k1+k2 - l m1, -k2; -k2, k2 - l m2]) = 0 */
+    double a = m1 * m2, b = -((k1 + k2) * m2 + k2 * m1), c = k1 * k2;
+    double l1 = (-b - sqrt(b * b - 4 * a * c)) / (2 * a),
+           l2 = (-b + sqrt(b * b - 4 * a * c)) / (2 * a);
+    assert_int_equal(r.md.n, 2);
+    assert_true(fabs(r.md.lambda[0] - l1) < 1e-12 * l1);
+    assert_true(fabs(r.md.lambda[1] - l2) < 1e-12 * l2);
+    done(&r);
+}
+
 /* A grid with no element and no mass is a singular model, named by DOF. */
 static void test_singular(void **st)
 {
@@ -258,6 +280,7 @@ int main(void)
         cmocka_unit_test(test_lumped_lower),
         cmocka_unit_test(test_gpwg),
         cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_spring_mass),
         cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);

@@ -48,13 +48,25 @@ typedef struct rf_rod {
     double E, G, A, J, m;
 } rf_rod;
 
-/* CONM2 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */
+/* CONM2 or CONM1 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */
 typedef struct rf_conm {
     int32_t id;
     uint32_t card;
     int32_t g;
     double M[36];
 } rf_conm;
+
+/* Scalar elements between two DOFs (the second may be ground): CELAS1/2
+ * springs, CMASS1/2 masses, CDAMP1/2 dampers; value * [1 -1; -1 1]. */
+enum { RF_SCALAR_SPRING, RF_SCALAR_MASS, RF_SCALAR_DAMPER };
+typedef struct rf_scalar {
+    int32_t id;
+    uint32_t card;
+    int kind;       /* RF_SCALAR_* */
+    int32_t dof[2]; /* global DOFs; dof[1] = -1 when grounded */
+    double value;   /* K, M (WTMASS applied) or B */
+    double ge;      /* springs: structural damping GE */
+} rf_scalar;
 
 /* A resolved rectangular coordinate system. */
 typedef struct rf_coord {
@@ -77,6 +89,8 @@ typedef struct rf_model {
     size_t nrods;
     rf_conm *conms;
     size_t nconms;
+    rf_scalar *scalars; /* owned */
+    size_t nscalars;
     uint8_t *spc;   /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
     double *spcval; /* owned, ndof: enforced value (SPC D), 0 elsewhere */
     double wtmass;  /* PARAM,WTMASS (1.0) */

@@ -89,6 +89,27 @@ const rf_cardspec rf_spec_SPC1 = {
               "components (digits 1-6, or 0)",
 };
 
+/* SPCADD SID S1 S2 ... : the union of SPC/SPC1 sets */
+static int spcadd_parse(rf_cardin *c)
+{
+    static const rf_fspec sid = F_I("SID", FF_REQ | FF_POS, 0), set = F_I("S", FF_POS, 0);
+    int last = rf_cards_last(c);
+    if (rf_in_reserve(c, last > 2 ? (uint32_t)last : 2)) return -1;
+    rf_in_get(c, 0, &sid);
+    if (rf_in_blank(c, 1)) rf_in_err(c, 1, "required field is blank");
+    for (uint32_t s = 1; (int)s < last; s++)
+        if (!rf_in_blank(c, s) && !rf_in_get(c, s, &set) && c->v[s].i == c->v[0].i)
+            rf_in_err(c, s, "an SPCADD cannot list its own SID %lld", (long long)c->v[s].i);
+    return 0;
+}
+const rf_cardspec rf_spec_SPCADD = {
+    .name = "SPCADD",
+    .idspace = ID_SPCADD,
+    .parse = spcadd_parse,
+    .doc = "single-point constraint set made of other SPC/SPC1 sets",
+    .layout = "`SID S1 S2 ... S7` then `S8 ...` on continuations: SPC/SPC1 set IDs > 0",
+};
+
 /* MPC SID G1 C1 A1 G2 C2 A2 / (blank) G C A G C A / ... ; the first term is
  * the dependent DOF and needs A1 != 0. */
 static int mpc_parse(rf_cardin *c)

@@ -159,6 +159,7 @@ static const char *space_name(int space)
         [ID_TSTEPNL] = "TSTEPNL",
         [ID_TSTEP] = "TSTEP",
         [ID_NLPARM] = "NLPARM",
+        [ID_SPCADD] = "SPCADD",
         [ID_METHOD] = "EIGRL/EIGR",
     };
     return space > 0 && space < ID_NSPACES && names[space] ? names[space] : "";

@@ -116,6 +116,7 @@ enum rf_idspace {
     ID_TSTEP,
     ID_NLPARM,
     ID_METHOD,
+    ID_SPCADD,
     ID_ONCE,
     ID_NSPACES
 };

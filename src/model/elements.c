@@ -357,20 +357,128 @@ static int conm2_of(rf_build *b, uint32_t card, rf_conm *e)
     return 0;
 }
 
+/* The global DOF of grid/point id, component c (1-6 for a grid, 0 for a
+ * scalar point), or -1 with an error naming the element. */
+static int32_t scalar_dof(rf_build *b, uint32_t card, int64_t id, int64_t c)
+{
+    const rf_card *e = &b->deck->cards[card];
+    long g = rf_build_grid(b, (int32_t)id);
+    if (g < 0) {
+        rf_build_err(b, card, "%s %lld: point %lld is not defined", rf_card_name(e->type),
+                     (long long)rf_card_int(e, 0), (long long)id);
+        return -1;
+    }
+    const rf_grid *gr = &b->m->grids[g];
+    if (gr->scalar ? c > 1 : (c < 1 || c > 6)) {
+        rf_build_err(b, card, "%s %lld: component %lld does not fit %s %lld", rf_card_name(e->type),
+                     (long long)rf_card_int(e, 0), (long long)c,
+                     gr->scalar ? "scalar point" : "grid", (long long)id);
+        return -1;
+    }
+    return gr->dof + (gr->scalar ? 0 : (int32_t)c - 1);
+}
+
+/* CELAS1/2, CMASS1/2, CDAMP1/2; the value of a CxxxxS1 from its property
+ * (PELAS, PMASS, PDAMP: groups of (PID, value ...)). */
+static int scalar_of(rf_build *b, uint32_t card, const idx *sprops, size_t nsp, rf_scalar *e)
+{
+    const rf_card *c = &b->deck->cards[card];
+    int t = c->type;
+    memset(e, 0, sizeof *e);
+    e->id = (int32_t)rf_card_int(c, RF_SCAL_EID);
+    e->card = card;
+    e->kind = (t == RF_C_CELAS1 || t == RF_C_CELAS2)   ? RF_SCALAR_SPRING
+              : (t == RF_C_CMASS1 || t == RF_C_CMASS2) ? RF_SCALAR_MASS
+                                                       : RF_SCALAR_DAMPER;
+    if (t == RF_C_CELAS2 || t == RF_C_CMASS2 || t == RF_C_CDAMP2) {
+        e->value = rf_card_real(c, RF_SCAL_P);
+        if (t == RF_C_CELAS2) e->ge = rf_card_real(c, RF_SCAL_GE);
+    } else {
+        int32_t pid = (int32_t)rf_card_int(c, RF_SCAL_P);
+        int want = t == RF_C_CELAS1 ? RF_C_PELAS : t == RF_C_CMASS1 ? RF_C_PMASS : RF_C_PDAMP;
+        int stride = want == RF_C_PELAS ? 4 : 2, found = 0;
+        for (size_t j = 0; j < nsp && !found; j++) {
+            const rf_card *p = &b->deck->cards[sprops[j].card];
+            if (p->type != want) continue;
+            for (uint32_t s = 0; s + 1 < p->n; s += (uint32_t)stride)
+                if (rf_card_kind(p, s) == RF_INT && rf_card_int(p, s) == pid) {
+                    e->value = rf_card_real(p, s + 1);
+                    if (want == RF_C_PELAS) e->ge = rf_card_real(p, s + 2);
+                    found = 1;
+                    break;
+                }
+        }
+        if (!found) {
+            rf_build_err(b, card, "%s %d: %s %d is not defined", rf_card_name(t), e->id,
+                         rf_card_name(want), pid);
+            return -1;
+        }
+    }
+    if (e->kind == RF_SCALAR_MASS) e->value *= b->m->wtmass;
+    e->dof[0] = e->dof[1] = -1;
+    for (int k = 0; k < 2; k++) {
+        uint32_t sg = k ? RF_SCAL_G2 : RF_SCAL_G1;
+        if (rf_card_kind(c, sg) != RF_INT) continue;
+        e->dof[k] = scalar_dof(b, card, rf_card_int(c, sg), rf_card_int(c, sg + 1));
+        if (e->dof[k] < 0) return -1;
+    }
+    if (e->dof[0] < 0) e->dof[0] = e->dof[1], e->dof[1] = -1; /* G1 blank: grounded at G2 */
+    return 0;
+}
+
+/* CONM1: the lower triangle of a 6x6 mass in CID, to basic: M_b = T6 M T6^T */
+static int conm1_of(rf_build *b, uint32_t card, rf_conm *e)
+{
+    const rf_card *c = &b->deck->cards[card];
+    memset(e, 0, sizeof *e);
+    e->id = (int32_t)rf_card_int(c, RF_CONM1_EID);
+    e->card = card;
+    long g = elem_grid(b, card, RF_CONM1_G, "G");
+    if (g < 0) return -1;
+    e->g = (int32_t)g;
+    const rf_csys *cs = rf_csys_find(b, (int32_t)rf_card_int(c, RF_CONM1_CID));
+    if (!cs) {
+        rf_build_err(b, card, "CONM1 %d: CID %lld is not defined", e->id,
+                     (long long)rf_card_int(c, RF_CONM1_CID));
+        return -1;
+    }
+    double Mc[36];
+    uint32_t s = RF_CONM1_M11;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j <= i; j++, s++)
+            Mc[6 * i + j] = Mc[6 * j + i] = b->m->wtmass * rf_card_real(c, s);
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double v = 0;
+            for (int k = 0; k < 3; k++)
+                for (int l = 0; l < 3; l++)
+                    v += cs->T[3 * (i % 3) + k] * Mc[6 * (3 * (i / 3) + k) + 3 * (j / 3) + l] *
+                         cs->T[3 * (j % 3) + l];
+            e->M[6 * i + j] = v;
+        }
+    return 0;
+}
+
 int rf_build_elements(rf_build *b)
 {
     const rf_deck *d = b->deck;
     rf_model *m = b->m;
     static const int ptypes[] = {RF_C_PBEAM, RF_C_PBEAML, RF_C_PBAR, RF_C_PBARL, RF_C_PROD};
     static const int mtypes[] = {RF_C_MAT1};
-    size_t np = 0, nm = 0;
+    static const int stypes[] = {RF_C_PELAS, RF_C_PMASS, RF_C_PDAMP};
+    size_t np = 0, nm = 0, nsp = 0;
     idx *props = index_of(d, ptypes, 5, &np), *mats = index_of(d, mtypes, 1, &nm);
+    idx *sprops = index_of(d, stypes, 3, &nsp);
     m->beams = calloc(d->count[RF_C_CBEAM] + d->count[RF_C_CBAR] + 1, sizeof *m->beams);
     m->rods = calloc(d->count[RF_C_CROD] + d->count[RF_C_CONROD] + 1, sizeof *m->rods);
-    m->conms = calloc(d->count[RF_C_CONM2] + 1, sizeof *m->conms);
-    if (!props || !mats || !m->beams || !m->rods || !m->conms) {
+    m->conms = calloc(d->count[RF_C_CONM2] + d->count[RF_C_CONM1] + 1, sizeof *m->conms);
+    size_t nsc = d->count[RF_C_CELAS1] + d->count[RF_C_CELAS2] + d->count[RF_C_CMASS1] +
+                 d->count[RF_C_CMASS2] + d->count[RF_C_CDAMP1] + d->count[RF_C_CDAMP2];
+    m->scalars = calloc(nsc + 1, sizeof *m->scalars);
+    if (!props || !mats || !sprops || !m->beams || !m->rods || !m->conms || !m->scalars) {
         free(props);
         free(mats);
+        free(sprops);
         return -1;
     }
     for (size_t j = 0; j < d->ncards; j++) {
@@ -381,17 +489,15 @@ int rf_build_elements(rf_build *b)
             if (!rod_of(b, (uint32_t)j, props, np, mats, nm, &m->rods[m->nrods])) m->nrods++;
         } else if (t == RF_C_CONM2) {
             if (!conm2_of(b, (uint32_t)j, &m->conms[m->nconms])) m->nconms++;
-        } else if (t == RF_C_CONM1 || t == RF_C_CMASS1 || t == RF_C_CMASS2 || t == RF_C_CELAS1 ||
-                   t == RF_C_CELAS2 || t == RF_C_CDAMP1 || t == RF_C_CDAMP2) {
-            /* read, but a run without them would be another model: say so once a type */
-            if (!b->unsupported[t]++)
-                rf_build_err(b, (uint32_t)j,
-                             "%s: the element library does not have this element "
-                             "yet; the model cannot be run with it",
-                             rf_card_name(t));
+        } else if (t == RF_C_CONM1) {
+            if (!conm1_of(b, (uint32_t)j, &m->conms[m->nconms])) m->nconms++;
+        } else if (t == RF_C_CMASS1 || t == RF_C_CMASS2 || t == RF_C_CELAS1 || t == RF_C_CELAS2 ||
+                   t == RF_C_CDAMP1 || t == RF_C_CDAMP2) {
+            if (!scalar_of(b, (uint32_t)j, sprops, nsp, &m->scalars[m->nscalars])) m->nscalars++;
         }
     }
     free(props);
     free(mats);
+    free(sprops);
     return 0;
 }

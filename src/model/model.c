@@ -185,10 +185,23 @@ static int build_spc(rf_build *b, int32_t sid)
             constrain(b, m->grids[g].card, (long)g, rf_card_int(c, RF_GRID_PS), 0.0);
     }
     if (!sid) return 0;
-    int found = 0;
+    /* an SPCADD of that SID stands for the sets it lists */
+    int32_t sets[64];
+    int nsets = 0, found = 0;
+    for (size_t j = 0; j < b->deck->ncards && !nsets; j++) {
+        const rf_card *c = &b->deck->cards[j];
+        if (c->type != RF_C_SPCADD || rf_card_int(c, 0) != sid) continue;
+        for (uint32_t s = 1; s < c->n && nsets < 64; s++)
+            if (rf_card_kind(c, s) == RF_INT) sets[nsets++] = (int32_t)rf_card_int(c, s);
+    }
+    if (!nsets) sets[nsets++] = sid;
     for (size_t j = 0; j < b->deck->ncards; j++) {
         const rf_card *c = &b->deck->cards[j];
-        if ((c->type != RF_C_SPC && c->type != RF_C_SPC1) || rf_card_int(c, 0) != sid) continue;
+        if (c->type != RF_C_SPC && c->type != RF_C_SPC1) continue;
+        int in = 0;
+        for (int q = 0; q < nsets; q++)
+            in |= rf_card_int(c, 0) == sets[q];
+        if (!in) continue;
         found = 1;
         if (c->type == RF_C_SPC) {
             for (uint32_t s = RF_SPC_G1; s <= RF_SPC_G2; s += 3)
@@ -252,6 +265,7 @@ void rf_model_destroy(rf_model **pm)
     free(m->beams);
     free(m->rods);
     free(m->conms);
+    free(m->scalars);
     free(m->spc);
     free(m->spcval);
     free(m);

@@ -26,7 +26,6 @@ typedef struct rf_build {
     size_t ncs;
     uint8_t *grid_done;
     int nerr;
-    size_t unsupported[RF_NCARDTYPES]; /* element cards met that the library lacks */
 } rf_build;
 
 void rf_build_err(rf_build *b, uint32_t card, const char *fmt, ...)

@@ -17,6 +17,7 @@ static void two_grid_dofs(const rf_model *m, int32_t ga, int32_t gb, int32_t dof
 void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx)
 {
     double ke[144], me[144];
+    static const double zero[4] = {0, 0, 0, 0};
     int32_t dof[12];
     for (size_t j = 0; j < m->nbeams; j++) {
         rf_beam_matrices(m, &m->beams[j], ke, me);
@@ -33,6 +34,21 @@ void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx)
         for (int i = 0; i < 6; i++)
             dof[i] = m->grids[m->conms[j].g].dof + i;
         fn(ctx, dof, 6, NULL, me);
+    }
+    /* scalar springs and masses: value [1 -1; -1 1], or value alone when grounded;
+       dampers belong to the damping matrix of the transient solutions */
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->kind == RF_SCALAR_DAMPER) continue;
+        int nd = e->dof[1] >= 0 ? 2 : 1;
+        double v[4] = {e->value, -e->value, -e->value, e->value};
+        if (nd == 1) v[1] = 0;
+        dof[0] = e->dof[0];
+        dof[1] = e->dof[1];
+        if (e->kind == RF_SCALAR_SPRING)
+            fn(ctx, dof, nd, v, zero);
+        else
+            fn(ctx, dof, nd, NULL, v);
     }
 }
 

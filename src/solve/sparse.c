@@ -17,6 +17,20 @@ static int gpair_cmp(const void *x, const void *y)
     return (p->b > q->b) - (p->b < q->b);
 }
 
+/* The grid (index) a global DOF belongs to. */
+static long grid_of_dof(const rf_model *m, int32_t dof)
+{
+    long lo = 0, hi = (long)m->ngrids - 1;
+    while (lo < hi) {
+        long mid = (lo + hi + 1) / 2;
+        if (m->grids[mid].dof <= dof)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
 static int ndof_of(const rf_model *m, size_t g)
 {
     return m->grids[g].scalar ? 1 : 6;
@@ -27,7 +41,7 @@ int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, r
     memset(A, 0, sizeof *A);
     A->n = n;
     A->upper = upper;
-    size_t np = m->ngrids + 2 * (m->nbeams + m->nrods), k = 0;
+    size_t np = m->ngrids + 2 * (m->nbeams + m->nrods + m->nscalars), k = 0;
     gpair *pr = malloc((np ? np : 1) * sizeof *pr);
     size_t *start = calloc(m->ngrids + 1, sizeof *start);
     if (!pr || !start) goto fail;
@@ -40,6 +54,13 @@ int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, r
     for (size_t j = 0; j < m->nrods; j++) {
         pr[k++] = (gpair){m->rods[j].ga, m->rods[j].gb};
         pr[k++] = (gpair){m->rods[j].gb, m->rods[j].ga};
+    }
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->dof[1] < 0) continue;
+        long a = grid_of_dof(m, e->dof[0]), c = grid_of_dof(m, e->dof[1]);
+        pr[k++] = (gpair){(int32_t)a, (int32_t)c};
+        pr[k++] = (gpair){(int32_t)c, (int32_t)a};
     }
     qsort(pr, k, sizeof *pr, gpair_cmp);
     size_t u = 0;

@@ -50,27 +50,27 @@ typedef struct grav_ctx {
     double *p;
 } grav_ctx;
 
-/* P += s M_e r, r the rigid translation a in each grid's CD */
+/* P += s M_e r, r the rigid translation a at each DOF: the a component along
+ * a grid's CD axis for a translation, nothing for rotations and scalar points */
 static void grav_add(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
 {
     (void)K;
     grav_ctx *c = vc;
     double r[12];
-    for (int blk = 0; blk < nd / 6; blk++) {
-        /* the grid of this 6-block, from its first DOF */
+    for (int i = 0; i < nd; i++) {
         long lo = 0, hi = (long)c->m->ngrids - 1;
         while (lo < hi) {
             long mid = (lo + hi + 1) / 2;
-            if (c->m->grids[mid].dof <= dof[6 * blk])
+            if (c->m->grids[mid].dof <= dof[i])
                 lo = mid;
             else
                 hi = mid - 1;
         }
-        const double *T = c->m->grids[lo].T;
-        for (int i = 0; i < 3; i++) {
-            r[6 * blk + i] = T[i] * c->a[0] + T[3 + i] * c->a[1] + T[6 + i] * c->a[2];
-            r[6 * blk + 3 + i] = 0.0;
-        }
+        const rf_grid *g = &c->m->grids[lo];
+        int k = dof[i] - g->dof;
+        r[i] = (g->scalar || k > 2)
+                   ? 0.0
+                   : g->T[k] * c->a[0] + g->T[3 + k] * c->a[1] + g->T[6 + k] * c->a[2];
     }
     for (int i = 0; i < nd; i++) {
         double s = 0;
