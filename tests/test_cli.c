@@ -1,6 +1,7 @@
 /* The command line as users' scripts call it: exit status, where each output
  * goes, and the echo read back by rflex itself. RFLEX names the binary
  * (make check sets it to the sanitizer build). */
+#include <math.h>
 #include <sys/wait.h>
 
 #include "testutil.h"
@@ -61,11 +62,41 @@ static void test_echo(void **st)
     assert_string_equal(a, b);
 }
 
+/* rflex run writes the punch file NASTRAN punch readers expect: 80-column
+ * lines numbered in 73-80, the table header, "ID G T1 T2 T3" / "-CONT-" rows,
+ * and the axial displacement P L / (E A) of the rod. */
+static void test_punch(void **st)
+{
+    (void)st;
+    static char out[1 << 14];
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s run --out build/tests tests/punch.bdf 2>/dev/null", bin());
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    FILE *fp = fopen("build/tests/punch.pch", "r");
+    assert_non_null(fp);
+    char line[256];
+    long n = 0;
+    int disp = 0;
+    double u2 = 0;
+    while (fgets(line, sizeof line, fp)) {
+        n++;
+        assert_int_equal(strlen(line), 81); /* 80 columns and the newline */
+        assert_int_equal(atol(line + 72), n);
+        if (!strncmp(line, "$DISPLACEMENTS", 14)) disp = 1;
+        if (disp && !strncmp(line, "         2       G", 18)) u2 = atof(line + 18);
+    }
+    fclose(fp);
+    assert_true(disp);
+    /* 1000 N * 3 m / (7e10 * 2e-4): 2.142857E-04 as punched (7 digits) */
+    assert_true(fabs(u2 - 2.142857e-4) < 1e-10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exit_status),
         cmocka_unit_test(test_echo),
+        cmocka_unit_test(test_punch),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -21,6 +21,8 @@ typedef struct rf_out {
     FILE *csv_spcf;
     rf_outreq disp_cols; /* the request whose grids are the columns */
     rf_outreq spcf_cols;
+    FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
+    long pch_line; /* punch line counter (columns 73-80) */
 } rf_out;
 
 /* Open DECK.f06; 0 or -1 with a message in diags. */

@@ -172,6 +172,61 @@ static void csv_row(FILE *c, const rf_model *m, const rf_outreq *r, long label, 
     fflush(c);
 }
 
+/* ---- .pch: NASTRAN punch, 72 columns and a line number in 73-80 --------- */
+
+static void pch_put(rf_out *o, const char *text)
+{
+    fprintf(o->pch, "%-72.72s%8ld\n", text, ++o->pch_line);
+}
+
+static int pch_open(rf_out *o, rf_diags *diags)
+{
+    if (o->pch) return 0;
+    size_t n = strlen(o->base) + 5;
+    char *path = malloc(n);
+    if (!path) return -1;
+    snprintf(path, n, "%s.pch", o->base);
+    o->pch = fopen(path, "w");
+    if (!o->pch) rf_diag_add(diags, RF_ERROR, path, 0, "cannot write: %s", strerror(errno));
+    free(path);
+    return o->pch ? 0 : -1;
+}
+
+/* A block: title lines, the table name, the subcase, then each point
+ * "ID G/S T1 T2 T3" and "-CONT- R1 R2 R3" (SORT1, real). */
+static void pch_block(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_outreq *r,
+                      const char *table, const char *extra, const double *v, rf_diags *diags)
+{
+    if (!(r->media & RF_OUT_PUNCH) || pch_open(o, diags)) return;
+    char t[160];
+    snprintf(t, sizeof t, "$TITLE   = %s", sc->title);
+    pch_put(o, t);
+    snprintf(t, sizeof t, "$SUBTITLE= %s", sc->subtitle);
+    pch_put(o, t);
+    snprintf(t, sizeof t, "$LABEL   = %s", sc->label);
+    pch_put(o, t);
+    pch_put(o, table);
+    pch_put(o, "$REAL OUTPUT");
+    snprintf(t, sizeof t, "$SUBCASE ID = %11d", sc->id);
+    pch_put(o, t);
+    if (extra) pch_put(o, extra);
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (!selected(m->deck, r, gr->id)) continue;
+        const double *x = v + gr->dof;
+        if (gr->scalar) {
+            snprintf(t, sizeof t, "%10d       S%18.6E", gr->id, x[0]);
+            pch_put(o, t);
+            continue;
+        }
+        snprintf(t, sizeof t, "%10d       G%18.6E%18.6E%18.6E", gr->id, x[0], x[1], x[2]);
+        pch_put(o, t);
+        snprintf(t, sizeof t, "-CONT-            %18.6E%18.6E%18.6E", x[3], x[4], x[5]);
+        pch_put(o, t);
+    }
+    fflush(o->pch);
+}
+
 /* DECK.disp.csv of the mode shapes: one row per mode. */
 static void mode_shapes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
                         rf_diags *diags)
@@ -262,11 +317,14 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
             st->u, 0);
         FILE *c = row_csv(o, m, d, "disp", &o->csv_disp, &o->disp_cols, diags);
         if (c) csv_row(c, m, &o->disp_cols, sc->id, st->u);
+        pch_block(o, m, sc, d, "$DISPLACEMENTS", NULL, st->u, diags);
     }
-    if (l->given && l->set != RF_OUT_NONE)
+    if (l->given && l->set != RF_OUT_NONE) {
+        pch_block(o, m, sc, l, "$OLOAD", NULL, st->p, diags);
         vector_table(o, m, l,
                      "                                               L O A D   V E C T O R", st->p,
                      1);
+    }
     if (s->given && s->set != RF_OUT_NONE) {
         vector_table(o, m, s,
                      "                               F O R C E S   O F   S I N G L E - P O I N T   "
@@ -274,6 +332,7 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
                      st->spcf, 1);
         FILE *c = row_csv(o, m, s, "spcf", &o->csv_spcf, &o->spcf_cols, diags);
         if (c) csv_row(c, m, &o->spcf_cols, sc->id, st->spcf);
+        pch_block(o, m, sc, s, "$SPCF", NULL, st->spcf, diags);
     }
     fflush(o->f06);
 }
@@ -282,6 +341,7 @@ void rf_out_close(rf_out *o, int status, const char *summary)
 {
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
+    if (o->pch) fclose(o->pch);
     if (o->f06) {
         fprintf(o->f06, "\n *** %s: %s\n", status ? "RUN STOPPED" : "END OF JOB", summary);
         fclose(o->f06);
