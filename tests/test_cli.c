@@ -83,10 +83,11 @@ static void test_punch(void **st)
         assert_int_equal(strlen(line), 81); /* 80 columns and the newline */
         assert_int_equal(atol(line + 72), n);
         if (!strncmp(line, "$DISPLACEMENTS", 14)) disp = 1;
+        else if (!strncmp(line, "$SPCF", 5)) disp = 0;
         if (disp && !strncmp(line, "         2       G", 18)) u2 = atof(line + 18);
     }
     fclose(fp);
-    assert_true(disp);
+    assert_true(u2 != 0.0);
     /* 1000 N * 3 m / (7e10 * 2e-4): 2.142857E-04 as punched (7 digits) */
     assert_true(fabs(u2 - 2.142857e-4) < 1e-10);
 }
