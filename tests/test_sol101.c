@@ -209,6 +209,41 @@ static void test_backends_agree(void **st)
     done(&r);
 }
 
+/* Pin flags: two clamped-clamped spans joined at grid 2, element 1's moment
+ * in plane 1 released at its end B. Each span then acts as a cantilever with
+ * its tip at grid 2: delta = P L^3 / (6 E I), exact for the element. And an
+ * axial release at both ends of an element is a mechanism, said as such. */
+static void test_pin_flags(void **st)
+{
+    (void)st;
+    const char *text = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                       "PBAR,1,1,1.E-3,2.E-7,3.E-7,4.E-7\nGRID,1\nGRID,2,,1.5\nGRID,3,,3.\n"
+                       "CBAR,1,1,1,2,0.,1.,0.\n,,6\nCBAR,2,1,2,3,0.,1.,0.\nSPC1,1,123456,1,3\n"
+                       "FORCE,2,2,,100.,0.,1.,0.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 2, 2), 100.0 * 1.5 * 1.5 * 1.5 / (6 * 2e11 * 2e-7), ROUND,
+             "hinged span deflection");
+    /* grid 2 turns with span 2, a cantilever from x = 3 pointing to -x: its tip
+       slope dv/dx = -(P/2) L^2 / (2 E I); span 1 does not follow it */
+    close_to(at(&r, 2, 6), -100.0 / 2 * 1.5 * 1.5 / (2 * 2e11 * 2e-7), ROUND,
+             "hinge rotation of span 2");
+    done(&r);
+    const char *mech =
+        "SOL 101\nCEND\nBEGIN BULK\nMAT1,1,2.E11,8.E10\nPBAR,1,1,1.E-3,2.E-7,3.E-7,4.E-7\n"
+        "GRID,1\nGRID,2,,1.5\nCBAR,1,1,1,2,0.,1.,0.\n,1,1\nENDDATA\n";
+    rf_deck *d = whole(mech);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(
+        rf_diags_find(&dg, "CBAR 1: the pin flags PA = 1, PB = 1 leave the element a mechanism"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -231,6 +266,7 @@ int main(void)
         cmocka_unit_test(test_rod),
         cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_pin_flags),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

@@ -14,6 +14,13 @@
 
 #include "rflex/model.h"
 
+/* Pin flags PA/PB release element DOFs (1 axial, 2-3 shear, 4 torsion, 5-6
+ * bending) at the offset ends: they are condensed out of the element,
+ * K_c = K_kk - K_kr K_rr^-1 K_rk, the mass with the same transformation.
+ * rf_beam_releases_ok says whether K_rr is positive definite (the releases
+ * leave the element without a mechanism). */
+int rf_beam_releases_ok(const rf_model *m, const rf_beam *e);
+
 /* 12x12 row-major stiffness and mass of beam e of model m. */
 void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144]);
 

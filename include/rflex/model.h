@@ -38,6 +38,7 @@ typedef struct rf_beam {
     double phi_k1, phi_k2; /* shear-area factors K1, K2; 0 = rigid in shear */
     double m;              /* mass per length, WTMASS applied: rho A + NSM */
     double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
+    int pa, pb;            /* pin flags: element DOFs released at ends A and B (digits 1-6) */
 } rf_beam;
 
 /* CROD, CONROD: axial and torsion. */

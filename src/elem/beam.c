@@ -162,10 +162,104 @@ static double shear_phi(double EI, double k, double A, double G, double L)
     return (k > 0.0 && G > 0.0 && A > 0.0) ? 12.0 * EI / (k * A * G * L * L) : 0.0;
 }
 
-void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144])
+/* The released local DOFs of PA (end A: 0-5) and PB (end B: 6-11). */
+static int released(const rf_beam *e, int rel[12])
+{
+    int n = 0;
+    memset(rel, 0, 12 * sizeof *rel);
+    for (int end = 0; end < 2; end++)
+        for (int x = end ? e->pb : e->pa; x > 0; x /= 10) {
+            int d = x % 10;
+            if (d >= 1 && d <= 6 && !rel[6 * end + d - 1]) rel[6 * end + d - 1] = 1, n++;
+        }
+    return n;
+}
+
+/* Static condensation of the released DOFs: with X = K_rr^-1 K_rk (Cholesky of
+ * K_rr), the kept DOFs get K_kk - K_kr X and, through u_r = -X u_k,
+ * M_c = T^T M T with T = [I; -X]; released rows and columns become zero.
+ * Returns -1 when K_rr is not positive definite. */
+static int condense(double *K, double *M, const int rel[12])
+{
+    int r[12], k[12], nr = 0, nk = 0;
+    for (int i = 0; i < 12; i++) {
+        if (rel[i])
+            r[nr++] = i;
+        else
+            k[nk++] = i;
+    }
+    if (!nr) return 0;
+    double C[144], X[144];
+    for (int a = 0; a < nr; a++)
+        for (int b = 0; b < nr; b++)
+            C[12 * a + b] = K[12 * r[a] + r[b]];
+    /* Cholesky C = L L^T in place (lower) */
+    for (int j = 0; j < nr; j++) {
+        double d = C[12 * j + j];
+        for (int q = 0; q < j; q++)
+            d -= C[12 * j + q] * C[12 * j + q];
+        if (!(d > 1e-12 * fabs(C[12 * j + j])) || !(d > 0)) return -1;
+        C[12 * j + j] = sqrt(d);
+        for (int i = j + 1; i < nr; i++) {
+            double s = C[12 * i + j];
+            for (int q = 0; q < j; q++)
+                s -= C[12 * i + q] * C[12 * j + q];
+            C[12 * i + j] = s / C[12 * j + j];
+        }
+    }
+    /* X = C^-1 K_rk, column by column */
+    for (int c = 0; c < nk; c++) {
+        double y[12];
+        for (int i = 0; i < nr; i++) {
+            double s = K[12 * r[i] + k[c]];
+            for (int q = 0; q < i; q++)
+                s -= C[12 * i + q] * y[q];
+            y[i] = s / C[12 * i + i];
+        }
+        for (int i = nr - 1; i >= 0; i--) {
+            double s = y[i];
+            for (int q = i + 1; q < nr; q++)
+                s -= C[12 * q + i] * X[12 * q + c];
+            X[12 * i + c] = s / C[12 * i + i];
+        }
+    }
+    /* T (12 x nk): identity on kept, -X on released */
+    double T[144] = {0}, KT[144], MT[144];
+    for (int c = 0; c < nk; c++) {
+        T[12 * k[c] + c] = 1.0;
+        for (int i = 0; i < nr; i++)
+            T[12 * r[i] + c] = -X[12 * i + c];
+    }
+    for (int i = 0; i < 12; i++)
+        for (int c = 0; c < nk; c++) {
+            double a = 0, b = 0;
+            for (int q = 0; q < 12; q++)
+                a += K[12 * i + q] * T[12 * q + c], b += M[12 * i + q] * T[12 * q + c];
+            KT[12 * i + c] = a;
+            MT[12 * i + c] = b;
+        }
+    double Kc[144] = {0}, Mc[144] = {0};
+    for (int a = 0; a < nk; a++)
+        for (int c = 0; c < nk; c++) {
+            double x = 0, y = 0;
+            for (int q = 0; q < 12; q++)
+                x += T[12 * q + a] * KT[12 * q + c], y += T[12 * q + a] * MT[12 * q + c];
+            Kc[12 * k[a] + k[c]] = x;
+            Mc[12 * k[a] + k[c]] = y;
+        }
+    memcpy(K, Kc, sizeof Kc);
+    memcpy(M, Mc, sizeof Mc);
+    return 0;
+}
+
+/* Local 12x12 stiffness and mass at the offset ends, releases condensed;
+ * returns the length, or -1 when the releases make a mechanism. */
+static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], double Kl[144],
+                             double Ml[144])
 {
     const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
-    double R[9], Kl[144] = {0}, Ml[144] = {0}, T[144];
+    memset(Kl, 0, 144 * sizeof *Kl);
+    memset(Ml, 0, 144 * sizeof *Ml);
     double L = frame(A, B, e->wa, e->wb, e->v, R);
     bar2(Kl, 0, 6, e->E * e->A / L);
     bar2(Kl, 3, 9, e->G * e->J / L);
@@ -182,6 +276,22 @@ void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double
         for (int i = 0; i < 3; i++)
             Ml[13 * i] = Ml[13 * (6 + i)] = mL / 2.0;
     }
+    int rel[12];
+    if (released(e, rel) && condense(Kl, Ml, rel)) return -1;
+    return L;
+}
+
+int rf_beam_releases_ok(const rf_model *m, const rf_beam *e)
+{
+    double R[9], Kl[144], Ml[144];
+    return local_matrices(m, e, R, Kl, Ml) > 0;
+}
+
+void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144])
+{
+    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
+    double R[9], Kl[144], Ml[144], T[144];
+    local_matrices(m, e, R, Kl, Ml); /* the model checked the releases */
     transform(A, B, e->wa, e->wb, R, T);
     congruence(T, Kl, K);
     congruence(T, Ml, M);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "model_impl.h"
+#include "rflex/elem.h"
 
 typedef struct idx {
     int32_t id;
@@ -196,11 +197,8 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->ga = (int32_t)ga;
     e->gb = (int32_t)gb;
     const rf_grid *A = &b->m->grids[ga], *B = &b->m->grids[gb];
-    if (rf_card_int(c, RF_CBEAM_PA) || rf_card_int(c, RF_CBEAM_PB)) {
-        rf_build_err(b, card, "%s %d: pin flags PA/PB are not supported yet", rf_card_name(c->type),
-                     e->id);
-        return -1;
-    }
+    e->pa = (int)rf_card_int(c, RF_CBEAM_PA);
+    e->pb = (int)rf_card_int(c, RF_CBEAM_PB);
     char offt[9];
     rf_card_str(c, RF_CBEAM_OFFT, offt);
     /* orientation: G0, or X in the CD of GA (or basic with OFFT B..) */
@@ -267,6 +265,11 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
     e->m = w * (rho * s.A + s.nsm);
     e->rhoJ = w * rho * (s.I1 + s.I2);
+    if ((e->pa || e->pb) && !rf_beam_releases_ok(b->m, e)) {
+        rf_build_err(b, card, "%s %d: the pin flags PA = %d, PB = %d leave the element a mechanism",
+                     rf_card_name(c->type), e->id, e->pa, e->pb);
+        return -1;
+    }
     return 0;
 }
 
