@@ -244,6 +244,13 @@ int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_mode
     if (rf_build_coords(&b)) goto done;
     if (rf_build_elements(&b)) goto done;
     if (build_spc(&b, sc ? sc->sel[RF_SEL_SPC] : 0)) goto done;
+    if (sc && sc->sel[RF_SEL_MPC]) { /* not applied yet: a run without them is another model */
+        rf_diag_add(diags, RF_ERROR, deck->files[0], sc->line,
+                    "SUBCASE %d: MPC = %d is selected, and multipoint constraints are not applied "
+                    "by the solutions yet",
+                    sc->id, sc->sel[RF_SEL_MPC]);
+        b.nerr++;
+    }
     rc = b.nerr ? -2 : 0;
 done:
     free(b.cs);
