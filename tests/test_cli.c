@@ -82,8 +82,10 @@ static void test_punch(void **st)
         n++;
         assert_int_equal(strlen(line), 81); /* 80 columns and the newline */
         assert_int_equal(atol(line + 72), n);
-        if (!strncmp(line, "$DISPLACEMENTS", 14)) disp = 1;
-        else if (!strncmp(line, "$SPCF", 5)) disp = 0;
+        if (!strncmp(line, "$DISPLACEMENTS", 14))
+            disp = 1;
+        else if (!strncmp(line, "$SPCF", 5))
+            disp = 0;
         if (disp && !strncmp(line, "         2       G", 18)) u2 = atof(line + 18);
     }
     fclose(fp);

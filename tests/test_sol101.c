@@ -244,6 +244,41 @@ static void test_pin_flags(void **st)
     rf_deck_destroy(&d);
 }
 
+/* MPC: two rods, 1-2 and 3-4, clamped at 1 and 4, tied by u3x = u2x (the
+ * dependent term first); a load P at grid 2 then meets k1 + k2: u = P/(k1+k2),
+ * and grid 3 follows. A dependent DOF that is also SPC'd is an error. */
+static void test_mpc(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nSPC = 1\nMPC = 5\nLOAD = 2\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\n"
+        "GRID,1\nGRID,2,,2.\nGRID,3,,2.,1.\nGRID,4,,5.,1.\n"
+        "CONROD,1,1,2,1,2.E-4,3.E-8\nCONROD,2,3,4,1,1.E-4,3.E-8\n"
+        "SPC1,1,123456,1,4\nSPC1,1,23456,2,3\nMPC,5,3,1,1.,2,1,-1.\n"
+        "FORCE,2,2,,1000.,1.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    double k1 = 7e10 * 2e-4 / 2.0, k2 = 7e10 * 1e-4 / 3.0;
+    close_to(at(&r, 2, 1), 1000.0 / (k1 + k2), ROUND, "tied rods");
+    close_to(at(&r, 3, 1), 1000.0 / (k1 + k2), ROUND, "the dependent grid follows");
+    /* the reactions at the two clamps share the load in proportion to k */
+    close_to(r.st.spcf[0], -1000.0 * k1 / (k1 + k2), ROUND, "reaction at grid 1");
+    close_to(r.st.spcf[18], -1000.0 * k2 / (k1 + k2), ROUND, "reaction at grid 4");
+    done(&r);
+    const char *bad = "SOL 101\nCEND\nSPC = 1\nMPC = 5\nBEGIN BULK\nGRID,1\nGRID,2,,1.\n"
+                      "SPC1,1,1,2\nMPC,5,2,1,1.,1,1,-1.\nENDDATA\n";
+    rf_deck *d = whole(bad);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(
+        rf_diags_find(&dg, "MPC 5: point 2 component 1 is already constrained by an SPC"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -267,6 +302,7 @@ int main(void)
         cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_pin_flags),
+        cmocka_unit_test(test_mpc),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

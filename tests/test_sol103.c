@@ -229,6 +229,26 @@ static void test_spring_mass(void **st)
     done(&r);
 }
 
+/* An MPC ties a second mass to the first (u2 = u1 on scalar points): the
+ * spring k to ground then carries both, omega^2 = k / (m1 + m2), on the dense
+ * and on the sparse path, and the dependent point moves with the first. */
+static void test_mpc_mass(void **st)
+{
+    (void)st;
+    /* point 3: an independent oscillator at k/m = 1000, above the tied pair's 200 */
+    const char *text = "SOL 103\nCEND\nMETHOD = 1\nMPC = 3\nBEGIN BULK\nEIGRL,1,,,1\nSPOINT,1,2,3\n"
+                       "CELAS2,1,1000.,1\nCMASS2,3,2.,1\nCMASS2,4,3.,2\nMPC,3,2,0,1.,1,0,-1.\n"
+                       "CELAS2,5,1000.,3\nCMASS2,6,1.,3\nENDDATA\n";
+    for (int path = RF_EIG_DENSE; path <= RF_EIG_SPARSE; path++) {
+        run r;
+        solve_path(&r, text, path);
+        assert_int_equal(r.md.n, 1);
+        assert_true(fabs(r.md.lambda[0] - 1000.0 / 5.0) < 1e-12 * 200.0);
+        assert_true(fabs(r.md.phi[1] - r.md.phi[0]) < 1e-14);
+        done(&r);
+    }
+}
+
 /* A grid with no element and no mass is a singular model, named by DOF. */
 static void test_singular(void **st)
 {
@@ -281,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_gpwg),
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_spring_mass),
+        cmocka_unit_test(test_mpc_mass),
         cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);

@@ -93,6 +93,11 @@ typedef struct rf_model {
     rf_scalar *scalars; /* owned */
     size_t nscalars;
     uint8_t *spc;   /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
+    int32_t *mdep;  /* owned, ndof: its MPC equation when the DOF is dependent, else -1 */
+    size_t nmpc;    /* MPC equations: u_d = sum mcoef u_mdof over [mstart[e], mstart[e+1]) */
+    size_t *mstart; /* owned, nmpc + 1 */
+    int32_t *mdof;  /* owned: independent DOFs */
+    double *mcoef;  /* owned: their coefficients -A_j / A_1 */
     double *spcval; /* owned, ndof: enforced value (SPC D), 0 elsewhere */
     double wtmass;  /* PARAM,WTMASS (1.0) */
     int coupmass;   /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
@@ -104,6 +109,22 @@ typedef struct rf_model {
  * Returns 0, or a negative value when the model cannot be used (errors). */
 int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
 void rf_model_destroy(rf_model **m);
+
+/* 1 when DOF k is solved for: neither constrained nor MPC-dependent. */
+static inline int rf_model_free_dof(const rf_model *m, size_t k)
+{
+    return !m->spc[k] && m->mdep[k] < 0;
+}
+
+/* The independent DOFs and coefficients an MPC-dependent DOF k stands for;
+ * 0 (and NULLs) when k is independent and stands for itself. */
+int rf_model_terms(const rf_model *m, int32_t k, const int32_t **dof, const double **coef);
+
+/* Values of the dependent DOFs from the independent ones: v_d = sum c v_j. */
+void rf_model_mpc_fill(const rf_model *m, double *v);
+
+/* Loads on dependent DOFs moved to their independent DOFs: p_j += c p_d. */
+void rf_model_mpc_spread(const rf_model *m, double *p);
 
 /* A coordinate system by id, or NULL. */
 const rf_coord *rf_model_coord(const rf_model *m, int32_t id);

@@ -14,7 +14,11 @@
  * for each beam, rod and CONM2 (K NULL for a mass). One mechanism for every
  * assembly, dense or sparse, and for element-level products. */
 typedef void (*rf_elem_fn)(void *ctx, const int32_t *dof, int nd, const double *K, const double *M);
+/* With the MPC-dependent DOFs of each element replaced by their independent
+ * terms (K_n = T^T K T): what the solutions assemble. */
 void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
+/* On the grids' own DOFs (the g-set), for mass properties. */
+void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
 
 /* Global stiffness and mass, ndof x ndof, row-major (owned by the caller,
  * free()). Returns 0 or -1 when memory runs out. */

@@ -229,6 +229,130 @@ static int build_spc(rf_build *b, int32_t sid)
     return 0;
 }
 
+/* MPC SID: the first term (G1, C1, A1) is dependent, u_d = sum (-A_j / A_1) u_j
+ * over the other terms. A DOF is dependent in one equation at most, not also
+ * constrained by an SPC, and not an independent term of another equation
+ * (chains are not resolved). */
+static int build_mpc(rf_build *b, int32_t sid)
+{
+    rf_model *m = b->m;
+    m->mdep = malloc((m->ndof ? m->ndof : 1) * sizeof *m->mdep);
+    if (!m->mdep) return -1;
+    for (size_t k = 0; k < m->ndof; k++)
+        m->mdep[k] = -1;
+    if (!sid) return 0;
+    const rf_deck *d = b->deck;
+    size_t neq = 0, nterm = 0;
+    for (size_t j = 0; j < d->ncards; j++)
+        if (d->cards[j].type == RF_C_MPC && rf_card_int(&d->cards[j], 0) == sid)
+            neq++, nterm += d->cards[j].n / 3 + 1;
+    if (!neq) {
+        rf_diag_add(b->diags, RF_ERROR, d->files[0], 0,
+                    "MPC = %d is selected in case control but no MPC has SID %d", sid, sid);
+        b->nerr++;
+        return 0;
+    }
+    m->mstart = calloc(neq + 1, sizeof *m->mstart);
+    m->mdof = malloc(nterm * sizeof *m->mdof);
+    m->mcoef = malloc(nterm * sizeof *m->mcoef);
+    if (!m->mstart || !m->mdof || !m->mcoef) return -1;
+    size_t t = 0;
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        if (c->type != RF_C_MPC || rf_card_int(c, 0) != sid) continue;
+        /* term slots: (1,2,3) on line 1, then (8L+1..3) and (8L+4..6) */
+        int32_t dep = -1, dep_id = 0;
+        int64_t dep_comp = 0;
+        double a1 = 0;
+        for (uint32_t L = 0; 8 * L < c->n; L++) {
+            uint32_t starts[2] = {L ? 8 * L + 1 : 1, L ? 8 * L + 4 : 4};
+            for (int q = 0; q < 2; q++) {
+                uint32_t s0 = starts[q];
+                if (s0 + 2 >= c->n + 1 || rf_card_kind(c, s0) != RF_INT) continue;
+                long g = rf_build_grid(b, (int32_t)rf_card_int(c, s0));
+                if (g < 0) {
+                    rf_build_err(b, (uint32_t)j, "MPC %d: grid %lld is not defined", sid,
+                                 (long long)rf_card_int(c, s0));
+                    continue;
+                }
+                const rf_grid *gr = &m->grids[g];
+                int64_t comp = rf_card_int(c, s0 + 1);
+                if (gr->scalar ? comp > 1 : (comp < 1 || comp > 6)) {
+                    rf_build_err(b, (uint32_t)j, "MPC %d: component %lld does not fit point %d",
+                                 sid, (long long)comp, gr->id);
+                    continue;
+                }
+                int32_t k = gr->dof + (gr->scalar ? 0 : (int32_t)comp - 1);
+                double a = rf_card_real(c, s0 + 2);
+                if (dep < 0) {
+                    dep = k, a1 = a, dep_id = gr->id, dep_comp = comp;
+                    m->mstart[m->nmpc] = t;
+                    continue;
+                }
+                m->mdof[t] = k;
+                m->mcoef[t++] = -a / a1;
+            }
+        }
+        if (dep < 0) continue;
+        if (m->mdep[dep] >= 0 || m->spc[dep]) {
+            rf_build_err(b, (uint32_t)j, "MPC %d: point %d component %lld is already %s", sid,
+                         dep_id, (long long)dep_comp,
+                         m->spc[dep] ? "constrained by an SPC" : "dependent in another MPC");
+            t = m->mstart[m->nmpc];
+            continue;
+        }
+        m->mdep[dep] = (int32_t)m->nmpc++;
+    }
+    m->mstart[m->nmpc] = t;
+    for (size_t q = 0; q < t; q++)
+        if (m->mdep[m->mdof[q]] >= 0) {
+            rf_diag_add(
+                b->diags, RF_ERROR, d->files[0], 0,
+                "MPC %d: a dependent DOF is an independent term of another equation; chained "
+                "MPCs are not resolved yet",
+                sid);
+            b->nerr++;
+            break;
+        }
+    return 0;
+}
+
+int rf_model_terms(const rf_model *m, int32_t k, const int32_t **dof, const double **coef)
+{
+    int32_t e = m->mdep[k];
+    if (e < 0) { /* independent: it stands for itself */
+        *dof = NULL;
+        *coef = NULL;
+        return 0;
+    }
+    *dof = m->mdof + m->mstart[e];
+    *coef = m->mcoef + m->mstart[e];
+    return (int)(m->mstart[e + 1] - m->mstart[e]);
+}
+
+void rf_model_mpc_fill(const rf_model *m, double *v)
+{
+    for (size_t k = 0; k < m->ndof; k++) {
+        int32_t e = m->mdep[k];
+        if (e < 0) continue;
+        double s = 0;
+        for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++)
+            s += m->mcoef[q] * v[m->mdof[q]];
+        v[k] = s;
+    }
+}
+
+void rf_model_mpc_spread(const rf_model *m, double *p)
+{
+    for (size_t k = 0; k < m->ndof; k++) {
+        int32_t e = m->mdep[k];
+        if (e < 0 || p[k] == 0.0) continue;
+        for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++)
+            p[m->mdof[q]] += m->mcoef[q] * p[k];
+        p[k] = 0.0;
+    }
+}
+
 int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out)
 {
     *out = NULL;
@@ -244,13 +368,7 @@ int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_mode
     if (rf_build_coords(&b)) goto done;
     if (rf_build_elements(&b)) goto done;
     if (build_spc(&b, sc ? sc->sel[RF_SEL_SPC] : 0)) goto done;
-    if (sc && sc->sel[RF_SEL_MPC]) { /* not applied yet: a run without them is another model */
-        rf_diag_add(diags, RF_ERROR, deck->files[0], sc->line,
-                    "SUBCASE %d: MPC = %d is selected, and multipoint constraints are not applied "
-                    "by the solutions yet",
-                    sc->id, sc->sel[RF_SEL_MPC]);
-        b.nerr++;
-    }
+    if (build_mpc(&b, sc ? sc->sel[RF_SEL_MPC] : 0)) goto done;
     rc = b.nerr ? -2 : 0;
 done:
     free(b.cs);
@@ -275,6 +393,10 @@ void rf_model_destroy(rf_model **pm)
     free(m->scalars);
     free(m->spc);
     free(m->spcval);
+    free(m->mdep);
+    free(m->mstart);
+    free(m->mdof);
+    free(m->mcoef);
     free(m);
     *pm = NULL;
 }

@@ -83,7 +83,7 @@ void rf_gpwg_compute(const rf_model *m, rf_gpwg *o)
         }
     }
     gp_ctx c = {m, D, o->MO};
-    rf_elem_each(m, gp_add, &c);
+    rf_elem_each_g(m, gp_add, &c);
     free(D);
     o->mass = o->MO[0];
     if (o->mass > 0) {

@@ -228,7 +228,7 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     int rc = -1;
     if (!map) return -1;
     for (size_t k = 0; k < n; k++)
-        map[k] = m->spc[k] ? -1 : (int32_t)nf++;
+        map[k] = rf_model_free_dof(m, k) ? (int32_t)nf++ : -1;
     if (nf < 2) {
         rf_diag_add(dg, RF_ERROR, top, 0, "SOL 103: fewer than two free DOFs");
         free(map);
@@ -316,6 +316,7 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
         double *phi = out->phi + out->n * n;
         for (size_t k = 0; k < n; k++)
             if (map[k] >= 0) phi[k] = s * zq[map[k]];
+        rf_model_mpc_fill(m, phi);
         out->lambda[out->n] = lambda;
         out->kgen[out->n] = kz * s * s;
         out->mgen[out->n] = 1.0;

@@ -90,7 +90,7 @@ static int sol103_dense(const rf_model *m, const double *K, const double *M, con
     size_t *f = malloc((n ? n : 1) * sizeof *f);
     if (!f) return -1;
     for (size_t k = 0; k < n; k++)
-        if (!m->spc[k]) f[nf++] = k;
+        if (rf_model_free_dof(m, k)) f[nf++] = k;
     double sigma = shift_of(K, M, f, nf, n);
     size_t nn = nf ? nf * nf : 1;
     double *A = malloc(nn * sizeof *A), *B = malloc(nn * sizeof *B);
@@ -172,6 +172,7 @@ static int sol103_dense(const rf_model *m, const double *K, const double *M, con
         double *phi = out->phi + out->n * n;
         for (size_t i = 0; i < nf; i++)
             phi[f[i]] = s * z[i];
+        rf_model_mpc_fill(m, phi);
         out->lambda[out->n] = lambda;
         out->kgen[out->n] = kz * s * s;
         out->mgen[out->n] = 1.0;
@@ -194,7 +195,7 @@ int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes 
 {
     size_t nf = 0;
     for (size_t k = 0; k < m->ndof; k++)
-        nf += !m->spc[k];
+        nf += rf_model_free_dof(m, k);
     int sparse = o->path == RF_EIG_SPARSE || (o->path == RF_EIG_AUTO && nf > RF_EIG_DENSE_MAX);
     if (sparse) return rf_sol103_sparse(m, o, diags, out);
     double *K = NULL, *M = NULL;

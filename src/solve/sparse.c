@@ -36,6 +36,71 @@ static int ndof_of(const rf_model *m, size_t g)
     return m->grids[g].scalar ? 1 : 6;
 }
 
+/* An element at an MPC-dependent grid couples, through the equation, every
+ * grid it touches with the equation's independent grids, and those among
+ * themselves: add those pairs to the sorted, unique list. */
+static int mpc_pairs(const rf_model *m, gpair **ppr, size_t *pn)
+{
+    gpair *pr = *ppr;
+    size_t n = *pn, cap = n + 64, k = n;
+    gpair *out = malloc(cap * sizeof *out);
+    if (!out) return -1;
+    memcpy(out, pr, n * sizeof *out);
+    for (size_t d = 0; d < m->ndof; d++) {
+        int32_t e = m->mdep[d];
+        if (e < 0) continue;
+        int32_t gd = (int32_t)grid_of_dof(m, (int32_t)d);
+        size_t lo = 0, hi = n; /* pairs (gd, x) of the element graph */
+        while (lo < hi) {
+            size_t mid = (lo + hi) / 2;
+            if (pr[mid].a < gd)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++) {
+            int32_t g = (int32_t)grid_of_dof(m, m->mdof[q]);
+            for (size_t j = lo; j < n && pr[j].a == gd; j++)
+                for (int w = 0; w < 2; w++) {
+                    if (k + 2 > cap) {
+                        cap *= 2;
+                        gpair *t = realloc(out, cap * sizeof *t);
+                        if (!t) {
+                            free(out);
+                            return -1;
+                        }
+                        out = t;
+                    }
+                    int32_t x = w ? g : pr[j].b; /* the element's grids, and g itself */
+                    out[k++] = (gpair){x, g};
+                    out[k++] = (gpair){g, x};
+                }
+            for (size_t q2 = m->mstart[e]; q2 < m->mstart[e + 1]; q2++) {
+                if (k + 2 > cap) {
+                    cap *= 2;
+                    gpair *t = realloc(out, cap * sizeof *t);
+                    if (!t) {
+                        free(out);
+                        return -1;
+                    }
+                    out = t;
+                }
+                int32_t g2 = (int32_t)grid_of_dof(m, m->mdof[q2]);
+                out[k++] = (gpair){g, g2};
+                out[k++] = (gpair){g2, g};
+            }
+        }
+    }
+    qsort(out, k, sizeof *out, gpair_cmp);
+    size_t u = 0;
+    for (size_t j = 0; j < k; j++)
+        if (!u || out[j].a != out[u - 1].a || out[j].b != out[u - 1].b) out[u++] = out[j];
+    free(pr);
+    *ppr = out;
+    *pn = u;
+    return 0;
+}
+
 int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A)
 {
     memset(A, 0, sizeof *A);
@@ -66,6 +131,7 @@ int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, r
     size_t u = 0;
     for (size_t j = 0; j < k; j++)
         if (!u || pr[j].a != pr[u - 1].a || pr[j].b != pr[u - 1].b) pr[u++] = pr[j];
+    if (m->nmpc && mpc_pairs(m, &pr, &u)) goto fail;
     for (size_t j = 0; j < u; j++)
         start[pr[j].a + 1]++;
     for (size_t g = 0; g < m->ngrids; g++)

@@ -254,13 +254,13 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     out->p = calloc(n ? n : 1, sizeof *out->p);
     out->spcf = calloc(n ? n : 1, sizeof *out->spcf);
     int32_t *map = malloc((n ? n : 1) * sizeof *map);
-    double *rhs = NULL, *uf = NULL;
+    double *rhs = NULL, *uf = NULL, *pn = NULL;
     rf_csc K = {0};
     rf_linsys *ls = NULL;
     int rc = -1;
     if (!out->u || !out->p || !out->spcf || !map) goto done;
     for (size_t k = 0; k < n; k++)
-        map[k] = m->spc[k] ? -1 : (int32_t)nf++;
+        map[k] = rf_model_free_dof(m, k) ? (int32_t)nf++ : -1;
     if (sc->sel[RF_SEL_LOAD]) {
         if (rf_load_vector(m, sc->sel[RF_SEL_LOAD], dg, out->p)) {
             rc = -2;
@@ -272,8 +272,13 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     rhs = calloc(nf ? nf : 1, sizeof *rhs);
     uf = calloc(nf ? nf : 1, sizeof *uf);
     if (!rhs || !uf || rf_csc_pattern(m, map, nf, 1, &K)) goto done;
+    /* loads on MPC-dependent DOFs act on their independent terms */
+    pn = malloc((n ? n : 1) * sizeof *pn);
+    if (!pn) goto done;
+    memcpy(pn, out->p, n * sizeof *pn);
+    rf_model_mpc_spread(m, pn);
     for (size_t k = 0; k < n; k++)
-        if (map[k] >= 0) rhs[map[k]] = out->p[k];
+        if (map[k] >= 0) rhs[map[k]] = pn[k];
     stat_ctx c = {.map = map, .K = &K, .us = m->spcval, .rhs = rhs};
     rf_elem_each(m, stat_add, &c);
     if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
@@ -298,13 +303,14 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     if (st < 0 || rf_linsys_solve(ls, rhs, uf)) goto done;
     for (size_t k = 0; k < n; k++)
         out->u[k] = map[k] >= 0 ? uf[map[k]] : m->spcval[k];
+    rf_model_mpc_fill(m, out->u);
     /* SPC forces: the residual K u - P at the constrained DOFs */
     double *r = calloc(n ? n : 1, sizeof *r);
     if (!r) goto done;
     stat_ctx rc2 = {.u = out->u, .r = r};
     rf_elem_each(m, resid_add, &rc2);
     for (size_t k = 0; k < n; k++)
-        if (m->spc[k]) out->spcf[k] = r[k] - out->p[k];
+        if (m->spc[k]) out->spcf[k] = r[k] - pn[k];
     free(r);
     rc = 0;
 done:
@@ -315,5 +321,6 @@ done:
     free(map);
     free(rhs);
     free(uf);
+    free(pn);
     return rc;
 }
