@@ -7,6 +7,7 @@
 #include <math.h>
 #include <sys/stat.h>
 
+#include "rflex/elem.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "testutil.h"
@@ -150,6 +151,94 @@ static void test_msc_cantilever(void **st)
     rf_deck_destroy(&d);
 }
 
+static int have_corpus(void);
+
+/* Rows of a MYSTRAN output table: after the line holding title, the lines
+ * starting with an integer followed by ncol numbers (ncol + 1 values). */
+static int arc_rows(const char *path, const char *title, int skip_col, int ncol, int32_t *ids,
+                    double (*v)[8], int max)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[512];
+    int n = 0, in = 0;
+    while (fgets(line, sizeof line, fp) && n < max) {
+        if (strstr(line, title)) {
+            in = 1;
+            continue;
+        }
+        if (!in) continue;
+        if (strstr(line, "------")) break;
+        char *p = line, *e;
+        long id = strtol(p, &e, 10);
+        if (e == p) continue;
+        p = e;
+        if (skip_col) strtol(p, &p, 10); /* the COORD SYS column */
+        int k;
+        for (k = 0; k < ncol; k++) {
+            v[n][k] = strtod(p, &e);
+            if (e == p) break;
+            p = e;
+        }
+        if (k == ncol) ids[n++] = (int32_t)id;
+    }
+    fclose(fp);
+    return n;
+}
+
+/* MYSTRAN's 4-bar model with pin flags (SOL 1 = 101): displacements and the
+ * CBAR engineering forces against its archived output, to its 7 digits.
+ * This is the check of the element force sign convention (NASTRAN's). */
+static void test_mystran_bar_pinflag(void **st)
+{
+    (void)st;
+    if (!have_corpus()) skip();
+    const char *dir =
+        MYSTRAN "/Archive/Benchmark_Runs_12.0/MYSTRAN_12.0_TestRuns.zip.d/TestRuns/Static/Sparse";
+    char deck[512], arc[512];
+    snprintf(deck, sizeof deck, "%s/Current/BAR-PINFLAG.DAT", dir);
+    snprintf(arc, sizeof arc, "%s/Archive/BAR-PINFLAG.arc", dir);
+    int32_t gid[16], eid[16];
+    double du[16][8], ef[16][8];
+    int ng = arc_rows(arc, "D I S P L A C E M E N T S", 1, 6, gid, du, 16);
+    int ne =
+        arc_rows(arc, "E L E M E N T   E N G I N E E R I N G   F O R C E S", 0, 8, eid, ef, 16);
+    assert_int_equal(ng, 5);
+    assert_int_equal(ne, 4);
+    rf_deck *d = NULL;
+    rf_deck_read(deck, NULL, &d);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    rf_statics res;
+    assert_int_equal(rf_sol101(m, &d->cc.sub[0], &dg, &res), 0);
+    for (int i = 0; i < ng; i++) {
+        long g = rf_model_grid(m, gid[i]);
+        for (int k = 0; k < 6; k++) {
+            double x = res.u[m->grids[g].dof + k], w = du[i][k];
+            if (fabs(x - w) > 5e-7 * (fabs(w) > 1e-4 ? fabs(w) : 1e-4))
+                fail_msg("grid %d component %d: %.7e, MYSTRAN %.7e", gid[i], k + 1, x, w);
+        }
+    }
+    for (int i = 0; i < ne; i++) {
+        size_t j = 0;
+        while (j < m->nbeams && m->beams[j].id != eid[i])
+            j++;
+        assert_true(j < m->nbeams);
+        double f[RF_BEAM_NF];
+        rf_beam_forces(m, &m->beams[j], res.u, f);
+        for (int k = 0; k < RF_BEAM_NF; k++)
+            if (fabs(f[k] - ef[i][k]) > 5e-7 * (fabs(ef[i][k]) > 1.0 ? fabs(ef[i][k]) : 1.0))
+                fail_msg("CBAR %d force %d: %.7e, MYSTRAN %.7e", eid[i], k + 1, f[k], ef[i][k]);
+    }
+    rf_statics_free(&res);
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 static int have_corpus(void)
 {
     struct stat sb;
@@ -178,6 +267,7 @@ int main(void)
         cmocka_unit_test(test_mystran_bar_free_free),
         cmocka_unit_test(test_mystran_bar_clamped),
         cmocka_unit_test(test_msc_cantilever),
+        cmocka_unit_test(test_mystran_bar_pinflag),
     };
     return cmocka_run_group_tests_name("corpus", tests, NULL, NULL);
 }

@@ -24,6 +24,15 @@ int rf_beam_releases_ok(const rf_model *m, const rf_beam *e);
 /* 12x12 row-major stiffness and mass of beam e of model m. */
 void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144]);
 
+/* Element forces of a beam from the global displacements u, in NASTRAN's
+ * CBAR order and signs: bending moments M1A, M2A, M1B, M2B (plane 1 about
+ * element z, plane 2 about y, at the offset ends), shears V1, V2, axial
+ * force (tension positive) and torque. */
+#define RF_BEAM_NF 8
+void rf_beam_forces(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NF]);
+/* Rod: axial force (tension positive) and torque. */
+void rf_rod_forces(const rf_model *m, const rf_rod *e, const double *u, double out[2]);
+
 /* 12x12 of a rod (axial and torsion; mass on translations). */
 void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144]);
 

@@ -21,6 +21,8 @@ typedef struct rf_out {
     FILE *csv_spcf;
     rf_outreq disp_cols; /* the request whose grids are the columns */
     rf_outreq spcf_cols;
+    FILE *csv_force; /* element forces, one row per subcase */
+    rf_outreq force_cols;
     FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
     long pch_line; /* punch line counter (columns 73-80) */
 } rf_out;

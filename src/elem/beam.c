@@ -297,6 +297,71 @@ void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double
     congruence(T, Ml, M);
 }
 
+/* Local end forces f = K_l T u_e (acting on the element at its offset ends),
+ * given the global displacement vector u. */
+static void local_forces(const double Kl[144], const double T[144], const rf_model *m, int32_t ga,
+                         int32_t gb, const double *u, double f[12])
+{
+    double ue[12], ul[12];
+    for (int i = 0; i < 6; i++) {
+        ue[i] = u[m->grids[ga].dof + i];
+        ue[6 + i] = u[m->grids[gb].dof + i];
+    }
+    for (int i = 0; i < 12; i++) {
+        double s = 0;
+        for (int j = 0; j < 12; j++)
+            s += T[12 * i + j] * ue[j];
+        ul[i] = s;
+    }
+    for (int i = 0; i < 12; i++) {
+        double s = 0;
+        for (int j = 0; j < 12; j++)
+            s += Kl[12 * i + j] * ul[j];
+        f[i] = s;
+    }
+}
+
+void rf_beam_forces(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NF])
+{
+    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
+    double R[9], Kl[144], Ml[144], T[144], f[12];
+    local_matrices(m, e, R, Kl, Ml);
+    transform(A, B, e->wa, e->wb, R, T);
+    local_forces(Kl, T, m, e->ga, e->gb, u, f);
+    /* NASTRAN's CBAR convention: M1A = -Mz(A), M1B = Mz(B), M2A = My(A),
+     * M2B = -My(B), V1 = Fy(B), V2 = Fz(B), axial = Fx(B), torque = Mx(B) */
+    out[0] = -f[5];
+    out[1] = f[4];
+    out[2] = f[11];
+    out[3] = -f[10];
+    out[4] = f[7];
+    out[5] = f[8];
+    out[6] = f[6];
+    out[7] = f[9];
+    for (int k = 0; k < RF_BEAM_NF; k++)
+        out[k] += 0.0; /* no -0 in the tables */
+}
+
+void rf_rod_forces(const rf_model *m, const rf_rod *e, double const *u, double out[2])
+{
+    double R[9], Kl[144] = {0}, T[144], f[12];
+    static const double zero[3] = {0, 0, 0};
+    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
+    double v[3] = {0, 0, 0}, x[3];
+    for (int i = 0; i < 3; i++)
+        x[i] = B->x[i] - A->x[i];
+    v[fabs(x[0]) <= fabs(x[1]) && fabs(x[0]) <= fabs(x[2]) ? 0
+      : fabs(x[1]) <= fabs(x[2])                           ? 1
+                                                           : 2] = 1;
+    double L = frame(A, B, zero, zero, v, R);
+    bar2(Kl, 0, 6, e->E * e->A / L);
+    bar2(Kl, 3, 9, e->G * e->J / L);
+    transform(A, B, zero, zero, R, T);
+    local_forces(Kl, T, m, e->ga, e->gb, u, f);
+    out[0] = f[6] + 0.0; /* axial force, tension positive */
+    out[1] = f[9] + 0.0; /* torque */
+}
+
 void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144])
 {
     const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];

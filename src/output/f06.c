@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rflex/elem.h"
 #include "rflex/output.h"
 
 #define RF_VERSION "0.1.0"
@@ -303,6 +304,75 @@ static FILE *row_csv(rf_out *o, const rf_model *m, const rf_outreq *r, const cha
     return c;
 }
 
+static const char *beam_force_name[RF_BEAM_NF] = {"M1A", "M2A", "M1B", "M2B", "V1", "V2", "F", "T"};
+
+/* Element forces of the selected beams and rods: .f06 tables and a row of
+ * DECK.force.csv (columns <eid>.M1A ... <eid>.T for beams, <eid>.F, <eid>.T
+ * for rods), the CSV columns fixed by the first subcase's request. */
+static void element_forces(rf_out *o, const rf_model *m, const rf_subcase *sc, const double *u,
+                           rf_diags *diags)
+{
+    const rf_outreq *r = &sc->out[RF_OUT_FORCE];
+    if (!r->given || r->set == RF_OUT_NONE) return;
+    FILE *fp = o->f06;
+    double f[RF_BEAM_NF];
+    fprintf(fp, "\n                                 F O R C E S   I N   B A R   E L E M E N T S    "
+                "     ( C B A R / C B E A M )\n");
+    fprintf(fp, "  ELEMENT         BEND-MOMENT END-A            BEND-MOMENT END-B                - "
+                "SHEAR -               AXIAL\n");
+    fprintf(fp, "    ID.         PLANE 1       PLANE 2        PLANE 1       PLANE 2        PLANE 1 "
+                "      PLANE 2         FORCE          TORQUE\n");
+    for (size_t j = 0; j < m->nbeams; j++) {
+        if (!selected(m->deck, r, m->beams[j].id)) continue;
+        rf_beam_forces(m, &m->beams[j], u, f);
+        fprintf(fp, "%10d", m->beams[j].id);
+        for (int k = 0; k < RF_BEAM_NF; k++)
+            fprintf(fp, "  %13.6E", f[k]);
+        fputc('\n', fp);
+    }
+    if (m->nrods) {
+        fprintf(fp, "\n                                 F O R C E S   I N   R O D   E L E M E N T "
+                    "S     ( C R O D / C O N R O D )\n");
+        fprintf(
+            fp,
+            "       ELEMENT           AXIAL\n         ID.             FORCE           TORQUE\n");
+        for (size_t j = 0; j < m->nrods; j++) {
+            if (!selected(m->deck, r, m->rods[j].id)) continue;
+            rf_rod_forces(m, &m->rods[j], u, f);
+            fprintf(fp, "%14d  %14.6E  %14.6E\n", m->rods[j].id, f[0], f[1]);
+        }
+    }
+    if (!o->csv_force) {
+        o->csv_force = csv_open(o, "force", diags);
+        if (!o->csv_force) return;
+        o->force_cols = *r;
+        fprintf(o->csv_force, "subcase");
+        for (size_t j = 0; j < m->nbeams; j++)
+            if (selected(m->deck, r, m->beams[j].id))
+                for (int k = 0; k < RF_BEAM_NF; k++)
+                    fprintf(o->csv_force, ",%d.%s", m->beams[j].id, beam_force_name[k]);
+        for (size_t j = 0; j < m->nrods; j++)
+            if (selected(m->deck, r, m->rods[j].id))
+                fprintf(o->csv_force, ",%d.F,%d.T", m->rods[j].id, m->rods[j].id);
+        fputc('\n', o->csv_force);
+    }
+    FILE *c = o->csv_force;
+    fprintf(c, "%d", sc->id);
+    for (size_t j = 0; j < m->nbeams; j++)
+        if (selected(m->deck, &o->force_cols, m->beams[j].id)) {
+            rf_beam_forces(m, &m->beams[j], u, f);
+            for (int k = 0; k < RF_BEAM_NF; k++)
+                fprintf(c, ",%.10e", f[k]);
+        }
+    for (size_t j = 0; j < m->nrods; j++)
+        if (selected(m->deck, &o->force_cols, m->rods[j].id)) {
+            rf_rod_forces(m, &m->rods[j], u, f);
+            fprintf(c, ",%.10e,%.10e", f[0], f[1]);
+        }
+    fputc('\n', c);
+    fflush(c);
+}
+
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
                     rf_diags *diags)
 {
@@ -334,6 +404,7 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
         if (c) csv_row(c, m, &o->spcf_cols, sc->id, st->spcf);
         pch_block(o, m, sc, s, "$SPCF", NULL, st->spcf, diags);
     }
+    element_forces(o, m, sc, st->u, diags);
     fflush(o->f06);
 }
 
@@ -341,6 +412,7 @@ void rf_out_close(rf_out *o, int status, const char *summary)
 {
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
+    if (o->csv_force) fclose(o->csv_force);
     if (o->pch) fclose(o->pch);
     if (o->f06) {
         fprintf(o->f06, "\n *** %s: %s\n", status ? "RUN STOPPED" : "END OF JOB", summary);
