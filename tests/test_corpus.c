@@ -233,6 +233,45 @@ static void test_mystran_bar_pinflag(void **st)
             if (fabs(f[k] - ef[i][k]) > 5e-7 * (fabs(ef[i][k]) > 1.0 ? fabs(ef[i][k]) : 1.0))
                 fail_msg("CBAR %d force %d: %.7e, MYSTRAN %.7e", eid[i], k + 1, f[k], ef[i][k]);
     }
+    /* stresses: per element a line "ID SA1-4 AX SAMAX SAMIN MS" and a line
+       "SB1-4 AX SBMAX SBMIN MS" */
+    FILE *fp = fopen(arc, "r");
+    assert_non_null(fp);
+    char line[512];
+    int in = 0, checked = 0;
+    while (fgets(line, sizeof line, fp)) {
+        if (strstr(line, "E L E M E N T   S T R E S S E S")) in = 1;
+        if (!in) continue;
+        if (strstr(line, "------")) break;
+        char *p = line, *e;
+        while (*p == ' ')
+            p++;
+        long id = strtol(p, &e, 10);
+        if (e == p || *e == '.' || *e == 'E' || id <= 0) continue;
+        double a[8], b[8];
+        p = e;
+        for (int k = 0; k < 7; k++)
+            a[k] = strtod(p, &p);
+        assert_non_null(fgets(line, sizeof line, fp));
+        p = line;
+        for (int k = 0; k < 7; k++)
+            b[k] = strtod(p, &p);
+        size_t j = 0;
+        while (j < m->nbeams && m->beams[j].id != id)
+            j++;
+        assert_true(j < m->nbeams);
+        double sv[RF_BEAM_NS];
+        rf_beam_stresses(m, &m->beams[j], res.u, sv);
+        /* ours: SA1-4 SB1-4 AX SAMAX SAMIN SBMAX SBMIN */
+        double want[RF_BEAM_NS] = {a[0], a[1], a[2], a[3], b[0], b[1], b[2],
+                                   b[3], a[4], a[5], a[6], b[5], b[6]};
+        for (int k = 0; k < RF_BEAM_NS; k++)
+            if (fabs(sv[k] - want[k]) > 5e-7 * (fabs(want[k]) > 1.0 ? fabs(want[k]) : 1.0))
+                fail_msg("CBAR %ld stress %d: %.7e, MYSTRAN %.7e", id, k + 1, sv[k], want[k]);
+        checked++;
+    }
+    fclose(fp);
+    assert_int_equal(checked, 4);
     rf_statics_free(&res);
     rf_model_destroy(&m);
     rf_diags_free(&dg);

@@ -30,6 +30,13 @@ void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double
  * force (tension positive) and torque. */
 #define RF_BEAM_NF 8
 void rf_beam_forces(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NF]);
+/* Stresses of a beam at its stress points C, D, E, F (NASTRAN's convention,
+ * checked against MYSTRAN): S = -M1 y / I1 - M2 z / I2 at each end, then the
+ * axial stress F/A and the extremes with it: SA1-SA4, SB1-SB4, AX, SAMAX,
+ * SAMIN, SBMAX, SBMIN. */
+#define RF_BEAM_NS 13
+void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NS]);
+
 /* Rod: axial force (tension positive) and torque. */
 void rf_rod_forces(const rf_model *m, const rf_rod *e, const double *u, double out[2]);
 

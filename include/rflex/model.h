@@ -39,6 +39,7 @@ typedef struct rf_beam {
     double m;              /* mass per length, WTMASS applied: rho A + NSM */
     double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
     int pa, pb;            /* pin flags: element DOFs released at ends A and B (digits 1-6) */
+    double sp[8];          /* stress points C1 C2 D1 D2 E1 E2 F1 F2 (y, z), both ends */
 } rf_beam;
 
 /* CROD, CONROD: axial and torsion. */
@@ -47,6 +48,7 @@ typedef struct rf_rod {
     uint32_t card;
     int32_t ga, gb;
     double E, G, A, J, m;
+    double C; /* torsional stress coefficient (PROD, CONROD C) */
 } rf_rod;
 
 /* CONM2 or CONM1 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */

@@ -23,6 +23,8 @@ typedef struct rf_out {
     rf_outreq spcf_cols;
     FILE *csv_force; /* element forces, one row per subcase */
     rf_outreq force_cols;
+    FILE *csv_stress; /* element stresses, one row per subcase */
+    rf_outreq stress_cols;
     FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
     long pch_line; /* punch line counter (columns 73-80) */
 } rf_out;

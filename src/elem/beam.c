@@ -342,6 +342,27 @@ void rf_beam_forces(const rf_model *m, const rf_beam *e, const double *u, double
         out[k] += 0.0; /* no -0 in the tables */
 }
 
+void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NS])
+{
+    double f[RF_BEAM_NF];
+    rf_beam_forces(m, e, u, f);
+    double ax = e->A > 0 ? f[6] / e->A : 0.0;
+    for (int end = 0; end < 2; end++) {
+        double m1 = f[2 * end], m2 = f[2 * end + 1], hi = -INFINITY, lo = INFINITY;
+        for (int q = 0; q < 4; q++) {
+            double y = e->sp[2 * q], z = e->sp[2 * q + 1];
+            double s =
+                (e->I1 > 0 ? -m1 * y / e->I1 : 0.0) - (e->I2 > 0 ? m2 * z / e->I2 : 0.0) + 0.0;
+            out[4 * end + q] = s;
+            hi = fmax(hi, s);
+            lo = fmin(lo, s);
+        }
+        out[9 + 2 * end] = hi + ax;
+        out[10 + 2 * end] = lo + ax;
+    }
+    out[8] = ax + 0.0;
+}
+
 void rf_rod_forces(const rf_model *m, const rf_rod *e, double const *u, double out[2])
 {
     double R[9], Kl[144] = {0}, T[144], f[12];

@@ -45,6 +45,7 @@ static const rf_card *lookup(const rf_deck *d, const idx *v, size_t n, int32_t i
 
 typedef struct sec {
     double A, I1, I2, I12, J, nsm, K1, K2;
+    double sp[8]; /* stress points C1 C2 D1 D2 E1 E2 F1 F2 */
 } sec;
 
 /* Cowper's shear coefficients of the library sections (nu from MAT1). */
@@ -126,15 +127,21 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    rf_card_real(p, 6),
                    rf_card_real(p, 7),
                    1.0,
-                   1.0};
+                   1.0,
+                   {0}};
         if (k) o->K1 = rf_card_real(p, k), o->K2 = rf_card_real(p, k + 1);
+        if (k != 8) /* line 2 holds the end-A stress points unless it is the K line */
+            for (int q = 0; q < 8; q++)
+                o->sp[q] = rf_card_real(p, 8 + (uint32_t)q);
         return 0;
     }
     case RF_C_PBAR:
-        *o = (sec){rf_card_real(p, RF_PBAR_A),  rf_card_real(p, RF_PBAR_I1),
-                   rf_card_real(p, RF_PBAR_I2), rf_card_real(p, RF_PBAR_I12),
-                   rf_card_real(p, RF_PBAR_J),  rf_card_real(p, RF_PBAR_NSM),
-                   rf_card_real(p, RF_PBAR_K1), rf_card_real(p, RF_PBAR_K2)};
+        *o = (sec){
+            rf_card_real(p, RF_PBAR_A),   rf_card_real(p, RF_PBAR_I1), rf_card_real(p, RF_PBAR_I2),
+            rf_card_real(p, RF_PBAR_I12), rf_card_real(p, RF_PBAR_J),  rf_card_real(p, RF_PBAR_NSM),
+            rf_card_real(p, RF_PBAR_K1),  rf_card_real(p, RF_PBAR_K2), {0}};
+        for (int q = 0; q < 8; q++)
+            o->sp[q] = rf_card_real(p, RF_PBAR_C1 + (uint32_t)q);
         return 0; /* blank K (0.) = rigid in shear */
     case RF_C_PBEAML:
     case RF_C_PBARL:
@@ -263,6 +270,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
+    memcpy(e->sp, s.sp, sizeof e->sp);
     e->m = w * (rho * s.A + s.nsm);
     e->rhoJ = w * rho * (s.I1 + s.I2);
     if ((e->pa || e->pb) && !rf_beam_releases_ok(b->m, e)) {
@@ -286,7 +294,8 @@ static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const
     if (ga < 0 || gb < 0) return -1;
     e->ga = (int32_t)ga, e->gb = (int32_t)gb;
     const rf_card *p = c; /* CONROD carries its property */
-    uint32_t mid = RF_CONROD_MID, sa = RF_CONROD_A, sj = RF_CONROD_J, sn = RF_CONROD_NSM;
+    uint32_t mid = RF_CONROD_MID, sa = RF_CONROD_A, sj = RF_CONROD_J, sn = RF_CONROD_NSM,
+             sc = RF_CONROD_C;
     if (!conrod) {
         int32_t pid = (int32_t)rf_card_int(c, RF_CROD_PID);
         p = lookup(b->deck, props, np, pid);
@@ -294,7 +303,7 @@ static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const
             rf_build_err(b, card, "CROD %d: PROD %d is not defined", e->id, pid);
             return -1;
         }
-        mid = RF_PROD_MID, sa = RF_PROD_A, sj = RF_PROD_J, sn = RF_PROD_NSM;
+        mid = RF_PROD_MID, sa = RF_PROD_A, sj = RF_PROD_J, sn = RF_PROD_NSM, sc = RF_PROD_C;
     }
     const rf_card *mat = material(b, card, mats, nm, (int32_t)rf_card_int(p, mid));
     if (!mat) return -1;
@@ -302,6 +311,7 @@ static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = rf_card_real(p, sa);
     e->J = rf_card_real(p, sj);
+    e->C = rf_card_real(p, sc);
     e->m = b->m->wtmass * (rf_card_real(mat, RF_MAT1_RHO) * e->A + rf_card_real(p, sn));
     return 0;
 }

@@ -304,70 +304,116 @@ static FILE *row_csv(rf_out *o, const rf_model *m, const rf_outreq *r, const cha
     return c;
 }
 
-static const char *beam_force_name[RF_BEAM_NF] = {"M1A", "M2A", "M1B", "M2B", "V1", "V2", "F", "T"};
+/* Element results of one kind, for the selected beams and rods: an .f06
+ * table each and a row of DECK.<kind>.csv with columns <eid>.<name>, the
+ * columns fixed by the first subcase's request. */
+typedef struct elem_kind {
+    int req;         /* RF_OUT_FORCE or RF_OUT_STRESS */
+    const char *csv; /* "force", "stress" */
+    const char *beam_title, *rod_title, *beam_head, *rod_head;
+    int nb; /* values per beam */
+    const char *const *bname;
+    const char *const *rname; /* two values per rod */
+} elem_kind;
 
-/* Element forces of the selected beams and rods: .f06 tables and a row of
- * DECK.force.csv (columns <eid>.M1A ... <eid>.T for beams, <eid>.F, <eid>.T
- * for rods), the CSV columns fixed by the first subcase's request. */
-static void element_forces(rf_out *o, const rf_model *m, const rf_subcase *sc, const double *u,
-                           rf_diags *diags)
+static const char *const force_b[] = {"M1A", "M2A", "M1B", "M2B", "V1", "V2", "F", "T"};
+static const char *const force_r[] = {"F", "T"};
+static const char *const stress_b[] = {"SA1", "SA2", "SA3",   "SA4",   "SB1",   "SB2",  "SB3",
+                                       "SB4", "AX",  "SAMAX", "SAMIN", "SBMAX", "SBMIN"};
+static const char *const stress_r[] = {"AX", "TORS"};
+
+static const elem_kind kinds[2] = {
+    {RF_OUT_FORCE, "force",
+     "                                 F O R C E S   I N   B A R   E L E M E N T S         ( C B A "
+     "R / C B E A M )",
+     "                                 F O R C E S   I N   R O D   E L E M E N T S     ( C R O D / "
+     "C O N R O D )",
+     "  ELEMENT    BEND-MOMENT A PLANE 1, 2      BEND-MOMENT B PLANE 1, 2        SHEAR PLANE 1, 2  "
+     "        AXIAL FORCE, TORQUE",
+     "  ELEMENT     AXIAL FORCE         TORQUE", RF_BEAM_NF, force_b, force_r},
+    {RF_OUT_STRESS, "stress",
+     "                               S T R E S S E S   I N   B A R   E L E M E N T S       ( C B A "
+     "R / C B E A M )",
+     "                               S T R E S S E S   I N   R O D   E L E M E N T S   ( C R O D / "
+     "C O N R O D )",
+     "  ELEMENT   SA1-SA4, SB1-SB4 (points C, D, E, F at ends A and B), AXIAL, SA-MAX, SA-MIN, "
+     "SB-MAX, SB-MIN",
+     "  ELEMENT    AXIAL STRESS   TORSIONAL STRESS", RF_BEAM_NS, stress_b, stress_r},
+};
+
+static void beam_values(const elem_kind *k, const rf_model *m, const rf_beam *e, const double *u,
+                        double *v)
 {
-    const rf_outreq *r = &sc->out[RF_OUT_FORCE];
+    if (k->req == RF_OUT_FORCE)
+        rf_beam_forces(m, e, u, v);
+    else
+        rf_beam_stresses(m, e, u, v);
+}
+
+/* rod stresses: axial F/A, torsional C T / J (PROD/CONROD C) */
+static void rod_values(const elem_kind *k, const rf_model *m, const rf_rod *e, const double *u,
+                       double *v)
+{
+    rf_rod_forces(m, e, u, v);
+    if (k->req == RF_OUT_STRESS) {
+        v[0] = e->A > 0 ? v[0] / e->A : 0.0;
+        v[1] = e->J > 0 ? e->C * v[1] / e->J : 0.0;
+    }
+}
+
+static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, const double *u,
+                            const elem_kind *k, FILE **keep, rf_outreq *cols, rf_diags *diags)
+{
+    const rf_outreq *r = &sc->out[k->req];
     if (!r->given || r->set == RF_OUT_NONE) return;
     FILE *fp = o->f06;
-    double f[RF_BEAM_NF];
-    fprintf(fp, "\n                                 F O R C E S   I N   B A R   E L E M E N T S    "
-                "     ( C B A R / C B E A M )\n");
-    fprintf(fp, "  ELEMENT         BEND-MOMENT END-A            BEND-MOMENT END-B                - "
-                "SHEAR -               AXIAL\n");
-    fprintf(fp, "    ID.         PLANE 1       PLANE 2        PLANE 1       PLANE 2        PLANE 1 "
-                "      PLANE 2         FORCE          TORQUE\n");
-    for (size_t j = 0; j < m->nbeams; j++) {
-        if (!selected(m->deck, r, m->beams[j].id)) continue;
-        rf_beam_forces(m, &m->beams[j], u, f);
-        fprintf(fp, "%10d", m->beams[j].id);
-        for (int k = 0; k < RF_BEAM_NF; k++)
-            fprintf(fp, "  %13.6E", f[k]);
-        fputc('\n', fp);
+    double v[RF_BEAM_NS];
+    if (m->nbeams) {
+        fprintf(fp, "\n%s\n%s\n", k->beam_title, k->beam_head);
+        for (size_t j = 0; j < m->nbeams; j++) {
+            if (!selected(m->deck, r, m->beams[j].id)) continue;
+            beam_values(k, m, &m->beams[j], u, v);
+            fprintf(fp, "%10d", m->beams[j].id);
+            for (int q = 0; q < k->nb; q++)
+                fprintf(fp, "%s %13.6E", q && q % 8 == 0 ? "\n          " : "", v[q]);
+            fputc('\n', fp);
+        }
     }
     if (m->nrods) {
-        fprintf(fp, "\n                                 F O R C E S   I N   R O D   E L E M E N T "
-                    "S     ( C R O D / C O N R O D )\n");
-        fprintf(
-            fp,
-            "       ELEMENT           AXIAL\n         ID.             FORCE           TORQUE\n");
+        fprintf(fp, "\n%s\n%s\n", k->rod_title, k->rod_head);
         for (size_t j = 0; j < m->nrods; j++) {
             if (!selected(m->deck, r, m->rods[j].id)) continue;
-            rf_rod_forces(m, &m->rods[j], u, f);
-            fprintf(fp, "%14d  %14.6E  %14.6E\n", m->rods[j].id, f[0], f[1]);
+            rod_values(k, m, &m->rods[j], u, v);
+            fprintf(fp, "%10d  %14.6E  %14.6E\n", m->rods[j].id, v[0], v[1]);
         }
     }
-    if (!o->csv_force) {
-        o->csv_force = csv_open(o, "force", diags);
-        if (!o->csv_force) return;
-        o->force_cols = *r;
-        fprintf(o->csv_force, "subcase");
+    if (!*keep) {
+        *keep = csv_open(o, k->csv, diags);
+        if (!*keep) return;
+        *cols = *r;
+        fprintf(*keep, "subcase");
         for (size_t j = 0; j < m->nbeams; j++)
             if (selected(m->deck, r, m->beams[j].id))
-                for (int k = 0; k < RF_BEAM_NF; k++)
-                    fprintf(o->csv_force, ",%d.%s", m->beams[j].id, beam_force_name[k]);
+                for (int q = 0; q < k->nb; q++)
+                    fprintf(*keep, ",%d.%s", m->beams[j].id, k->bname[q]);
         for (size_t j = 0; j < m->nrods; j++)
             if (selected(m->deck, r, m->rods[j].id))
-                fprintf(o->csv_force, ",%d.F,%d.T", m->rods[j].id, m->rods[j].id);
-        fputc('\n', o->csv_force);
+                fprintf(*keep, ",%d.%s,%d.%s", m->rods[j].id, k->rname[0], m->rods[j].id,
+                        k->rname[1]);
+        fputc('\n', *keep);
     }
-    FILE *c = o->csv_force;
+    FILE *c = *keep;
     fprintf(c, "%d", sc->id);
     for (size_t j = 0; j < m->nbeams; j++)
-        if (selected(m->deck, &o->force_cols, m->beams[j].id)) {
-            rf_beam_forces(m, &m->beams[j], u, f);
-            for (int k = 0; k < RF_BEAM_NF; k++)
-                fprintf(c, ",%.10e", f[k]);
+        if (selected(m->deck, cols, m->beams[j].id)) {
+            beam_values(k, m, &m->beams[j], u, v);
+            for (int q = 0; q < k->nb; q++)
+                fprintf(c, ",%.10e", v[q]);
         }
     for (size_t j = 0; j < m->nrods; j++)
-        if (selected(m->deck, &o->force_cols, m->rods[j].id)) {
-            rf_rod_forces(m, &m->rods[j], u, f);
-            fprintf(c, ",%.10e,%.10e", f[0], f[1]);
+        if (selected(m->deck, cols, m->rods[j].id)) {
+            rod_values(k, m, &m->rods[j], u, v);
+            fprintf(c, ",%.10e,%.10e", v[0], v[1]);
         }
     fputc('\n', c);
     fflush(c);
@@ -404,7 +450,8 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
         if (c) csv_row(c, m, &o->spcf_cols, sc->id, st->spcf);
         pch_block(o, m, sc, s, "$SPCF", NULL, st->spcf, diags);
     }
-    element_forces(o, m, sc, st->u, diags);
+    element_results(o, m, sc, st->u, &kinds[0], &o->csv_force, &o->force_cols, diags);
+    element_results(o, m, sc, st->u, &kinds[1], &o->csv_stress, &o->stress_cols, diags);
     fflush(o->f06);
 }
 
@@ -413,6 +460,7 @@ void rf_out_close(rf_out *o, int status, const char *summary)
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
     if (o->csv_force) fclose(o->csv_force);
+    if (o->csv_stress) fclose(o->csv_stress);
     if (o->pch) fclose(o->pch);
     if (o->f06) {
         fprintf(o->f06, "\n *** %s: %s\n", status ? "RUN STOPPED" : "END OF JOB", summary);
