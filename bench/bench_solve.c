@@ -124,12 +124,11 @@ int main(void)
     rc = rf_sol101(m, &d->cc.sub[0], &dg, &st);
     double t4 = now();
     printf("SOL 101, %zu grids, %zu DOFs, cantilever with a tip load (CHOLMOD)\n", m->ngrids, n);
-    printf("  read %.3f s, model %.3f s, pattern %.3f s, assembly + factorisation + solve + SPC "
-           "forces %.3f s; %s; peak %ld MiB\n",
-           t1 - t0, t2 - t1, t3a - t2, t4 - t3a, rc ? "FAILED" : "ok", maxrss_mb());
+    printf("  read %.3f s, model %.3f s; pattern %.3f s, assembly %.3f s, factorisation %.3f s, "
+           "solve %.3f s; all of SOL 101 with SPC forces %.3f s; %s; peak %ld MiB\n",
+           t1 - t0, t2 - t1, st.t_pattern, st.t_assemble, st.t_factor, st.t_solve, t4 - t3a,
+           rc ? "FAILED" : "ok", maxrss_mb());
     rf_statics_free(&st);
-    rf_csc_free(&K);
-    free(map);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     unlink(p);

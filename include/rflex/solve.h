@@ -57,6 +57,7 @@ typedef struct rf_statics {
     double *u;    /* displacements, g-set, in the grids' CD systems */
     double *p;    /* applied loads (OLOAD) */
     double *spcf; /* single-point constraint forces, nonzero at constrained DOFs */
+    double t_pattern, t_assemble, t_factor, t_solve; /* seconds per phase (wall) */
 } rf_statics;
 
 /* The load vector of a LOAD selection: a LOAD combination or a set of

@@ -63,6 +63,11 @@ int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char
     page(o, "rflex: nonlinear transient and linear solutions for flexible rockets");
     fprintf(o->f06, "     deck %s, SOL %d, %zu bulk card(s), %zu subcase(s)\n\n", deckpath,
             deck->sol, deck->ncards, deck->cc.nsub);
+    if (deck->cc.echo) { /* ECHO = SORT, UNSORT or BOTH: the bulk data as read, full precision */
+        page(o, "");
+        fprintf(o->f06, "                                 B U L K   D A T A   E C H O\n");
+        rf_deck_write_bulk(deck, o->f06);
+    }
     fflush(o->f06);
     return 0;
 }

@@ -2,8 +2,16 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "rflex/solve.h"
+
+static double wall(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 static const char *top(const rf_model *m)
 {
@@ -271,7 +279,9 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     }
     rhs = calloc(nf ? nf : 1, sizeof *rhs);
     uf = calloc(nf ? nf : 1, sizeof *uf);
+    double t0 = wall();
     if (!rhs || !uf || rf_csc_pattern(m, map, nf, 1, &K)) goto done;
+    double t1 = wall();
     /* loads on MPC-dependent DOFs act on their independent terms */
     pn = malloc((n ? n : 1) * sizeof *pn);
     if (!pn) goto done;
@@ -281,9 +291,11 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
         if (map[k] >= 0) rhs[map[k]] = pn[k];
     stat_ctx c = {.map = map, .K = &K, .us = m->spcval, .rhs = rhs};
     rf_elem_each(m, stat_add, &c);
+    double t2 = wall();
     if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
     long bad;
     int st = rf_linsys_factor(ls, &K, &bad);
+    double t3 = wall();
     if (st > 0) {
         long g = -1;
         for (size_t k = 0; k < n && bad >= 0; k++)
@@ -301,6 +313,10 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
         goto done;
     }
     if (st < 0 || rf_linsys_solve(ls, rhs, uf)) goto done;
+    out->t_pattern = t1 - t0;
+    out->t_assemble = t2 - t1;
+    out->t_factor = t3 - t2;
+    out->t_solve = wall() - t3;
     for (size_t k = 0; k < n; k++)
         out->u[k] = map[k] >= 0 ? uf[map[k]] : m->spcval[k];
     rf_model_mpc_fill(m, out->u);
