@@ -678,7 +678,7 @@ static void do_include(rdr *R)
         full = strdup(p);
     } else {
         full = malloc(strlen(top->dir) + strlen(p) + 2);
-        if (full) sprintf(full, "%s/%s", top->dir, p);
+        if (full) snprintf(full, strlen(top->dir) + strlen(p) + 2, "%s/%s", top->dir, p);
     }
     if (!full) return;
     if (R->r.opts.no_include) {

@@ -46,6 +46,12 @@ static void kms_add(void *vc, const int32_t *dof, int nd, const double *K, const
     }
 }
 
+static int dbl_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 /* The shift: a millionth of the median K_ii/M_ii (as the dense path). */
 static double shift_of(const rf_csc *K, const rf_csc *M)
 {
@@ -62,14 +68,7 @@ static double shift_of(const rf_csc *K, const rf_csc *M)
     }
     double s = 1.0;
     if (k) {
-        /* median by partial selection is not needed at this size: sort */
-        for (size_t a = 1; a < k; a++) {
-            double v = r[a];
-            size_t b = a;
-            while (b > 0 && r[b - 1] > v)
-                r[b] = r[b - 1], b--;
-            r[b] = v;
-        }
+        qsort(r, k, sizeof *r, dbl_cmp);
         s = 1e-6 * r[k / 2];
     }
     free(r);
@@ -146,9 +145,6 @@ static long lanczos(rf_linsys *ls, const rf_csc *M, const double *R, size_t nr, 
         goto done;
     }
     rc = iparam[4];
-    if (getenv("RFLEX_DEBUG_LANCZOS"))
-        fprintf(stderr, "lanczos: shift %g, %d restarts, %ld converged\n", shift, (int)iparam[2],
-                rc);
 done:
     free(resid), free(v), free(workd), free(workl), free(tmp), free(t2), free(select);
     return rc;
