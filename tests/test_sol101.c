@@ -279,6 +279,46 @@ static void test_mpc(void **st)
     rf_deck_destroy(&d);
 }
 
+/* Coordinate systems: grids given in a CORD2R defined on a CORD1R (defined
+ * after it in the deck), results reported in each grid's CD. A cantilever
+ * along basic x whose tip grid has CD rotated 90 deg about z (x_CD = basic
+ * y) reports the tip deflection P L^3 / 3EI as its T1; and a pair of
+ * CORD2Rs defined on each other is an error. */
+static void test_coordinate_systems(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+        "PBAR,1,1,1.E-3,2.E-7,3.E-7,4.E-7\n"
+        /* system 7: origin (1,0,0) in system 6; system 6 from grids 91-93: axes = basic */
+        "CORD2R,7,6,1.,0.,0.,1.,0.,1.\n,2.,0.,0.\nCORD1R,6,91,92,93\n"
+        "GRID,91\nGRID,92,,0.,0.,1.\nGRID,93,,1.,0.,0.\nSPC1,1,123456,91,92,93\n"
+        /* system 8: x along basic y, for the tip's CD */
+        "CORD2R,8,,0.,0.,0.,0.,0.,1.\n,0.,1.,0.\n"
+        "GRID,1\nGRID,2,7,0.,0.,0.,8\nCBAR,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+        "FORCE,2,2,,100.,0.,1.,0.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    /* grid 2 sits at basic x = 1 (origin of system 7); load along basic y */
+    double w = 100.0 / (3 * 2e11 * 2e-7);
+    close_to(at(&r, 2, 1), w, ROUND, "tip deflection as T1 of its CD");
+    assert_true(fabs(at(&r, 2, 2)) < 1e-12 * w); /* nothing along basic -x */
+    done(&r);
+    const char *cyc = "SOL 101\nCEND\nBEGIN BULK\nCORD2R,1,2,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\n"
+                      "CORD2R,2,1,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\nGRID,1,1\nENDDATA\n";
+    rf_deck *d = whole(cyc);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(rf_diags_find(
+        &dg,
+        "t.bdf:4: CORD2R 1 cannot be resolved: it depends on an undefined system or on itself"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -303,6 +343,7 @@ int main(void)
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
+        cmocka_unit_test(test_coordinate_systems),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }
