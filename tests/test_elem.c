@@ -86,20 +86,28 @@ static void check_element(const rf_model *m, const double K[144], const double M
 static void test_beam_rigid_body(void **st)
 {
     (void)st;
-    const char *text = "CORD2R,5,,0.,0.,0.,0.3,0.4,1.,\n,1.,0.2,0.1\nGRID,1,,0.1,-0.2,0.3,5\n"
-                       "GRID,2,,1.3,0.7,-0.4\nMAT1,1,2.E11,8.E10,,7800.\n"
-                       "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7,0.5\n,\n,0.7,0.6\n"
-                       "CBEAM,1,1,1,2,0.,0.,1.\n,,,0.01,0.02,-0.03,-0.02,0.01,0.04\n"
-                       "CBEAM,2,1,1,2,0.,0.,1.\n,6,45,0.01,0.02,-0.03,-0.02,0.01,0.04\n"
-                       "CROD,3,3,1,2\nPROD,3,1,2.E-4,1.E-8,,0.2\nPARAM,COUPMASS,1\n";
+    const char *text =
+        "CORD2R,5,,0.,0.,0.,0.3,0.4,1.,\n,1.,0.2,0.1\nGRID,1,,0.1,-0.2,0.3,5\n"
+        "GRID,2,,1.3,0.7,-0.4\nMAT1,1,2.E11,8.E10,,7800.\n"
+        "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7,0.5\n,\n,0.7,0.6\n"
+        "CBEAM,1,1,1,2,0.,0.,1.\n,,,0.01,0.02,-0.03,-0.02,0.01,0.04\n"
+        "CBEAM,2,1,1,2,0.,0.,1.\n,6,45,0.01,0.02,-0.03,-0.02,0.01,0.04\n"
+        "CROD,3,3,1,2\nPROD,3,1,2.E-4,1.E-8,,0.2\nPARAM,COUPMASS,1\n"
+        /* a tapered beam: A and I grow 3x, the mass per length with them */
+        "PBEAM,4,1,1.E-3,2.E-7,3.E-7,,4.E-7,0.5\n,YES,1.,3.E-3,6.E-7,9.E-7,,1.2E-6,0.5\n"
+        ",,,,,,,,\n,0.7,0.6\nCBEAM,4,4,1,2,0.,0.,1.\n,,,0.01,0.02,-0.03,-0.02,0.01,0.04\n";
     rf_deck *d;
     rf_model *m = model_of(text, &d);
     double K[144], M[144];
     for (size_t j = 0; j < m->nbeams; j++) {
         const rf_beam *e = &m->beams[j];
         rf_beam_matrices(m, e, K, M);
-        double R[9], L = rf_beam_frame(m, e, R);
-        check_element(m, K, M, e->ga, e->gb, e->m * L);
+        double R[9], L = rf_beam_frame(m, e, R), mass = e->m * L;
+        if (e->nst > 1) { /* linear m(x): the mean of the end values */
+            const double *a = m->stations + e->st * RF_STATION_N, *b = a + RF_STATION_N;
+            mass = 0.5 * (a[5] + b[5]) * L;
+        }
+        check_element(m, K, M, e->ga, e->gb, mass);
     }
     rf_rod_matrices(m, &m->rods[0], K, M);
     const rf_grid *a = &m->grids[m->rods[0].ga], *b = &m->grids[m->rods[0].gb];

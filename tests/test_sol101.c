@@ -319,6 +319,40 @@ static void test_coordinate_systems(void **st)
     rf_deck_destroy(&d);
 }
 
+/* Tapered CBEAM: a cantilever of one element whose I1 grows linearly from I0
+ * at the root to I0 (1 + a) at the tip (PBEAM end-B station), K = 0. The
+ * tip deflection under a tip load P is
+ *   w = P L^3 / (E I0) * [ (1+a)^2 ln(1+a) - 2a(1+a) + ((1+a)^2 - 1)/2 ] / a^3
+ * (the integral of (L-x)^2 / (E I(x))); one element is exact for it. And a
+ * PBEAM whose end-B station repeats end A gives the prismatic element. */
+static void test_tapered_beam(void **st)
+{
+    (void)st;
+    const char *text = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                       "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,YES,1.,1.E-3,6.E-7,3.E-7,,4.E-7\n"
+                       ",,,,,,,,\n,0.,0.\n"
+                       "GRID,1\nGRID,2,,2.\nCBEAM,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                       "FORCE,2,2,,100.,0.,1.,0.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    double a = 2.0, P = 100, L = 2, E = 2e11, I0 = 2e-7;
+    double want = P * L * L * L / (E * I0) *
+                  ((1 + a) * (1 + a) * log(1 + a) - 2 * a * (1 + a) + ((1 + a) * (1 + a) - 1) / 2) /
+                  (a * a * a);
+    close_to(at(&r, 2, 2), want, 1e-9, "tapered cantilever tip deflection");
+    done(&r);
+    /* end-B station equal to end A: the prismatic result P L^3/(3 E I) + P L/(k A G) */
+    const char *same = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                       "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,YES,1.,1.E-3,2.E-7,3.E-7,,4.E-7\n"
+                       ",,,,,,,,\n,0.85,0.85\n"
+                       "GRID,1\nGRID,2,,2.\nCBEAM,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                       "FORCE,2,2,,100.,0.,1.,0.\nENDDATA\n";
+    assert_int_equal(solve(&r, same), 0);
+    close_to(at(&r, 2, 2), P * 8 / (3 * E * I0) + P * 2 / (0.85 * 1e-3 * 8e10), 1e-10,
+             "uniform stations, Timoshenko");
+    done(&r);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -344,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),
+        cmocka_unit_test(test_tapered_beam),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

@@ -25,7 +25,9 @@ typedef struct rf_grid {
     uint32_t card;  /* index of its card in the deck */
 } rf_grid;
 
-/* CBEAM and CBAR, prismatic, linear (Euler-Bernoulli or Timoshenko). */
+/* CBEAM and CBAR, linear (Euler-Bernoulli or Timoshenko); a CBEAM may be
+ * tapered (PBEAM/PBEAML stations, properties linear between them), its
+ * section at end A in A, I1, ... and its stations in rf_model.stations. */
 typedef struct rf_beam {
     int32_t id;
     uint32_t card;
@@ -40,7 +42,11 @@ typedef struct rf_beam {
     double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
     int pa, pb;            /* pin flags: element DOFs released at ends A and B (digits 1-6) */
     double sp[8];          /* stress points C1 C2 D1 D2 E1 E2 F1 F2 (y, z), both ends */
+    int nst;               /* tapered: stations in rf_model.stations from index st, else 0 */
+    size_t st;
 } rf_beam;
+
+#define RF_STATION_N 7
 
 /* CROD, CONROD: axial and torsion. */
 typedef struct rf_rod {
@@ -92,6 +98,9 @@ typedef struct rf_model {
     size_t nrods;
     rf_conm *conms;
     size_t nconms;
+    double *stations; /* owned: tapered-beam stations, RF_STATION_N values each:
+                         x/L, A, I1, I2, J, mass per length (WTMASS applied), rho (I1 + I2) */
+    size_t nstations;
     rf_scalar *scalars; /* owned */
     size_t nscalars;
     uint8_t *spc;   /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */

@@ -252,6 +252,147 @@ static int condense(double *K, double *M, const int rel[12])
     return 0;
 }
 
+/* ---- tapered beams: flexibility integrated along the length ------------- *
+ * Properties are linear in x between stations. For each bending plane the
+ * tip flexibility of the element clamped at A,
+ *   f_vv = int (L-x)^2/EI + int 1/(K A G),  f_vt = int (L-x)/EI,  f_tt = int 1/EI,
+ * gives K_BB = F^-1 and, by equilibrium of the element, K_AB = E K_BB and
+ * K_AA = E K_BB E^T (E: end-B forces carried to A). Exact for end loads, as
+ * the prismatic element is; axial 1 / int 1/EA, torsion 1 / int 1/GJ. Mass
+ * by Gauss integration of the shape functions with m(x). */
+
+/* Station values at xi in [0, 1]: x, A, I1, I2, J, m, rhoJ, linear between stations */
+static void station_at(const rf_model *m, const rf_beam *e, double xi, double v[RF_STATION_N])
+{
+    const double *st = m->stations + e->st * RF_STATION_N;
+    int k = 0;
+    while (k + 2 < e->nst && st[(k + 1) * RF_STATION_N] < xi)
+        k++;
+    const double *a = st + k * RF_STATION_N, *b = st + (k + 1) * RF_STATION_N;
+    double t = b[0] > a[0] ? (xi - a[0]) / (b[0] - a[0]) : 0.0;
+    for (int q = 0; q < RF_STATION_N; q++)
+        v[q] = a[q] + t * (b[q] - a[q]);
+}
+
+/* 6-point Gauss-Legendre on [0, 1] */
+static const double gx[6] = {0.033765242898423975, 0.16939530676686776, 0.38069040695840156,
+                             0.61930959304159844,  0.83060469323313224, 0.96623475710157603};
+static const double gw[6] = {0.085662246189585173, 0.18038078652406930, 0.23395696728634552,
+                             0.23395696728634552,  0.18038078652406930, 0.085662246189585173};
+
+/* Integrate over each station segment, in 4 parts of 6 Gauss points each:
+ * fn(ctx, xi, props, weight * L). The integrands 1/EI(x) are rational; with
+ * a 1:3 taper the rule is exact to about 1e-13. */
+typedef void (*seg_fn)(void *ctx, double xi, const double *v, double w);
+static void integrate(const rf_model *m, const rf_beam *e, double L, seg_fn fn, void *ctx)
+{
+    const double *st = m->stations + e->st * RF_STATION_N;
+    for (int k = 0; k + 1 < e->nst; k++) {
+        double x0 = st[k * RF_STATION_N], x1 = st[(k + 1) * RF_STATION_N], h = (x1 - x0) / 4;
+        for (int part = 0; part < 4; part++)
+            for (int g = 0; g < 6; g++) {
+                double xi = x0 + h * (part + gx[g]), v[RF_STATION_N];
+                station_at(m, e, xi, v);
+                fn(ctx, xi, v, gw[g] * h * L);
+            }
+    }
+}
+
+typedef struct flex_ctx {
+    const rf_beam *e;
+    double L;
+    double ea, gj, f1[3], f2[3]; /* int 1/EA, 1/GJ; plane flexibilities vv, vt, tt */
+    double mL, jL;               /* lumped: end-A shares are filled by the mass pass */
+} flex_ctx;
+
+static void flex_add(void *vc, double xi, const double *v, double w)
+{
+    flex_ctx *c = vc;
+    const rf_beam *e = c->e;
+    double E = e->E, G = e->G, r = c->L * (1.0 - xi);
+    c->ea += w / (E * v[1]);
+    c->gj += G * v[4] > 0 ? w / (G * v[4]) : 1e300;
+    for (int pl = 0; pl < 2; pl++) {
+        double EI = E * v[2 + pl], k = pl ? e->phi_k2 : e->phi_k1, *f = pl ? c->f2 : c->f1;
+        f[0] += w * r * r / EI + ((k > 0 && G > 0) ? w / (k * v[1] * G) : 0.0);
+        f[1] += w * r / EI;
+        f[2] += w / EI;
+    }
+}
+
+typedef struct mass_ctx {
+    double L;
+    int coupled;
+    double Ml[144];
+} mass_ctx;
+
+static void mass_add(void *vc, double xi, const double *v, double w)
+{
+    mass_ctx *c = vc;
+    double L = c->L, mw = v[5] * w, jw = v[6] * w;
+    double lin[2] = {1.0 - xi, xi};
+    if (!c->coupled) {
+        for (int i = 0; i < 3; i++)
+            c->Ml[13 * i] += mw * lin[0], c->Ml[13 * (6 + i)] += mw * lin[1];
+        return;
+    }
+    /* Hermite cubics: N1 = 1-3s^2+2s^3, N2 = L(s-2s^2+s^3), N3 = 3s^2-2s^3, N4 = L(-s^2+s^3) */
+    double s2 = xi * xi, s3 = s2 * xi;
+    double N[4] = {1 - 3 * s2 + 2 * s3, L * (xi - 2 * s2 + s3), 3 * s2 - 2 * s3, L * (s3 - s2)};
+    static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
+    static const double sgn2[4] = {1, -1, 1, -1}; /* plane 2 rotations are -dw/dx */
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+            c->Ml[12 * p1[a] + p1[b]] += mw * N[a] * N[b];
+            c->Ml[12 * p2[a] + p2[b]] += mw * sgn2[a] * sgn2[b] * N[a] * N[b];
+        }
+    int ax[2] = {0, 6}, tx[2] = {3, 9};
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) {
+            c->Ml[12 * ax[a] + ax[b]] += mw * lin[a] * lin[b];
+            c->Ml[12 * tx[a] + tx[b]] += jw * lin[a] * lin[b];
+        }
+}
+
+/* One plane from its flexibility: K_BB = F^-1, E = [[-1, 0], [s L, -1]]
+ * (s = -1 for plane 1, +1 for plane 2 whose rotation is -dw/dx). */
+static void plane_from_flex(double *K, const int d[4], const double f[3], double L, double s)
+{
+    double fvt = s > 0 ? -f[1] : f[1];
+    double det = f[0] * f[2] - fvt * fvt;
+    double kb[2][2] = {{f[2] / det, -fvt / det}, {-fvt / det, f[0] / det}};
+    double E[2][2] = {{-1, 0}, {s * L, -1}}, ka[2][2], kab[2][2];
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            kab[i][j] = E[i][0] * kb[0][j] + E[i][1] * kb[1][j];
+        }
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++)
+            ka[i][j] = kab[i][0] * E[j][0] + kab[i][1] * E[j][1];
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            K[12 * d[i] + d[j]] = ka[i][j];
+            K[12 * d[i] + d[2 + j]] = kab[i][j];
+            K[12 * d[2 + j] + d[i]] = kab[i][j];
+            K[12 * d[2 + i] + d[2 + j]] = kb[i][j];
+        }
+}
+
+static void tapered_local(const rf_model *m, const rf_beam *e, double L, double Kl[144],
+                          double Ml[144])
+{
+    flex_ctx fc = {.e = e, .L = L};
+    integrate(m, e, L, flex_add, &fc);
+    bar2(Kl, 0, 6, 1.0 / fc.ea);
+    if (fc.gj < 1e299) bar2(Kl, 3, 9, 1.0 / fc.gj);
+    static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
+    plane_from_flex(Kl, p1, fc.f1, L, -1.0);
+    plane_from_flex(Kl, p2, fc.f2, L, 1.0);
+    mass_ctx mc = {.L = L, .coupled = m->coupmass > 0};
+    integrate(m, e, L, mass_add, &mc);
+    memcpy(Ml, mc.Ml, sizeof mc.Ml);
+}
+
 /* Local 12x12 stiffness and mass at the offset ends, releases condensed;
  * returns the length, or -1 when the releases make a mechanism. */
 static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], double Kl[144],
@@ -261,6 +402,12 @@ static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], d
     memset(Kl, 0, 144 * sizeof *Kl);
     memset(Ml, 0, 144 * sizeof *Ml);
     double L = frame(A, B, e->wa, e->wb, e->v, R);
+    if (e->nst > 1) {
+        tapered_local(m, e, L, Kl, Ml);
+        int rel[12];
+        if (released(e, rel) && condense(Kl, Ml, rel)) return -1;
+        return L;
+    }
     bar2(Kl, 0, 6, e->E * e->A / L);
     bar2(Kl, 3, 9, e->G * e->J / L);
     static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};

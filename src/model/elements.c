@@ -46,7 +46,14 @@ static const rf_card *lookup(const rf_deck *d, const idx *v, size_t n, int32_t i
 typedef struct sec {
     double A, I1, I2, I12, J, nsm, K1, K2;
     double sp[8]; /* stress points C1 C2 D1 D2 E1 E2 F1 F2 */
+    int nst;      /* stations (tapered), end A first: x/L, A, I1, I2, I12, J, NSM */
+    double st[12][7];
 } sec;
+
+static int library_ndims(const char *type)
+{
+    return !strcmp(type, "ROD") ? 1 : 2;
+}
 
 /* Cowper's shear coefficients of the library sections (nu from MAT1). */
 static double cowper(const char *type, double nu, double ro, double ri)
@@ -62,7 +69,7 @@ static void library_section(const rf_card *p, uint32_t s, double nu, sec *o)
     char type[9];
     rf_card_str(p, 3, type);
     double d1 = rf_card_real(p, s), d2 = rf_card_real(p, s + 1);
-    int nd = !strcmp(type, "ROD") ? 1 : 2;
+    int nd = library_ndims(type);
     o->nsm = rf_card_real(p, s + (uint32_t)nd);
     if (!strcmp(type, "BAR")) {
         /* DIM1 = b along element z, DIM2 = h along element y (plane 1) */
@@ -112,14 +119,6 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
     case RF_C_PBEAM: {
         int nst;
         uint32_t k = pbeam_kslot(p, &nst);
-        if (nst) {
-            rf_build_err(b, ecard,
-                         "%s %lld: PBEAM %lld is tapered (stations); the beam element "
-                         "takes prismatic sections only so far",
-                         rf_card_name(e->type), (long long)rf_card_int(e, 0),
-                         (long long)rf_card_int(p, 0));
-            return -1;
-        }
         *o = (sec){rf_card_real(p, 2),
                    rf_card_real(p, 3),
                    rf_card_real(p, 4),
@@ -128,25 +127,61 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    rf_card_real(p, 7),
                    1.0,
                    1.0,
-                   {0}};
+                   {0},
+                   0,
+                   {{0}}};
         if (k) o->K1 = rf_card_real(p, k), o->K2 = rf_card_real(p, k + 1);
-        if (k != 8) /* line 2 holds the end-A stress points unless it is the K line */
+        if (rf_card_kind(p, 8) != RF_STR) /* line 2: the end-A stress points */
             for (int q = 0; q < 8; q++)
                 o->sp[q] = rf_card_real(p, 8 + (uint32_t)q);
+        if (nst) { /* end A, then each station line: SO X/XB A I1 I2 I12 J NSM */
+            double a0[7] = {0, o->A, o->I1, o->I2, o->I12, o->J, o->nsm};
+            memcpy(o->st[o->nst++], a0, sizeof a0);
+            for (uint32_t L = 1; 8 * L < p->n && o->nst < 12; L++) {
+                if (rf_card_kind(p, 8 * L) != RF_STR) continue;
+                for (int q = 0; q < 7; q++)
+                    o->st[o->nst][q] = rf_card_real(p, 8 * L + 1 + (uint32_t)q);
+                o->nst++;
+            }
+        }
         return 0;
     }
     case RF_C_PBAR:
-        *o = (sec){
-            rf_card_real(p, RF_PBAR_A),   rf_card_real(p, RF_PBAR_I1), rf_card_real(p, RF_PBAR_I2),
-            rf_card_real(p, RF_PBAR_I12), rf_card_real(p, RF_PBAR_J),  rf_card_real(p, RF_PBAR_NSM),
-            rf_card_real(p, RF_PBAR_K1),  rf_card_real(p, RF_PBAR_K2), {0}};
+        *o = (sec){rf_card_real(p, RF_PBAR_A),
+                   rf_card_real(p, RF_PBAR_I1),
+                   rf_card_real(p, RF_PBAR_I2),
+                   rf_card_real(p, RF_PBAR_I12),
+                   rf_card_real(p, RF_PBAR_J),
+                   rf_card_real(p, RF_PBAR_NSM),
+                   rf_card_real(p, RF_PBAR_K1),
+                   rf_card_real(p, RF_PBAR_K2),
+                   {0},
+                   0,
+                   {{0}}};
         for (int q = 0; q < 8; q++)
             o->sp[q] = rf_card_real(p, RF_PBAR_C1 + (uint32_t)q);
         return 0; /* blank K (0.) = rigid in shear */
     case RF_C_PBEAML:
-    case RF_C_PBARL:
+    case RF_C_PBARL: {
         library_section(p, 8, nu, o);
+        char type[9];
+        int nd = library_ndims(rf_card_str(p, 3, type));
+        uint32_t g = 8 + (uint32_t)nd + 1; /* station groups: SO X/XB DIMs NSM */
+        if (p->type == RF_C_PBEAML && g + 1 < p->n && rf_card_kind(p, g + 1) == RF_REAL) {
+            double a0[7] = {0, o->A, o->I1, o->I2, 0, o->J, o->nsm};
+            o->nst = 0;
+            memcpy(o->st[o->nst++], a0, sizeof a0);
+            for (; g + 2 + (uint32_t)nd < p->n + 1 && o->nst < 12; g += (uint32_t)nd + 3) {
+                if (rf_card_kind(p, g + 1) != RF_REAL) break;
+                sec t;
+                memset(&t, 0, sizeof t);
+                library_section(p, g + 2, nu, &t);
+                double sv[7] = {rf_card_real(p, g + 1), t.A, t.I1, t.I2, 0, t.J, t.nsm};
+                memcpy(o->st[o->nst++], sv, sizeof sv);
+            }
+        }
         return 0;
+    }
     default:
         rf_build_err(b, ecard, "%s %lld: property %lld is a %s, not a beam property",
                      rf_card_name(e->type), (long long)rf_card_int(e, 0),
@@ -271,6 +306,31 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
     memcpy(e->sp, s.sp, sizeof e->sp);
+    if (s.nst > 1 && c->type == RF_C_CBEAM) {
+        for (int q = 0; q < s.nst; q++)
+            if (s.st[q][4] != 0.0) {
+                rf_build_err(b, card, "CBEAM %d: I12 != 0 at a station is not supported yet",
+                             e->id);
+                return -1;
+            }
+        double *st =
+            realloc(b->m->stations, (b->m->nstations + (size_t)s.nst) * RF_STATION_N * sizeof *st);
+        if (!st) return -1;
+        b->m->stations = st;
+        e->st = b->m->nstations;
+        e->nst = s.nst;
+        for (int q = 0; q < s.nst; q++) {
+            double *v = st + (b->m->nstations + (size_t)q) * RF_STATION_N;
+            v[0] = s.st[q][0];
+            v[1] = s.st[q][1];
+            v[2] = s.st[q][2];
+            v[3] = s.st[q][3];
+            v[4] = s.st[q][5];
+            v[5] = w * (rho * s.st[q][1] + s.st[q][6]);
+            v[6] = w * rho * (s.st[q][2] + s.st[q][3]);
+        }
+        b->m->nstations += (size_t)s.nst;
+    }
     e->m = w * (rho * s.A + s.nsm);
     e->rhoJ = w * rho * (s.I1 + s.I2);
     if ((e->pa || e->pb) && !rf_beam_releases_ok(b->m, e)) {

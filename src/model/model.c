@@ -391,6 +391,7 @@ void rf_model_destroy(rf_model **pm)
     free(m->rods);
     free(m->conms);
     free(m->scalars);
+    free(m->stations);
     free(m->spc);
     free(m->spcval);
     free(m->mdep);
