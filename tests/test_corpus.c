@@ -168,7 +168,7 @@ static int arc_rows(const char *path, const char *title, int skip_col, int ncol,
             continue;
         }
         if (!in) continue;
-        if (strstr(line, "------")) break;
+        if (strstr(line, "------") || strstr(line, "OUTPUT FOR")) break;
         char *p = line, *e;
         long id = strtol(p, &e, 10);
         if (e == p) continue;
@@ -186,25 +186,24 @@ static int arc_rows(const char *path, const char *title, int skip_col, int ncol,
     return n;
 }
 
-/* MYSTRAN's 4-bar model with pin flags (SOL 1 = 101): displacements and the
- * CBAR engineering forces against its archived output, to its 7 digits.
- * This is the check of the element force sign convention (NASTRAN's). */
-static void test_mystran_bar_pinflag(void **st)
+/* A MYSTRAN static benchmark (SOL 1 = 101): displacements, CBAR engineering
+ * forces and stresses against its archived output, to its 7 digits. These
+ * are the checks of the element force and stress sign conventions
+ * (NASTRAN's), with pin flags and with an unsymmetric section. */
+static void mystran_static(const char *name, int ngrids, int nbars)
 {
-    (void)st;
-    if (!have_corpus()) skip();
     const char *dir =
         MYSTRAN "/Archive/Benchmark_Runs_12.0/MYSTRAN_12.0_TestRuns.zip.d/TestRuns/Static/Sparse";
     char deck[512], arc[512];
-    snprintf(deck, sizeof deck, "%s/Current/BAR-PINFLAG.DAT", dir);
-    snprintf(arc, sizeof arc, "%s/Archive/BAR-PINFLAG.arc", dir);
+    snprintf(deck, sizeof deck, "%s/Current/%s.DAT", dir, name);
+    snprintf(arc, sizeof arc, "%s/Archive/%s.arc", dir, name);
     int32_t gid[16], eid[16];
     double du[16][8], ef[16][8];
     int ng = arc_rows(arc, "D I S P L A C E M E N T S", 1, 6, gid, du, 16);
     int ne =
         arc_rows(arc, "E L E M E N T   E N G I N E E R I N G   F O R C E S", 0, 8, eid, ef, 16);
-    assert_int_equal(ng, 5);
-    assert_int_equal(ne, 4);
+    assert_int_equal(ng, ngrids);
+    assert_int_equal(ne, nbars);
     rf_deck *d = NULL;
     rf_deck_read(deck, NULL, &d);
     assert_clean(d);
@@ -271,11 +270,25 @@ static void test_mystran_bar_pinflag(void **st)
         checked++;
     }
     fclose(fp);
-    assert_int_equal(checked, 4);
+    assert_int_equal(checked, nbars);
     rf_statics_free(&res);
     rf_model_destroy(&m);
     rf_diags_free(&dg);
     rf_deck_destroy(&d);
+}
+
+static void test_mystran_bar_pinflag(void **st)
+{
+    (void)st;
+    if (!have_corpus()) skip();
+    mystran_static("BAR-PINFLAG", 5, 4);
+}
+
+static void test_mystran_bar_i12(void **st)
+{
+    (void)st;
+    if (!have_corpus()) skip();
+    mystran_static("BAR-I12", 2, 1);
 }
 
 static int have_corpus(void)
@@ -303,10 +316,9 @@ static void test_mystran_bar_clamped(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_mystran_bar_free_free),
-        cmocka_unit_test(test_mystran_bar_clamped),
-        cmocka_unit_test(test_msc_cantilever),
-        cmocka_unit_test(test_mystran_bar_pinflag),
+        cmocka_unit_test(test_mystran_bar_free_free), cmocka_unit_test(test_mystran_bar_clamped),
+        cmocka_unit_test(test_msc_cantilever),        cmocka_unit_test(test_mystran_bar_pinflag),
+        cmocka_unit_test(test_mystran_bar_i12),
     };
     return cmocka_run_group_tests_name("corpus", tests, NULL, NULL);
 }

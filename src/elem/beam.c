@@ -133,6 +133,24 @@ static void bend_k(double *K, const int d[4], double EI, double phi, double L, d
     put(K, d[3], d[3], (4 + phi) * L * L * c);
 }
 
+/* The I12 coupling of the two planes: strain energy (E/2) int (I1 v''^2 +
+ * 2 I12 v'' w'' + I2 w''^2), v with rotations rz = v', w with ry = -w':
+ * K(p1_a, p2_b) = E I12 int N_a'' N_b'' s_b, s = (1, -1, 1, -1). */
+static void cross_k(double *K, const int d1[4], const int d2[4], double EI12, double L)
+{
+    double c = EI12 / (L * L * L);
+    const double u[4][4] = {{12, 6 * L, -12, 6 * L},
+                            {6 * L, 4 * L * L, -6 * L, 2 * L * L},
+                            {-12, -6 * L, 12, -6 * L},
+                            {6 * L, 2 * L * L, -6 * L, 4 * L * L}};
+    static const double s[4] = {1, -1, 1, -1};
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+            K[12 * d1[a] + d2[b]] += c * u[a][b] * s[b];
+            K[12 * d2[b] + d1[a]] += c * u[a][b] * s[b];
+        }
+}
+
 /* Hermite consistent mass m L / 420 [156 22L 54 -13L; 4L^2 13L -3L^2; 156 -22L; 4L^2] */
 static void bend_m(double *M, const int d[4], double mL, double L, double s)
 {
@@ -411,8 +429,14 @@ static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], d
     bar2(Kl, 0, 6, e->E * e->A / L);
     bar2(Kl, 3, 9, e->G * e->J / L);
     static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
-    bend_k(Kl, p1, e->E * e->I1, shear_phi(e->E * e->I1, e->phi_k1, e->A, e->G, L), L, 1.0);
-    bend_k(Kl, p2, e->E * e->I2, shear_phi(e->E * e->I2, e->phi_k2, e->A, e->G, L), L, -1.0);
+    if (e->I12 != 0.0) { /* unsymmetric section: coupled bending, no shear flexibility */
+        bend_k(Kl, p1, e->E * e->I1, 0.0, L, 1.0);
+        bend_k(Kl, p2, e->E * e->I2, 0.0, L, -1.0);
+        cross_k(Kl, p1, p2, e->E * e->I12, L);
+    } else {
+        bend_k(Kl, p1, e->E * e->I1, shear_phi(e->E * e->I1, e->phi_k1, e->A, e->G, L), L, 1.0);
+        bend_k(Kl, p2, e->E * e->I2, shear_phi(e->E * e->I2, e->phi_k2, e->A, e->G, L), L, -1.0);
+    }
     double mL = e->m * L;
     if (m->coupmass > 0) {
         line_m(Ml, 0, 6, mL);
@@ -496,10 +520,19 @@ void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, doub
     double ax = e->A > 0 ? f[6] / e->A : 0.0;
     for (int end = 0; end < 2; end++) {
         double m1 = f[2 * end], m2 = f[2 * end + 1], hi = -INFINITY, lo = INFINITY;
+        /* [a; b] = [I1 I12; I12 I2]^-1 [M1; M2], S = -(a y + b z); with I12 = 0 this is
+           -M1 y / I1 - M2 z / I2 (checked against MYSTRAN with and without I12) */
+        double det = e->I1 * e->I2 - e->I12 * e->I12, a, b;
+        if (det > 0) {
+            a = (e->I2 * m1 - e->I12 * m2) / det;
+            b = (e->I1 * m2 - e->I12 * m1) / det;
+        } else {
+            a = e->I1 > 0 ? m1 / e->I1 : 0.0;
+            b = e->I2 > 0 ? m2 / e->I2 : 0.0;
+        }
         for (int q = 0; q < 4; q++) {
             double y = e->sp[2 * q], z = e->sp[2 * q + 1];
-            double s =
-                (e->I1 > 0 ? -m1 * y / e->I1 : 0.0) - (e->I2 > 0 ? m2 * z / e->I2 : 0.0) + 0.0;
+            double s = -(a * y + b * z) + 0.0;
             out[4 * end + q] = s;
             hi = fmax(hi, s);
             lo = fmin(lo, s);

@@ -295,15 +295,14 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     if (!mat) return -1;
     sec s;
     if (section_of(b, card, p, rf_card_real(mat, RF_MAT1_NU), &s)) return -1;
-    if (s.I12 != 0.0) {
-        rf_build_err(b, card, "%s %d: I12 != 0 (unsymmetric section) is not supported yet",
-                     rf_card_name(c->type), e->id);
+    if (s.I12 != 0.0 && !(s.I1 * s.I2 > s.I12 * s.I12)) {
+        rf_build_err(b, card, "%s %d: I1 I2 must exceed I12^2", rf_card_name(c->type), e->id);
         return -1;
     }
     double rho = rf_card_real(mat, RF_MAT1_RHO), w = b->m->wtmass;
     e->E = rf_card_real(mat, RF_MAT1_E);
     e->G = rf_card_real(mat, RF_MAT1_G);
-    e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J;
+    e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J, e->I12 = s.I12;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
     memcpy(e->sp, s.sp, sizeof e->sp);
     if (s.nst > 1 && c->type == RF_C_CBEAM) {
