@@ -543,21 +543,30 @@ void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, doub
     out[8] = ax + 0.0;
 }
 
-void rf_rod_forces(const rf_model *m, const rf_rod *e, double const *u, double out[2])
+/* A rod's frame (any v not along it), its local axial and torsion stiffness
+ * and the transformation from its grids; returns the length. */
+static double rod_local(const rf_model *m, const rf_rod *e, double Kl[144], double T[144])
 {
-    double R[9], Kl[144] = {0}, T[144], f[12];
-    static const double zero[3] = {0, 0, 0};
     const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
-    double v[3] = {0, 0, 0}, x[3];
+    static const double zero[3] = {0, 0, 0};
+    double R[9], v[3] = {0, 0, 0}, x[3];
     for (int i = 0; i < 3; i++)
         x[i] = B->x[i] - A->x[i];
     v[fabs(x[0]) <= fabs(x[1]) && fabs(x[0]) <= fabs(x[2]) ? 0
       : fabs(x[1]) <= fabs(x[2])                           ? 1
                                                            : 2] = 1;
     double L = frame(A, B, zero, zero, v, R);
+    memset(Kl, 0, 144 * sizeof *Kl);
     bar2(Kl, 0, 6, e->E * e->A / L);
     bar2(Kl, 3, 9, e->G * e->J / L);
     transform(A, B, zero, zero, R, T);
+    return L;
+}
+
+void rf_rod_forces(const rf_model *m, const rf_rod *e, double const *u, double out[2])
+{
+    double Kl[144], T[144], f[12];
+    rod_local(m, e, Kl, T);
     local_forces(Kl, T, m, e->ga, e->gb, u, f);
     out[0] = f[6] + 0.0; /* axial force, tension positive */
     out[1] = f[9] + 0.0; /* torque */
@@ -565,18 +574,8 @@ void rf_rod_forces(const rf_model *m, const rf_rod *e, double const *u, double o
 
 void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144])
 {
-    const rf_grid *A = &m->grids[e->ga], *B = &m->grids[e->gb];
-    static const double zero[3] = {0, 0, 0};
-    double R[9], Kl[144] = {0}, Ml[144] = {0}, T[144];
-    double v[3] = {0, 0, 0}, x[3];
-    for (int i = 0; i < 3; i++)
-        x[i] = B->x[i] - A->x[i];
-    v[fabs(x[0]) <= fabs(x[1]) && fabs(x[0]) <= fabs(x[2]) ? 0
-      : fabs(x[1]) <= fabs(x[2])                           ? 1
-                                                           : 2] = 1;
-    double L = frame(A, B, zero, zero, v, R);
-    bar2(Kl, 0, 6, e->E * e->A / L);
-    bar2(Kl, 3, 9, e->G * e->J / L);
+    double Kl[144], Ml[144] = {0}, T[144];
+    double L = rod_local(m, e, Kl, T);
     double mL = e->m * L;
     for (int i = 0; i < 3; i++) {
         if (m->coupmass > 0)
@@ -584,7 +583,6 @@ void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M
         else
             Ml[13 * i] = Ml[13 * (6 + i)] = mL / 2.0;
     }
-    transform(A, B, zero, zero, R, T);
     congruence(T, Kl, K);
     congruence(T, Ml, M);
 }
