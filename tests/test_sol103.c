@@ -249,6 +249,36 @@ static void test_mpc_mass(void **st)
     }
 }
 
+/* Chained MPCs: u2 = u1 and u3 = 0.5 u2 (the second names the first's
+ * dependent point); resolved to u3 = 0.5 u1, one spring k carries the masses
+ * as m1 + m2 + 0.25 m3. Equations in a cycle are an error. */
+static void test_mpc_chain(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 103\nCEND\nMETHOD = 1\nMPC = 3\nBEGIN BULK\nEIGRL,1,,,1\nSPOINT,1,THRU,3\n"
+        "CELAS2,1,1000.,1\nCMASS2,3,2.,1\nCMASS2,4,3.,2\nCMASS2,5,4.,3\n"
+        "MPC,3,2,0,1.,1,0,-1.\nMPC,3,3,0,2.,2,0,-1.\nENDDATA\n";
+    run r;
+    solve_path(&r, text, RF_EIG_DENSE);
+    assert_int_equal(r.md.n, 1);
+    double want = 1000.0 / (2.0 + 3.0 + 0.25 * 4.0);
+    assert_true(fabs(r.md.lambda[0] - want) < 1e-12 * want);
+    assert_true(fabs(r.md.phi[2] - 0.5 * r.md.phi[0]) < 1e-14);
+    done(&r);
+    const char *cyc = "SOL 103\nCEND\nMETHOD = 1\nMPC = 3\nBEGIN BULK\nSPOINT,1,2,3\n"
+                      "MPC,3,2,0,1.,3,0,-1.\nMPC,3,3,0,1.,2,0,-1.\nENDDATA\n";
+    rf_deck *d = whole(cyc);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(rf_diags_find(&dg, "MPC 3: the equations depend on each other in a cycle"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
+}
+
 /* A grid with no element and no mass is a singular model, named by DOF. */
 static void test_singular(void **st)
 {
@@ -302,6 +332,7 @@ int main(void)
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_spring_mass),
         cmocka_unit_test(test_mpc_mass),
+        cmocka_unit_test(test_mpc_chain),
         cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);

@@ -229,10 +229,56 @@ static int build_spc(rf_build *b, int32_t sid)
     return 0;
 }
 
+/* A dependent DOF that is a term of another equation is replaced there by its
+ * own terms, pass after pass, until no equation has a dependent term (NASTRAN
+ * resolves such chains too); duplicate terms merge. Returns -1 on a cycle. */
+static int resolve_chains(rf_model *m)
+{
+    for (size_t pass = 0; pass <= m->nmpc; pass++) {
+        size_t cap = 0, again = 0;
+        for (size_t e = 0; e < m->nmpc; e++)
+            for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++) {
+                int32_t f = m->mdep[m->mdof[q]];
+                cap += f >= 0 ? m->mstart[f + 1] - m->mstart[f] : 1;
+                again |= f >= 0;
+            }
+        if (!again) return 0;
+        size_t *ns = malloc((m->nmpc + 1) * sizeof *ns);
+        int32_t *nd = malloc((cap ? cap : 1) * sizeof *nd);
+        double *nc = malloc((cap ? cap : 1) * sizeof *nc);
+        if (!ns || !nd || !nc) {
+            free(ns), free(nd), free(nc);
+            return -1;
+        }
+        size_t t = 0;
+        for (size_t e = 0; e < m->nmpc; e++) {
+            ns[e] = t;
+            for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++) {
+                int32_t f = m->mdep[m->mdof[q]];
+                size_t a = f >= 0 ? m->mstart[f] : q, z = f >= 0 ? m->mstart[f + 1] : q + 1;
+                for (size_t r = a; r < z; r++) {
+                    int32_t k = f >= 0 ? m->mdof[r] : m->mdof[q];
+                    double c = f >= 0 ? m->mcoef[q] * m->mcoef[r] : m->mcoef[q];
+                    size_t u = ns[e];
+                    while (u < t && nd[u] != k)
+                        u++;
+                    if (u == t)
+                        nd[t] = k, nc[t++] = c;
+                    else
+                        nc[u] += c;
+                }
+            }
+        }
+        ns[m->nmpc] = t;
+        free(m->mstart), free(m->mdof), free(m->mcoef);
+        m->mstart = ns, m->mdof = nd, m->mcoef = nc;
+    }
+    return -1;
+}
+
 /* MPC SID: the first term (G1, C1, A1) is dependent, u_d = sum (-A_j / A_1) u_j
- * over the other terms. A DOF is dependent in one equation at most, not also
- * constrained by an SPC, and not an independent term of another equation
- * (chains are not resolved). */
+ * over the other terms. A DOF is dependent in one equation at most and not
+ * also constrained by an SPC; chains of equations are resolved. */
 static int build_mpc(rf_build *b, int32_t sid)
 {
     rf_model *m = b->m;
@@ -304,16 +350,13 @@ static int build_mpc(rf_build *b, int32_t sid)
         m->mdep[dep] = (int32_t)m->nmpc++;
     }
     m->mstart[m->nmpc] = t;
-    for (size_t q = 0; q < t; q++)
-        if (m->mdep[m->mdof[q]] >= 0) {
-            rf_diag_add(
-                b->diags, RF_ERROR, d->files[0], 0,
-                "MPC %d: a dependent DOF is an independent term of another equation; chained "
-                "MPCs are not resolved yet",
-                sid);
-            b->nerr++;
-            break;
-        }
+    if (resolve_chains(m)) {
+        rf_diag_add(b->diags, RF_ERROR, d->files[0], 0,
+                    "MPC %d: the equations depend on each other in a cycle (a dependent DOF is, "
+                    "through other equations, a term of its own)",
+                    sid);
+        b->nerr++;
+    }
     return 0;
 }
 
