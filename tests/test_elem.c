@@ -142,11 +142,53 @@ static void test_conm2_matrix(void **st)
     rf_deck_destroy(&d);
 }
 
+/* An unsymmetric section is a principal-axis section turned about the beam
+ * axis. With (cos, sin) = (0.6, 0.8) the principal moments (5, 1) e-7 in the
+ * element frame of v = (0, 1, 0) are I1 = c^2 5 + s^2 1 = 2.44, I2 = 3.56,
+ * I12 = c s (5 - 1) = 1.92 (I12 = int y z dA). So a beam with those and
+ * v = (0, 1, 0) is the same body as one with I1 = 5, I2 = 1, I12 = 0 and
+ * v = (0, 0.6, 0.8): their global stiffness must agree, prismatic and
+ * tapered (end B three times end A, properties linear between). Shear
+ * factors K1 = K2 keep the shear compliance isotropic, so it turns too. The
+ * two computations differ only in round-off: 1e-11 of the largest term. */
+static void test_beam_unsymmetric_section(void **st)
+{
+    (void)st;
+    const char *text =
+        "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nMAT1,1,7.E10,2.6E10,,2700.\n"
+        "PBEAM,1,1,4.E-4,2.44E-7,3.56E-7,1.92E-7,4.E-7\n,\n,0.8,0.8\n"
+        "PBEAM,2,1,4.E-4,5.E-7,1.E-7,,4.E-7\n,\n,0.8,0.8\n"
+        "PBEAM,3,1,4.E-4,2.44E-7,3.56E-7,1.92E-7,4.E-7\n"
+        ",YES,1.,1.2E-3,7.32E-7,10.68E-7,5.76E-7,1.2E-6\n,\n,0.8,0.8\n"
+        "PBEAM,4,1,4.E-4,5.E-7,1.E-7,,4.E-7\n,YES,1.,1.2E-3,15.E-7,3.E-7,,1.2E-6\n,\n,0.8,0.8\n"
+        "CBEAM,1,1,1,2,0.,1.,0.\nCBEAM,2,2,1,2,0.,0.6,0.8\n"
+        "CBEAM,3,3,1,2,0.,1.,0.\nCBEAM,4,4,1,2,0.,0.6,0.8\n";
+    rf_deck *d;
+    rf_model *m = model_of(text, &d);
+    assert_int_equal(m->nbeams, 4);
+    for (int pair = 0; pair < 2; pair++) {
+        double K1[144], K2[144], M1[144], M2[144], big = 0, diff = 0;
+        rf_beam_matrices(m, &m->beams[2 * pair], K1, M1);
+        rf_beam_matrices(m, &m->beams[2 * pair + 1], K2, M2);
+        for (int i = 0; i < 144; i++) {
+            big = fmax(big, fabs(K2[i]));
+            diff = fmax(diff, fabs(K1[i] - K2[i]));
+        }
+        assert_true(diff <= 1e-11 * big);
+        check_element(m, K1, M1, m->beams[2 * pair].ga, m->beams[2 * pair].gb,
+                      rf_beam_frame(m, &m->beams[2 * pair], (double[9]){0}) *
+                          (pair ? 0.5 * (4.E-4 + 1.2E-3) : 4.E-4) * 2700.0);
+    }
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_beam_rigid_body),
         cmocka_unit_test(test_conm2_matrix),
+        cmocka_unit_test(test_beam_unsymmetric_section),
     };
     return cmocka_run_group_tests_name("elem", tests, NULL, NULL);
 }

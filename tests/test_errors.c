@@ -102,6 +102,11 @@ static void test_ranges(void **st)
     expect("PARAM,WTMASS,0.\n", "t.bdf:1: PARAM WTMASS field 3 (V1): must be > 0, got 0");
     expect("PBEAML,1,2,,PIPE\n,1.\n",
            "t.bdf:1: PBEAML 1 field 5 (TYPE): section type \"PIPE\" is not supported");
+    expect("PBAR,1,2,1.,1.,1.\n,\n,,,2.\n",
+           "t.bdf:3: PBAR 1 field 4 (I12): I1*I2 must exceed I12^2, got I1 = 1, I2 = 1, I12 = 2");
+    expect("PBEAM,3,1,4.E-4,2.44E-7,3.56E-7,1.92E-7,4.E-7\n"
+           ",YES,1.,1.2E-3,1.E-7,1.E-7,2.E-7,1.2E-6\n",
+           "t.bdf:2: PBEAM 3 field 7 (I12): I1*I2 must exceed I12^2, got I1 = 1e-07");
     expect("PBARL,1,2,,TUBE\n,1.,2.\n",
            "t.bdf:2: PBARL 1 field 3 (DIM): inner radius must be less than the outer");
     expect("TLOAD2,1,2,,,1.,0.5\n",

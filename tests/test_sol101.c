@@ -6,6 +6,7 @@
  * the constraint handling or the sparse solution is wrong. */
 #include <math.h>
 
+#include "rflex/elem.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "testutil.h"
@@ -350,6 +351,25 @@ static void test_tapered_beam(void **st)
     assert_int_equal(solve(&r, same), 0);
     close_to(at(&r, 2, 2), P * 8 / (3 * E * I0) + P * 2 / (0.85 * 1e-3 * 8e10), 1e-10,
              "uniform stations, Timoshenko");
+    done(&r);
+    /* a tip moment M about z: M1 = M all along, so the tip turns by
+       M int dx / (E I1(x)) = M L ln(I1B / I1A) / (E (I1B - I1A)), and each end's
+       stress is -M y / I1 at its own section and its own stress points
+       (end A C = (0.01, 0.02), end B's YES line C = (0.05, 0.04)) */
+    const char *mom = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                      "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,0.01,0.02\n"
+                      ",YES,1.,3.E-3,6.E-7,9.E-7,,1.2E-6\n,0.05,0.04\n,0.,0.\n"
+                      "GRID,1\nGRID,2,,2.\nCBEAM,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                      "MOMENT,2,2,,50.,0.,0.,1.\nENDDATA\n";
+    assert_int_equal(solve(&r, mom), 0);
+    double M = 50, IA = 2e-7, IB = 6e-7;
+    /* the flexibility integral of 1/I1(x) by 24 Gauss points: 1e-9 covers it */
+    close_to(at(&r, 2, 6), M * L * log(IB / IA) / (E * (IB - IA)), 1e-9, "tapered tip rotation");
+    double sv[RF_BEAM_NS];
+    rf_beam_stresses(r.m, &r.m->beams[0], r.st.u, sv);
+    /* stresses from end forces exact to round-off: 1e-10 */
+    close_to(sv[0], -M * 0.01 / IA, ROUND, "end A stress at C");
+    close_to(sv[4], -M * 0.05 / IB, ROUND, "end B stress at C, its own point and section");
     done(&r);
 }
 

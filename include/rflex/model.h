@@ -41,12 +41,13 @@ typedef struct rf_beam {
     double m;              /* mass per length, WTMASS applied: rho A + NSM */
     double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
     int pa, pb;            /* pin flags: element DOFs released at ends A and B (digits 1-6) */
-    double sp[8];          /* stress points C1 C2 D1 D2 E1 E2 F1 F2 (y, z), both ends */
+    double sp[8];          /* stress points C1 C2 D1 D2 E1 E2 F1 F2 (y, z) at end A */
+    double sp_b[8];        /* at end B: a tapered PBEAM's end-B line, else = sp */
     int nst;               /* tapered: stations in rf_model.stations from index st, else 0 */
     size_t st;
 } rf_beam;
 
-#define RF_STATION_N 7
+#define RF_STATION_N 8
 
 /* CROD, CONROD: axial and torsion. */
 typedef struct rf_rod {
@@ -99,7 +100,8 @@ typedef struct rf_model {
     rf_conm *conms;
     size_t nconms;
     double *stations; /* owned: tapered-beam stations, RF_STATION_N values each:
-                         x/L, A, I1, I2, J, mass per length (WTMASS applied), rho (I1 + I2) */
+                         x/L, A, I1, I2, J, mass per length (WTMASS applied), rho (I1 + I2),
+                         I12 */
     size_t nstations;
     rf_scalar *scalars; /* owned */
     size_t nscalars;

@@ -1,5 +1,6 @@
 /* Linear beam, rod and concentrated mass matrices (see include/rflex/elem.h).
  * Local DOF order: u1 v1 w1 rx1 ry1 rz1 u2 v2 w2 rx2 ry2 rz2. */
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -131,24 +132,6 @@ static void bend_k(double *K, const int d[4], double EI, double phi, double L, d
     put(K, d[2], d[2], 12 * c);
     put(K, d[2], d[3], -s * 6 * L * c);
     put(K, d[3], d[3], (4 + phi) * L * L * c);
-}
-
-/* The I12 coupling of the two planes: strain energy (E/2) int (I1 v''^2 +
- * 2 I12 v'' w'' + I2 w''^2), v with rotations rz = v', w with ry = -w':
- * K(p1_a, p2_b) = E I12 int N_a'' N_b'' s_b, s = (1, -1, 1, -1). */
-static void cross_k(double *K, const int d1[4], const int d2[4], double EI12, double L)
-{
-    double c = EI12 / (L * L * L);
-    const double u[4][4] = {{12, 6 * L, -12, 6 * L},
-                            {6 * L, 4 * L * L, -6 * L, 2 * L * L},
-                            {-12, -6 * L, 12, -6 * L},
-                            {6 * L, 2 * L * L, -6 * L, 4 * L * L}};
-    static const double s[4] = {1, -1, 1, -1};
-    for (int a = 0; a < 4; a++)
-        for (int b = 0; b < 4; b++) {
-            K[12 * d1[a] + d2[b]] += c * u[a][b] * s[b];
-            K[12 * d2[b] + d1[a]] += c * u[a][b] * s[b];
-        }
 }
 
 /* Hermite consistent mass m L / 420 [156 22L 54 -13L; 4L^2 13L -3L^2; 156 -22L; 4L^2] */
@@ -316,26 +299,43 @@ static void integrate(const rf_model *m, const rf_beam *e, double L, seg_fn fn, 
     }
 }
 
+/* Tip flexibility of the element clamped at A, for loads P = (Fy, Mz, Fz, My)
+ * at B. At distance r from B the moments conjugate to the curvatures v'' and
+ * w'' are q1 = r Fy + Mz and q2 = r Fz - My (ry = -w'), so with the section
+ * rigidity D = E [I1 I12; I12 I2] the complementary energy gives
+ *   F = int B^T D^-1 B dx + diag(int 1/(K1 A G), 0, int 1/(K2 A G), 0),
+ *   B = [r 1 0 0; 0 0 r -1].
+ * I12 couples the two planes; with I12 = 0 they separate. */
+static void flex4_add(double F[16], const rf_beam *e, double A, double I1, double I2, double I12,
+                      double r, double w)
+{
+    double det = e->E * (I1 * I2 - I12 * I12);
+    double c11 = I2 / det, c12 = -I12 / det, c22 = I1 / det;
+    double B[2][4] = {{r, 1, 0, 0}, {0, 0, r, -1}};
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            F[4 * i + j] += w * (B[0][i] * (c11 * B[0][j] + c12 * B[1][j]) +
+                                 B[1][i] * (c12 * B[0][j] + c22 * B[1][j]));
+    double G = e->G;
+    if (G > 0 && A > 0) {
+        if (e->phi_k1 > 0) F[0] += w / (e->phi_k1 * A * G);
+        if (e->phi_k2 > 0) F[10] += w / (e->phi_k2 * A * G);
+    }
+}
+
 typedef struct flex_ctx {
     const rf_beam *e;
     double L;
-    double ea, gj, f1[3], f2[3]; /* int 1/EA, 1/GJ; plane flexibilities vv, vt, tt */
-    double mL, jL;               /* lumped: end-A shares are filled by the mass pass */
+    double ea, gj, F[16]; /* int 1/EA, int 1/GJ, the bending tip flexibility */
 } flex_ctx;
 
 static void flex_add(void *vc, double xi, const double *v, double w)
 {
     flex_ctx *c = vc;
     const rf_beam *e = c->e;
-    double E = e->E, G = e->G, r = c->L * (1.0 - xi);
-    c->ea += w / (E * v[1]);
-    c->gj += G * v[4] > 0 ? w / (G * v[4]) : 1e300;
-    for (int pl = 0; pl < 2; pl++) {
-        double EI = E * v[2 + pl], k = pl ? e->phi_k2 : e->phi_k1, *f = pl ? c->f2 : c->f1;
-        f[0] += w * r * r / EI + ((k > 0 && G > 0) ? w / (k * v[1] * G) : 0.0);
-        f[1] += w * r / EI;
-        f[2] += w / EI;
-    }
+    c->ea += w / (e->E * v[1]);
+    c->gj += e->G * v[4] > 0 ? w / (e->G * v[4]) : 1e300;
+    flex4_add(c->F, e, v[1], v[2], v[3], v[7], c->L * (1.0 - xi), w);
 }
 
 typedef struct mass_ctx {
@@ -372,28 +372,41 @@ static void mass_add(void *vc, double xi, const double *v, double w)
         }
 }
 
-/* One plane from its flexibility: K_BB = F^-1, E = [[-1, 0], [s L, -1]]
- * (s = -1 for plane 1, +1 for plane 2 whose rotation is -dw/dx). */
-static void plane_from_flex(double *K, const int d[4], const double f[3], double L, double s)
+/* Bending stiffness from the tip flexibility: K_BB = F^-1 and, by the
+ * element's equilibrium, K_AB = E K_BB, K_AA = E K_BB E^T, where E carries
+ * end-B forces to A: FyA = -FyB, MzA = -MzB - L FyB, FzA = -FzB,
+ * MyA = -MyB + L FzB. Exact for end loads, as the prismatic element is.
+ * Returns -1 when F is not positive definite. */
+static int bending_from_flex(double *K, const double F[16], double L)
 {
-    double fvt = s > 0 ? -f[1] : f[1];
-    double det = f[0] * f[2] - fvt * fvt;
-    double kb[2][2] = {{f[2] / det, -fvt / det}, {-fvt / det, f[0] / det}};
-    double E[2][2] = {{-1, 0}, {s * L, -1}}, ka[2][2], kab[2][2];
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            kab[i][j] = E[i][0] * kb[0][j] + E[i][1] * kb[1][j];
+    static const int da[4] = {1, 5, 2, 4}, db[4] = {7, 11, 8, 10};
+    double kb[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, f[16];
+    memcpy(f, F, sizeof f);
+    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', 4, 4, f, 4, kb, 4) != 0) return -1;
+    const double E[16] = {-1, 0, 0, 0, -L, -1, 0, 0, 0, 0, -1, 0, 0, 0, L, -1};
+    double kab[16], ka[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double s = 0;
+            for (int q = 0; q < 4; q++)
+                s += E[4 * i + q] * kb[4 * q + j];
+            kab[4 * i + j] = s;
         }
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            ka[i][j] = kab[i][0] * E[j][0] + kab[i][1] * E[j][1];
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++) {
-            K[12 * d[i] + d[j]] = ka[i][j];
-            K[12 * d[i] + d[2 + j]] = kab[i][j];
-            K[12 * d[2 + j] + d[i]] = kab[i][j];
-            K[12 * d[2 + i] + d[2 + j]] = kb[i][j];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double s = 0;
+            for (int q = 0; q < 4; q++)
+                s += kab[4 * i + q] * E[4 * j + q];
+            ka[4 * i + j] = s;
         }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            K[12 * da[i] + da[j]] = ka[4 * i + j];
+            K[12 * da[i] + db[j]] = kab[4 * i + j];
+            K[12 * db[j] + da[i]] = kab[4 * i + j];
+            K[12 * db[i] + db[j]] = kb[4 * i + j];
+        }
+    return 0;
 }
 
 static void tapered_local(const rf_model *m, const rf_beam *e, double L, double Kl[144],
@@ -403,9 +416,7 @@ static void tapered_local(const rf_model *m, const rf_beam *e, double L, double 
     integrate(m, e, L, flex_add, &fc);
     bar2(Kl, 0, 6, 1.0 / fc.ea);
     if (fc.gj < 1e299) bar2(Kl, 3, 9, 1.0 / fc.gj);
-    static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
-    plane_from_flex(Kl, p1, fc.f1, L, -1.0);
-    plane_from_flex(Kl, p2, fc.f2, L, 1.0);
+    bending_from_flex(Kl, fc.F, L); /* the model checked I1 I2 > I12^2 */
     mass_ctx mc = {.L = L, .coupled = m->coupmass > 0};
     integrate(m, e, L, mass_add, &mc);
     memcpy(Ml, mc.Ml, sizeof mc.Ml);
@@ -429,10 +440,11 @@ static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], d
     bar2(Kl, 0, 6, e->E * e->A / L);
     bar2(Kl, 3, 9, e->G * e->J / L);
     static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
-    if (e->I12 != 0.0) { /* unsymmetric section: coupled bending, no shear flexibility */
-        bend_k(Kl, p1, e->E * e->I1, 0.0, L, 1.0);
-        bend_k(Kl, p2, e->E * e->I2, 0.0, L, -1.0);
-        cross_k(Kl, p1, p2, e->E * e->I12, L);
+    if (e->I12 != 0.0) { /* unsymmetric section: planes coupled, from the flexibility */
+        double F[16] = {0};
+        for (int g = 0; g < 6; g++) /* quadratic integrand: exact */
+            flex4_add(F, e, e->A, e->I1, e->I2, e->I12, L * (1.0 - gx[g]), gw[g] * L);
+        bending_from_flex(Kl, F, L);
     } else {
         bend_k(Kl, p1, e->E * e->I1, shear_phi(e->E * e->I1, e->phi_k1, e->A, e->G, L), L, 1.0);
         bend_k(Kl, p2, e->E * e->I2, shear_phi(e->E * e->I2, e->phi_k2, e->A, e->G, L), L, -1.0);
@@ -517,28 +529,37 @@ void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, doub
 {
     double f[RF_BEAM_NF];
     rf_beam_forces(m, e, u, f);
-    double ax = e->A > 0 ? f[6] / e->A : 0.0;
+    /* each end's own section: a tapered beam's end B is its last station */
+    double sec[2][4] = {{e->A, e->I1, e->I2, e->I12}, {e->A, e->I1, e->I2, e->I12}};
+    if (e->nst > 1) {
+        const double *v = m->stations + (e->st + (size_t)e->nst - 1) * RF_STATION_N;
+        sec[1][0] = v[1], sec[1][1] = v[2], sec[1][2] = v[3], sec[1][3] = v[7];
+    }
+    double ax = e->A > 0 ? f[6] / e->A : 0.0; /* AX at end A, as NASTRAN prints for a CBAR */
     for (int end = 0; end < 2; end++) {
         double m1 = f[2 * end], m2 = f[2 * end + 1], hi = -INFINITY, lo = INFINITY;
+        double A = sec[end][0], I1 = sec[end][1], I2 = sec[end][2], I12 = sec[end][3];
+        double axe = A > 0 ? f[6] / A : 0.0;
+        const double *sp = end ? e->sp_b : e->sp;
         /* [a; b] = [I1 I12; I12 I2]^-1 [M1; M2], S = -(a y + b z); with I12 = 0 this is
            -M1 y / I1 - M2 z / I2 (checked against MYSTRAN with and without I12) */
-        double det = e->I1 * e->I2 - e->I12 * e->I12, a, b;
+        double det = I1 * I2 - I12 * I12, a, b;
         if (det > 0) {
-            a = (e->I2 * m1 - e->I12 * m2) / det;
-            b = (e->I1 * m2 - e->I12 * m1) / det;
+            a = (I2 * m1 - I12 * m2) / det;
+            b = (I1 * m2 - I12 * m1) / det;
         } else {
-            a = e->I1 > 0 ? m1 / e->I1 : 0.0;
-            b = e->I2 > 0 ? m2 / e->I2 : 0.0;
+            a = I1 > 0 ? m1 / I1 : 0.0;
+            b = I2 > 0 ? m2 / I2 : 0.0;
         }
         for (int q = 0; q < 4; q++) {
-            double y = e->sp[2 * q], z = e->sp[2 * q + 1];
+            double y = sp[2 * q], z = sp[2 * q + 1];
             double s = -(a * y + b * z) + 0.0;
             out[4 * end + q] = s;
             hi = fmax(hi, s);
             lo = fmin(lo, s);
         }
-        out[9 + 2 * end] = hi + ax;
-        out[10 + 2 * end] = lo + ax;
+        out[9 + 2 * end] = hi + axe;
+        out[10 + 2 * end] = lo + axe;
     }
     out[8] = ax + 0.0;
 }

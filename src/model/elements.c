@@ -45,8 +45,9 @@ static const rf_card *lookup(const rf_deck *d, const idx *v, size_t n, int32_t i
 
 typedef struct sec {
     double A, I1, I2, I12, J, nsm, K1, K2;
-    double sp[8]; /* stress points C1 C2 D1 D2 E1 E2 F1 F2 */
-    int nst;      /* stations (tapered), end A first: x/L, A, I1, I2, I12, J, NSM */
+    double sp[8];   /* stress points C1 C2 D1 D2 E1 E2 F1 F2 */
+    double sp_b[8]; /* at end B */
+    int nst;        /* stations (tapered), end A first: x/L, A, I1, I2, I12, J, NSM */
     double st[12][7];
 } sec;
 
@@ -128,6 +129,7 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    1.0,
                    1.0,
                    {0},
+                   {0},
                    0,
                    {{0}}};
         if (k) o->K1 = rf_card_real(p, k), o->K2 = rf_card_real(p, k + 1);
@@ -142,8 +144,17 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                 for (int q = 0; q < 7; q++)
                     o->st[o->nst][q] = rf_card_real(p, 8 * L + 1 + (uint32_t)q);
                 o->nst++;
+                char so[9];
+                /* end B with SO = YES: its stress points are on the next line */
+                if (o->st[o->nst - 1][0] == 1.0 && !strcmp(rf_card_str(p, 8 * L, so), "YES") &&
+                    8 * (L + 1) < p->n && rf_card_kind(p, 8 * (L + 1)) != RF_STR)
+                    for (int q = 0; q < 8; q++)
+                        o->sp_b[q] = rf_card_real(p, 8 * (L + 1) + (uint32_t)q);
+                else if (o->st[o->nst - 1][0] == 1.0)
+                    memcpy(o->sp_b, o->sp, sizeof o->sp);
             }
-        }
+        } else
+            memcpy(o->sp_b, o->sp, sizeof o->sp);
         return 0;
     }
     case RF_C_PBAR:
@@ -155,6 +166,7 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    rf_card_real(p, RF_PBAR_NSM),
                    rf_card_real(p, RF_PBAR_K1),
                    rf_card_real(p, RF_PBAR_K2),
+                   {0},
                    {0},
                    0,
                    {{0}}};
@@ -304,12 +316,15 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J, e->I12 = s.I12;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
+    if (c->type != RF_C_CBEAM && s.I12 != 0.0) /* PBAR: K1, K2 are ignored when I12 != 0 */
+        e->phi_k1 = e->phi_k2 = 0.0;
     memcpy(e->sp, s.sp, sizeof e->sp);
+    memcpy(e->sp_b, c->type == RF_C_CBEAM ? s.sp_b : s.sp, sizeof e->sp_b);
     if (s.nst > 1 && c->type == RF_C_CBEAM) {
         for (int q = 0; q < s.nst; q++)
-            if (s.st[q][4] != 0.0) {
-                rf_build_err(b, card, "CBEAM %d: I12 != 0 at a station is not supported yet",
-                             e->id);
+            if (!(s.st[q][2] * s.st[q][3] > s.st[q][4] * s.st[q][4])) {
+                rf_build_err(b, card, "CBEAM %d: I1 I2 must exceed I12^2 at station X/XB = %g",
+                             e->id, s.st[q][0]);
                 return -1;
             }
         double *st =
@@ -327,6 +342,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
             v[4] = s.st[q][5];
             v[5] = w * (rho * s.st[q][1] + s.st[q][6]);
             v[6] = w * rho * (s.st[q][2] + s.st[q][3]);
+            v[7] = s.st[q][4];
         }
         b->m->nstations += (size_t)s.nst;
     }
