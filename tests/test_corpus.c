@@ -40,13 +40,13 @@ static int archived(const char *path, double *ev, int max)
     return n;
 }
 
-static void compare(const char *deck, const char *arc)
+static void compare(const char *deck, const char *arc, int tolerant, const char *who)
 {
     double ref[16];
     int nref = archived(arc, ref, 16);
     assert_true(nref >= 4);
     /* MYSTRAN's decks write components with blanks ("12 4 6"): --tolerant */
-    rf_read_opts o = {.tolerant = 1};
+    rf_read_opts o = {.tolerant = tolerant};
     rf_deck *d = NULL;
     rf_deck_read(deck, &o, &d);
     assert_clean(d);
@@ -54,6 +54,7 @@ static void compare(const char *deck, const char *arc)
     rf_diags_init(&dg, 100);
     rf_model *m = NULL;
     assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    assert_true(rf_autospc(m, &dg) >= 0); /* PARAM,AUTOSPC,YES where the deck says so */
     rf_eigopts eo;
     assert_int_equal(rf_eigopts_of(d, d->cc.sub[0].sel[RF_SEL_METHOD], &dg, &eo), 0);
     rf_modes md;
@@ -67,7 +68,7 @@ static void compare(const char *deck, const char *arc)
         /* 7 printed digits: half a unit of the last is 5e-7 relative; MYSTRAN adds an
            artificial rotational mass of 1e-6 (PARAM,ART_MASS), worth another 1e-7 */
         double e = fabs(md.lambda[q] - ref[q]) / ref[q];
-        if (e > 1e-6) fail_msg("%s mode %d: %.7e, MYSTRAN %.7e", deck, q + 1, md.lambda[q], ref[q]);
+        if (e > 1e-6) fail_msg("%s mode %d: %.7e, %s %.7e", deck, q + 1, md.lambda[q], who, ref[q]);
     }
     rf_modes_free(&md);
     rf_model_destroy(&m);
@@ -303,14 +304,33 @@ static void test_mystran_bar_free_free(void **st)
 {
     (void)st;
     if (!have_corpus()) skip();
-    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-FF-GIV.DAT", ARCHIVE "/BAR-FF-GIV.arc");
+    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-FF-GIV.DAT", ARCHIVE "/BAR-FF-GIV.arc", 1, "MYSTRAN");
 }
 
 static void test_mystran_bar_clamped(void **st)
 {
     (void)st;
     if (!have_corpus()) skip();
-    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-CC-GIV.DAT", ARCHIVE "/BAR-CC-GIV.arc");
+    compare(MYSTRAN "/Benchmark_Decks/ES-BAR-CC-GIV.DAT", ARCHIVE "/BAR-CC-GIV.arc", 1, "MYSTRAN");
+}
+
+/* A cantilever of nine CBAR (PBARL ROD) and one CBEAM (PBEAML ROD) with a
+ * tip CONM2, its grid 12 left unconnected under PARAM,AUTOSPC,YES, against
+ * the ten eigenvalues of the Simcenter NASTRAN .f06 that came with it. It
+ * checks NASTRAN's ROD library section (K1 = K2 = 0.9), AUTOSPC, and the
+ * lumped torsional inertia of a CBEAM that a CBAR does not have (mode 5,
+ * torsion, moves by 20% or 50% without it or with it on the CBARs). */
+static void test_nastran_beam_modes(void **st)
+{
+    (void)st;
+    const char *dir = "../shared/corpus/pynastran/models/beam_modes";
+    struct stat sb;
+    if (stat(dir, &sb) != 0) {
+        fprintf(stderr, "%s not found: skipped\n", dir);
+        skip();
+    }
+    compare("../shared/corpus/pynastran/models/beam_modes/beam_modes.dat",
+            "../shared/corpus/pynastran/models/beam_modes/beam_modes.f06", 0, "NASTRAN");
 }
 
 int main(void)
@@ -318,7 +338,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mystran_bar_free_free), cmocka_unit_test(test_mystran_bar_clamped),
         cmocka_unit_test(test_msc_cantilever),        cmocka_unit_test(test_mystran_bar_pinflag),
-        cmocka_unit_test(test_mystran_bar_i12),
+        cmocka_unit_test(test_mystran_bar_i12),       cmocka_unit_test(test_nastran_beam_modes),
     };
     return cmocka_run_group_tests_name("corpus", tests, NULL, NULL);
 }

@@ -373,6 +373,33 @@ static void test_tapered_beam(void **st)
     done(&r);
 }
 
+/* PARAM,AUTOSPC,YES: a rod-only model leaves every rotation and the
+ * transverse translations at the free end without stiffness; they are
+ * constrained, each said, and the rod gives u = P L / (E A). Without the
+ * PARAM such a deck is singular (test_singular). */
+static void test_autospc(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nPARAM,AUTOSPC,YES\nMAT1,1,7.E10,2.6E10\n"
+        "GRID,1\nGRID,2,,3.\nGRID,3,,9.,9.,9.\nCONROD,1,1,2,1,2.E-4\nSPC1,1,123456,1\n"
+        "FORCE,2,2,,1000.,1.\nENDDATA\n";
+    run r;
+    memset(&r, 0, sizeof r);
+    r.d = whole(text);
+    assert_clean(r.d);
+    rf_diags_init(&r.dg, 100);
+    assert_int_equal(rf_model_build(r.d, 0, &r.dg, &r.m), 0);
+    /* grid 2: T2 T3 R1 R2 R3 (a CONROD with J = 0 has no torsion); grid 3: all six */
+    assert_int_equal(rf_autospc(r.m, &r.dg), 11);
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 2 has no stiffness"));
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 3 component 6 has no stiffness"));
+    assert_null(rf_diags_find(&r.dg, "grid 2 component 1 has"));
+    assert_int_equal(rf_sol101(r.m, &r.d->cc.sub[0], &r.dg, &r.st), 0);
+    close_to(at(&r, 2, 1), 1000.0 * 3 / (7e10 * 2e-4), ROUND, "rod extension");
+    done(&r);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -395,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_rod),
         cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_autospc),
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),

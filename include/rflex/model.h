@@ -40,6 +40,7 @@ typedef struct rf_beam {
     double phi_k1, phi_k2; /* shear-area factors K1, K2; 0 = rigid in shear */
     double m;              /* mass per length, WTMASS applied: rho A + NSM */
     double rhoJ;           /* torsional inertia per length: rho (I1 + I2), WTMASS applied */
+    int bar;               /* 1 for a CBAR: no torsional inertia in its lumped mass */
     int pa, pb;            /* pin flags: element DOFs released at ends A and B (digits 1-6) */
     double sp[8];          /* stress points C1 C2 D1 D2 E1 E2 F1 F2 (y, z) at end A */
     double sp_b[8];        /* at end B: a tapered PBEAM's end-B line, else = sp */
@@ -115,6 +116,7 @@ typedef struct rf_model {
     double wtmass;  /* PARAM,WTMASS (1.0) */
     int coupmass;   /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
     int grdpnt;     /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
+    int autospc;    /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

@@ -20,6 +20,13 @@ void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
 /* On the grids' own DOFs (the g-set), for mass properties. */
 void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
 
+/* PARAM,AUTOSPC,YES: constrain every free DOF whose stiffness diagonal is
+ * zero, or below 1e-8 of the largest in its grid's translation or rotation
+ * triple (NASTRAN's EPZERO), each named in a warning. Singularities that
+ * are not along a CD component are left to the solution, which reports
+ * them. Returns the number of DOFs constrained, or -1 (memory). */
+long rf_autospc(rf_model *m, rf_diags *dg);
+
 /* Global stiffness and mass, ndof x ndof, row-major (owned by the caller,
  * free()). Returns 0 or -1 when memory runs out. */
 int rf_assemble_dense(const rf_model *m, double **K, double **M);

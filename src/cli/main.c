@@ -107,6 +107,7 @@ static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, i
     int rc = rf_model_build(deck, k, dg, &m);
     if (rc) goto done;
     rc = -1;
+    if (rf_autospc(m, dg) < 0) goto done;
     if (m->grdpnt >= 0 && !*gpwg_done) {
         rf_gpwg g;
         rf_gpwg_compute(m, &g);
@@ -142,6 +143,7 @@ static int run_statics(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg,
     rf_statics st = {0};
     int rc = rf_model_build(deck, k, dg, &m);
     if (rc) goto done;
+    if ((rc = rf_autospc(m, dg) < 0 ? -1 : 0)) goto done;
     if (m->grdpnt >= 0 && !*gpwg_done) {
         rf_gpwg g;
         rf_gpwg_compute(m, &g);

@@ -352,6 +352,7 @@ static void mass_add(void *vc, double xi, const double *v, double w)
     if (!c->coupled) {
         for (int i = 0; i < 3; i++)
             c->Ml[13 * i] += mw * lin[0], c->Ml[13 * (6 + i)] += mw * lin[1];
+        c->Ml[13 * 3] += jw * lin[0], c->Ml[13 * 9] += jw * lin[1];
         return;
     }
     /* Hermite cubics: N1 = 1-3s^2+2s^3, N2 = L(s-2s^2+s^3), N3 = 3s^2-2s^3, N4 = L(-s^2+s^3) */
@@ -458,6 +459,10 @@ static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], d
     } else {
         for (int i = 0; i < 3; i++)
             Ml[13 * i] = Ml[13 * (6 + i)] = mL / 2.0;
+        /* a CBEAM lumps its torsional inertia rho (I1 + I2) L / 2 at each end, a
+           CBAR has none: NASTRAN's torsion mode of a CBAR/CBEAM cantilever with
+           a tip inertia matches to its printed digits only so (test_corpus) */
+        if (!e->bar) Ml[13 * 3] = Ml[13 * 9] = e->rhoJ * L / 2.0;
     }
     int rel[12];
     if (released(e, rel) && condense(Kl, Ml, rel)) return -1;

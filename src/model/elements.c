@@ -89,7 +89,12 @@ static void library_section(const rf_card *p, uint32_t s, double nu, sec *o)
     o->A = M_PI * (ro * ro - ri * ri);
     o->I1 = o->I2 = M_PI * (pow(ro, 4) - pow(ri, 4)) / 4.0;
     o->J = 2.0 * o->I1;
-    o->K1 = o->K2 = cowper(type, nu, ro, ri);
+    /* NASTRAN's equivalent PBAR of a ROD (its .f06, message 4379) has K1 = K2
+       = 0.9 and the stress points C = (r, 0), D = (0, r), E = (-r, 0), F = (0, -r) */
+    o->K1 = o->K2 = strcmp(type, "ROD") ? cowper(type, nu, ro, ri) : 0.9;
+    const double pts[8] = {ro, 0, 0, ro, -ro, 0, 0, -ro};
+    memcpy(o->sp, pts, sizeof pts);
+    memcpy(o->sp_b, pts, sizeof pts);
 }
 
 /* PBEAM lines after the first: stations (field 2 a character value), the
@@ -190,6 +195,7 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                 library_section(p, g + 2, nu, &t);
                 double sv[7] = {rf_card_real(p, g + 1), t.A, t.I1, t.I2, 0, t.J, t.nsm};
                 memcpy(o->st[o->nst++], sv, sizeof sv);
+                memcpy(o->sp_b, t.sp, sizeof t.sp); /* end B: the last station's */
             }
         }
         return 0;
@@ -316,6 +322,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J, e->I12 = s.I12;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
+    e->bar = c->type != RF_C_CBEAM;
     if (c->type != RF_C_CBEAM && s.I12 != 0.0) /* PBAR: K1, K2 are ignored when I12 != 0 */
         e->phi_k1 = e->phi_k2 = 0.0;
     memcpy(e->sp, s.sp, sizeof e->sp);
