@@ -181,6 +181,17 @@ static void test_beam_unsymmetric_section(void **st)
     }
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
+    /* a tapered beam without stiffness in plane 2 (I2 = 0) is said, at its CBEAM */
+    d = bulk("GRID,1\nGRID,2,,2.\nMAT1,1,2.E11,8.E10\nPBEAM,3,1,4.E-4,2.E-7,0.,,4.E-7\n"
+             ",YES,1.,1.2E-3,1.E-7,0.,,1.2E-6\nCBEAM,3,3,1,2,0.,1.,0.\n");
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
+    assert_non_null(rf_diags_find(&dg, "CBEAM 3: I1 I2 must exceed I12^2 at station X/XB = 0"));
+    rf_model_destroy(&m);
+    rf_diags_free(&dg);
+    rf_deck_destroy(&d);
 }
 
 int main(void)

@@ -330,8 +330,11 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     if (s.nst > 1 && c->type == RF_C_CBEAM) {
         for (int q = 0; q < s.nst; q++)
             if (!(s.st[q][2] * s.st[q][3] > s.st[q][4] * s.st[q][4])) {
-                rf_build_err(b, card, "CBEAM %d: I1 I2 must exceed I12^2 at station X/XB = %g",
-                             e->id, s.st[q][0]);
+                rf_build_err(
+                    b, card,
+                    "CBEAM %d: I1 I2 must exceed I12^2 at station X/XB = %g (a tapered beam needs "
+                    "bending stiffness in both planes)",
+                    e->id, s.st[q][0]);
                 return -1;
             }
         double *st =
