@@ -108,6 +108,41 @@ typedef struct rf_modes {
 int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes *out);
 void rf_modes_free(rf_modes *md);
 
+/* ---- linear transient: Newmark / HHT-alpha --------------------------------- */
+
+/* The HHT-alpha scheme (Hilber, Hughes and Taylor, 1977) for
+ *   M a(n+1) + (1+alpha) (C v(n+1) + K u(n+1)) - alpha (C v(n) + K u(n))
+ *     = (1+alpha) p(n+1) - alpha p(n),
+ * with Newmark's u(n+1) = u + dt v + dt^2 ((1/2 - beta) a + beta a(n+1)) and
+ * v(n+1) = v + dt ((1 - gamma) a + gamma a(n+1)). alpha in [-1/3, 0], beta =
+ * (1 - alpha)^2 / 4, gamma = 1/2 - alpha: second-order accurate and
+ * unconditionally stable; alpha = 0 is the average-acceleration (trapezoidal)
+ * rule, which keeps the energy of a free undamped linear system exactly and
+ * lengthens the period by about (omega dt)^2 / 12; alpha < 0 damps the high
+ * frequencies (spectral radius (1 + alpha) / (1 - alpha) as omega dt grows). */
+typedef struct rf_hht {
+    double alpha, beta, gamma;
+} rf_hht;
+
+/* The scheme of a given alpha; -1 when alpha is outside [-1/3, 0]. */
+int rf_hht_of(double alpha, rf_hht *s);
+
+/* p (n values) at time t */
+typedef void (*rf_force_fn)(void *ctx, double t, double *p);
+/* Called at t = 0 and after each step with the state; non-zero stops the run. */
+typedef int (*rf_state_fn)(void *ctx, size_t step, double t, const double *u, const double *v,
+                           const double *a);
+
+/* Integrate M a + C v + K u = p(t) from (u0, v0) over nsteps steps of dt.
+ * K, M and C (C may be NULL) are upper-triangle CSC matrices of one pattern
+ * (as rf_csc_pattern makes them); the effective matrix
+ * M + (1+alpha) gamma dt C + (1+alpha) beta dt^2 K is factored once by
+ * CHOLMOD, and a(0) from M a = p(0) - C v0 - K u0 (a singular M is an error
+ * that names the DOF). Returns 0, or -1 with the reason in diags. */
+int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hht s, double dt,
+                        size_t nsteps, const double *u0, const double *v0, rf_force_fn f,
+                        void *fctx, rf_state_fn out, void *octx, rf_diags *diags);
+
 /* ---- grid point weight generator ----------------------------------------- */
 
 typedef struct rf_gpwg {

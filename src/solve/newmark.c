@@ -1,0 +1,126 @@
+/* Linear transient integration by HHT-alpha (Newmark for alpha = 0); see
+ * include/rflex/solve.h for the scheme and its accuracy. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/solve.h"
+
+int rf_hht_of(double alpha, rf_hht *s)
+{
+    if (!(alpha >= -1.0 / 3.0 && alpha <= 0.0)) return -1;
+    s->alpha = alpha;
+    s->beta = 0.25 * (1.0 - alpha) * (1.0 - alpha);
+    s->gamma = 0.5 - alpha;
+    return 0;
+}
+
+/* y += c A x for an upper-triangle symmetric CSC A */
+static void symv(const rf_csc *A, double c, const double *x, double *y)
+{
+    for (size_t j = 0; j < A->n; j++)
+        for (int q = A->p[j]; q < A->p[j + 1]; q++) {
+            size_t i = (size_t)A->i[q];
+            double v = c * A->x[q];
+            y[i] += v * x[j];
+            if (i != j) y[j] += v * x[i];
+        }
+}
+
+static int same_pattern(const rf_csc *A, const rf_csc *B)
+{
+    if (!B) return 1;
+    if (A->n != B->n || A->upper != B->upper || !A->upper) return 0;
+    if (memcmp(A->p, B->p, (A->n + 1) * sizeof *A->p)) return 0;
+    return !memcmp(A->i, B->i, (size_t)A->p[A->n] * sizeof *A->i);
+}
+
+int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hht s, double dt,
+                        size_t nsteps, const double *u0, const double *v0, rf_force_fn f,
+                        void *fctx, rf_state_fn out, void *octx, rf_diags *dg)
+{
+    size_t n = K->n, nnz = (size_t)K->p[n];
+    if (!same_pattern(K, M) || !same_pattern(K, C)) {
+        rf_diag_add(dg, RF_ERROR, NULL, 0, "transient: K, M and C must share one upper pattern");
+        return -1;
+    }
+    if (!(dt > 0)) {
+        rf_diag_add(dg, RF_ERROR, NULL, 0, "transient: the time step must be positive, got %g", dt);
+        return -1;
+    }
+    double al = s.alpha, be = s.beta, ga = s.gamma;
+    size_t nb = n ? n : 1;
+    double *u = malloc(nb * sizeof *u), *v = malloc(nb * sizeof *v), *a = malloc(nb * sizeof *a);
+    double *p0 = malloc(nb * sizeof *p0), *p1 = malloc(nb * sizeof *p1);
+    double *ut = malloc(nb * sizeof *ut), *vt = malloc(nb * sizeof *vt);
+    double *r = malloc(nb * sizeof *r);
+    rf_csc E = {.n = n, .nnz = nnz, .p = K->p, .i = K->i, .upper = 1};
+    E.x = malloc((nnz ? nnz : 1) * sizeof *E.x);
+    rf_linsys *ls = NULL;
+    int rc = -1;
+    long bad;
+    if (!u || !v || !a || !p0 || !p1 || !ut || !vt || !r || !E.x) goto done;
+    if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
+    memcpy(u, u0, n * sizeof *u);
+    memcpy(v, v0, n * sizeof *v);
+    /* a(0) from M a = p(0) - C v0 - K u0 */
+    f(fctx, 0.0, p0);
+    memcpy(r, p0, n * sizeof *r);
+    symv(K, -1.0, u, r);
+    if (C) symv(C, -1.0, v, r);
+    int fr = rf_linsys_factor(ls, M, &bad);
+    if (fr) {
+        if (fr > 0)
+            rf_diag_add(dg, RF_ERROR, NULL, 0,
+                        "transient: the mass matrix is singular or not positive definite (at "
+                        "equation %ld): the initial acceleration is undefined",
+                        bad);
+        goto done;
+    }
+    if (rf_linsys_solve(ls, r, a)) goto done;
+    if (out && out(octx, 0, 0.0, u, v, a)) {
+        rc = 0;
+        goto done;
+    }
+    /* effective matrix, factored once */
+    double ck = (1 + al) * be * dt * dt, cc = (1 + al) * ga * dt;
+    for (size_t q = 0; q < nnz; q++)
+        E.x[q] = M->x[q] + ck * K->x[q] + (C ? cc * C->x[q] : 0.0);
+    fr = rf_linsys_factor(ls, &E, &bad);
+    if (fr) {
+        if (fr > 0)
+            rf_diag_add(dg, RF_ERROR, NULL, 0,
+                        "transient: the effective matrix is not positive definite (at equation "
+                        "%ld)",
+                        bad);
+        goto done;
+    }
+    for (size_t k = 1; k <= nsteps; k++) {
+        double t = (double)k * dt;
+        f(fctx, t, p1);
+        for (size_t i = 0; i < n; i++) {
+            ut[i] = u[i] + dt * v[i] + dt * dt * (0.5 - be) * a[i];
+            vt[i] = v[i] + dt * (1 - ga) * a[i];
+            r[i] = (1 + al) * p1[i] - al * p0[i];
+        }
+        /* r -= (1+alpha) (K ut + C vt) - alpha (K u + C v) */
+        symv(K, -(1 + al), ut, r);
+        symv(K, al, u, r);
+        if (C) {
+            symv(C, -(1 + al), vt, r);
+            symv(C, al, v, r);
+        }
+        if (rf_linsys_solve(ls, r, a)) goto done;
+        for (size_t i = 0; i < n; i++) {
+            u[i] = ut[i] + be * dt * dt * a[i];
+            v[i] = vt[i] + ga * dt * a[i];
+        }
+        memcpy(p0, p1, n * sizeof *p0);
+        if (out && out(octx, k, t, u, v, a)) break;
+    }
+    rc = 0;
+done:
+    rf_linsys_destroy(&ls);
+    free(u), free(v), free(a), free(p0), free(p1), free(ut), free(vt), free(r), free(E.x);
+    return rc;
+}
