@@ -150,4 +150,27 @@ long rf_model_grid(const rf_model *m, int32_t id);
 /* The file and line of card k of the deck, for messages. */
 const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);
 
+/* ---- tables: TABLED1-4 ----------------------------------------------------- */
+
+/* A TABLEDi card ready to evaluate. Points ascending (a descending card is
+ * reversed); TABLED4 keeps its coefficients A0, A1, ... in y. */
+typedef struct rf_table {
+    int32_t id;
+    int kind;       /* 1..4: TABLED1..TABLED4 */
+    int xlog, ylog; /* TABLED1 LOG axes */
+    double x1, x2;  /* TABLED2 shift X1; TABLED3/4 (x - X1) / X2 */
+    double x3, x4;  /* TABLED4 clamp of x */
+    size_t n;
+    double *x, *y; /* owned */
+} rf_table;
+
+/* From a TABLED1..4 record the reader accepted; 0, or -1 (memory). */
+int rf_table_build(const rf_card *c, rf_table *t);
+/* y(x) as NASTRAN evaluates it: linear (or LOG-axis) interpolation, the
+ * average at a jump, linear extrapolation from the two end points outside
+ * the table (TABLED1-3); TABLED4 sum A_i ((x - X1)/X2)^i with x clamped to
+ * [X3, X4]. */
+double rf_table_eval(const rf_table *t, double x);
+void rf_table_free(rf_table *t);
+
 #endif
