@@ -108,6 +108,38 @@ typedef struct rf_modes {
 int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes *out);
 void rf_modes_free(rf_modes *md);
 
+/* ---- dynamic loads: DLOAD, TLOAD1, TLOAD2 ------------------------------------- */
+
+/* One TLOAD1/TLOAD2 of a dynamic load set, scaled by its DLOAD factors. */
+typedef struct rf_tload {
+    int kind;     /* 1 TLOAD1, 2 TLOAD2 */
+    double scale; /* DLOAD S * Si (1 for a TLOAD selected directly) */
+    double *a;    /* owned, ndof: the spatial vector {A} (DAREA + static set EXCITEID) */
+    double *tau;  /* owned, ndof: per-DOF delay (DELAY card), or NULL */
+    double tau0;  /* a delay given as a real */
+    rf_table tab; /* TLOAD1 with a table */
+    double f;     /* TLOAD1 with a real TID: F(t) = f */
+    double t1, t2, freq, phase, c, b; /* TLOAD2 (phase in degrees, as NASTRAN) */
+} rf_tload;
+
+typedef struct rf_dload {
+    size_t n, ndof;
+    rf_tload *t; /* owned */
+} rf_dload;
+
+/* The dynamic load a case-control DLOAD = sid selects: a DLOAD combination or
+ * a TLOAD1/TLOAD2 set. EXCITEID sums the DAREA entries and the static load
+ * set (LOAD, FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV) of that SID; DELAY is
+ * a DELAY card or a real. Enforced motion (TYPE 1-3) is refused, with the
+ * card. Returns 0, or -1 with located errors. */
+int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
+/* p(t) (ndof values, overwritten): sum scale {A} F(t - tau), TLOAD1
+ * F = the table at t - tau (NASTRAN's table rules, so a table should cover
+ * the times it is read at); TLOAD2, with u = t - T1 - tau,
+ * F = u^B e^(C u) cos(2 pi F u + P) for 0 <= u <= T2 - T1, else 0. */
+void rf_dload_eval(const rf_dload *d, double t, double *p);
+void rf_dload_free(rf_dload *d);
+
 /* ---- linear transient: Newmark / HHT-alpha --------------------------------- */
 
 /* The HHT-alpha scheme (Hilber, Hughes and Taylor, 1977) for
