@@ -96,6 +96,8 @@ static void test_second_order(void **st)
             e[r] = fabs(h.u[n] - cos(2.0 * 2.0));
         }
         double ratio = e[0] / e[1];
+        fprintf(stderr, "alpha %g: error at t = 2 falls by %.4f when dt halves\n", alphas[q],
+                ratio);
         if (!(ratio > 3.9 && ratio < 4.1)) fail_msg("alpha %g: error ratio %g", alphas[q], ratio);
     }
 }
