@@ -1,8 +1,9 @@
 /* Solution benchmarks (issue: model and linear solutions): SOL 103 of a
  * 5,000-grid free-free beam (sparse Lanczos on CHOLMOD) and SOL 101 of a
  * 100,000-grid cantilever (CHOLMOD), with the time of each phase and the
- * peak memory. The decks are generated, read and solved through the same
- * functions rflex run uses. */
+ * peak memory; and the linear HHT-alpha integrator over 30,000 steps. The
+ * decks are generated, read and solved through the same functions rflex run
+ * uses. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,6 +77,85 @@ static char *comb(int nb, int ne)
     return strdup(path);
 }
 
+typedef struct fill_ctx {
+    rf_csc *K, *M;
+} fill_ctx;
+
+static void fill(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    fill_ctx *c = vc;
+    for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++) {
+            if (K) rf_csc_add(c->K, dof[i], dof[j], K[nd * i + j]);
+            rf_csc_add(c->M, dof[i], dof[j], M[nd * i + j]);
+        }
+}
+
+static void end_load(void *ctx, double t, double *p)
+{
+    (void)t;
+    const size_t *n = ctx;
+    memset(p, 0, n[0] * sizeof *p);
+    p[n[1]] = 1000.0; /* axial push at the tail, fixed direction */
+    p[n[1] + 1] = 10.0;
+}
+
+static int count_steps(void *ctx, size_t step, double t, const double *u, const double *v,
+                       const double *a)
+{
+    (void)t, (void)u, (void)v, (void)a;
+    *(size_t *)ctx = step;
+    return 0;
+}
+
+/* The linear integrator on the free-free 72-element beam of the SOL 129
+ * benchmark goal (30,000 steps in 0.5 s), consistent mass: the floor the
+ * nonlinear run will stand on. */
+static void transient_bench(rf_diags *dg)
+{
+    char path[] = "/tmp/rflex-solve-XXXXXX";
+    int fd = mkstemp(path);
+    FILE *fp = fdopen(fd, "w");
+    fprintf(fp, "SOL 109\nCEND\nBEGIN BULK\nPARAM,COUPMASS,1\nMAT1,1,7.E10,,0.3,2700.\n"
+                "PBEAM,1,1,4.E-4,1.3333333E-8,1.3333333E-8,,2.2E-8\n");
+    for (int i = 0; i <= 72; i++)
+        fprintf(fp, "GRID,%d,,%#.15g,0.,0.\n", i + 1, 3.0 * i / 72);
+    for (int i = 1; i <= 72; i++)
+        fprintf(fp, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i, i, i + 1);
+    fprintf(fp, "ENDDATA\n");
+    fclose(fp);
+    rf_deck *d = NULL;
+    rf_deck_read(path, NULL, &d);
+    rf_model *m = NULL;
+    rf_model_build(d, 0, dg, &m);
+    size_t n = m->ndof;
+    int32_t *map = malloc(n * sizeof *map);
+    for (size_t k = 0; k < n; k++)
+        map[k] = (int32_t)k;
+    rf_csc K, M;
+    rf_csc_pattern(m, map, n, 1, &K);
+    rf_csc_pattern(m, map, n, 1, &M);
+    fill_ctx c = {&K, &M};
+    rf_elem_each(m, fill, &c);
+    double *u0 = calloc(n, sizeof *u0), *v0 = calloc(n, sizeof *v0);
+    size_t ctx[2] = {n, (size_t)m->grids[0].dof}, steps = 0;
+    rf_hht s;
+    rf_hht_of(-0.05, &s);
+    double t0 = now();
+    int rc = rf_transient_linear(&K, NULL, &M, s, 1e-4, 30000, u0, v0, end_load, ctx, count_steps,
+                                 &steps, dg);
+    double t1 = now();
+    printf("Linear transient (HHT alpha -0.05), free-free 72 CBEAM, %zu DOFs, %zu steps: %.3f s, "
+           "%.0f steps/s; %.2f of the 0.5 s SOL 129 goal; %s\n",
+           n, steps, t1 - t0, (double)steps / (t1 - t0), (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
+    free(u0), free(v0), free(map);
+    rf_csc_free(&K);
+    rf_csc_free(&M);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    unlink(path);
+}
+
 int main(void)
 {
     rf_diags dg;
@@ -133,6 +213,7 @@ int main(void)
     rf_deck_destroy(&d);
     unlink(p);
     free(p);
+    transient_bench(&dg);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_diags_free(&dg);
     return 0;
