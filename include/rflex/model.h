@@ -117,6 +117,7 @@ typedef struct rf_model {
     int coupmass;   /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
     int grdpnt;     /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
     int autospc;    /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
+    double g, w3;   /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

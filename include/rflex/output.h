@@ -25,6 +25,8 @@ typedef struct rf_out {
     rf_outreq force_cols;
     FILE *csv_stress; /* element stresses, one row per subcase */
     rf_outreq stress_cols;
+    FILE *csv_velo, *csv_accel; /* transient: one row per output time */
+    rf_outreq velo_cols, accel_cols;
     FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
     long pch_line; /* punch line counter (columns 73-80) */
 } rf_out;
@@ -41,6 +43,12 @@ void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_m
  * as requested, and rows of DECK.disp.csv and DECK.spcf.csv. */
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
                     rf_diags *diags);
+/* SOL 109 results at one output time: DISPLACEMENT, VELOCITY and
+ * ACCELERATION tables (SORT1, one block per time) as requested, and a row
+ * of DECK.disp.csv, DECK.velo.csv, DECK.accel.csv (first column time),
+ * each flushed as written. */
+void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
+                      const double *u, const double *v, const double *a, rf_diags *diags);
 /* Close with the closing summary (status 0 = completed). */
 void rf_out_close(rf_out *o, int status, const char *summary);
 

@@ -175,6 +175,15 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
                         size_t nsteps, const double *u0, const double *v0, rf_force_fn f,
                         void *fctx, rf_state_fn out, void *octx, rf_diags *diags);
 
+/* SOL 109: linear direct transient of one subcase. TSTEP (its segments of N
+ * steps of DT, output every NO-th), DLOAD (p(t)), IC (TIC initial values),
+ * damping from CDAMP1/2 and (PARAM,G / PARAM,W3) K; HHT alpha from
+ * alpha (0: Newmark average acceleration). out gets the g-set state at
+ * t = 0 and at every output step (step counts from the start). Returns 0,
+ * or -1 with located errors; a stop requested by out is not an error. */
+int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *diags,
+              rf_state_fn out, void *octx);
+
 /* ---- grid point weight generator ----------------------------------------- */
 
 typedef struct rf_gpwg {

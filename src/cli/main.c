@@ -163,6 +163,50 @@ done:
     return rc;
 }
 
+typedef struct tr_ctx {
+    rf_out *out;
+    const rf_model *m;
+    const rf_subcase *sc;
+    rf_diags *dg;
+    size_t nout;
+    double umax, tlast;
+} tr_ctx;
+
+static int tr_state(void *vc, size_t step, double t, const double *u, const double *v,
+                    const double *a)
+{
+    tr_ctx *c = vc;
+    rf_out_transient(c->out, c->m, c->sc, step, t, u, v, a, c->dg);
+    for (size_t i = 0; i < c->m->ndof; i++)
+        c->umax = fabs(u[i]) > c->umax ? fabs(u[i]) : c->umax;
+    c->nout++;
+    c->tlast = t;
+    return 0;
+}
+
+/* One SOL 109 subcase: model, GPWG, the transient, output as it goes. */
+static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done)
+{
+    const rf_subcase *sc = &deck->cc.sub[k];
+    rf_model *m = NULL;
+    int rc = rf_model_build(deck, k, dg, &m);
+    if (rc) goto done;
+    if ((rc = rf_autospc(m, dg) < 0 ? -1 : 0)) goto done;
+    if (m->grdpnt >= 0 && !*gpwg_done) {
+        rf_gpwg g;
+        rf_gpwg_compute(m, &g);
+        rf_out_gpwg(out, &g, dg);
+        *gpwg_done = 1;
+    }
+    tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
+    rc = rf_sol109(m, sc, 0.0, dg, tr_state, &c);
+    fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
+            sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
+done:
+    rf_model_destroy(&m);
+    return rc;
+}
+
 static int cmd_run(int argc, char **argv)
 {
     rf_read_opts opts = {0};
@@ -210,16 +254,17 @@ static int cmd_run(int argc, char **argv)
     }
     rf_out_diags(&out, &deck->diags);
     rc = 0;
-    if (deck->sol != 101 && deck->sol != 103) {
+    if (deck->sol != 101 && deck->sol != 103 && deck->sol != 109) {
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
-                    "SOL %d: rflex run solves SOL 101 and 103 so far (106, 109 and 129 follow)",
+                    "SOL %d: rflex run solves SOL 101, 103 and 109 so far (106 and 129 follow)",
                     deck->sol);
         rc = -1;
     }
     int gpwg_done = 0;
     for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
-        rc = deck->sol == 101 ? run_statics(deck, k, &out, &dg, &gpwg_done)
-                              : run_modes(deck, k, &out, &dg, &gpwg_done);
+        rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
+             : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
+                                : run_transient(deck, k, &out, &dg, &gpwg_done);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_out_diags(&out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");

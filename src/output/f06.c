@@ -460,8 +460,58 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
     fflush(o->f06);
 }
 
+/* A row of a time-history CSV: time, then the selected values */
+static void csv_time_row(FILE *c, const rf_model *m, const rf_outreq *r, double t, const double *v)
+{
+    fprintf(c, "%.10e", t);
+    for (size_t g = 0; g < m->ngrids; g++) {
+        if (!selected(m->deck, r, m->grids[g].id)) continue;
+        int nd = m->grids[g].scalar ? 1 : 6;
+        for (int k = 0; k < nd; k++)
+            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
+    }
+    fputc('\n', c);
+    fflush(c);
+}
+
+void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
+                      const double *u, const double *v, const double *a, rf_diags *diags)
+{
+    static const char *const title[3] = {
+        "                                             D I S P L A C E M E N T   V E C T O R",
+        "                                                 V E L O C I T Y   V E C T O R",
+        "                                             A C C E L E R A T I O N   V E C T O R"};
+    static const char *const kind[3] = {"disp", "velo", "accel"};
+    static const int req[3] = {RF_OUT_DISPLACEMENT, RF_OUT_VELOCITY, RF_OUT_ACCELERATION};
+    FILE **keep[3] = {&o->csv_disp, &o->csv_velo, &o->csv_accel};
+    rf_outreq *cols[3] = {&o->disp_cols, &o->velo_cols, &o->accel_cols}; /* the first request's */
+    const double *val[3] = {u, v, a};
+    int any = 0;
+    for (int q = 0; q < 3; q++) {
+        const rf_outreq *r = &sc->out[req[q]];
+        if (!r->given || r->set == RF_OUT_NONE) continue;
+        if (!any) {
+            fprintf(o->f06, "\n      SUBCASE %d      TIME = %14.6E   (STEP %zu)\n", sc->id, t,
+                    step);
+            any = 1;
+        }
+        vector_table(o, m, r, title[q], val[q], 0);
+        if (!*keep[q]) {
+            FILE *c = csv_open(o, kind[q], diags);
+            if (!c) continue;
+            csv_header(c, m, r, "time");
+            *keep[q] = c;
+            *cols[q] = *r;
+        }
+        csv_time_row(*keep[q], m, cols[q], t, val[q]);
+    }
+    fflush(o->f06);
+}
+
 void rf_out_close(rf_out *o, int status, const char *summary)
 {
+    if (o->csv_velo) fclose(o->csv_velo);
+    if (o->csv_accel) fclose(o->csv_accel);
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
     if (o->csv_force) fclose(o->csv_force);

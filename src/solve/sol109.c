@@ -1,0 +1,255 @@
+/* SOL 109 linear direct transient (see include/rflex/solve.h). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/solve.h"
+
+static const char *top(const rf_model *m)
+{
+    return m->deck->nfiles ? m->deck->files[0] : NULL;
+}
+
+typedef struct fset {
+    const rf_model *m;
+    const int32_t *map;
+    rf_csc *K, *M, *C;
+} fset;
+
+static void add_km(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    fset *c = vc;
+    for (int i = 0; i < nd; i++) {
+        int32_t fi = c->map[dof[i]];
+        if (fi < 0) continue;
+        for (int j = 0; j < nd; j++) {
+            int32_t fj = c->map[dof[j]];
+            if (fj < 0) continue;
+            if (K) rf_csc_add(c->K, fi, fj, K[nd * i + j]);
+            rf_csc_add(c->M, fi, fj, M[nd * i + j]);
+        }
+    }
+}
+
+typedef struct run {
+    const rf_model *m;
+    const int32_t *map;
+    size_t n, nf;
+    rf_dload dl;
+    int have_dl;
+    double t0;                 /* start of the segment */
+    size_t step0, no;          /* steps before the segment, output interval */
+    double *pg, *ug, *vg, *ag; /* g-set work */
+    double *uf, *vf;           /* f-set state carried between segments */
+    rf_state_fn out;
+    void *octx;
+    int stopped;
+} run;
+
+static void force(void *vc, double t, double *p)
+{
+    run *r = vc;
+    memset(r->pg, 0, r->n * sizeof *r->pg);
+    if (r->have_dl) {
+        rf_dload_eval(&r->dl, r->t0 + t, r->pg);
+        rf_model_mpc_spread(r->m, r->pg);
+    }
+    for (size_t k = 0; k < r->n; k++)
+        if (r->map[k] >= 0) p[r->map[k]] = r->pg[k];
+}
+
+static void scatter(const run *r, const double *f, double *g)
+{
+    for (size_t k = 0; k < r->n; k++)
+        g[k] = r->map[k] >= 0 ? f[r->map[k]] : 0.0;
+    rf_model_mpc_fill(r->m, g);
+}
+
+static int state(void *vc, size_t step, double t, const double *u, const double *v, const double *a)
+{
+    run *r = vc;
+    memcpy(r->uf, u, r->nf * sizeof *u);
+    memcpy(r->vf, v, r->nf * sizeof *v);
+    /* t = 0 of the first segment, then every NO-th step of each */
+    if (step == 0 ? r->step0 != 0 : step % r->no != 0) return 0;
+    scatter(r, u, r->ug);
+    scatter(r, v, r->vg);
+    scatter(r, a, r->ag);
+    if (r->out && r->out(r->octx, r->step0 + step, r->t0 + t, r->ug, r->vg, r->ag)) {
+        r->stopped = 1;
+        return 1;
+    }
+    return 0;
+}
+
+/* TIC of set sid into the g-set u0, v0; 0 or -1 (a grid not defined). */
+static int initial(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *v0)
+{
+    int found = 0;
+    for (size_t j = 0; j < m->deck->ncards; j++) {
+        const rf_card *c = &m->deck->cards[j];
+        if (c->type != RF_C_TIC || rf_card_int(c, 0) != sid) continue;
+        found = 1;
+        long g = rf_model_grid(m, (int32_t)rf_card_int(c, 1));
+        uint32_t line;
+        const char *file = rf_model_where(m, (uint32_t)j, &line);
+        if (g < 0) {
+            rf_diag_add(dg, RF_ERROR, file, line, "TIC %d: grid %lld is not defined", sid,
+                        (long long)rf_card_int(c, 1));
+            return -1;
+        }
+        const rf_grid *gr = &m->grids[g];
+        int64_t comp = rf_card_int(c, 2);
+        for (int64_t cc = gr->scalar || comp == 0 ? 1 : comp; cc > 0; cc /= 10) {
+            size_t k = (size_t)gr->dof + (gr->scalar ? 0 : (size_t)(cc % 10) - 1);
+            u0[k] = rf_card_real(c, 3);
+            v0[k] = rf_card_real(c, 4);
+            if (gr->scalar) break;
+        }
+    }
+    if (!found) {
+        rf_diag_add(dg, RF_ERROR, top(m), 0, "IC = %d: no TIC with that SID", sid);
+        return -1;
+    }
+    return 0;
+}
+
+int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg, rf_state_fn out,
+              void *octx)
+{
+    const rf_deck *d = m->deck;
+    int32_t ts = sc->sel[RF_SEL_TSTEP];
+    const rf_card *tstep = NULL;
+    uint32_t tj = 0;
+    for (size_t j = 0; j < d->ncards && ts; j++)
+        if (d->cards[j].type == RF_C_TSTEP && rf_card_int(&d->cards[j], 0) == ts)
+            tstep = &d->cards[j], tj = (uint32_t)j;
+    if (!tstep) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    ts ? "SUBCASE %d: TSTEP %d is not defined"
+                       : "SUBCASE %d: SOL 109 needs TSTEP = n selecting a TSTEP",
+                    sc->id, ts);
+        return -1;
+    }
+    rf_hht s;
+    if (rf_hht_of(alpha, &s)) {
+        rf_diag_add(dg, RF_ERROR, NULL, 0, "HHT alpha %g is outside [-1/3, 0]", alpha);
+        return -1;
+    }
+    size_t n = m->ndof, nf = 0;
+    for (size_t k = 0; k < n; k++)
+        if (m->spc[k] && m->spcval[k] != 0.0) {
+            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                        "SUBCASE %d: enforced SPC values (enforced motion) are not supported in "
+                        "SOL 109 yet",
+                        sc->id);
+            return -1;
+        }
+    run r = {.m = m, .n = n, .out = out, .octx = octx};
+    int32_t *map = malloc((n ? n : 1) * sizeof *map);
+    size_t nb = n ? n : 1;
+    r.pg = malloc(nb * sizeof *r.pg), r.ug = calloc(nb, sizeof *r.ug);
+    r.vg = calloc(nb, sizeof *r.vg), r.ag = malloc(nb * sizeof *r.ag);
+    rf_csc K = {0}, M = {0}, C = {0};
+    int rc = -1, have_c = 0;
+    if (!map || !r.pg || !r.ug || !r.vg || !r.ag) goto done;
+    for (size_t k = 0; k < n; k++)
+        map[k] = rf_model_free_dof(m, k) ? (int32_t)nf++ : -1;
+    r.map = map, r.nf = nf;
+    r.uf = calloc(nf ? nf : 1, sizeof *r.uf), r.vf = calloc(nf ? nf : 1, sizeof *r.vf);
+    if (!r.uf || !r.vf) goto done;
+    if (rf_csc_pattern(m, map, nf, 1, &K) || rf_csc_pattern(m, map, nf, 1, &M) ||
+        rf_csc_pattern(m, map, nf, 1, &C))
+        goto done;
+    fset fs = {m, map, &K, &M, &C};
+    rf_elem_each(m, add_km, &fs);
+    /* the initial acceleration needs mass at every free DOF: name the first without */
+    for (size_t k = 0; k < n; k++) {
+        if (map[k] < 0) continue;
+        int32_t f = map[k];
+        double mk = 0;
+        for (int q = M.p[f]; q < M.p[f + 1]; q++)
+            if (M.i[q] == f) mk = M.x[q];
+        if (mk > 0) continue;
+        for (size_t g = 0; g < m->ngrids; g++) {
+            const rf_grid *gr = &m->grids[g];
+            if ((size_t)gr->dof <= k && k < (size_t)gr->dof + (gr->scalar ? 1 : 6)) {
+                rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                            "SUBCASE %d: grid %d component %d has no mass; SOL 109 needs mass "
+                            "at every free DOF (constrain it, or give it mass)",
+                            sc->id, gr->id, gr->scalar ? 0 : (int)(k - (size_t)gr->dof) + 1);
+                break;
+            }
+        }
+        goto done;
+    }
+    /* damping: CDAMP1/2, and (G / W3) K */
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->kind != RF_SCALAR_DAMPER) continue;
+        int32_t a = e->dof[0], b = e->dof[1];
+        if (m->mdep[a] >= 0 || (b >= 0 && m->mdep[b] >= 0)) {
+            uint32_t line;
+            const char *file = rf_model_where(m, e->card, &line);
+            rf_diag_add(dg, RF_ERROR, file, line,
+                        "CDAMP %d: a damper on an MPC-dependent DOF is not supported yet", e->id);
+            goto done;
+        }
+        int32_t fa = map[a], fb = b >= 0 ? map[b] : -1;
+        if (fa >= 0) rf_csc_add(&C, fa, fa, e->value);
+        if (fb >= 0) rf_csc_add(&C, fb, fb, e->value);
+        if (fa >= 0 && fb >= 0) rf_csc_add(&C, fa < fb ? fa : fb, fa < fb ? fb : fa, -e->value);
+        have_c = 1;
+    }
+    if (m->g != 0.0 && m->w3 > 0.0) {
+        for (size_t q = 0; q < K.nnz; q++)
+            C.x[q] += m->g / m->w3 * K.x[q];
+        have_c = 1;
+    } else if (m->g != 0.0) {
+        rf_diag_add(dg, RF_WARNING, top(m), 0,
+                    "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
+                    m->g);
+    }
+    double *u0 = r.ug, *v0 = r.vg; /* g-set initial values, gathered below */
+    if (sc->sel[RF_SEL_IC] && initial(m, sc->sel[RF_SEL_IC], dg, u0, v0)) goto done;
+    for (size_t k = 0; k < n; k++)
+        if (map[k] >= 0) r.uf[map[k]] = u0[k], r.vf[map[k]] = v0[k];
+    if (sc->sel[RF_SEL_DLOAD]) {
+        if (rf_dload_build(m, sc->sel[RF_SEL_DLOAD], dg, &r.dl)) goto done;
+        r.have_dl = 1;
+    }
+    /* the segments: N DT NO on line 1 (slots 1-3), then slots 8k+1.. */
+    double *uu = malloc((nf ? nf : 1) * sizeof *uu), *vv = malloc((nf ? nf : 1) * sizeof *vv);
+    if (!uu || !vv) {
+        free(uu), free(vv);
+        goto done;
+    }
+    rc = 0;
+    for (uint32_t base = 0; base + 1 < tstep->n && !rc && !r.stopped; base += 8) {
+        uint32_t sN = base + 1, sD = base + 2, sO = base + 3;
+        if (rf_card_kind(tstep, sN) != RF_INT) continue;
+        size_t ns = (size_t)rf_card_int(tstep, sN);
+        double dt = rf_card_real(tstep, sD);
+        r.no = rf_card_kind(tstep, sO) == RF_INT && rf_card_int(tstep, sO) > 0
+                   ? (size_t)rf_card_int(tstep, sO)
+                   : 1;
+        memcpy(uu, r.uf, nf * sizeof *uu);
+        memcpy(vv, r.vf, nf * sizeof *vv);
+        if (rf_transient_linear(&K, have_c ? &C : NULL, &M, s, dt, ns, uu, vv, force, &r, state, &r,
+                                dg)) {
+            uint32_t line;
+            const char *file = rf_model_where(m, tj, &line);
+            rf_diag_add(dg, RF_ERROR, file, line, "TSTEP %d: the transient stopped (see above)",
+                        ts);
+            rc = -1;
+        }
+        r.t0 += (double)ns * dt;
+        r.step0 += ns;
+    }
+    free(uu), free(vv);
+done:
+    if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 109");
+    if (r.have_dl) rf_dload_free(&r.dl);
+    rf_csc_free(&K), rf_csc_free(&M), rf_csc_free(&C);
+    free(map), free(r.pg), free(r.ug), free(r.vg), free(r.ag), free(r.uf), free(r.vf);
+    return rc;
+}
