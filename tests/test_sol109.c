@@ -101,8 +101,32 @@ static void test_sdof_damped(void **st)
     rf_diags_free(&dg);
 }
 
-/* What stops a SOL 109, said where: no TSTEP selected; a free DOF without
- * mass (the initial acceleration needs it). */
+/* A massless DOF: mass 2 at grid 1 T1, spring k1 = 8 to grid 2 (no mass),
+ * spring k2 = 24 from grid 2 to ground. Grid 2's equation is algebraic,
+ * k1 (u2 - u1) + k2 u2 = 0, and holds at every step, so grid 1 moves as a
+ * single DOF of the series stiffness k1 k2 / (k1 + k2) = 6: u1 = cos(n theta),
+ * theta = 2 atan(w dt / 2), w^2 = 3, to 1e-12 - once grid 2 starts at its
+ * equilibrium 0.25 (TIC gives only u1). This is the case of every
+ * lumped-mass beam model, whose rotations carry no mass. */
+static void test_massless_dof(void **st)
+{
+    (void)st;
+    const char *text = "SOL 109\nCEND\nTSTEP = 1\nSPC = 1\nIC = 3\nBEGIN BULK\nGRID,1\nGRID,2,,1.\n"
+                       "SPC1,1,23456,1,2\nCONM2,1,1,,2.\nCELAS1,2,8,1,1,2,1\nPELAS,8,8.\n"
+                       "CELAS2,3,24.,2,1\nTIC,3,1,1,1.\nTSTEP,1,60,0.1\nENDDATA\n";
+    hist h;
+    rf_diags dg;
+    solve(text, &h, &dg, 0);
+    assert_int_equal(h.n, 61);
+    double th = 2 * atan(sqrt(3.0) * 0.05);
+    for (size_t q = 0; q < h.n; q++)
+        if (fabs(h.u[q] - cos((double)q * th)) > 1e-12)
+            fail_msg("step %zu: u1 %.15g, expected %.15g", q, h.u[q], cos((double)q * th));
+    rf_diags_free(&dg);
+}
+
+/* What stops a SOL 109, said where: no TSTEP selected; a free DOF with
+ * neither stiffness nor mass. */
 static void test_sol109_errors(void **st)
 {
     (void)st;
@@ -114,7 +138,8 @@ static void test_sol109_errors(void **st)
     solve("SOL 109\nCEND\nTSTEP = 1\nBEGIN BULK\nGRID,1\nCONM2,1,1,,2.\nCELAS2,2,8.,1,1\n"
           "TSTEP,1,10,0.1\nENDDATA\n",
           &h, &dg, -1);
-    assert_non_null(rf_diags_find(&dg, "SUBCASE 1: grid 1 component 4 has no mass"));
+    assert_non_null(
+        rf_diags_find(&dg, "SUBCASE 1: grid 1 component 4 has neither stiffness nor mass"));
     rf_diags_free(&dg);
 }
 
@@ -123,6 +148,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sdof_segments),
         cmocka_unit_test(test_sdof_damped),
+        cmocka_unit_test(test_massless_dof),
         cmocka_unit_test(test_sol109_errors),
     };
     return cmocka_run_group_tests_name("sol109", tests, NULL, NULL);

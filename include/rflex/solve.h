@@ -169,8 +169,11 @@ typedef int (*rf_state_fn)(void *ctx, size_t step, double t, const double *u, co
  * K, M and C (C may be NULL) are upper-triangle CSC matrices of one pattern
  * (as rf_csc_pattern makes them); the effective matrix
  * M + (1+alpha) gamma dt C + (1+alpha) beta dt^2 K is factored once by
- * CHOLMOD, and a(0) from M a = p(0) - C v0 - K u0 (a singular M is an error
- * that names the DOF). Returns 0, or -1 with the reason in diags. */
+ * CHOLMOD, and a(0) from M a = p(0) - C v0 - K u0 on the DOFs with mass.
+ * Massless DOFs (zero mass diagonal) are algebraic: they start at their
+ * equilibrium K_oo u_o = p_o - C_o v - K_om u_m (replacing u0 there) with
+ * a(0) = 0, and their equation holds at every step. Returns 0, or -1 with
+ * the reason in diags. */
 int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hht s, double dt,
                         size_t nsteps, const double *u0, const double *v0, rf_force_fn f,
                         void *fctx, rf_state_fn out, void *octx, rf_diags *diags);

@@ -63,20 +63,68 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
     if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
     memcpy(u, u0, n * sizeof *u);
     memcpy(v, v0, n * sizeof *v);
-    /* a(0) from M a = p(0) - C v0 - K u0 */
+    /* Massless DOFs (a zero diagonal: M is positive semi-definite, so the
+       whole row is zero) have an algebraic equation, (C v + K u)_o = p_o,
+       which then holds at every step. First put u_o where that equation
+       holds at t = 0 (K_oo u_o = p_o - C_o v - K_om u_m); then a(0) = 0 on
+       them and M_mm a_m = r_m on the massive ones. */
     f(fctx, 0.0, p0);
-    memcpy(r, p0, n * sizeof *r);
-    symv(K, -1.0, u, r);
-    if (C) symv(C, -1.0, v, r);
-    int fr = rf_linsys_factor(ls, M, &bad);
-    if (fr) {
-        if (fr > 0)
-            rf_diag_add(dg, RF_ERROR, NULL, 0,
-                        "transient: the mass matrix is singular or not positive definite (at "
-                        "equation %ld): the initial acceleration is undefined",
-                        bad);
+    uint8_t *ml = calloc(n ? n : 1, 1);
+    rf_csc X = *M;
+    X.x = malloc((nnz ? nnz : 1) * sizeof *X.x);
+    if (!ml || !X.x) {
+        free(ml), free(X.x);
         goto done;
     }
+    size_t nml = 0;
+    for (size_t j = 0; j < n; j++) {
+        int dq = -1;
+        for (int q = M->p[j]; q < M->p[j + 1]; q++)
+            if ((size_t)M->i[q] == j) dq = q;
+        if (dq < 0 || M->x[dq] == 0.0) ml[j] = 1, nml++;
+    }
+    int fr = 0;
+    if (nml) {
+        for (size_t j = 0; j < n; j++)
+            if (ml[j]) u[j] = 0.0;
+        memcpy(r, p0, n * sizeof *r);
+        symv(K, -1.0, u, r);
+        if (C) symv(C, -1.0, v, r);
+        for (size_t j = 0; j < n; j++)
+            for (int q = K->p[j]; q < K->p[j + 1]; q++) {
+                size_t i = (size_t)K->i[q];
+                X.x[q] = ml[i] && ml[j] ? K->x[q] : (i == j ? 1.0 : 0.0);
+            }
+        for (size_t j = 0; j < n; j++)
+            if (!ml[j]) r[j] = u[j];
+        fr = rf_linsys_factor(ls, &X, &bad);
+        if (!fr && rf_linsys_solve(ls, r, u)) fr = -1;
+        if (fr > 0)
+            rf_diag_add(dg, RF_ERROR, NULL, 0,
+                        "transient: the massless DOFs have no stiffness of their own (at "
+                        "equation %ld): their equilibrium is undefined",
+                        bad);
+    }
+    if (!fr) {
+        memcpy(r, p0, n * sizeof *r);
+        symv(K, -1.0, u, r);
+        if (C) symv(C, -1.0, v, r);
+        memcpy(X.x, M->x, nnz * sizeof *X.x);
+        for (size_t j = 0; j < n; j++)
+            if (ml[j]) {
+                r[j] = 0.0;
+                for (int q = M->p[j]; q < M->p[j + 1]; q++)
+                    if ((size_t)M->i[q] == j) X.x[q] = 1.0;
+            }
+        fr = rf_linsys_factor(ls, &X, &bad);
+        if (fr > 0)
+            rf_diag_add(dg, RF_ERROR, NULL, 0,
+                        "transient: the mass matrix is not positive definite on its massive "
+                        "DOFs (at equation %ld): the initial acceleration is undefined",
+                        bad);
+    }
+    free(ml), free(X.x);
+    if (fr) goto done;
     if (rf_linsys_solve(ls, r, a)) goto done;
     if (out && out(octx, 0, 0.0, u, v, a)) {
         rc = 0;

@@ -162,20 +162,20 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
         goto done;
     fset fs = {m, map, &K, &M, &C};
     rf_elem_each(m, add_km, &fs);
-    /* the initial acceleration needs mass at every free DOF: name the first without */
+    /* a free DOF with neither stiffness nor mass has no equation: name it */
     for (size_t k = 0; k < n; k++) {
         if (map[k] < 0) continue;
         int32_t f = map[k];
-        double mk = 0;
+        double mk = 0, kk = 0;
         for (int q = M.p[f]; q < M.p[f + 1]; q++)
-            if (M.i[q] == f) mk = M.x[q];
-        if (mk > 0) continue;
+            if (M.i[q] == f) mk = M.x[q], kk = K.x[q];
+        if (mk > 0 || kk > 0) continue;
         for (size_t g = 0; g < m->ngrids; g++) {
             const rf_grid *gr = &m->grids[g];
             if ((size_t)gr->dof <= k && k < (size_t)gr->dof + (gr->scalar ? 1 : 6)) {
                 rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                            "SUBCASE %d: grid %d component %d has no mass; SOL 109 needs mass "
-                            "at every free DOF (constrain it, or give it mass)",
+                            "SUBCASE %d: grid %d component %d has neither stiffness nor mass "
+                            "(constrain it with SPC, or connect it)",
                             sc->id, gr->id, gr->scalar ? 0 : (int)(k - (size_t)gr->dof) + 1);
                 break;
             }
