@@ -36,7 +36,12 @@ static void usage(FILE *fp)
             "                (1+5, 7) are read as reals with a warning, not an error\n"
             "  --bulk        DECK holds bulk data only (no executive or case control)\n"
             "  --notes       also list notes (statements accepted and ignored)\n"
-            "  --max-errors N  list at most N errors (default %d)\n",
+            "  --max-errors N  list at most N errors (default %d)\n"
+            "\n"
+            "run     solve DECK: SOL 101 statics, SOL 103 normal modes, SOL 109 linear\n"
+            "        transient; writes DECK.f06, DECK.pch and DECK.<kind>.csv beside the\n"
+            "        deck (docs/output.md)\n"
+            "  --out DIR     write the results in DIR instead\n",
             RF_DIAG_MAX_ERRORS);
 }
 
