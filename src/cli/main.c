@@ -103,22 +103,32 @@ static int cmd_check(int argc, char **argv)
     return rc == 0 ? 0 : 1;
 }
 
+/* The model of subcase k, PARAM,AUTOSPC applied, and the GPWG table
+ * (PARAM,GRDPNT) once per run; 0 or non-zero. */
+static int model_of(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
+                    rf_model **m)
+{
+    int rc = rf_model_build(deck, k, dg, m);
+    if (rc) return rc;
+    if (rf_autospc(*m, dg) < 0) return -1;
+    if ((*m)->grdpnt >= 0 && !*gpwg_done) {
+        rf_gpwg g;
+        rf_gpwg_compute(*m, &g);
+        rf_out_gpwg(out, &g, dg);
+        *gpwg_done = 1;
+    }
+    return 0;
+}
+
 /* One SOL 103 subcase: model, GPWG (PARAM,GRDPNT), modes, output. */
 static int run_modes(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     rf_modes md = {0};
-    int rc = rf_model_build(deck, k, dg, &m);
+    int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     rc = -1;
-    if (rf_autospc(m, dg) < 0) goto done;
-    if (m->grdpnt >= 0 && !*gpwg_done) {
-        rf_gpwg g;
-        rf_gpwg_compute(m, &g);
-        rf_out_gpwg(out, &g, dg);
-        *gpwg_done = 1;
-    }
     rf_eigopts eo;
     if (!sc->sel[RF_SEL_METHOD]) {
         rf_diag_add(dg, RF_ERROR, deck->files[0], sc->line,
@@ -146,15 +156,8 @@ static int run_statics(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg,
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     rf_statics st = {0};
-    int rc = rf_model_build(deck, k, dg, &m);
+    int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
-    if ((rc = rf_autospc(m, dg) < 0 ? -1 : 0)) goto done;
-    if (m->grdpnt >= 0 && !*gpwg_done) {
-        rf_gpwg g;
-        rf_gpwg_compute(m, &g);
-        rf_out_gpwg(out, &g, dg);
-        *gpwg_done = 1;
-    }
     rc = rf_sol101(m, sc, dg, &st);
     if (rc) goto done;
     rf_out_statics(out, m, sc, &st, dg);
@@ -194,15 +197,8 @@ static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *d
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
-    int rc = rf_model_build(deck, k, dg, &m);
+    int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
-    if ((rc = rf_autospc(m, dg) < 0 ? -1 : 0)) goto done;
-    if (m->grdpnt >= 0 && !*gpwg_done) {
-        rf_gpwg g;
-        rf_gpwg_compute(m, &g);
-        rf_out_gpwg(out, &g, dg);
-        *gpwg_done = 1;
-    }
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
     rc = rf_sol109(m, sc, 0.0, dg, tr_state, &c);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",

@@ -165,9 +165,9 @@ static void csv_header(FILE *c, const rf_model *m, const rf_outreq *r, const cha
     fputc('\n', c);
 }
 
-static void csv_row(FILE *c, const rf_model *m, const rf_outreq *r, long label, const double *v)
+/* The selected values of a g-set vector after the row's label, and the end of the row. */
+static void csv_values(FILE *c, const rf_model *m, const rf_outreq *r, const double *v)
 {
-    fprintf(c, "%ld", label);
     for (size_t g = 0; g < m->ngrids; g++) {
         if (!selected(m->deck, r, m->grids[g].id)) continue;
         int nd = m->grids[g].scalar ? 1 : 6;
@@ -176,6 +176,12 @@ static void csv_row(FILE *c, const rf_model *m, const rf_outreq *r, long label, 
     }
     fputc('\n', c);
     fflush(c);
+}
+
+static void csv_row(FILE *c, const rf_model *m, const rf_outreq *r, long label, const double *v)
+{
+    fprintf(c, "%ld", label);
+    csv_values(c, m, r, v);
 }
 
 /* ---- .pch: NASTRAN punch, 72 columns and a line number in 73-80 --------- */
@@ -464,14 +470,7 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
 static void csv_time_row(FILE *c, const rf_model *m, const rf_outreq *r, double t, const double *v)
 {
     fprintf(c, "%.10e", t);
-    for (size_t g = 0; g < m->ngrids; g++) {
-        if (!selected(m->deck, r, m->grids[g].id)) continue;
-        int nd = m->grids[g].scalar ? 1 : 6;
-        for (int k = 0; k < nd; k++)
-            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
-    }
-    fputc('\n', c);
-    fflush(c);
+    csv_values(c, m, r, v);
 }
 
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
