@@ -126,6 +126,9 @@ typedef struct rf_model {
 int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
 void rf_model_destroy(rf_model **m);
 
+/* The grid (or scalar point) id and component (1-6, 0 for a scalar) of DOF k. */
+void rf_model_dof_name(const rf_model *m, size_t k, int32_t *id, int *comp);
+
 /* 1 when DOF k is solved for: neither constrained nor MPC-dependent. */
 static inline int rf_model_free_dof(const rf_model *m, size_t k)
 {

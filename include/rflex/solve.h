@@ -44,6 +44,11 @@ typedef struct rf_csc {
 /* The pattern of the stiffness on the DOFs with map[g] >= 0 (n of them), from
  * the grids each element connects: analysed once, filled many times. */
 int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A);
+/* Add K and M of every element (rf_elem_each) into K and M on the DOFs with
+ * map[g] >= 0, both made by rf_csc_pattern with that map (M may be NULL). */
+void rf_assemble_fset(const rf_model *m, const int32_t *map, rf_csc *K, rf_csc *M);
+/* y += c A x for the upper triangle A of a symmetric matrix */
+void rf_csc_symv(const rf_csc *A, double c, const double *x, double *y);
 /* Add v at (i, j); entries below the diagonal of an upper matrix are skipped. */
 void rf_csc_add(rf_csc *A, int i, int j, double v);
 void rf_csc_free(rf_csc *A);

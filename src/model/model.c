@@ -449,3 +449,17 @@ void rf_model_destroy(rf_model **pm)
     free(m);
     *pm = NULL;
 }
+
+void rf_model_dof_name(const rf_model *m, size_t k, int32_t *id, int *comp)
+{
+    size_t lo = 0, hi = m->ngrids;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if ((size_t)m->grids[mid].dof <= k)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *id = m->grids[lo].id;
+    *comp = m->grids[lo].scalar ? 0 : (int)(k - (size_t)m->grids[lo].dof) + 1;
+}

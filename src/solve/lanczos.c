@@ -15,35 +15,7 @@
 static void symv(const rf_csc *A, const double *x, double *y)
 {
     memset(y, 0, A->n * sizeof *y);
-    for (size_t j = 0; j < A->n; j++)
-        for (int q = A->p[j]; q < A->p[j + 1]; q++) {
-            int i = A->i[q];
-            y[i] += A->x[q] * x[j];
-            if ((size_t)i != j) y[j] += A->x[q] * x[i];
-        }
-}
-
-typedef struct kms_ctx {
-    const int32_t *map;
-    rf_csc *K, *M, *A;
-    double shift; /* A = K + shift M */
-} kms_ctx;
-
-static void kms_add(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
-{
-    kms_ctx *c = vc;
-    for (int i = 0; i < nd; i++) {
-        int32_t fi = c->map[dof[i]];
-        if (fi < 0) continue;
-        for (int j = 0; j < nd; j++) {
-            int32_t fj = c->map[dof[j]];
-            if (fj < 0) continue;
-            double k = K ? K[nd * i + j] : 0.0, m = M[nd * i + j];
-            if (k != 0.0) rf_csc_add(c->K, fi, fj, k);
-            if (m != 0.0) rf_csc_add(c->M, fi, fj, m);
-            rf_csc_add(c->A, fi, fj, k + c->shift * m);
-        }
-    }
+    rf_csc_symv(A, 1.0, x, y);
 }
 
 static int dbl_cmp(const void *a, const void *b)
@@ -233,8 +205,7 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     if (rf_csc_pattern(m, map, nf, 1, &K) || rf_csc_pattern(m, map, nf, 1, &M) ||
         rf_csc_pattern(m, map, nf, 1, &A))
         goto done;
-    kms_ctx c = {map, &K, &M, &A, 0.0};
-    rf_elem_each(m, kms_add, &c);
+    rf_assemble_fset(m, map, &K, &M);
     double sigma = shift_of(&K, &M);
     R = calloc(6 * nf, sizeof *R);
     tmp = calloc(nf, sizeof *tmp);

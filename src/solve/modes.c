@@ -47,20 +47,6 @@ static int dbl_cmp(const void *a, const void *b)
 }
 
 /* Grid id and component of global DOF k, for messages. */
-static void dof_name(const rf_model *m, size_t k, int32_t *id, int *comp)
-{
-    size_t lo = 0, hi = m->ngrids;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if ((size_t)m->grids[mid].dof <= k)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    *id = m->grids[lo].id;
-    *comp = m->grids[lo].scalar ? 0 : (int)(k - (size_t)m->grids[lo].dof) + 1;
-}
-
 /* The shift sigma: a millionth of the median K_ii/M_ii, near the low modes
  * and far below the element-level stiffness-to-mass ratios. */
 static double shift_of(const double *K, const double *M, const size_t *f, size_t nf, size_t n)
@@ -104,7 +90,7 @@ static int sol103_dense(const rf_model *m, const double *K, const double *M, con
         if (!(d > 0.0)) {
             int32_t id;
             int comp;
-            dof_name(m, f[i], &id, &comp);
+            rf_model_dof_name(m, f[i], &id, &comp);
             if (nsing++ < 20)
                 rf_diag_add(diags, RF_ERROR, top, 0,
                             "singular model: grid %d component %d has neither stiffness nor mass "

@@ -15,18 +15,6 @@ int rf_hht_of(double alpha, rf_hht *s)
     return 0;
 }
 
-/* y += c A x for an upper-triangle symmetric CSC A */
-static void symv(const rf_csc *A, double c, const double *x, double *y)
-{
-    for (size_t j = 0; j < A->n; j++)
-        for (int q = A->p[j]; q < A->p[j + 1]; q++) {
-            size_t i = (size_t)A->i[q];
-            double v = c * A->x[q];
-            y[i] += v * x[j];
-            if (i != j) y[j] += v * x[i];
-        }
-}
-
 static int same_pattern(const rf_csc *A, const rf_csc *B)
 {
     if (!B) return 1;
@@ -53,13 +41,14 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
     double *u = malloc(nb * sizeof *u), *v = malloc(nb * sizeof *v), *a = malloc(nb * sizeof *a);
     double *p0 = malloc(nb * sizeof *p0), *p1 = malloc(nb * sizeof *p1);
     double *ut = malloc(nb * sizeof *ut), *vt = malloc(nb * sizeof *vt);
-    double *r = malloc(nb * sizeof *r);
+    double *r = malloc(nb * sizeof *r), *wu = malloc(nb * sizeof *wu),
+           *wv = malloc(nb * sizeof *wv);
     rf_csc E = {.n = n, .nnz = nnz, .p = K->p, .i = K->i, .upper = 1};
     E.x = malloc((nnz ? nnz : 1) * sizeof *E.x);
     rf_linsys *ls = NULL;
     int rc = -1;
     long bad;
-    if (!u || !v || !a || !p0 || !p1 || !ut || !vt || !r || !E.x) goto done;
+    if (!u || !v || !a || !p0 || !p1 || !ut || !vt || !r || !wu || !wv || !E.x) goto done;
     if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
     memcpy(u, u0, n * sizeof *u);
     memcpy(v, v0, n * sizeof *v);
@@ -88,8 +77,8 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
         for (size_t j = 0; j < n; j++)
             if (ml[j]) u[j] = 0.0;
         memcpy(r, p0, n * sizeof *r);
-        symv(K, -1.0, u, r);
-        if (C) symv(C, -1.0, v, r);
+        rf_csc_symv(K, -1.0, u, r);
+        if (C) rf_csc_symv(C, -1.0, v, r);
         for (size_t j = 0; j < n; j++)
             for (int q = K->p[j]; q < K->p[j + 1]; q++) {
                 size_t i = (size_t)K->i[q];
@@ -107,8 +96,8 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
     }
     if (!fr) {
         memcpy(r, p0, n * sizeof *r);
-        symv(K, -1.0, u, r);
-        if (C) symv(C, -1.0, v, r);
+        rf_csc_symv(K, -1.0, u, r);
+        if (C) rf_csc_symv(C, -1.0, v, r);
         memcpy(X.x, M->x, nnz * sizeof *X.x);
         for (size_t j = 0; j < n; j++)
             if (ml[j]) {
@@ -150,14 +139,13 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
             ut[i] = u[i] + dt * v[i] + dt * dt * (0.5 - be) * a[i];
             vt[i] = v[i] + dt * (1 - ga) * a[i];
             r[i] = (1 + al) * p1[i] - al * p0[i];
+            wu[i] = (1 + al) * ut[i] - al * u[i];
+            wv[i] = (1 + al) * vt[i] - al * v[i];
         }
-        /* r -= (1+alpha) (K ut + C vt) - alpha (K u + C v) */
-        symv(K, -(1 + al), ut, r);
-        symv(K, al, u, r);
-        if (C) {
-            symv(C, -(1 + al), vt, r);
-            symv(C, al, v, r);
-        }
+        /* r -= K ((1+alpha) ut - alpha u) + C ((1+alpha) vt - alpha v): one
+           product per matrix and step */
+        rf_csc_symv(K, -1.0, wu, r);
+        if (C) rf_csc_symv(C, -1.0, wv, r);
         if (rf_linsys_solve(ls, r, a)) goto done;
         for (size_t i = 0; i < n; i++) {
             u[i] = ut[i] + be * dt * dt * a[i];
@@ -169,6 +157,7 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
     rc = 0;
 done:
     rf_linsys_destroy(&ls);
-    free(u), free(v), free(a), free(p0), free(p1), free(ut), free(vt), free(r), free(E.x);
+    free(u), free(v), free(a), free(p0), free(p1), free(ut), free(vt), free(r), free(wu), free(wv);
+    free(E.x);
     return rc;
 }

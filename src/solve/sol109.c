@@ -9,27 +9,6 @@ static const char *top(const rf_model *m)
     return m->deck->nfiles ? m->deck->files[0] : NULL;
 }
 
-typedef struct fset {
-    const rf_model *m;
-    const int32_t *map;
-    rf_csc *K, *M, *C;
-} fset;
-
-static void add_km(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
-{
-    fset *c = vc;
-    for (int i = 0; i < nd; i++) {
-        int32_t fi = c->map[dof[i]];
-        if (fi < 0) continue;
-        for (int j = 0; j < nd; j++) {
-            int32_t fj = c->map[dof[j]];
-            if (fj < 0) continue;
-            if (K) rf_csc_add(c->K, fi, fj, K[nd * i + j]);
-            rf_csc_add(c->M, fi, fj, M[nd * i + j]);
-        }
-    }
-}
-
 typedef struct run {
     const rf_model *m;
     const int32_t *map;
@@ -160,8 +139,7 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
     if (rf_csc_pattern(m, map, nf, 1, &K) || rf_csc_pattern(m, map, nf, 1, &M) ||
         rf_csc_pattern(m, map, nf, 1, &C))
         goto done;
-    fset fs = {m, map, &K, &M, &C};
-    rf_elem_each(m, add_km, &fs);
+    rf_assemble_fset(m, map, &K, &M);
     /* a free DOF with neither stiffness nor mass has no equation: name it */
     for (size_t k = 0; k < n; k++) {
         if (map[k] < 0) continue;
@@ -170,16 +148,13 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
         for (int q = M.p[f]; q < M.p[f + 1]; q++)
             if (M.i[q] == f) mk = M.x[q], kk = K.x[q];
         if (mk > 0 || kk > 0) continue;
-        for (size_t g = 0; g < m->ngrids; g++) {
-            const rf_grid *gr = &m->grids[g];
-            if ((size_t)gr->dof <= k && k < (size_t)gr->dof + (gr->scalar ? 1 : 6)) {
-                rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                            "SUBCASE %d: grid %d component %d has neither stiffness nor mass "
-                            "(constrain it with SPC, or connect it)",
-                            sc->id, gr->id, gr->scalar ? 0 : (int)(k - (size_t)gr->dof) + 1);
-                break;
-            }
-        }
+        int32_t id;
+        int comp;
+        rf_model_dof_name(m, k, &id, &comp);
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    "SUBCASE %d: grid %d component %d has neither stiffness nor mass (constrain "
+                    "it with SPC, or connect it)",
+                    sc->id, id, comp);
         goto done;
     }
     /* damping: CDAMP1/2, and (G / W3) K */

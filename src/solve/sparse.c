@@ -196,3 +196,40 @@ void rf_csc_free(rf_csc *A)
     free(A->x);
     memset(A, 0, sizeof *A);
 }
+
+typedef struct fset_ctx {
+    const int32_t *map;
+    rf_csc *K, *M;
+} fset_ctx;
+
+static void fset_add(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    fset_ctx *c = vc;
+    for (int i = 0; i < nd; i++) {
+        int32_t fi = c->map[dof[i]];
+        if (fi < 0) continue;
+        for (int j = 0; j < nd; j++) {
+            int32_t fj = c->map[dof[j]];
+            if (fj < 0) continue;
+            if (K && K[nd * i + j] != 0.0) rf_csc_add(c->K, fi, fj, K[nd * i + j]);
+            if (c->M && M[nd * i + j] != 0.0) rf_csc_add(c->M, fi, fj, M[nd * i + j]);
+        }
+    }
+}
+
+void rf_assemble_fset(const rf_model *m, const int32_t *map, rf_csc *K, rf_csc *M)
+{
+    fset_ctx c = {map, K, M};
+    rf_elem_each(m, fset_add, &c);
+}
+
+void rf_csc_symv(const rf_csc *A, double c, const double *x, double *y)
+{
+    for (size_t j = 0; j < A->n; j++)
+        for (int q = A->p[j]; q < A->p[j + 1]; q++) {
+            size_t i = (size_t)A->i[q];
+            double v = c * A->x[q];
+            y[i] += v * x[j];
+            if (i != j) y[j] += v * x[i];
+        }
+}

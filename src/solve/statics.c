@@ -297,14 +297,10 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     int st = rf_linsys_factor(ls, &K, &bad);
     double t3 = wall();
     if (st > 0) {
-        long g = -1;
-        for (size_t k = 0; k < n && bad >= 0; k++)
-            if (map[k] == bad) g = (long)k;
         int32_t id = 0;
         int comp = 0;
-        for (size_t q = 0; q < m->ngrids && g >= 0; q++)
-            if (m->grids[q].dof <= g && g < m->grids[q].dof + (m->grids[q].scalar ? 1 : 6))
-                id = m->grids[q].id, comp = m->grids[q].scalar ? 0 : (int)(g - m->grids[q].dof) + 1;
+        for (size_t k = 0; k < n && bad >= 0; k++)
+            if (map[k] == bad) rf_model_dof_name(m, k, &id, &comp);
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     "SUBCASE %d: the stiffness matrix is singular at grid %d component %d (a "
                     "mechanism or an unconstrained rigid-body motion: constrain it with SPC)",
