@@ -49,4 +49,47 @@ void rf_conm_matrix(const rf_model *m, const rf_conm *e, double M[36]);
 /* The element frame of a beam: rows x, y, z in basic, and its length. */
 double rf_beam_frame(const rf_model *m, const rf_beam *e, double R[9]);
 
+/* The local 12x12 stiffness at the offset ends (releases condensed) and the
+ * element frame R (rows x, y, z); returns the length, or -1 (mechanism). */
+double rf_beam_local(const rf_model *m, const rf_beam *e, double R[9], double Kl[144]);
+
+/* ---- finite rotations ------------------------------------------------------
+ * Rotation matrices row-major, R mapping reference (body) vectors to basic;
+ * a rotation vector theta has R = exp(S(theta)), S(a) x = a cross x. */
+void rf_skew(const double a[3], double S[9]);
+void rf_rot_exp(const double th[3], double R[9]);
+/* The rotation vector of R, |theta| <= pi (through the quaternion). */
+void rf_rot_log(const double R[9], double th[3]);
+/* d theta = T^-1(theta) dw for a spatial spin dw (exp(S(dw)) R). */
+void rf_rot_tinv(const double th[3], double T[9]);
+/* d (T^-T(theta) m) / d theta at fixed m. */
+void rf_rot_tinv_dm(const double th[3], const double m[3], double H[9]);
+
+/* ---- corotational beam (PARAM,LGDISP,1) ------------------------------------
+ * A CBEAM, CBAR, CROD or CONROD for large rotations and small strains: the
+ * element frame follows the chord and the mean of the end triads (Crisfield),
+ * and the linear element of rf_beam_matrices acts on the seven deformations
+ * relative to it (stretch, and the two end rotations). Rigid motions of any
+ * size leave its forces zero; its tangent is the exact derivative of its
+ * forces, geometric stiffness included. Offsets are rigid links turning with
+ * their grids. */
+typedef struct rf_corot {
+    int32_t ga, gb;      /* grid indices */
+    double l0;           /* reference length between the offset ends */
+    double R0[9];        /* reference element axes as columns, basic */
+    double wa[3], wb[3]; /* offsets in the reference configuration, basic */
+    double K7[49];       /* local stiffness on (u, theta_a, theta_b) */
+} rf_corot;
+
+int rf_corot_beam(const rf_model *m, const rf_beam *e, rf_corot *c);
+int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c);
+/* Internal forces f (grid A forces, moments, then grid B; basic) of the
+ * element with its grids at xa, xb and turned by Ra, Rb (from the reference),
+ * and, when K is not NULL, the tangent K = df / d(dx_a, dw_a, dx_b, dw_b)
+ * (12x12 row-major, dw spatial spins). f7 (may be NULL) gets the local forces:
+ * axial force and the end moments in the element frame. Returns 0, or -1 when
+ * the element has collapsed (zero length, or its ends' y axes on the chord). */
+int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
+                  const double Rb[9], double f[12], double *K, double f7[7]);
+
 #endif

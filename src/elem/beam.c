@@ -469,6 +469,12 @@ static double local_matrices(const rf_model *m, const rf_beam *e, double R[9], d
     return L;
 }
 
+double rf_beam_local(const rf_model *m, const rf_beam *e, double R[9], double Kl[144])
+{
+    double Ml[144];
+    return local_matrices(m, e, R, Kl, Ml);
+}
+
 int rf_beam_releases_ok(const rf_model *m, const rf_beam *e)
 {
     double R[9], Kl[144], Ml[144];

@@ -1,0 +1,122 @@
+/* Finite rotations: the exponential and logarithm of SO(3) and the tangent
+ * operators of the rotation vector (see include/rflex/elem.h). Rotation
+ * matrices are row-major; R maps body (reference) vectors to basic ones. */
+#include <math.h>
+
+#include "rflex/elem.h"
+
+void rf_skew(const double a[3], double S[9])
+{
+    S[0] = 0, S[1] = -a[2], S[2] = a[1];
+    S[3] = a[2], S[4] = 0, S[5] = -a[0];
+    S[6] = -a[1], S[7] = a[0], S[8] = 0;
+}
+
+/* Rodrigues: R = I + sin t / t S + (1 - cos t) / t^2 S^2 */
+void rf_rot_exp(const double th[3], double R[9])
+{
+    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], t = sqrt(t2), a, b;
+    if (t < 1e-4) { /* series to O(t^6): below round-off at this size */
+        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0;
+        b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
+    } else {
+        a = sin(t) / t;
+        b = (1.0 - cos(t)) / t2;
+    }
+    double S[9];
+    rf_skew(th, S);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double s2 = 0;
+            for (int k = 0; k < 3; k++)
+                s2 += S[3 * i + k] * S[3 * k + j];
+            R[3 * i + j] = (i == j) + a * S[3 * i + j] + b * s2;
+        }
+}
+
+/* The rotation vector of R through its unit quaternion (Shepperd's choice of
+ * the largest component), so angles up to pi stay accurate. */
+void rf_rot_log(const double R[9], double th[3])
+{
+    double tr = R[0] + R[4] + R[8], q[4];
+    if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
+        double s = sqrt(1.0 + tr) * 2.0;
+        q[0] = 0.25 * s;
+        q[1] = (R[7] - R[5]) / s;
+        q[2] = (R[2] - R[6]) / s;
+        q[3] = (R[3] - R[1]) / s;
+    } else if (R[0] >= R[4] && R[0] >= R[8]) {
+        double s = sqrt(1.0 + R[0] - R[4] - R[8]) * 2.0;
+        q[0] = (R[7] - R[5]) / s;
+        q[1] = 0.25 * s;
+        q[2] = (R[1] + R[3]) / s;
+        q[3] = (R[2] + R[6]) / s;
+    } else if (R[4] >= R[8]) {
+        double s = sqrt(1.0 + R[4] - R[0] - R[8]) * 2.0;
+        q[0] = (R[2] - R[6]) / s;
+        q[1] = (R[1] + R[3]) / s;
+        q[2] = 0.25 * s;
+        q[3] = (R[5] + R[7]) / s;
+    } else {
+        double s = sqrt(1.0 + R[8] - R[0] - R[4]) * 2.0;
+        q[0] = (R[3] - R[1]) / s;
+        q[1] = (R[2] + R[6]) / s;
+        q[2] = (R[5] + R[7]) / s;
+        q[3] = 0.25 * s;
+    }
+    if (q[0] < 0)
+        for (int k = 0; k < 4; k++)
+            q[k] = -q[k];
+    double sn = sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    double t = 2.0 * atan2(sn, q[0]);
+    double f = sn > 1e-300 ? t / sn : 2.0 / (q[0] > 0 ? q[0] : 1.0);
+    for (int k = 0; k < 3; k++)
+        th[k] = f * q[k + 1];
+}
+
+/* The inverse of the tangent of the rotation vector under a left (spatial)
+ * spin, d theta = T^-1 dw with exp(S(dw)) exp(S(theta)) = exp(S(theta + d theta)):
+ *   T^-1 = k I + (1 - k) e e^T - S(theta) / 2, k = (t/2) cot(t/2), e = theta / t;
+ * written c1 I + c2 theta theta^T - S(theta) / 2 with c2 = (1 - k) / t^2. */
+static void tinv_coef(double t, double *c1, double *c2, double *d1, double *d2)
+{
+    double t2 = t * t;
+    if (t < 0.05) { /* series: truncation below 1e-13 at this size */
+        *c1 = 1.0 - t2 / 12.0 - t2 * t2 / 720.0 - t2 * t2 * t2 / 30240.0;
+        *c2 = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+        *d1 = -1.0 / 6.0 - t2 / 180.0 - t2 * t2 / 5040.0; /* c1' / t */
+        *d2 = 1.0 / 360.0 + t2 / 7560.0;                  /* c2' / t */
+        return;
+    }
+    double h = 0.5 * t, s = sin(h), k = h * cos(h) / s;
+    double kp = 0.5 * cos(h) / s - h / (2.0 * s * s); /* dk/dt */
+    *c1 = k;
+    *c2 = (1.0 - k) / t2;
+    *d1 = kp / t;
+    *d2 = (-kp / t2 - 2.0 * (1.0 - k) / (t2 * t)) / t;
+}
+
+void rf_rot_tinv(const double th[3], double T[9])
+{
+    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
+    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double S[9];
+    rf_skew(th, S);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[3 * i + j] = c1 * (i == j) + c2 * th[i] * th[j] - 0.5 * S[3 * i + j];
+}
+
+/* H = d (T^-T(theta) m) / d theta, with T^-T m = c1 m + c2 theta (theta . m)
+ * + theta x m / 2. */
+void rf_rot_tinv_dm(const double th[3], const double mv[3], double H[9])
+{
+    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
+    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double tm = th[0] * mv[0] + th[1] * mv[1] + th[2] * mv[2], S[9];
+    rf_skew(mv, S);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            H[3 * i + j] = d1 * mv[i] * th[j] + c2 * (tm * (i == j) + th[i] * mv[j]) +
+                           d2 * tm * th[i] * th[j] - 0.5 * S[3 * i + j];
+}
