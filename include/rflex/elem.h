@@ -86,10 +86,12 @@ int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c);
 /* Internal forces f (grid A forces, moments, then grid B; basic) of the
  * element with its grids at xa, xb and turned by Ra, Rb (from the reference),
  * and, when K is not NULL, the tangent K = df / d(dx_a, dw_a, dx_b, dw_b)
- * (12x12 row-major, dw spatial spins). f7 (may be NULL) gets the local forces:
- * axial force and the end moments in the element frame. Returns 0, or -1 when
+ * (12x12 row-major, dw spatial spins). loc (may be NULL) gets the local
+ * forces (axial force, end moments in the element frame) and then the seven
+ * deformations they come from, so 1/2 loc[0..6] . loc[7..13] is the strain
+ * energy. Returns 0, or -1 when
  * the element has collapsed (zero length, or its ends' y axes on the chord). */
 int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
-                  const double Rb[9], double f[12], double *K, double f7[7]);
+                  const double Rb[9], double f[12], double *K, double loc[14]);
 
 #endif

@@ -118,6 +118,9 @@ typedef struct rf_model {
     int grdpnt;     /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
     int autospc;    /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
     double g, w3;   /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
+    int lgdisp;     /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
+                       displacements with loads in their initial directions */
+    int followk;    /* PARAM,FOLLOWK (YES): the follower loads' stiffness in the tangent */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

@@ -27,6 +27,8 @@ typedef struct rf_out {
     rf_outreq stress_cols;
     FILE *csv_velo, *csv_accel; /* transient: one row per output time */
     rf_outreq velo_cols, accel_cols;
+    FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
+    int nl_head;   /* the .f06 convergence table header is written */
     FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
     long pch_line; /* punch line counter (columns 73-80) */
 } rf_out;
@@ -49,6 +51,9 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
  * each flushed as written. */
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
                       const double *u, const double *v, const double *a, rf_diags *diags);
+/* SOL 129: one step's convergence and energy, a line of the .f06 table
+ * (every step) and a row of DECK.nlstep.csv. */
+void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);
 /* Close with the closing summary (status 0 = completed). */
 void rf_out_close(rf_out *o, int status, const char *summary);
 

@@ -17,6 +17,10 @@ typedef void (*rf_elem_fn)(void *ctx, const int32_t *dof, int nd, const double *
 /* With the MPC-dependent DOFs of each element replaced by their independent
  * terms (K_n = T^T K T): what the solutions assemble. */
 void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
+/* One element matrix pair (K or M may be NULL, neither need be symmetric)
+ * through the same MPC expansion, for state-dependent element matrices. */
+void rf_elem_emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
+                  const double *K, const double *M);
 /* On the grids' own DOFs (the g-set), for mass properties. */
 void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
 
@@ -44,6 +48,10 @@ typedef struct rf_csc {
 /* The pattern of the stiffness on the DOFs with map[g] >= 0 (n of them), from
  * the grids each element connects: analysed once, filled many times. */
 int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A);
+/* With nextra more coupled grid pairs (indices extra[2k], extra[2k+1]), as
+ * a load whose direction depends on other grids couples them. */
+int rf_csc_pattern_x(const rf_model *m, const int32_t *map, size_t n, int upper,
+                     const int32_t *extra, size_t nextra, rf_csc *A);
 /* Add K and M of every element (rf_elem_each) into K and M on the DOFs with
  * map[g] >= 0, both made by rf_csc_pattern with that map (M may be NULL). */
 void rf_assemble_fset(const rf_model *m, const int32_t *map, rf_csc *K, rf_csc *M);
@@ -75,6 +83,24 @@ typedef struct rf_statics {
 /* The load vector of a LOAD selection: a LOAD combination or a set of
  * FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV with that SID; 0 or -1. */
 int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *diags, double *p);
+
+/* A FORCE1/FORCE2/MOMENT1/MOMENT2 kept as a follower load: its direction is
+ * that of G1->G2 (or (G1->G2) x (G3->G4)) at the current positions. */
+typedef struct rf_follower {
+    int moment, two; /* a MOMENTi; a FORCE2/MOMENT2 */
+    int32_t g;       /* grid index of the load */
+    int32_t gg[4];   /* direction grids (indices; -1 unused) */
+    double f;        /* magnitude with the LOAD factors */
+} rf_follower;
+typedef struct rf_followers {
+    size_t n, cap;
+    rf_follower *v; /* owned */
+} rf_followers;
+void rf_followers_free(rf_followers *fl);
+/* As rf_load_vector; with fl not NULL the FORCE1/2 and MOMENT1/2 cards go to
+ * fl instead of p. */
+int rf_load_vector_follow(const rf_model *m, int32_t sid, rf_diags *diags, double *p,
+                          rf_followers *fl);
 
 /* Linear statics K u = P with the subcase's SPCs (enforced values too),
  * CHOLMOD; a singular model is reported by grid and component. */
@@ -125,6 +151,7 @@ typedef struct rf_tload {
     rf_table tab; /* TLOAD1 with a table */
     double f;     /* TLOAD1 with a real TID: F(t) = f */
     double t1, t2, freq, phase, c, b; /* TLOAD2 (phase in degrees, as NASTRAN) */
+    rf_followers fol; /* follower loads of EXCITEID (rf_dload_build_follow), not in a */
 } rf_tload;
 
 typedef struct rf_dload {
@@ -143,6 +170,13 @@ int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *ou
  * the times it is read at); TLOAD2, with u = t - T1 - tau,
  * F = u^B e^(C u) cos(2 pi F u + P) for 0 <= u <= T2 - T1, else 0. */
 void rf_dload_eval(const rf_dload *d, double t, double *p);
+/* As rf_dload_build, with FORCE1/2 and MOMENT1/2 of the static sets kept as
+ * follower loads in each rf_tload's fol (not in a); rf_dload_eval then
+ * leaves them out, and rf_tload_factor gives the factor they take at t. */
+int rf_dload_build_follow(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
+/* scale F(t - tau) of one TLOAD (tau its DELAY real, or at DOF k when it has
+ * a DELAY card) */
+double rf_tload_factor(const rf_tload *t, double time, size_t k);
 void rf_dload_free(rf_dload *d);
 
 /* ---- linear transient: Newmark / HHT-alpha --------------------------------- */
@@ -189,8 +223,77 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
  * alpha (0: Newmark average acceleration). out gets the g-set state at
  * t = 0 and at every output step (step counts from the start). Returns 0,
  * or -1 with located errors; a stop requested by out is not an error. */
+/* TIC of set sid into the g-set u0, v0 (CD components); 0 or -1 with a
+ * located error (no TIC in the set, a grid not defined). */
+int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *diags, double *u0, double *v0);
+
 int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *diags,
               rf_state_fn out, void *octx);
+
+/* ---- SOL 129: nonlinear direct transient ----------------------------------- */
+
+enum { RF_NL_ADAPT, RF_NL_AUTO, RF_NL_TSTEP };
+enum { RF_CONV_U = 1, RF_CONV_P = 2, RF_CONV_W = 4 };
+
+/* A TSTEPNL card, with NASTRAN's defaults for blank fields. */
+typedef struct rf_nlctl {
+    int32_t id;
+    uint32_t card; /* its index in the deck, for messages */
+    size_t ndt;    /* steps of DT: the subcase lasts NDT DT */
+    double dt;
+    int no;     /* output every NO-th step (and the last) */
+    int method; /* RF_NL_*: when the tangent is refreshed and whether DT comes back */
+    int kstep, maxiter, conv, maxdiv, maxqn, maxls, maxbis, adjust, miniter;
+    double epsu, epsp, epsw, rtolb;
+} rf_nlctl;
+
+/* The TSTEPNL of that id; 0, or -1 when there is none. */
+int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *diags, rf_nlctl *c);
+
+/* The state carried from one SOL 129 subcase to the next (zeroed at first). */
+typedef struct rf_nlrun {
+    double t;
+    size_t step;
+    double *u, *v, *a;   /* g-set, CD */
+    double *R, *Om, *Am; /* per grid: rotation, material angular velocity, acceleration */
+    double wext, wdamp;  /* work so far */
+} rf_nlrun;
+void rf_nlrun_free(rf_nlrun *r);
+
+/* What one DT step took, and the energy balance after it. */
+typedef struct rf_nlstep {
+    size_t step;
+    double t, dt;             /* time reached; the last substep's length */
+    int iters, factors, cuts; /* Newton iterations, factorisations, bisections */
+    double eu, ep, ew;        /* the errors at convergence */
+    double ekin, estrain;     /* kinetic and strain energy */
+    double wext, wdamp;       /* work of the applied loads and of the damping, from t = 0 */
+} rf_nlstep;
+typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
+
+/* SOL 129 on one subcase: TSTEPNL (TSTEPNL = n, or TSTEP = n naming one),
+ * DLOAD, IC (first subcase), damping as SOL 109 (G/W3 per element on its
+ * tangent under LGDISP). PARAM,LGDISP,1 makes the beams and rods
+ * corotational and FORCE1/2, MOMENT1/2 followers (their stiffness in the
+ * tangent unless PARAM,FOLLOWK,NO; the tangent is then unsymmetric and
+ * UMFPACK solves it, else CHOLMOD); LGDISP 2 keeps the loads' directions.
+ * HHT alpha as rf_transient_linear. Newton-Raphson on the effective tangent,
+ * refreshed every KSTEP iterations and when the residual falls by less than
+ * half (AUTO, ADAPT), or only at every KSTEP-th step (TSTEP); converged when
+ * the CONV criteria fall below EPSU, EPSP, EPSW:
+ *   E_U = |du| / |u(n+1) - u(n)|,  E_P = |r| / |forces|,
+ *   E_W = |du . r| / sum |(u(n+1) - u(n)) forces|,
+ * (|forces| the sum of the inertia, internal, damping and applied forces'
+ * magnitudes). A step that diverges (MAXDIV growths of |r|, MAXITER
+ * iterations, a correction turning a grid more than RTOLB degrees) is
+ * bisected up to MAXBIS times; ADAPT doubles back after ADJUST good
+ * substeps. run carries the state between subcases (NULL: one subcase).
+ * out gets the g-set state (rotations: rotation vector, spatial angular
+ * velocity and acceleration, CD) at t = 0 and every NO-th step; log gets
+ * every step. Returns 0, or -1 with located errors (the output so far
+ * stays valid). */
+int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *diags,
+              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* ---- grid point weight generator ----------------------------------------- */
 

@@ -22,7 +22,7 @@ static void usage(FILE *fp)
     fprintf(fp,
             "usage: rflex check [--echo] [--strict] [--tolerant] [--bulk] [--notes]\n"
             "                   [--max-errors N] DECK\n"
-            "       rflex run [--out DIR] [--strict] [--tolerant] DECK\n"
+            "       rflex run [--out DIR] [--alpha A] [--strict] [--tolerant] DECK\n"
             "       rflex cards     (the card reference, Markdown)\n"
             "       rflex --version\n"
             "\n"
@@ -39,9 +39,11 @@ static void usage(FILE *fp)
             "  --max-errors N  list at most N errors (default %d)\n"
             "\n"
             "run     solve DECK: SOL 101 statics, SOL 103 normal modes, SOL 109 linear\n"
-            "        transient; writes DECK.f06, DECK.pch and DECK.<kind>.csv beside the\n"
-            "        deck (docs/output.md)\n"
-            "  --out DIR     write the results in DIR instead\n",
+            "        transient, SOL 129 nonlinear transient; writes DECK.f06, DECK.pch and\n"
+            "        DECK.<kind>.csv beside the deck (docs/output.md)\n"
+            "  --out DIR     write the results in DIR instead\n"
+            "  --alpha A     HHT-alpha of the transients, in [-1/3, 0] (default 0:\n"
+            "                Newmark's average acceleration)\n",
             RF_DIAG_MAX_ERRORS);
 }
 
@@ -193,16 +195,52 @@ static int tr_state(void *vc, size_t step, double t, const double *u, const doub
 }
 
 /* One SOL 109 subcase: model, GPWG, the transient, output as it goes. */
-static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done)
+static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
+                         double alpha)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
-    rc = rf_sol109(m, sc, 0.0, dg, tr_state, &c);
+    rc = rf_sol109(m, sc, alpha, dg, tr_state, &c);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
             sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
+done:
+    rf_model_destroy(&m);
+    return rc;
+}
+
+typedef struct nl_ctx {
+    tr_ctx tr;
+    size_t nsteps, iters, factors, cuts;
+} nl_ctx;
+
+static void nl_log(void *vc, const rf_nlstep *s)
+{
+    nl_ctx *c = vc;
+    rf_out_nlstep(c->tr.out, s, c->tr.dg);
+    c->nsteps++;
+    c->iters += (size_t)s->iters;
+    c->factors += (size_t)s->factors;
+    c->cuts += (size_t)s->cuts;
+}
+
+/* One SOL 129 subcase, continuing from the state the previous one left. */
+static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
+                           double alpha, rf_nlrun *run)
+{
+    const rf_subcase *sc = &deck->cc.sub[k];
+    rf_model *m = NULL;
+    int rc = model_of(deck, k, out, dg, gpwg_done, &m);
+    if (rc) goto done;
+    nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
+    rc = rf_sol129(m, sc, alpha, run, dg, tr_state, &c.tr, nl_log, &c);
+    fprintf(stderr,
+            "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
+            "%zu bisections, %zu output times, largest displacement %.6g\n",
+            sc->id, rc ? "stopped" : "done", c.tr.tlast, c.nsteps, c.iters, c.factors, c.cuts,
+            c.tr.nout, c.tr.umax);
 done:
     rf_model_destroy(&m);
     return rc;
@@ -212,6 +250,7 @@ static int cmd_run(int argc, char **argv)
 {
     rf_read_opts opts = {0};
     const char *path = NULL, *outdir = NULL;
+    double alpha = 0.0;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--strict") == 0)
@@ -220,7 +259,15 @@ static int cmd_run(int argc, char **argv)
             opts.tolerant = 1;
         else if (strcmp(a, "--out") == 0 && i + 1 < argc)
             outdir = argv[++i];
-        else if (a[0] == '-' && a[1]) {
+        else if (strcmp(a, "--alpha") == 0 && i + 1 < argc) {
+            char *end;
+            alpha = strtod(argv[++i], &end);
+            if (*end || !(alpha >= -1.0 / 3.0 && alpha <= 0.0)) {
+                fprintf(stderr, "rflex run: --alpha takes a number in [-1/3, 0], got %s\n",
+                        argv[i]);
+                return 2;
+            }
+        } else if (a[0] == '-' && a[1]) {
             fprintf(stderr, "rflex run: unknown option %s\n", a);
             usage(stderr);
             return 2;
@@ -255,17 +302,20 @@ static int cmd_run(int argc, char **argv)
     }
     rf_out_diags(&out, &deck->diags);
     rc = 0;
-    if (deck->sol != 101 && deck->sol != 103 && deck->sol != 109) {
+    if (deck->sol != 101 && deck->sol != 103 && deck->sol != 109 && deck->sol != 129) {
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
-                    "SOL %d: rflex run solves SOL 101, 103 and 109 so far (106 and 129 follow)",
+                    "SOL %d: rflex run solves SOL 101, 103, 109 and 129 so far (106 follows)",
                     deck->sol);
         rc = -1;
     }
     int gpwg_done = 0;
+    rf_nlrun run = {0};
     for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
         rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
              : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
-                                : run_transient(deck, k, &out, &dg, &gpwg_done);
+             : deck->sol == 109 ? run_transient(deck, k, &out, &dg, &gpwg_done, alpha)
+                                : run_nltransient(deck, k, &out, &dg, &gpwg_done, alpha, &run);
+    rf_nlrun_free(&run);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_out_diags(&out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");

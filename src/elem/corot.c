@@ -101,7 +101,7 @@ int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c)
 }
 
 int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
-                  const double Rb[9], double f[12], double *K, double f7[7])
+                  const double Rb[9], double f[12], double *K, double loc[14])
 {
     double ra[3], rb[3], ea[3], eb[3], d[3];
     mat3v(Ra, c->wa, ra);
@@ -146,7 +146,10 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
             s += c->K7[7 * i + j] * dl[j];
         fl[i] = s;
     }
-    if (f7) memcpy(f7, fl, sizeof fl);
+    if (loc) {
+        memcpy(loc, fl, sizeof fl);
+        memcpy(loc + 7, dl, sizeof dl);
+    }
     double N = fl[0], mb[6]; /* moments conjugate to the spins: T^-T m */
     mat3tv(Ta, fl + 1, mb);
     mat3tv(Tb, fl + 4, mb + 3);

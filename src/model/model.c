@@ -133,7 +133,12 @@ static void build_params(rf_build *b)
     if ((p = param(b->deck, "GRDPNT"))) m->grdpnt = (int)rf_card_int(p, RF_PARAM_V1);
     if ((p = param(b->deck, "G"))) m->g = rf_card_real(p, RF_PARAM_V1);
     if ((p = param(b->deck, "W3"))) m->w3 = rf_card_real(p, RF_PARAM_V1);
+    m->lgdisp = -1;
+    if ((p = param(b->deck, "LGDISP"))) m->lgdisp = (int)rf_card_int(p, RF_PARAM_V1);
     char v[9];
+    m->followk = 1;
+    if ((p = param(b->deck, "FOLLOWK")))
+        m->followk = strcmp(rf_card_str(p, RF_PARAM_V1, v), "NO") != 0;
     if ((p = param(b->deck, "AUTOSPC")))
         m->autospc = !strcmp(rf_card_str(p, RF_PARAM_V1, v), "YES");
 }

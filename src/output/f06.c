@@ -507,8 +507,33 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t
     fflush(o->f06);
 }
 
+void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags)
+{
+    if (!o->nl_head) {
+        fprintf(o->f06, "\n   N O N L I N E A R   T R A N S I E N T   S T E P S\n"
+                        "\n      STEP      TIME          DT   ITER FACT CUTS     E-U       "
+                        "E-P       E-W     KINETIC      STRAIN    EXT WORK   DAMP WORK\n");
+        o->nl_head = 1;
+    }
+    fprintf(o->f06,
+            " %9zu %13.6E %10.3E %4d %4d %4d %9.2E %9.2E %9.2E %11.4E %11.4E %11.4E %11.4E\n",
+            s->step, s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin,
+            s->estrain, s->wext, s->wdamp);
+    if (!o->csv_nl) {
+        o->csv_nl = csv_open(o, "nlstep", diags);
+        if (!o->csv_nl) return;
+        fprintf(o->csv_nl, "step,time,dt,iterations,factorizations,bisections,eu,ep,ew,kinetic,"
+                           "strain,external_work,damping_work\n");
+    }
+    fprintf(o->csv_nl, "%zu,%.10e,%.10e,%d,%d,%d,%.6e,%.6e,%.6e,%.10e,%.10e,%.10e,%.10e\n", s->step,
+            s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin, s->estrain,
+            s->wext, s->wdamp);
+    fflush(o->csv_nl);
+}
+
 void rf_out_close(rf_out *o, int status, const char *summary)
 {
+    if (o->csv_nl) fclose(o->csv_nl);
     if (o->csv_velo) fclose(o->csv_velo);
     if (o->csv_accel) fclose(o->csv_accel);
     if (o->csv_disp) fclose(o->csv_disp);

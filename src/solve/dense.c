@@ -17,6 +17,15 @@ static void two_grid_dofs(const rf_model *m, int32_t ga, int32_t gb, int32_t dof
 /* Pass an element on with its MPC-dependent DOFs replaced by their
  * independent terms: u_e = T u_n, K_n = T^T K T, M_n = T^T M T. */
 static void emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
+                 const double *K, const double *M, int expand);
+
+void rf_elem_emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
+                  const double *K, const double *M)
+{
+    emit(m, fn, ctx, dof, nd, K, M, 1);
+}
+
+static void emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
                  const double *K, const double *M, int expand)
 {
     int dep = 0;
@@ -63,13 +72,13 @@ static void emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof
                     double tb = T[(size_t)j * (size_t)cap + (size_t)b];
                     if (tb == 0) continue;
                     if (K) sk += ta * K[nd * i + j] * tb;
-                    sm += ta * M[nd * i + j] * tb;
+                    if (M) sm += ta * M[nd * i + j] * tb;
                 }
             }
             Kn[a * nu + b] = sk;
             Mn[a * nu + b] = sm;
         }
-    fn(ctx, u, nu, K ? Kn : NULL, Mn);
+    fn(ctx, u, nu, K ? Kn : NULL, M ? Mn : NULL);
 done:
     free(u);
     free(T);

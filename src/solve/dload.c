@@ -89,7 +89,8 @@ static const rf_card *find_table(const rf_deck *d, int32_t id)
 }
 
 /* One TLOAD card (index j) into tl. */
-static int tload_of(const rf_model *m, uint32_t j, double scale, rf_diags *dg, rf_tload *tl)
+static int tload_of(const rf_model *m, uint32_t j, double scale, int follow, rf_diags *dg,
+                    rf_tload *tl)
 {
     const rf_card *c = &m->deck->cards[j];
     int32_t sid = (int32_t)rf_card_int(c, 0);
@@ -116,7 +117,7 @@ static int tload_of(const rf_model *m, uint32_t j, double scale, rf_diags *dg, r
     int nd = triples(m, RF_C_DAREA, ex, dg, tl->a);
     if (nd < 0) return -1;
     int st = has_static(m->deck, ex);
-    if (st && rf_load_vector(m, ex, dg, tl->a)) return -1;
+    if (st && rf_load_vector_follow(m, ex, dg, tl->a, follow ? &tl->fol : NULL)) return -1;
     if (!nd && !st) {
         snprintf(msg, sizeof msg, "%s: EXCITEID %%d has no DAREA and no static load set", name);
         card_err(m, dg, j, msg, sid, ex);
@@ -164,14 +165,14 @@ static int tload_of(const rf_model *m, uint32_t j, double scale, rf_diags *dg, r
     return 0;
 }
 
-static int push(rf_dload *d, const rf_model *m, uint32_t j, double scale, rf_diags *dg)
+static int push(rf_dload *d, const rf_model *m, uint32_t j, double scale, int follow, rf_diags *dg)
 {
     rf_tload *t = realloc(d->t, (d->n + 1) * sizeof *t);
     if (!t) return -1;
     d->t = t;
-    if (tload_of(m, j, scale, dg, &d->t[d->n])) {
+    if (tload_of(m, j, scale, follow, dg, &d->t[d->n])) {
         rf_tload *x = &d->t[d->n];
-        free(x->a), free(x->tau), rf_table_free(&x->tab);
+        free(x->a), free(x->tau), rf_table_free(&x->tab), rf_followers_free(&x->fol);
         return -1;
     }
     d->n++;
@@ -179,20 +180,33 @@ static int push(rf_dload *d, const rf_model *m, uint32_t j, double scale, rf_dia
 }
 
 /* Every TLOAD1/TLOAD2 of a SID; the number found, or -1. */
-static int tloads(rf_dload *d, const rf_model *m, int32_t sid, double scale, rf_diags *dg)
+static int tloads(rf_dload *d, const rf_model *m, int32_t sid, double scale, int follow,
+                  rf_diags *dg)
 {
     int found = 0;
     for (size_t j = 0; j < m->deck->ncards; j++) {
         const rf_card *c = &m->deck->cards[j];
         if ((c->type != RF_C_TLOAD1 && c->type != RF_C_TLOAD2) || rf_card_int(c, 0) != sid)
             continue;
-        if (push(d, m, (uint32_t)j, scale, dg)) return -1;
+        if (push(d, m, (uint32_t)j, scale, follow, dg)) return -1;
         found++;
     }
     return found;
 }
 
+static int build(const rf_model *m, int32_t sid, int follow, rf_diags *dg, rf_dload *out);
+
 int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *dg, rf_dload *out)
+{
+    return build(m, sid, 0, dg, out);
+}
+
+int rf_dload_build_follow(const rf_model *m, int32_t sid, rf_diags *dg, rf_dload *out)
+{
+    return build(m, sid, 1, dg, out);
+}
+
+static int build(const rf_model *m, int32_t sid, int follow, rf_diags *dg, rf_dload *out)
 {
     memset(out, 0, sizeof *out);
     out->ndof = m->ndof;
@@ -204,7 +218,7 @@ int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *dg, rf_dload *out)
         for (uint32_t k = 2; k + 1 < c->n && !rc; k += 2) {
             if (rf_card_kind(c, k + 1) != RF_INT) continue;
             int32_t li = (int32_t)rf_card_int(c, k + 1);
-            int n = tloads(out, m, li, S * rf_card_real(c, k), dg);
+            int n = tloads(out, m, li, S * rf_card_real(c, k), follow, dg);
             if (n < 0) rc = -1;
             if (n == 0) {
                 card_err(m, dg, j, "DLOAD %d: load set %d has no TLOAD1 or TLOAD2", sid, li);
@@ -212,7 +226,7 @@ int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *dg, rf_dload *out)
             }
         }
     } else {
-        int n = tloads(out, m, sid, 1.0, dg);
+        int n = tloads(out, m, sid, 1.0, follow, dg);
         if (n <= 0) {
             if (n == 0)
                 rf_diag_add(dg, RF_ERROR, top(m), 0,
@@ -250,12 +264,18 @@ void rf_dload_eval(const rf_dload *d, double t, double *p)
     }
 }
 
+double rf_tload_factor(const rf_tload *t, double time, size_t k)
+{
+    return t->scale * shape(t, time - (t->tau ? t->tau[k] : t->tau0));
+}
+
 void rf_dload_free(rf_dload *d)
 {
     for (size_t q = 0; q < d->n; q++) {
         free(d->t[q].a);
         free(d->t[q].tau);
         rf_table_free(&d->t[q].tab);
+        rf_followers_free(&d->t[q].fol);
     }
     free(d->t);
     memset(d, 0, sizeof *d);

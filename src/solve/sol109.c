@@ -60,8 +60,7 @@ static int state(void *vc, size_t step, double t, const double *u, const double 
     return 0;
 }
 
-/* TIC of set sid into the g-set u0, v0; 0 or -1 (a grid not defined). */
-static int initial(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *v0)
+int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *v0)
 {
     int found = 0;
     for (size_t j = 0; j < m->deck->ncards; j++) {
@@ -185,7 +184,7 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
                     m->g);
     }
     double *u0 = r.ug, *v0 = r.vg; /* g-set initial values, gathered below */
-    if (sc->sel[RF_SEL_IC] && initial(m, sc->sel[RF_SEL_IC], dg, u0, v0)) goto done;
+    if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, u0, v0)) goto done;
     for (size_t k = 0; k < n; k++)
         if (map[k] >= 0) r.uf[map[k]] = u0[k], r.vf[map[k]] = v0[k];
     if (sc->sel[RF_SEL_DLOAD]) {

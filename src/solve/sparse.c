@@ -103,10 +103,16 @@ static int mpc_pairs(const rf_model *m, gpair **ppr, size_t *pn)
 
 int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, rf_csc *A)
 {
+    return rf_csc_pattern_x(m, map, n, upper, NULL, 0, A);
+}
+
+int rf_csc_pattern_x(const rf_model *m, const int32_t *map, size_t n, int upper,
+                     const int32_t *extra, size_t nextra, rf_csc *A)
+{
     memset(A, 0, sizeof *A);
     A->n = n;
     A->upper = upper;
-    size_t np = m->ngrids + 2 * (m->nbeams + m->nrods + m->nscalars), k = 0;
+    size_t np = m->ngrids + 2 * (m->nbeams + m->nrods + m->nscalars + nextra), k = 0;
     gpair *pr = malloc((np ? np : 1) * sizeof *pr);
     size_t *start = calloc(m->ngrids + 1, sizeof *start);
     if (!pr || !start) goto fail;
@@ -126,6 +132,10 @@ int rf_csc_pattern(const rf_model *m, const int32_t *map, size_t n, int upper, r
         long a = grid_of_dof(m, e->dof[0]), c = grid_of_dof(m, e->dof[1]);
         pr[k++] = (gpair){(int32_t)a, (int32_t)c};
         pr[k++] = (gpair){(int32_t)c, (int32_t)a};
+    }
+    for (size_t j = 0; j < nextra; j++) {
+        pr[k++] = (gpair){extra[2 * j], extra[2 * j + 1]};
+        pr[k++] = (gpair){extra[2 * j + 1], extra[2 * j]};
     }
     qsort(pr, k, sizeof *pr, gpair_cmp);
     size_t u = 0;

@@ -89,7 +89,23 @@ static void grav_add(void *vc, const int32_t *dof, int nd, const double *K, cons
 }
 
 /* One simple load set sid times s; returns the number of cards found. */
-static int simple_set(const rf_model *m, int32_t sid, double s, rf_diags *dg, double *p)
+static int follower_push(rf_followers *fl, int moment, int two, long g, const long gg[4], double f)
+{
+    if (fl->n == fl->cap) {
+        size_t cap = fl->cap ? 2 * fl->cap : 8;
+        rf_follower *v = realloc(fl->v, cap * sizeof *v);
+        if (!v) return -1;
+        fl->v = v, fl->cap = cap;
+    }
+    rf_follower *e = &fl->v[fl->n++];
+    e->moment = moment, e->two = two, e->g = (int32_t)g, e->f = f;
+    for (int k = 0; k < 4; k++)
+        e->gg[k] = (int32_t)(k < (two ? 4 : 2) ? gg[k] : -1);
+    return 0;
+}
+
+static int simple_set(const rf_model *m, int32_t sid, double s, rf_diags *dg, double *p,
+                      rf_followers *fl)
 {
     const rf_deck *d = m->deck;
     int found = 0;
@@ -150,7 +166,12 @@ static int simple_set(const rf_model *m, int32_t sid, double s, rf_diags *dg, do
                     n[i] = c3[i] / l;
             }
             double f = s * rf_card_real(c, RF_LOAD1_F), vb[3] = {f * n[0], f * n[1], f * n[2]};
-            add_at(m, g, (t == RF_C_FORCE1 || t == RF_C_FORCE2) ? 0 : 3, vb, p);
+            int mom = !(t == RF_C_FORCE1 || t == RF_C_FORCE2);
+            if (fl) {
+                if (follower_push(fl, mom, two, g, gg, f)) return -1;
+                continue;
+            }
+            add_at(m, g, mom ? 3 : 0, vb, p);
         } else if (t == RF_C_GRAV) {
             found++;
             const rf_coord *cs = rf_model_coord(m, (int32_t)rf_card_int(c, RF_GRAV_CID));
@@ -174,6 +195,17 @@ static int simple_set(const rf_model *m, int32_t sid, double s, rf_diags *dg, do
 
 int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *dg, double *p)
 {
+    return rf_load_vector_follow(m, sid, dg, p, NULL);
+}
+
+void rf_followers_free(rf_followers *fl)
+{
+    free(fl->v);
+    memset(fl, 0, sizeof *fl);
+}
+
+int rf_load_vector_follow(const rf_model *m, int32_t sid, rf_diags *dg, double *p, rf_followers *fl)
+{
     const rf_deck *d = m->deck;
     for (size_t j = 0; j < d->ncards; j++) {
         const rf_card *c = &d->cards[j];
@@ -182,7 +214,9 @@ int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *dg, double *p)
         for (uint32_t k = 2; k + 1 < c->n; k += 2) {
             if (rf_card_kind(c, k + 1) != RF_INT) continue;
             int32_t li = (int32_t)rf_card_int(c, k + 1);
-            if (!simple_set(m, li, S * rf_card_real(c, k), dg, p)) {
+            int ns = simple_set(m, li, S * rf_card_real(c, k), dg, p, fl);
+            if (ns < 0) return -1;
+            if (!ns) {
                 uint32_t line;
                 const char *file = rf_model_where(m, (uint32_t)j, &line);
                 rf_diag_add(dg, RF_ERROR, file, line, "LOAD %d: load set %d has no load card", sid,
@@ -192,7 +226,9 @@ int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *dg, double *p)
         }
         return 0;
     }
-    if (!simple_set(m, sid, 1.0, dg, p)) {
+    int ns = simple_set(m, sid, 1.0, dg, p, fl);
+    if (ns < 0) return -1;
+    if (!ns) {
         rf_diag_add(dg, RF_ERROR, top(m), 0,
                     "LOAD = %d: no LOAD, FORCE, MOMENT or GRAV with that SID", sid);
         return -1;

@@ -1,0 +1,1254 @@
+/* SOL 129 nonlinear direct transient (see include/rflex/solve.h).
+ *
+ * Unknowns are the g-set DOFs in the grids' CD systems. Under PARAM,LGDISP
+ * the grids carry a rotation R (basic, from the reference) updated on the
+ * rotation group by the Newton corrections, R <- exp(S(dw)) R with dw the
+ * spatial spin, and the beams and rods are corotational (rf_corot_eval).
+ * Inertia is that of a rigid body at each grid (CONM2, lumped beam and rod
+ * mass, the beam's torsional inertia), integrated by Newmark's rule on the
+ * translations and, for the rotations, on the material angular velocity and
+ * acceleration with R(n+1) = R(n) exp(S(Theta)) (Simo and Vu-Quoc's material
+ * form). The HHT-alpha weights act on the internal, damping and applied
+ * forces, as in the linear integrator. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rflex/elem.h"
+#include "rflex/solve.h"
+
+static const char *top(const rf_model *m)
+{
+    return m->deck->nfiles ? m->deck->files[0] : "deck";
+}
+
+/* ---- TSTEPNL ---------------------------------------------------------------- */
+
+int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
+{
+    const rf_deck *d = m->deck;
+    const rf_card *c = NULL;
+    uint32_t j;
+    for (j = 0; j < d->ncards; j++)
+        if (d->cards[j].type == RF_C_TSTEPNL && rf_card_int(&d->cards[j], 0) == id) {
+            c = &d->cards[j];
+            break;
+        }
+    if (!c) return -1;
+    memset(o, 0, sizeof *o);
+    o->id = id;
+    o->card = j;
+    o->ndt = (size_t)rf_card_int(c, RF_TSTEPNL_NDT);
+    o->dt = rf_card_real(c, RF_TSTEPNL_DT);
+    o->no = (int)rf_card_int(c, RF_TSTEPNL_NO);
+    char s[9];
+    rf_card_str(c, RF_TSTEPNL_METHOD, s);
+    o->method = !strcmp(s, "AUTO") ? RF_NL_AUTO : !strcmp(s, "TSTEP") ? RF_NL_TSTEP : RF_NL_ADAPT;
+    o->kstep = (int)rf_card_int(c, RF_TSTEPNL_KSTEP);
+    o->maxiter = (int)rf_card_int(c, RF_TSTEPNL_MAXITER);
+    rf_card_str(c, RF_TSTEPNL_CONV, s);
+    for (int k = 0; s[k]; k++)
+        o->conv |= s[k] == 'U' ? RF_CONV_U : s[k] == 'P' ? RF_CONV_P : s[k] == 'W' ? RF_CONV_W : 0;
+    o->epsu = fabs(rf_card_real(c, RF_TSTEPNL_EPSU));
+    o->epsp = rf_card_real(c, RF_TSTEPNL_EPSP);
+    o->epsw = rf_card_real(c, RF_TSTEPNL_EPSW);
+    o->maxdiv = (int)rf_card_int(c, RF_TSTEPNL_MAXDIV);
+    o->maxqn = (int)rf_card_int(c, RF_TSTEPNL_MAXQN);
+    o->maxls = (int)rf_card_int(c, RF_TSTEPNL_MAXLS);
+    o->maxbis = abs((int)rf_card_int(c, RF_TSTEPNL_MAXBIS));
+    o->adjust = (int)rf_card_int(c, RF_TSTEPNL_ADJUST);
+    o->rtolb = rf_card_real(c, RF_TSTEPNL_RTOLB);
+    o->miniter = (int)rf_card_int(c, RF_TSTEPNL_MINITER);
+    (void)dg;
+    return 0;
+}
+
+/* ---- the model in motion ------------------------------------------------------ */
+
+/* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
+ * about the grid, in the reference configuration (basic). */
+typedef struct body {
+    double m, c[3], J[9];
+} body;
+
+typedef struct nl {
+    const rf_model *m;
+    rf_nlctl ctl;
+    rf_hht s;
+    int lg, follow, followk;
+    size_t n, nf;
+    int32_t *map;
+    rf_corot *el;
+    size_t nel;
+    body *bd;
+    int has_body;
+    rf_csc Kl, Ml, Cl; /* constant matrices (full pattern): linear elements or scalars */
+    int have_kl, have_ml, have_cl;
+    double gk; /* (G / W3): element damping proportional to the element tangent */
+    rf_csc S;  /* effective tangent, full pattern */
+    rf_csc Su; /* its symmetric part, upper (CHOLMOD) */
+    int *up;   /* for each entry of S, its slot in Su, or -1 below the diagonal */
+    int sym;
+    rf_linsys *ls;
+    rf_dload dl;
+    int have_dl;
+    /* state: g-set, CD; per grid R (9), material Om, Am (3) */
+    double *u, *v, *a, *R, *Om, *Am;
+    double *u0, *v0, *a0, *R0, *Om0, *Am0;
+    double *gn, *gn0; /* (f_int + f_damp - p) at the step start (HHT) */
+    double *fi, *fd, *fI, *p, *rg, *ref;
+    double *rf, *df, *Df, *wf; /* f-set residual, correction, increment, work */
+    uint8_t *isrot;            /* f-set: a rotation DOF */
+    uint8_t *massive;          /* g-set: a translation or scalar DOF with mass */
+    double *dup, hp;           /* the last step's increment (rf increment()) and length */
+    double *du;                /* g-set: the increment of the step, u = u0 + du */
+    double h;
+    double estrain;
+    int factors;
+} nl;
+
+static void m3v(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++)
+        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
+
+static void m3tv(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++)
+        y[i] = A[i] * x[0] + A[3 + i] * x[1] + A[6 + i] * x[2];
+}
+
+static void m3m(const double A[9], const double B[9], double C[9])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+static void crs(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot(const double *a, const double *b, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* y += c A x, A full */
+static void gemv(const rf_csc *A, double c, const double *x, double *y)
+{
+    for (size_t j = 0; j < A->n; j++)
+        for (int q = A->p[j]; q < A->p[j + 1]; q++)
+            y[A->i[q]] += c * A->x[q] * x[j];
+}
+
+/* translation of grid g in basic */
+static void disp_b(const rf_grid *gr, const double *u, double d[3])
+{
+    m3v(gr->T, u + gr->dof, d);
+}
+
+/* 3x3 block (CD rows of grid a, CD columns of grid b) of a basic block B: Ta^T B Tb */
+static void to_cd(const double Ta[9], const double B[9], const double Tb[9], double O[9])
+{
+    double X[9];
+    m3m(B, Tb, X);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            O[3 * i + j] = Ta[i] * X[j] + Ta[3 + i] * X[3 + j] + Ta[6 + i] * X[6 + j];
+}
+
+typedef struct scat {
+    nl *s;
+    double c;
+} scat;
+
+static void add_S(void *vc, const int32_t *dof, int nd, const double *K, const double *M)
+{
+    (void)M;
+    scat *x = vc;
+    const int32_t *map = x->s->map;
+    for (int i = 0; i < nd; i++) {
+        int32_t fi = map[dof[i]];
+        if (fi < 0) continue;
+        for (int j = 0; j < nd; j++) {
+            int32_t fj = map[dof[j]];
+            if (fj < 0 || K[nd * i + j] == 0.0) continue;
+            rf_csc_add(&x->s->S, fi, fj, x->c * K[nd * i + j]);
+        }
+    }
+}
+
+/* K (12x12 basic, grids a and b, 6 DOFs each) into S in CD, times c */
+static void scatter12(nl *s, int32_t ga, int32_t gb, const double *K, double c)
+{
+    const rf_grid *g[2] = {&s->m->grids[ga], &s->m->grids[gb]};
+    double Kc[144];
+    for (int bi = 0; bi < 4; bi++)
+        for (int bj = 0; bj < 4; bj++) {
+            double B[9], O[9];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    B[3 * i + j] = K[12 * (3 * bi + i) + 3 * bj + j];
+            to_cd(g[bi / 2]->T, B, g[bj / 2]->T, O);
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    Kc[12 * (3 * bi + i) + 3 * bj + j] = O[3 * i + j];
+        }
+    int32_t dof[12];
+    for (int i = 0; i < 6; i++)
+        dof[i] = g[0]->dof + i, dof[6 + i] = g[1]->dof + i;
+    scat x = {s, c};
+    rf_elem_emit(s->m, add_S, &x, dof, 12, Kc, NULL);
+}
+
+/* 3x3 basic block between (grid a, component base ka) and (grid b, kb) */
+static void scatter3(nl *s, int32_t ga, int ka, int32_t gb, int kb, const double B[9], double c)
+{
+    const rf_grid *A = &s->m->grids[ga], *Bg = &s->m->grids[gb];
+    double O[9];
+    to_cd(A->T, B, Bg->T, O);
+    int32_t dof[6];
+    for (int i = 0; i < 3; i++)
+        dof[i] = A->dof + ka + i, dof[3 + i] = Bg->dof + kb + i;
+    double K[36] = {0};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            K[6 * i + 3 + j] = O[3 * i + j];
+    scat x = {s, c};
+    rf_elem_emit(s->m, add_S, &x, dof, 6, K, NULL);
+}
+
+/* ---- kinematics of the step ---------------------------------------------------- */
+
+/* v and a (and Om, Am) from the current u and R by Newmark's rule over h */
+static void kinematics(nl *s)
+{
+    const rf_model *m = s->m;
+    double h = s->h, be = s->s.beta, ga = s->s.gamma;
+    for (size_t k = 0; k < s->n; k++) {
+        /* from the increment itself, not u - u0: a rocket's kilometres would
+           leave only round-off of a millimetre's change */
+        s->a[k] = (s->du[k] - h * s->v0[k] - h * h * (0.5 - be) * s->a0[k]) / (be * h * h);
+        s->v[k] = s->v0[k] + h * ((1 - ga) * s->a0[k] + ga * s->a[k]);
+    }
+    if (!s->lg) return;
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double X[9], th[3], w[3], al[3];
+        const double *R0 = s->R0 + 9 * g, *R = s->R + 9 * g;
+        for (int i = 0; i < 3; i++) /* R0^T R */
+            for (int j = 0; j < 3; j++)
+                X[3 * i + j] = R0[i] * R[j] + R0[3 + i] * R[3 + j] + R0[6 + i] * R[6 + j];
+        rf_rot_log(X, th);
+        double *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
+        const double *Om0 = s->Om0 + 3 * g, *Am0 = s->Am0 + 3 * g;
+        for (int i = 0; i < 3; i++) {
+            Am[i] = (th[i] - h * Om0[i] - h * h * (0.5 - be) * Am0[i]) / (be * h * h);
+            Om[i] = Om0[i] + h * ((1 - ga) * Am0[i] + ga * Am[i]);
+        }
+        /* the g-set rotation entries: rotation vector, spatial angular velocity and
+           acceleration, in CD */
+        double tv[3];
+        rf_rot_log(R, tv);
+        m3v(R, Om, w);
+        m3v(R, Am, al);
+        m3tv(gr->T, tv, s->u + gr->dof + 3);
+        m3tv(gr->T, w, s->v + gr->dof + 3);
+        m3tv(gr->T, al, s->a + gr->dof + 3);
+    }
+}
+
+/* The predictor. A DOF with mass: a(n+1) = a(n), so a body under constant
+ * thrust is predicted exactly. A massless DOF (a lumped beam's bending
+ * rotations, a dummy grid) has no meaningful v and a under the trapezoidal
+ * rule (they may alternate from step to step), so it, and every rotation,
+ * repeats the last step's increment (spatial, on the rotation group). */
+static void predict(nl *s)
+{
+    const rf_model *m = s->m;
+    double h = s->h, x = s->hp > 0 ? h / s->hp : 0.0;
+    for (size_t k = 0; k < s->n; k++) {
+        s->du[k] = s->massive[k] ? h * s->v0[k] + 0.5 * h * h * s->a0[k] : x * s->dup[k];
+        s->u[k] = s->u0[k] + s->du[k];
+    }
+    if (!s->lg) return;
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double th[3], E[9], w[3];
+        if (s->hp > 0) {
+            for (int i = 0; i < 3; i++)
+                w[i] = x * s->dup[gr->dof + 3 + i];
+            m3v(gr->T, w, th);
+            rf_rot_exp(th, E);
+            m3m(E, s->R0 + 9 * g, s->R + 9 * g);
+        } else {
+            for (int i = 0; i < 3; i++)
+                th[i] = h * s->Om0[3 * g + i] + 0.5 * h * h * s->Am0[3 * g + i];
+            rf_rot_exp(th, E);
+            m3m(s->R0 + 9 * g, E, s->R + 9 * g);
+        }
+    }
+}
+
+/* u += d (g-set); the rotations of the grids turn by the spins d (CD) */
+static void apply(nl *s, const double *d, double scale)
+{
+    const rf_model *m = s->m;
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        int nd = gr->scalar || !s->lg ? (gr->scalar ? 1 : 6) : 3;
+        for (int i = 0; i < nd; i++) {
+            s->du[gr->dof + i] += scale * d[gr->dof + i];
+            s->u[gr->dof + i] = s->u0[gr->dof + i] + s->du[gr->dof + i];
+        }
+        if (gr->scalar || !s->lg) continue;
+        double wc[3] = {scale * d[gr->dof + 3], scale * d[gr->dof + 4], scale * d[gr->dof + 5]};
+        double w[3], E[9], Rn[9];
+        m3v(gr->T, wc, w);
+        rf_rot_exp(w, E);
+        m3m(E, s->R + 9 * g, Rn);
+        memcpy(s->R + 9 * g, Rn, sizeof Rn);
+    }
+}
+
+/* ---- forces and tangent ---------------------------------------------------------- */
+
+/* Follower loads at time t: into p (g-set) and, with S, their stiffness
+ * times -c (c = 1 + alpha). */
+static void followers(nl *s, double t, double *p, int tangent, double c)
+{
+    const rf_model *m = s->m;
+    for (size_t q = 0; q < s->dl.n; q++) {
+        const rf_tload *tl = &s->dl.t[q];
+        for (size_t k = 0; k < tl->fol.n; k++) {
+            const rf_follower *fo = &tl->fol.v[k];
+            const rf_grid *gr = &m->grids[fo->g];
+            double F = fo->f * rf_tload_factor(tl, t, (size_t)gr->dof);
+            if (F == 0.0) continue;
+            double x[4][3];
+            for (int e = 0; e < (fo->two ? 4 : 2); e++) {
+                const rf_grid *ge = &m->grids[fo->gg[e]];
+                double d[3];
+                disp_b(ge, s->u, d);
+                for (int i = 0; i < 3; i++)
+                    x[e][i] = ge->x[i] + d[i];
+            }
+            double a[3], b[3], cv[3], D[4][9];
+            for (int i = 0; i < 3; i++)
+                a[i] = x[1][i] - x[0][i];
+            if (fo->two) {
+                for (int i = 0; i < 3; i++)
+                    b[i] = x[3][i] - x[2][i];
+                crs(a, b, cv);
+            } else {
+                memcpy(cv, a, sizeof cv);
+            }
+            double l = sqrt(dot(cv, cv, 3));
+            if (!(l > 0)) continue; /* reported when the loads were built */
+            double n[3] = {cv[0] / l, cv[1] / l, cv[2] / l}, vb[3], vc[3];
+            for (int i = 0; i < 3; i++)
+                vb[i] = F * n[i];
+            int k0 = fo->moment ? 3 : 0;
+            m3tv(gr->T, vb, vc);
+            for (int i = 0; i < 3; i++)
+                p[gr->dof + k0 + i] += vc[i];
+            if (!tangent || !s->followk) continue;
+            /* dF/dc = F (I - n n^T) / l; c = a (FORCE1) or a x b (FORCE2) */
+            double P[9];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    P[3 * i + j] = F * ((i == j) - n[i] * n[j]) / l;
+            if (!fo->two) {
+                memcpy(D[1], P, sizeof P);
+            } else {
+                double Sb[9], Sa[9];
+                rf_skew(b, Sb);
+                rf_skew(a, Sa);
+                m3m(P, Sb, D[1]);
+                for (int i = 0; i < 9; i++)
+                    D[1][i] = -D[1][i]; /* dc/da = -S(b) */
+                m3m(P, Sa, D[3]);       /* dc/db = S(a) */
+                for (int i = 0; i < 9; i++)
+                    D[2][i] = -D[3][i];
+            }
+            for (int i = 0; i < 9; i++)
+                D[0][i] = -D[1][i];
+            for (int e = 0; e < (fo->two ? 4 : 2); e++)
+                scatter3(s, fo->g, k0, fo->gg[e], 0, D[e], -c);
+        }
+    }
+}
+
+/* Forces at the current state and time t: fi (internal), fd (damping), fI
+ * (inertia), p (applied), all g-set CD; the tangent into S when asked (the
+ * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
+ * with mass_only, the mass alone. Returns 0, or -1 when an element has
+ * collapsed. */
+static int forces(nl *s, double t, int tangent, int mass_only)
+{
+    const rf_model *m = s->m;
+    size_t n = s->n;
+    double h = s->h, be = s->s.beta, ga = s->s.gamma, c1 = 1 + s->s.alpha;
+    double cI = mass_only ? 1.0 : 1.0 / (be * h * h), cC = mass_only ? 0.0 : ga / (be * h);
+    double cK = mass_only ? 0.0 : c1;
+    memset(s->fi, 0, n * sizeof *s->fi);
+    memset(s->fd, 0, n * sizeof *s->fd);
+    memset(s->fI, 0, n * sizeof *s->fI);
+    if (tangent) memset(s->S.x, 0, s->S.nnz * sizeof *s->S.x);
+    s->estrain = 0;
+    /* constant matrices */
+    if (s->have_kl) {
+        gemv(&s->Kl, 1.0, s->u, s->fi);
+        s->estrain += 0.5 * dot(s->u, s->fi, n);
+    }
+    if (s->have_cl) gemv(&s->Cl, 1.0, s->v, s->fd);
+    if (s->have_ml) gemv(&s->Ml, 1.0, s->a, s->fI);
+    if (tangent) {
+        const rf_csc *mats[3] = {&s->Kl, &s->Cl, &s->Ml};
+        double cf[3] = {cK, c1 * cC, cI};
+        int have[3] = {s->have_kl, s->have_cl, s->have_ml};
+        for (int q = 0; q < 3; q++) {
+            if (!have[q] || cf[q] == 0.0) continue;
+            for (size_t j = 0; j < mats[q]->n; j++)
+                for (int r = mats[q]->p[j]; r < mats[q]->p[j + 1]; r++) {
+                    int32_t fi = s->map[mats[q]->i[r]], fj = s->map[j];
+                    if (fi >= 0 && fj >= 0) rf_csc_add(&s->S, fi, fj, cf[q] * mats[q]->x[r]);
+                }
+        }
+    }
+    /* corotational elements */
+    for (size_t e = 0; e < s->nel && s->lg; e++) {
+        const rf_corot *c = &s->el[e];
+        const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
+        double xa[3], xb[3], da[3], db[3], f[12], K[144], loc[14];
+        disp_b(A, s->u, da);
+        disp_b(B, s->u, db);
+        for (int i = 0; i < 3; i++)
+            xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
+        int needK = tangent || s->gk > 0;
+        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, loc))
+            return -1;
+        s->estrain += 0.5 * dot(loc, loc + 7, 7); /* the local beam's energy */
+        const rf_grid *g2[2] = {A, B};
+        for (int end = 0; end < 2; end++)
+            for (int k = 0; k < 2; k++) {
+                double vc[3];
+                m3tv(g2[end]->T, f + 6 * end + 3 * k, vc);
+                for (int i = 0; i < 3; i++)
+                    s->fi[g2[end]->dof + 3 * k + i] += vc[i];
+            }
+        if (s->gk > 0) { /* damping (G / W3) K_t v_e: zero for rigid velocities */
+            double ve[12], fdv[12];
+            for (int end = 0; end < 2; end++)
+                for (int k = 0; k < 2; k++)
+                    m3v(g2[end]->T, s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+            for (int i = 0; i < 12; i++) {
+                double sum = 0;
+                for (int j = 0; j < 12; j++)
+                    sum += K[12 * i + j] * ve[j];
+                fdv[i] = s->gk * sum;
+            }
+            for (int end = 0; end < 2; end++)
+                for (int k = 0; k < 2; k++) {
+                    double vc[3];
+                    m3tv(g2[end]->T, fdv + 6 * end + 3 * k, vc);
+                    for (int i = 0; i < 3; i++)
+                        s->fd[g2[end]->dof + 3 * k + i] += vc[i];
+                }
+        }
+        if (tangent && !mass_only) scatter12(s, c->ga, c->gb, K, cK * (1 + s->gk * cC));
+    }
+    /* grid rigid bodies */
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body; g++) {
+        const body *b = &s->bd[g];
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
+        const double *R = s->R + 9 * g;
+        double r[3], w[3], al[3], acc[3], Js[9], X[9], Jw[3], F[3], Mo[3], t1[3], t2[3];
+        m3v(R, b->c, r);
+        m3v(R, s->Om + 3 * g, w);
+        m3v(R, s->Am + 3 * g, al);
+        m3v(gr->T, s->a + gr->dof, acc);
+        m3m(R, b->J, X);
+        for (int i = 0; i < 3; i++) /* Js = R J R^T */
+            for (int j = 0; j < 3; j++)
+                Js[3 * i + j] =
+                    X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
+        m3v(Js, w, Jw);
+        crs(al, r, t1);
+        crs(w, r, t2);
+        double wwr[3];
+        crs(w, t2, wwr);
+        for (int i = 0; i < 3; i++)
+            F[i] = b->m * (acc[i] + t1[i] + wwr[i]);
+        double Ja[3], wJw[3], ra[3];
+        m3v(Js, al, Ja);
+        crs(w, Jw, wJw);
+        crs(r, acc, ra);
+        for (int i = 0; i < 3; i++)
+            Mo[i] = Ja[i] + wJw[i] + b->m * ra[i];
+        double Fc[3], Mc[3];
+        m3tv(gr->T, F, Fc);
+        m3tv(gr->T, Mo, Mc);
+        for (int i = 0; i < 3; i++)
+            s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
+        if (!tangent) continue;
+        double Sr[9], Bk[9];
+        rf_skew(r, Sr);
+        double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        for (int i = 0; i < 9; i++)
+            Bk[i] = b->m * cI * I3[i];
+        scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
+        for (int i = 0; i < 9; i++)
+            Bk[i] = -b->m * cI * Sr[i];
+        scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
+        for (int i = 0; i < 9; i++)
+            Bk[i] = b->m * cI * Sr[i];
+        scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
+        for (int i = 0; i < 9; i++)
+            Bk[i] = cI * Js[i];
+        if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
+            double Sw[9], SJw[9], SwJ[9];
+            rf_skew(w, Sw);
+            rf_skew(Jw, SJw);
+            m3m(Sw, Js, SwJ);
+            for (int i = 0; i < 9; i++)
+                Bk[i] += cC * (SwJ[i] - SJw[i]);
+        }
+        scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
+    }
+    /* applied loads */
+    if (s->have_dl) {
+        rf_dload_eval(&s->dl, t, s->p);
+        if (s->follow) followers(s, t, s->p, tangent && !mass_only, c1);
+    } else {
+        memset(s->p, 0, n * sizeof *s->p);
+    }
+    return 0;
+}
+
+/* The f-set residual r = -(fI + (1+alpha)(fi + fd - p) - alpha gn) and the
+ * reference force size for E_P. */
+static double residual(nl *s, double *rnorm)
+{
+    size_t n = s->n;
+    double al = s->s.alpha, c1 = 1 + al;
+    for (size_t k = 0; k < n; k++) {
+        s->rg[k] = -(s->fI[k] + c1 * (s->fi[k] + s->fd[k] - s->p[k]) - al * s->gn0[k]);
+        s->ref[k] = fabs(s->fI[k]) + c1 * (fabs(s->fi[k]) + fabs(s->fd[k]) + fabs(s->p[k]));
+    }
+    rf_model_mpc_spread(s->m, s->rg);
+    double r2 = 0, f2 = 0;
+    for (size_t k = 0; k < n; k++) {
+        int32_t f = s->map[k];
+        if (f < 0) continue;
+        s->rf[f] = s->rg[k];
+        r2 += s->rg[k] * s->rg[k];
+        f2 += s->ref[k] * s->ref[k];
+    }
+    *rnorm = sqrt(r2);
+    return sqrt(f2);
+}
+
+/* f-set correction to the g-set (dependent DOFs by their MPC equations) */
+static void expand(const nl *s, const double *df, double *dg)
+{
+    memset(dg, 0, s->n * sizeof *dg);
+    for (size_t k = 0; k < s->n; k++)
+        if (s->map[k] >= 0) dg[k] = df[s->map[k]];
+    rf_model_mpc_fill(s->m, dg);
+}
+
+static int factor(nl *s, long *bad)
+{
+    s->factors++;
+    if (!s->sym) return rf_linsys_factor(s->ls, &s->S, bad);
+    memset(s->Su.x, 0, s->Su.nnz * sizeof *s->Su.x);
+    for (size_t q = 0; q < s->S.nnz; q++)
+        if (s->up[q] >= 0) s->Su.x[s->up[q]] += 0.5 * s->S.x[q];
+    /* the diagonal was halved with everything else: the transpose entry of a
+       diagonal entry is itself */
+    for (size_t j = 0; j < s->Su.n; j++)
+        for (int q = s->Su.p[j]; q < s->Su.p[j + 1]; q++)
+            if ((size_t)s->Su.i[q] == j) s->Su.x[q] *= 2.0;
+    return rf_linsys_factor(s->ls, &s->Su, bad);
+}
+
+/* ---- set-up ---------------------------------------------------------------------- */
+
+static void body_add_conm(body *b, const double M[36])
+{
+    double m = M[0];
+    b->m += m;
+    /* M12 = -m S(r) for the CG offset r: r = (M[6*2+4], M[6*0+5], M[6*1+3]) / m */
+    if (m != 0) {
+        double r[3] = {M[6 * 2 + 4] / m, M[6 * 0 + 5] / m, M[6 * 1 + 3] / m};
+        for (int i = 0; i < 3; i++)
+            b->c[i] += m * r[i]; /* first moment, divided by the total mass below */
+    }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            b->J[3 * i + j] += M[6 * (3 + i) + 3 + j];
+}
+
+static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg)
+{
+    s->m = m;
+    s->n = m->ndof;
+    size_t n = s->n, nb = n ? n : 1;
+    if (rf_hht_of(alpha, &s->s)) {
+        rf_diag_add(dg, RF_ERROR, NULL, 0, "HHT alpha %g is outside [-1/3, 0]", alpha);
+        return -1;
+    }
+    s->lg = m->lgdisp >= 1;
+    s->follow = m->lgdisp == 1;
+    s->followk = m->followk;
+    for (size_t k = 0; k < n; k++)
+        if (m->spc[k] && m->spcval[k] != 0.0) {
+            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                        "SUBCASE %d: enforced SPC values (enforced motion) are not supported in "
+                        "SOL 129 yet",
+                        sc->id);
+            return -1;
+        }
+    s->map = malloc(nb * sizeof *s->map);
+    double **vecs[] = {&s->u,   &s->v,  &s->a,  &s->u0, &s->v0, &s->a0, &s->gn,
+                       &s->gn0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref};
+    for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
+        if (!(*vecs[q] = calloc(nb, sizeof(double)))) return -1;
+    size_t ng = m->ngrids ? m->ngrids : 1;
+    s->R = calloc(9 * ng, sizeof *s->R), s->R0 = calloc(9 * ng, sizeof *s->R0);
+    s->Om = calloc(3 * ng, sizeof *s->Om), s->Om0 = calloc(3 * ng, sizeof *s->Om0);
+    s->Am = calloc(3 * ng, sizeof *s->Am), s->Am0 = calloc(3 * ng, sizeof *s->Am0);
+    s->bd = calloc(ng, sizeof *s->bd);
+    if (!s->map || !s->R || !s->R0 || !s->Om || !s->Om0 || !s->Am || !s->Am0 || !s->bd) return -1;
+    for (size_t g = 0; g < m->ngrids; g++)
+        for (int i = 0; i < 3; i++)
+            s->R[9 * g + 4 * i] = s->R0[9 * g + 4 * i] = 1.0;
+    for (size_t k = 0; k < n; k++)
+        s->map[k] = rf_model_free_dof(m, k) ? (int32_t)s->nf++ : -1;
+    size_t nfb = s->nf ? s->nf : 1;
+    s->rf = calloc(nfb, sizeof *s->rf), s->df = calloc(nfb, sizeof *s->df);
+    s->Df = calloc(nfb, sizeof *s->Df), s->wf = calloc(nfb, sizeof *s->wf);
+    s->isrot = calloc(nfb, 1);
+    if (!s->rf || !s->df || !s->Df || !s->wf || !s->isrot) return -1;
+    for (size_t k = 0; k < n; k++) {
+        int32_t id;
+        int comp;
+        rf_model_dof_name(m, k, &id, &comp);
+        if (s->map[k] >= 0) s->isrot[s->map[k]] = comp >= 4;
+    }
+
+    /* dynamic loads: follower cards kept apart under LGDISP = 1 */
+    if (sc->sel[RF_SEL_DLOAD]) {
+        int rc = s->follow ? rf_dload_build_follow(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl)
+                           : rf_dload_build(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl);
+        if (rc) return -1;
+        s->have_dl = 1;
+    }
+    /* the pattern: elements, MPCs, and the grids a follower load's direction
+       depends on */
+    size_t nx = 0;
+    for (size_t q = 0; q < s->dl.n; q++)
+        nx += 4 * s->dl.t[q].fol.n;
+    int32_t *extra = malloc((nx ? nx : 1) * 2 * sizeof *extra);
+    if (!extra) return -1;
+    nx = 0;
+    for (size_t q = 0; q < s->dl.n; q++)
+        for (size_t k = 0; k < s->dl.t[q].fol.n; k++) {
+            const rf_follower *fo = &s->dl.t[q].fol.v[k];
+            for (int e = 0; e < (fo->two ? 4 : 2); e++)
+                extra[2 * nx] = fo->g, extra[2 * nx + 1] = fo->gg[e], nx++;
+        }
+    int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
+    free(extra);
+    if (prc) return -1;
+    s->sym = !(s->follow && nx && s->followk);
+    /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
+    if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &s->ls)) return -1;
+    if (s->sym) {
+        if (rf_csc_pattern(m, s->map, s->nf, 1, &s->Su)) return -1;
+        s->up = malloc((s->S.nnz ? s->S.nnz : 1) * sizeof *s->up);
+        if (!s->up) return -1;
+        for (size_t j = 0; j < s->S.n; j++)
+            for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++) {
+                int i = s->S.i[q], lo = i < (int)j ? i : (int)j, hi = i < (int)j ? (int)j : i;
+                /* entry (lo, hi) of the upper pattern */
+                int a = s->Su.p[hi], b = s->Su.p[hi + 1];
+                while (a < b) {
+                    int mid = a + (b - a) / 2;
+                    if (s->Su.i[mid] < lo)
+                        a = mid + 1;
+                    else
+                        b = mid;
+                }
+                s->up[q] = s->Su.i[a] == lo ? a : -1;
+            }
+    }
+    /* constant matrices over the g-set: with linear elements everything; under
+       LGDISP the scalar springs, dampers and masses, and a coupled beam mass */
+    int32_t *gmap = malloc(nb * sizeof *gmap);
+    if (!gmap) return -1;
+    for (size_t k = 0; k < n; k++)
+        gmap[k] = (int32_t)k;
+    if (rf_csc_pattern(m, gmap, n, 0, &s->Kl) || rf_csc_pattern(m, gmap, n, 0, &s->Ml) ||
+        rf_csc_pattern(m, gmap, n, 0, &s->Cl)) {
+        free(gmap);
+        return -1;
+    }
+    if (!s->lg) {
+        rf_assemble_fset(m, gmap, &s->Kl, &s->Ml);
+        s->have_kl = s->have_ml = 1;
+    } else {
+        /* scalar elements only, on the g-set */
+        for (size_t j = 0; j < m->nscalars; j++) {
+            const rf_scalar *e = &m->scalars[j];
+            if (e->kind == RF_SCALAR_DAMPER) continue;
+            rf_csc *A = e->kind == RF_SCALAR_SPRING ? &s->Kl : &s->Ml;
+            int32_t a = e->dof[0], b = e->dof[1];
+            rf_csc_add(A, a, a, e->value);
+            if (b >= 0) {
+                rf_csc_add(A, b, b, e->value);
+                rf_csc_add(A, a, b, -e->value);
+                rf_csc_add(A, b, a, -e->value);
+            }
+            if (e->kind == RF_SCALAR_SPRING)
+                s->have_kl = 1;
+            else
+                s->have_ml = 1;
+        }
+        /* rigid bodies at the grids: CONM2/CONM1, lumped beam and rod mass */
+        for (size_t j = 0; j < m->nconms; j++)
+            body_add_conm(&s->bd[m->conms[j].g], m->conms[j].M);
+        for (size_t j = 0; j < m->nbeams; j++) {
+            const rf_beam *e = &m->beams[j];
+            if (m->coupmass > 0) break;
+            double R[9], L = rf_beam_frame(m, e, R), mh = e->m * L / 2.0;
+            double jt = e->bar ? 0.0 : e->rhoJ * L / 2.0;
+            for (int end = 0; end < 2; end++) {
+                body *b = &s->bd[end ? e->gb : e->ga];
+                b->m += mh;
+                for (int i = 0; i < 3; i++)
+                    for (int k = 0; k < 3; k++)
+                        b->J[3 * i + k] += jt * R[i] * R[k];
+            }
+        }
+        if (m->coupmass > 0) { /* coupled mass: the linear matrix, constant */
+            rf_csc Kd = {0};
+            if (rf_csc_pattern(m, gmap, n, 0, &Kd)) {
+                free(gmap);
+                return -1;
+            }
+            rf_assemble_fset(m, gmap, &Kd, &s->Ml);
+            rf_csc_free(&Kd);
+            s->have_ml = 1;
+            rf_diag_add(dg, RF_WARNING, top(m), 0,
+                        "PARAM,COUPMASS with LGDISP: the coupled mass matrix is kept in its "
+                        "reference orientation (exact only for small rotations)");
+            /* the CONM2s stay rigid bodies */
+        }
+        for (size_t j = 0; j < m->nrods; j++) {
+            const rf_rod *e = &m->rods[j];
+            if (m->coupmass > 0) break;
+            double dx[3];
+            for (int i = 0; i < 3; i++)
+                dx[i] = m->grids[e->gb].x[i] - m->grids[e->ga].x[i];
+            double mh = e->m * sqrt(dot(dx, dx, 3)) / 2.0;
+            s->bd[e->ga].m += mh, s->bd[e->gb].m += mh;
+        }
+        for (size_t g = 0; g < m->ngrids; g++) {
+            body *b = &s->bd[g];
+            if (b->m != 0)
+                for (int i = 0; i < 3; i++)
+                    b->c[i] /= b->m;
+            if (b->m != 0 || b->J[0] != 0 || b->J[4] != 0 || b->J[8] != 0) s->has_body = 1;
+        }
+        /* the corotational elements */
+        s->el = calloc(m->nbeams + m->nrods + 1, sizeof *s->el);
+        if (!s->el) {
+            free(gmap);
+            return -1;
+        }
+        for (size_t j = 0; j < m->nbeams; j++)
+            if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++])) s->nel--;
+        for (size_t j = 0; j < m->nrods; j++)
+            if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) s->nel--;
+    }
+    /* damping: CDAMP1/2; (G / W3) K on the linear K, or per element on K_t */
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->kind != RF_SCALAR_DAMPER) continue;
+        int32_t a = e->dof[0], b = e->dof[1];
+        rf_csc_add(&s->Cl, a, a, e->value);
+        if (b >= 0) {
+            rf_csc_add(&s->Cl, b, b, e->value);
+            rf_csc_add(&s->Cl, a, b, -e->value);
+            rf_csc_add(&s->Cl, b, a, -e->value);
+        }
+        s->have_cl = 1;
+    }
+    if (m->g != 0.0 && m->w3 > 0.0) {
+        if (!s->lg) {
+            for (size_t q = 0; q < s->Kl.nnz; q++)
+                s->Cl.x[q] += m->g / m->w3 * s->Kl.x[q];
+            s->have_cl = 1;
+        } else {
+            s->gk = m->g / m->w3;
+        }
+    } else if (m->g != 0.0) {
+        rf_diag_add(dg, RF_WARNING, top(m), 0,
+                    "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
+                    m->g);
+    }
+    free(gmap);
+    /* the DOFs with mass, for the predictor */
+    s->massive = calloc(nb, 1);
+    s->dup = calloc(nb, sizeof *s->dup);
+    s->du = calloc(nb, sizeof *s->du);
+    if (!s->massive || !s->dup || !s->du) return -1;
+    if (s->have_ml)
+        for (size_t j = 0; j < n; j++)
+            for (int q = s->Ml.p[j]; q < s->Ml.p[j + 1]; q++)
+                if ((size_t)s->Ml.i[q] == j && s->Ml.x[q] > 0) s->massive[j] = 1;
+    for (size_t g = 0; g < m->ngrids && s->lg; g++)
+        if (!m->grids[g].scalar && s->bd[g].m > 0)
+            for (int i = 0; i < 3; i++)
+                s->massive[m->grids[g].dof + i] = 1;
+    for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
+        if (!m->grids[g].scalar && s->lg)
+            for (int i = 3; i < 6; i++)
+                s->massive[m->grids[g].dof + i] = 0;
+    return 0;
+}
+
+static void teardown(nl *s)
+{
+    double **vecs[] = {&s->u,  &s->v,   &s->a,  &s->u0,  &s->v0, &s->a0,  &s->gn, &s->gn0,
+                       &s->fi, &s->fd,  &s->fI, &s->p,   &s->rg, &s->ref, &s->R,  &s->R0,
+                       &s->Om, &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df,  &s->Df, &s->wf};
+    for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
+        free(*vecs[q]);
+    free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
+    free(s->dup), free(s->du);
+    rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
+    rf_csc_free(&s->S), rf_csc_free(&s->Su);
+    rf_linsys_destroy(&s->ls);
+    if (s->have_dl) rf_dload_free(&s->dl);
+}
+
+/* ---- the state at the step start --------------------------------------------------- */
+
+static void save(nl *s)
+{
+    size_t n = s->n, ng = s->m->ngrids;
+    memcpy(s->u0, s->u, n * sizeof *s->u);
+    memcpy(s->v0, s->v, n * sizeof *s->v);
+    memcpy(s->a0, s->a, n * sizeof *s->a);
+    memcpy(s->gn0, s->gn, n * sizeof *s->gn);
+    memcpy(s->R0, s->R, 9 * ng * sizeof *s->R);
+    memcpy(s->Om0, s->Om, 3 * ng * sizeof *s->Om);
+    memcpy(s->Am0, s->Am, 3 * ng * sizeof *s->Am);
+}
+
+static void restore(nl *s)
+{
+    size_t n = s->n, ng = s->m->ngrids;
+    memcpy(s->u, s->u0, n * sizeof *s->u);
+    memcpy(s->v, s->v0, n * sizeof *s->v);
+    memcpy(s->a, s->a0, n * sizeof *s->a);
+    memcpy(s->gn, s->gn0, n * sizeof *s->gn);
+    memcpy(s->R, s->R0, 9 * ng * sizeof *s->R);
+    memcpy(s->Om, s->Om0, 3 * ng * sizeof *s->Om);
+    memcpy(s->Am, s->Am0, 3 * ng * sizeof *s->Am);
+}
+
+static double kinetic(const nl *s)
+{
+    const rf_model *m = s->m;
+    double T = 0;
+    if (s->have_ml) {
+        double *w = s->ref; /* scratch */
+        memset(w, 0, s->n * sizeof *w);
+        gemv(&s->Ml, 1.0, s->v, w);
+        T += 0.5 * dot(s->v, w, s->n);
+    }
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body; g++) {
+        const body *b = &s->bd[g];
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double vb[3], Om[3], JO[3];
+        m3v(gr->T, s->v + gr->dof, vb);
+        memcpy(Om, s->Om + 3 * g, sizeof Om);
+        /* material: v . (w x r) = (R^T v) . (Om x c) */
+        double vm[3], oc[3];
+        m3tv(s->R + 9 * g, vb, vm);
+        crs(Om, b->c, oc);
+        m3v(b->J, Om, JO);
+        T += 0.5 * b->m * dot(vb, vb, 3) + b->m * dot(vm, oc, 3) + 0.5 * dot(Om, JO, 3);
+    }
+    return T;
+}
+
+/* The increment of the step (g-set, CD); under LGDISP a grid's rotation by
+ * its spatial rotation vector log(R R0^T). */
+static void increment(const nl *s, double *du)
+{
+    const rf_model *m = s->m;
+    for (size_t q = 0; q < s->n; q++)
+        du[q] = s->du[q];
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        const double *R = s->R + 9 * g, *R0 = s->R0 + 9 * g;
+        double X[9], th[3];
+        for (int i = 0; i < 3; i++) /* R R0^T */
+            for (int j = 0; j < 3; j++)
+                X[3 * i + j] = R[3 * i] * R0[3 * j] + R[3 * i + 1] * R0[3 * j + 1] +
+                               R[3 * i + 2] * R0[3 * j + 2];
+        rf_rot_log(X, th);
+        m3tv(gr->T, th, du + gr->dof + 3);
+    }
+}
+
+/* ---- one step ---------------------------------------------------------------------- */
+
+typedef struct stepinfo {
+    int iters, refactors, ls;
+    double eu, ep, ew;
+    char why[160];
+} stepinfo;
+
+/* Newton iterations of one step of h from the saved state at time t0; 0 when
+ * converged, 1 when it did not (the caller bisects), -1 on failure. */
+static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    double t = t0 + s->h, rn, rprev = INFINITY, ref;
+    int since = refresh ? 0 : 1 << 20, ndiv = 0;
+    memset(si, 0, sizeof *si);
+    predict(s);
+    kinematics(s);
+    for (size_t f = 0; f < s->nf; f++)
+        s->Df[f] = 0;
+    /* the predicted increment, for E_U */
+    for (size_t k = 0; k < s->n; k++)
+        if (s->map[k] >= 0) s->Df[s->map[k]] = s->du[k];
+    int maxit = c->maxiter > 0 ? c->maxiter : 10;
+    for (int it = 0;; it++) {
+        int want = it == 0 ? refresh : 0;
+        if (it > 0 && s->lg && c->method != RF_NL_TSTEP && (since >= c->kstep || rn > 0.5 * rprev))
+            want = 1; /* slow contraction, or KSTEP iterations on one tangent */
+        if (it > 0 && !s->lg) want = 0;
+        if (forces(s, t, want, 0)) {
+            snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
+            return 1;
+        }
+        double rold = it ? rn : INFINITY;
+        ref = residual(s, &rn);
+        if (it > 0) {
+            double dn = sqrt(dot(s->df, s->df, s->nf)), Dn = sqrt(dot(s->Df, s->Df, s->nf));
+            si->eu = Dn > 0 ? dn / Dn : 0.0;
+            si->ep = ref > 0 ? rn / ref : 0.0;
+            double wd = fabs(dot(s->df, s->rf, s->nf)), wD = 0;
+            for (size_t k = 0; k < s->n; k++)
+                if (s->map[k] >= 0) wD += fabs(s->Df[s->map[k]] * s->ref[k]);
+            si->ew = wD > 0 ? wd / wD : 0.0;
+            int ok = (!(c->conv & RF_CONV_U) || si->eu <= c->epsu) &&
+                     (!(c->conv & RF_CONV_P) || si->ep <= c->epsp) &&
+                     (!(c->conv & RF_CONV_W) || si->ew <= c->epsw);
+            if (rn == 0.0 || rn <= 1e-13 * ref) ok = 1; /* at round-off */
+            /* at the floor of double precision: the correction is round-off of the
+               increment and the residual no longer falls */
+            if (si->eu < 1e-11 && rn > 0.5 * rold) ok = 1;
+            if (ok && it >= c->miniter) {
+                si->iters = it;
+                return 0;
+            }
+            ndiv = rn > rold ? ndiv + 1 : 0;
+            if (ndiv >= c->maxdiv) {
+                snprintf(si->why, sizeof si->why, "the residual grew in %d iterations", ndiv);
+                si->iters = it;
+                return 1;
+            }
+            if (it >= maxit) {
+                snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
+                si->iters = it;
+                return 1;
+            }
+        }
+        rprev = rold;
+        if (want) {
+            long bad;
+            int fr = factor(s, &bad);
+            if (fr < 0) return -1;
+            if (fr > 0) {
+                int32_t id = 0;
+                int comp = 0;
+                for (size_t k = 0; k < s->n && bad >= 0; k++)
+                    if (s->map[k] == bad) rf_model_dof_name(s->m, k, &id, &comp);
+                snprintf(si->why, sizeof si->why,
+                         "the tangent is singular (at grid %d component %d)", id, comp);
+                return 1;
+            }
+            since = 0;
+            si->refactors++;
+        }
+        since++;
+        if (rf_linsys_solve(s->ls, s->rf, s->df)) return -1;
+        /* the rotation a correction makes (RTOLB, degrees) */
+        double rmax = 0;
+        for (size_t f = 0; f < s->nf && s->lg; f++)
+            if (s->isrot[f]) rmax = fmax(rmax, fabs(s->df[f]));
+        if (rmax * 180.0 / M_PI > c->rtolb) {
+            snprintf(si->why, sizeof si->why,
+                     "a correction turns a grid by %.3g degrees (RTOLB %.3g)", rmax * 180.0 / M_PI,
+                     c->rtolb);
+            si->iters = it + 1;
+            return 1;
+        }
+        expand(s, s->df, s->rg);
+        apply(s, s->rg, 1.0);
+        for (size_t f = 0; f < s->nf; f++)
+            s->Df[f] += s->df[f];
+        kinematics(s);
+        (void)dg;
+    }
+}
+
+/* ---- the run --------------------------------------------------------------------- */
+
+int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *dg,
+              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+{
+    int32_t id = sc->sel[RF_SEL_TSTEPNL] ? sc->sel[RF_SEL_TSTEPNL] : sc->sel[RF_SEL_TSTEP];
+    nl S = {0}, *s = &S;
+    if (!id || rf_nlctl_of(m, id, dg, &s->ctl)) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    id ? "SUBCASE %d: TSTEPNL %d is not defined"
+                       : "SUBCASE %d: SOL 129 needs TSTEPNL = n selecting a TSTEPNL",
+                    sc->id, id);
+        return -1;
+    }
+    int rc = -1;
+    if (setup(s, m, sc, alpha, dg)) goto done;
+    const rf_nlctl *c = &s->ctl;
+    size_t n = s->n;
+    double t = run ? run->t : 0.0;
+    size_t step0 = run ? run->step : 0;
+    /* initial state: carried from the previous subcase, or TIC of the first */
+    if (run && run->u) {
+        memcpy(s->u, run->u, n * sizeof *s->u);
+        memcpy(s->v, run->v, n * sizeof *s->v);
+        memcpy(s->a, run->a, n * sizeof *s->a);
+        if (s->lg && run->R) {
+            memcpy(s->R, run->R, 9 * m->ngrids * sizeof *s->R);
+            memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
+            memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
+        }
+    } else {
+        if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, s->u, s->v)) goto done;
+        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+            const rf_grid *gr = &m->grids[g];
+            if (gr->scalar) continue;
+            double th[3], w[3];
+            m3v(gr->T, s->u + gr->dof + 3, th);
+            rf_rot_exp(th, s->R + 9 * g);
+            m3v(gr->T, s->v + gr->dof + 3, w);
+            m3tv(s->R + 9 * g, w, s->Om + 3 * g);
+        }
+        /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
+           DOFs with mass; zero on the massless ones */
+        s->h = c->dt;
+        memset(s->a, 0, n * sizeof *s->a);
+        memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
+        if (forces(s, t, 1, 1)) goto done;
+        double rn;
+        memset(s->gn0, 0, n * sizeof *s->gn0);
+        /* residual with alpha = 0: -(fI + fi + fd - p) */
+        rf_hht keep = s->s;
+        s->s.alpha = 0;
+        residual(s, &rn);
+        s->s = keep;
+        for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
+            int dq = -1;
+            for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+                if ((size_t)s->S.i[q] == j) dq = q;
+            if (dq < 0 || s->S.x[dq] == 0.0) {
+                for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+                    s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
+                s->rf[j] = 0;
+            }
+        }
+        /* rows cleared above may leave entries in other rows of column j: the
+           massless DOF has a = 0, so its column does not matter there */
+        rf_linsys *l0 = NULL;
+        long bad;
+        if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
+        rf_linsys *keep_ls = s->ls;
+        s->ls = l0;
+        int fr = factor(s, &bad);
+        if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
+        s->ls = keep_ls;
+        s->factors--;
+        rf_linsys_destroy(&l0);
+        if (fr) {
+            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                        "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
+                        "initial acceleration is undefined",
+                        sc->id);
+            goto done;
+        }
+        expand(s, s->df, s->a);
+        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+            const rf_grid *gr = &m->grids[g];
+            if (gr->scalar) continue;
+            double al[3];
+            m3v(gr->T, s->a + gr->dof + 3, al);
+            m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+        }
+    }
+    /* the forces at the start, for HHT and the energy balance */
+    s->h = c->dt;
+    if (forces(s, t, 0, 0)) goto done;
+    for (size_t k = 0; k < n; k++)
+        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k];
+    double wext = run ? run->wext : 0.0, wdamp = run ? run->wdamp : 0.0;
+    rf_nlstep rep = {.step = step0, .t = t, .dt = c->dt};
+    rep.ekin = kinetic(s);
+    rep.estrain = s->estrain;
+    rep.wext = wext, rep.wdamp = wdamp;
+    if (!run || !run->u) {
+        if (out && out(octx, step0, t, s->u, s->v, s->a)) {
+            rc = 0;
+            goto done;
+        }
+        if (log) log(lctx, &rep);
+    }
+    /* the steps: each DT step, bisected when Newton fails */
+    double *pold = malloc((n ? n : 1) * sizeof *pold), *fdold = malloc((n ? n : 1) * sizeof *fdold);
+    if (!pold || !fdold) {
+        free(pold), free(fdold);
+        goto done;
+    }
+    memcpy(pold, s->p, n * sizeof *pold);
+    memcpy(fdold, s->fd, n * sizeof *fdold);
+    int level = 0, good = 0, steps_since = 1 << 20;
+    double hprev = 0;
+    rc = 0;
+    for (size_t k = 1; k <= c->ndt && !rc; k++) {
+        double tend = t + c->dt; /* t of step k: t0 + k DT, reached exactly below */
+        tend = (run ? run->t : 0.0) + (double)k * c->dt;
+        rf_nlstep r = {.step = step0 + k};
+        while (t < tend - 1e-9 * c->dt) {
+            s->h = fmin(c->dt / (double)(1 << level), tend - t);
+            save(s);
+            stepinfo si;
+            int refresh = s->h != hprev || steps_since >= c->kstep || !s->lg;
+            if (!s->lg && s->h == hprev) refresh = 0;
+            int st = step(s, t, refresh, &si, dg);
+            r.iters += si.iters;
+            r.factors += si.refactors;
+            if (si.refactors || refresh) hprev = s->h;
+            if (st < 0) {
+                rc = -1;
+                break;
+            }
+            if (st > 0) {
+                restore(s);
+                hprev = 0; /* the factor is that of a state abandoned */
+                if (level >= c->maxbis) {
+                    uint32_t line;
+                    const char *file = rf_model_where(m, c->card, &line);
+                    rf_diag_add(dg, RF_ERROR, file, line,
+                                "TSTEPNL %d: the step from t = %.6g did not converge after %d "
+                                "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
+                                "results up to t = %.6g are kept",
+                                c->id, t, level, si.why, si.eu, si.ep, si.ew, t);
+                    rc = -1;
+                    break;
+                }
+                level++;
+                r.cuts++;
+                good = 0;
+                continue;
+            }
+            steps_since = si.refactors ? 1 : steps_since + 1;
+            /* energy: trapezoidal work of the applied and damping forces over the
+               increment (rotations by their spatial increment, in CD) */
+            increment(s, s->rg);
+            memcpy(s->dup, s->rg, n * sizeof *s->dup);
+            s->hp = s->h;
+            for (size_t q = 0; q < n; q++) {
+                wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
+                wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
+            }
+            memcpy(pold, s->p, n * sizeof *pold);
+            memcpy(fdold, s->fd, n * sizeof *fdold);
+            for (size_t q = 0; q < n; q++)
+                s->gn[q] = s->fi[q] + s->fd[q] - s->p[q];
+            t += s->h;
+            r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
+            /* back towards DT after ADJUST good steps (ADAPT) */
+            if (level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++good >= c->adjust &&
+                fmod(t - (run ? run->t : 0.0), 2.0 * s->h) < 1e-9 * s->h)
+                level--, good = 0;
+        }
+        if (rc) break;
+        t = tend;
+        r.t = t;
+        r.dt = s->h;
+        r.ekin = kinetic(s);
+        r.estrain = s->estrain;
+        r.wext = wext, r.wdamp = wdamp;
+        if (log) log(lctx, &r);
+        if ((k % (size_t)c->no == 0 || k == c->ndt) && out &&
+            out(octx, step0 + k, t, s->u, s->v, s->a))
+            break;
+    }
+    free(pold), free(fdold);
+    if (run) { /* the end state, for the next subcase */
+        size_t ng = m->ngrids ? m->ngrids : 1;
+        if (!run->u) {
+            run->u = malloc((n ? n : 1) * sizeof *run->u);
+            run->v = malloc((n ? n : 1) * sizeof *run->v);
+            run->a = malloc((n ? n : 1) * sizeof *run->a);
+            run->R = malloc(9 * ng * sizeof *run->R);
+            run->Om = malloc(3 * ng * sizeof *run->Om);
+            run->Am = malloc(3 * ng * sizeof *run->Am);
+            if (!run->u || !run->v || !run->a || !run->R || !run->Om || !run->Am) {
+                rf_nlrun_free(run);
+                goto done;
+            }
+        }
+        memcpy(run->u, s->u, n * sizeof *s->u);
+        memcpy(run->v, s->v, n * sizeof *s->v);
+        memcpy(run->a, s->a, n * sizeof *s->a);
+        memcpy(run->R, s->R, 9 * m->ngrids * sizeof *s->R);
+        memcpy(run->Om, s->Om, 3 * m->ngrids * sizeof *s->Om);
+        memcpy(run->Am, s->Am, 3 * m->ngrids * sizeof *s->Am);
+        run->t = t;
+        run->step = step0 + c->ndt;
+        run->wext = wext, run->wdamp = wdamp;
+    }
+done:
+    if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 129");
+    teardown(s);
+    return rc;
+}
+
+void rf_nlrun_free(rf_nlrun *r)
+{
+    free(r->u), free(r->v), free(r->a), free(r->R), free(r->Om), free(r->Am);
+    memset(r, 0, sizeof *r);
+}

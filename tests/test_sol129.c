@@ -1,0 +1,240 @@
+/* SOL 129 against conservation laws and closed forms:
+ * - a free-free beam under a follower end thrust: its centre of mass moves
+ *   as T t^2 / (2 M) (momentum; Newmark integrates a constant acceleration
+ *   exactly), and once its axial vibration has been damped its axial force
+ *   is N(x) = T (mass ahead of x) / M;
+ * - a beam spinning about its own axis (inertia at the grids, material-form
+ *   Newmark on the rotation group): the spin and the energy stay exact;
+ * - a beam tumbling end over end, undamped: the energy error of the
+ *   trapezoidal rule is of order (w dt)^2 and falls 4x when dt halves;
+ * - the tangent of follower loads against its absence (PARAM,FOLLOWK,NO):
+ *   the same converged answer;
+ * - a run that cannot converge stops with the step and the reason, keeping
+ *   what it had computed. */
+#include <math.h>
+
+#include "rflex/model.h"
+#include "rflex/solve.h"
+#include "testutil.h"
+
+typedef struct hist {
+    size_t n, cap, ndof;
+    double *t, *u, *v;
+    rf_nlstep last, first;
+    size_t nlog;
+    double emax; /* largest |E - E0| / E0 of kinetic + strain - work */
+} hist;
+
+static int keep(void *vc, size_t step, double t, const double *u, const double *v, const double *a)
+{
+    (void)step, (void)a;
+    hist *h = vc;
+    if (h->n == h->cap) {
+        h->cap = h->cap ? 2 * h->cap : 64;
+        h->t = realloc(h->t, h->cap * sizeof *h->t);
+        h->u = realloc(h->u, h->cap * h->ndof * sizeof *h->u);
+        h->v = realloc(h->v, h->cap * h->ndof * sizeof *h->v);
+    }
+    h->t[h->n] = t;
+    memcpy(h->u + h->n * h->ndof, u, h->ndof * sizeof *u);
+    memcpy(h->v + h->n * h->ndof, v, h->ndof * sizeof *v);
+    h->n++;
+    return 0;
+}
+
+static void logstep(void *vc, const rf_nlstep *s)
+{
+    hist *h = vc;
+    if (!h->nlog++) h->first = *s;
+    h->last = *s;
+    double e0 = h->first.ekin + h->first.estrain - h->first.wext + h->first.wdamp;
+    double e = s->ekin + s->estrain - s->wext + s->wdamp;
+    if (e0 != 0) h->emax = fmax(h->emax, fabs(e - e0) / fabs(e0));
+}
+
+/* Run the deck's first subcase; returns rf_sol129's status. */
+static int run(const char *text, hist *h, rf_diags *dg)
+{
+    rf_deck *d = whole(text);
+    assert_clean(d);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
+    memset(h, 0, sizeof *h);
+    h->ndof = m->ndof;
+    int rc = rf_sol129(m, &d->cc.sub[0], 0.0, NULL, dg, keep, h, logstep, h);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    return rc;
+}
+
+static void hist_free(hist *h)
+{
+    free(h->t), free(h->u), free(h->v);
+}
+
+/* n CBEAMs along x from x0 over L: aluminium tube-like section */
+static void beam_cards(char *b, size_t cap, int n, double x0, double L)
+{
+    size_t k = strlen(b);
+    k += (size_t)snprintf(b + k, cap - k,
+                          "MAT1,1,7.E10,2.7E10,,2700.\nPBEAM,1,1,0.01,1.E-5,1.E-5,,2.E-5\n");
+    for (int i = 0; i <= n; i++)
+        k += (size_t)snprintf(b + k, cap - k, "GRID,%d,,%#.17g,0.,0.\n", i + 1, x0 + L * i / n);
+    for (int i = 0; i < n; i++)
+        k += (size_t)snprintf(b + k, cap - k, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i + 1, i + 1, i + 2);
+}
+
+/* mass per length 27 kg/m, 10 m: 270 kg */
+static void test_follower_thrust(void **state)
+{
+    (void)state;
+    static char deck[8192];
+    const double T = 1000.0, M = 270.0, L = 10.0;
+    for (int followk = 1; followk >= 0; followk--) {
+        snprintf(deck, sizeof deck,
+                 "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s"
+                 "PARAM,G,0.2\nPARAM,W3,1600.\n"
+                 "TSTEPNL,1,400,5.-4,400,,,,,\n,1.-8,1.-8,1.-12\n"
+                 "FORCE1,5,1,%.1f,1,2\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
+                 followk ? "" : "PARAM,FOLLOWK,NO\n", T);
+        beam_cards(deck, sizeof deck, 10, 0.0, L);
+        strcat(deck, "ENDDATA\n");
+        hist h;
+        rf_diags dg;
+        rf_diags_init(&dg, 100);
+        int rc = run(deck, &h, &dg);
+        if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+        assert_int_equal(rc, 0);
+        assert_int_equal(h.n, 2);       /* t = 0 and the last step */
+        const double *u = h.u + h.ndof; /* at t = 0.2 */
+        double t = h.t[1], cm = 0, mass[11];
+        for (int i = 0; i <= 10; i++)
+            mass[i] = (i == 0 || i == 10) ? 13.5 : 27.0;
+        for (int i = 0; i <= 10; i++)
+            cm += mass[i] * u[6 * i] / M;
+        /* momentum: the centre of mass under T / M, to the convergence
+           tolerance (EPSP 1e-8 of the forces) */
+        double want = 0.5 * T / M * t * t;
+        if (getenv("RF_VERBOSE"))
+            fprintf(stderr, "FOLLOWK %d: cm %.12g want %.12g, %d iterations %d factors\n", followk,
+                    cm, want, h.last.iters, h.last.factors);
+        assert_true(fabs(cm - want) < 1e-7 * want);
+        /* the axial force in element i (from grid i to i+1), from its stretch:
+           N = -EA (l - l0) / l0; T times the mass ahead of its middle over M.
+           Lumped masses: ahead of element i are the grids i+1..10. The G/W3
+           damping (G = 0.2 at 1600 rad/s, near the first axial mode at 1600
+           rad/s) has taken the step response down to about 5e-10 T by
+           t = 0.2 s (measured); 1e-6 T leaves room for the damping rate. */
+        for (int i = 0; i < 10; i++) {
+            double l = L / 10 + u[6 * (i + 1)] - u[6 * i];
+            double N = 7e10 * 0.01 * (l - L / 10) / (L / 10);
+            double ahead = 0;
+            for (int j = i + 1; j <= 10; j++)
+                ahead += mass[j];
+            double Nref = -T * ahead / M;
+            if (getenv("RF_VERBOSE"))
+                fprintf(stderr, "  N %d: %.10g against %.10g\n", i + 1, N, Nref);
+            if (fabs(N - Nref) > 1e-6 * T) fail_msg("element %d: N %g against %g", i + 1, N, Nref);
+        }
+        /* the energy balance: kinetic + strain + damping work = applied work */
+        assert_true(h.emax < 1e-6 || h.first.wext == 0);
+        double bal = h.last.ekin + h.last.estrain + h.last.wdamp - h.last.wext;
+        assert_true(fabs(bal) < 1e-6 * h.last.wext);
+        rf_diags_free(&dg);
+        hist_free(&h);
+    }
+}
+
+/* spin w about the beam axis: J w constant, no strain; then the same spin
+   about a transverse axis through the middle (tumbling), with v = w x r */
+static const char *spin_deck(char *deck, size_t cap, int axial, double w, double dt, int n)
+{
+    snprintf(deck, cap,
+             "SOL 129\nCEND\nTSTEPNL = 1\nIC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+             "TSTEPNL,1,%d,%#.17g,%d,,,,,\n,1.-8,1.-10,1.-14\n",
+             n, dt, n);
+    beam_cards(deck, cap, 10, -5.0, 10.0);
+    size_t k = strlen(deck);
+    for (int i = 0; i <= 10; i++) {
+        double x = -5.0 + i;
+        if (axial)
+            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,4,0.,%#.17g\n", i + 1, w);
+        else
+            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,2,0.,%#.17g\nTIC,1,%d,6,0.,%#.17g\n",
+                                  i + 1, w * x, i + 1, w);
+    }
+    strcat(deck, "ENDDATA\n");
+    return deck;
+}
+
+static void test_spin_energy(void **state)
+{
+    (void)state;
+    static char deck[16384];
+    hist h;
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    /* spin about the axis: 20 rad/s for 1000 steps (3 turns) */
+    assert_int_equal(run(spin_deck(deck, sizeof deck, 1, 20.0, 1e-3, 1000), &h, &dg), 0);
+    /* rotation vector at the end: 20 rad about x, wrapped to [-pi, pi] */
+    double th = h.u[h.ndof + 3], want = remainder(20.0, 2 * M_PI);
+    if (getenv("RF_VERBOSE"))
+        fprintf(stderr, "axial spin: theta %.15g want %.15g, energy %.3e\n", th, want, h.emax);
+    assert_true(fabs(th - want) < 1e-9);
+    assert_true(fabs(h.v[h.ndof + 3] - 20.0) < 1e-9); /* the spin rate, kept */
+    assert_true(h.emax < 1e-12);                      /* energy: to round-off */
+    assert_true(h.last.estrain < 1e-12 * h.last.ekin);
+    hist_free(&h);
+    /* tumbling at 1 rad/s: the trapezoidal rule's energy error goes with
+       (w dt)^2 (1e-6 at dt = 1e-3); halving dt divides it by 4 */
+    double e[2];
+    for (int q = 0; q < 2; q++) {
+        double dt = q ? 5e-4 : 1e-3;
+        assert_int_equal(
+            run(spin_deck(deck, sizeof deck, 0, 1.0, dt, (int)(4.0 / dt + 0.5)), &h, &dg), 0);
+        e[q] = h.emax;
+        /* 4 rad turned: the ends moved by about 2 x 5 sin(2) */
+        double uy = h.u[h.ndof * (h.n - 1) + 1];
+        assert_true(fabs(uy - (-5.0 * sin(4.0))) < 1e-3);
+        hist_free(&h);
+    }
+    if (getenv("RF_VERBOSE")) fprintf(stderr, "tumbling energy errors %.3e %.3e\n", e[0], e[1]);
+    assert_true(e[0] < 2e-6);
+    double ratio = e[0] / e[1];
+    if (!(ratio > 3.8 && ratio < 4.2)) fail_msg("energy error ratio %g (want 4)", ratio);
+    rf_diags_free(&dg);
+}
+
+static void test_divergence_reported(void **state)
+{
+    (void)state;
+    /* a cantilever under a follower tip load 30 times Beck's flutter load with
+       a step too long for it: the run must stop and name the step */
+    static char deck[8192];
+    snprintf(deck, sizeof deck,
+             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nSPC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+             "TSTEPNL,1,200,0.05,1,,,3,,\n,1.-8,1.-8,1.-12\n,1\n"
+             "SPC1,1,123456,1\nFORCE1,5,11,1.E7,11,10\nFORCE,5,11,,1.E4,0.,1.,0.\n"
+             "TLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,100.,1.,ENDT\n");
+    beam_cards(deck, sizeof deck, 10, 0.0, 10.0);
+    strcat(deck, "ENDDATA\n");
+    hist h;
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    assert_int_equal(run(deck, &h, &dg), -1);
+    assert_true(rf_diags_find(&dg, "did not converge after 1 bisections (MAXBIS)"));
+    assert_true(rf_diags_find(&dg, "the results up to t ="));
+    assert_true(h.n >= 1); /* t = 0 at least was delivered */
+    rf_diags_free(&dg);
+    hist_free(&h);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_follower_thrust),
+        cmocka_unit_test(test_spin_energy),
+        cmocka_unit_test(test_divergence_reported),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
