@@ -156,6 +156,57 @@ static void transient_bench(rf_diags *dg)
     unlink(path);
 }
 
+typedef struct nl_count {
+    size_t steps, iters, factors, cuts;
+} nl_count;
+
+static void nl_count_step(void *vc, const rf_nlstep *st)
+{
+    nl_count *c = vc;
+    c->steps++;
+    c->iters += (size_t)st->iters;
+    c->factors += (size_t)st->factors;
+    c->cuts += (size_t)st->cuts;
+}
+
+/* SOL 129: the free-free 72-CBEAM beam (3 m, lumped mass) under a follower
+ * thrust along its tail element and a small lateral tail force, 30,000 steps
+ * of 1e-4 s with TSTEPNL's defaults (ADAPT, KSTEP 2, CONV PW). */
+static void nl_bench(rf_diags *dg)
+{
+    char path[] = "/tmp/rflex-nl-XXXXXX";
+    int fd = mkstemp(path);
+    FILE *fp = fdopen(fd, "w");
+    fprintf(fp, "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+                "TSTEPNL,1,30000,1.-4,30000\nMAT1,1,7.E10,,0.3,2700.\n"
+                "PBEAM,1,1,4.E-4,1.3333333E-8,1.3333333E-8,,2.2E-8\n"
+                "FORCE1,5,1,100.,1,2\nFORCE,5,1,,1.,0.,1.,0.\nTLOAD1,1,5,,,7\n"
+                "TABLED1,7\n,0.,1.,10.,1.,ENDT\n");
+    for (int i = 0; i <= 72; i++)
+        fprintf(fp, "GRID,%d,,%#.15g,0.,0.\n", i + 1, 3.0 * i / 72);
+    for (int i = 1; i <= 72; i++)
+        fprintf(fp, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i, i, i + 1);
+    fprintf(fp, "ENDDATA\n");
+    fclose(fp);
+    rf_deck *d = NULL;
+    rf_deck_read(path, NULL, &d);
+    rf_model *m = NULL;
+    rf_model_build(d, 0, dg, &m);
+    nl_count c = {0};
+    double t0 = now();
+    int rc = rf_sol129(m, &d->cc.sub[0], 0.0, NULL, dg, NULL, NULL, nl_count_step, &c);
+    double t1 = now();
+    size_t ns = c.steps > 1 ? c.steps - 1 : 1; /* the log has t = 0 too */
+    printf("SOL 129 (LGDISP 1, follower thrust), free-free 72 CBEAM, %zu DOFs, %zu steps: %.3f s, "
+           "%.0f steps/s, %.2f Newton iterations and %.3f factorizations per step, %zu "
+           "bisections; %.2f of the 0.5 s goal; %s\n",
+           m->ndof, ns, t1 - t0, (double)ns / (t1 - t0), (double)c.iters / (double)ns,
+           (double)c.factors / (double)ns, c.cuts, (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    unlink(path);
+}
+
 int main(void)
 {
     rf_diags dg;
@@ -214,6 +265,7 @@ int main(void)
     unlink(p);
     free(p);
     transient_bench(&dg);
+    nl_bench(&dg);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_diags_free(&dg);
     return 0;

@@ -120,7 +120,11 @@ int rf_linsys_solve(rf_linsys *ls, const double *b, double *x)
         cholmod_free_dense(&X, &ls->cc);
         return 0;
     }
-    double info[UMFPACK_INFO];
-    int st = umfpack_di_solve(UMFPACK_A, ls->A->p, ls->A->i, ls->A->x, x, b, ls->num, NULL, info);
+    /* no iterative refinement: each Newton iteration corrects its own solve,
+       and refinement would cost two more solves and a product per call */
+    double ctrl[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_di_defaults(ctrl);
+    ctrl[UMFPACK_IRSTEP] = 0;
+    int st = umfpack_di_solve(UMFPACK_A, ls->A->p, ls->A->i, ls->A->x, x, b, ls->num, ctrl, info);
     return st == UMFPACK_OK ? 0 : -1;
 }

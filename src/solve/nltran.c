@@ -935,7 +935,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 {
     const rf_nlctl *c = &s->ctl;
     double t = t0 + s->h, rn, rprev = INFINITY, ref;
-    int since = refresh ? 0 : 1 << 20, ndiv = 0;
+    int ndiv = 0;
     memset(si, 0, sizeof *si);
     predict(s);
     kinematics(s);
@@ -947,9 +947,9 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
     int maxit = c->maxiter > 0 ? c->maxiter : 10;
     for (int it = 0;; it++) {
         int want = it == 0 ? refresh : 0;
-        if (it > 0 && s->lg && c->method != RF_NL_TSTEP && (since >= c->kstep || rn > 0.5 * rprev))
-            want = 1; /* slow contraction, or KSTEP iterations on one tangent */
-        if (it > 0 && !s->lg) want = 0;
+        /* AUTO and ADAPT: a new tangent when the residual fell by less than half
+           in the last iteration (TSTEP keeps its tangent through the step) */
+        if (it > 0 && s->lg && c->method != RF_NL_TSTEP && rn > 0.5 * rprev) want = 1;
         if (forces(s, t, want, 0)) {
             snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
             return 1;
@@ -1001,10 +1001,8 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
                          "the tangent is singular (at grid %d component %d)", id, comp);
                 return 1;
             }
-            since = 0;
             si->refactors++;
         }
-        since++;
         if (rf_linsys_solve(s->ls, s->rf, s->df)) return -1;
         /* the rotation a correction makes (RTOLB, degrees) */
         double rmax = 0;
@@ -1143,7 +1141,7 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
     }
     memcpy(pold, s->p, n * sizeof *pold);
     memcpy(fdold, s->fd, n * sizeof *fdold);
-    int level = 0, good = 0, steps_since = 1 << 20;
+    int level = 0, good = 0, steps_since = 1 << 20, slow = 0;
     double hprev = 0;
     rc = 0;
     for (size_t k = 1; k <= c->ndt && !rc; k++) {
@@ -1151,11 +1149,18 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
         tend = (run ? run->t : 0.0) + (double)k * c->dt;
         rf_nlstep r = {.step = step0 + k};
         while (t < tend - 1e-9 * c->dt) {
-            s->h = fmin(c->dt / (double)(1 << level), tend - t);
+            /* DT / 2^level exactly (a new length means a new tangent), the
+               remainder only to land on the step's end */
+            s->h = c->dt / (double)(1 << level);
+            if (tend - t < s->h * (1 - 1e-9)) s->h = tend - t;
             save(s);
             stepinfo si;
-            int refresh = s->h != hprev || steps_since >= c->kstep || !s->lg;
-            if (!s->lg && s->h == hprev) refresh = 0;
+            /* a new tangent at the step start: for a new step length; every
+               KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
+               ADAPT). Linear elements keep theirs. */
+            int refresh = s->h != hprev;
+            if (s->lg && c->method == RF_NL_TSTEP && steps_since >= c->kstep) refresh = 1;
+            if (s->lg && c->method != RF_NL_TSTEP && slow) refresh = 1;
             int st = step(s, t, refresh, &si, dg);
             r.iters += si.iters;
             r.factors += si.refactors;
@@ -1184,6 +1189,7 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
                 continue;
             }
             steps_since = si.refactors ? 1 : steps_since + 1;
+            slow = si.iters > 2;
             /* energy: trapezoidal work of the applied and damping forces over the
                increment (rotations by their spatial increment, in CD) */
             increment(s, s->rg);
