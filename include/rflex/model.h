@@ -121,6 +121,7 @@ typedef struct rf_model {
     int lgdisp;     /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
                        displacements with loads in their initial directions */
     int followk;    /* PARAM,FOLLOWK (YES): the follower loads' stiffness in the tangent */
+    double ndamp;   /* PARAM,NDAMP (0.01): SOL 129's numerical damping, HHT alpha = -NDAMP */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

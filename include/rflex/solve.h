@@ -277,7 +277,8 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * corotational and FORCE1/2, MOMENT1/2 followers (their stiffness in the
  * tangent unless PARAM,FOLLOWK,NO; the tangent is then unsymmetric and
  * UMFPACK solves it, else CHOLMOD); LGDISP 2 keeps the loads' directions.
- * HHT alpha as rf_transient_linear. Newton-Raphson on the effective tangent,
+ * HHT alpha as rf_transient_linear; NAN takes -PARAM,NDAMP (0.01 by
+ * default, as SOL 129's numerical damping). Newton-Raphson on the effective tangent,
  * refreshed every KSTEP iterations and when the residual falls by less than
  * half (AUTO, ADAPT), or only at every KSTEP-th step (TSTEP); converged when
  * the CONV criteria fall below EPSU, EPSP, EPSW:

@@ -42,8 +42,9 @@ static void usage(FILE *fp)
             "        transient, SOL 129 nonlinear transient; writes DECK.f06, DECK.pch and\n"
             "        DECK.<kind>.csv beside the deck (docs/output.md)\n"
             "  --out DIR     write the results in DIR instead\n"
-            "  --alpha A     HHT-alpha of the transients, in [-1/3, 0] (default 0:\n"
-            "                Newmark's average acceleration)\n",
+            "  --alpha A     HHT-alpha of the transients, in [-1/3, 0]; default 0\n"
+            "                (Newmark's average acceleration) in SOL 109, -NDAMP in\n"
+            "                SOL 129 (PARAM,NDAMP, 0.01 unless given)\n",
             RF_DIAG_MAX_ERRORS);
 }
 
@@ -203,7 +204,7 @@ static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *d
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
-    rc = rf_sol109(m, sc, alpha, dg, tr_state, &c);
+    rc = rf_sol109(m, sc, isnan(alpha) ? 0.0 : alpha, dg, tr_state, &c);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
             sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
 done:
@@ -250,7 +251,7 @@ static int cmd_run(int argc, char **argv)
 {
     rf_read_opts opts = {0};
     const char *path = NULL, *outdir = NULL;
-    double alpha = 0.0;
+    double alpha = NAN; /* not given: 0 for SOL 109, -NDAMP for SOL 129 */
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--strict") == 0)

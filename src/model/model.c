@@ -136,6 +136,8 @@ static void build_params(rf_build *b)
     m->lgdisp = -1;
     if ((p = param(b->deck, "LGDISP"))) m->lgdisp = (int)rf_card_int(p, RF_PARAM_V1);
     char v[9];
+    m->ndamp = 0.01;
+    if ((p = param(b->deck, "NDAMP"))) m->ndamp = rf_card_real(p, RF_PARAM_V1);
     m->followk = 1;
     if ((p = param(b->deck, "FOLLOWK")))
         m->followk = strcmp(rf_card_str(p, RF_PARAM_V1, v), "NO") != 0;

@@ -104,6 +104,8 @@ typedef struct nl {
     double *dup, hp;           /* the last step's increment (rf increment()) and length */
     double *du;                /* g-set: the increment of the step, u = u0 + du */
     double h;
+    double dmax;   /* the largest entry of the last correction */
+    double xscale; /* the size of the coordinates (1 at least: rotations) */
     double estrain;
     int factors;
 } nl;
@@ -607,6 +609,16 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
     s->m = m;
     s->n = m->ndof;
     size_t n = s->n, nb = n ? n : 1;
+    if (isnan(alpha)) { /* NASTRAN's numerical damping of SOL 129 */
+        alpha = -m->ndamp;
+        if (rf_hht_of(alpha, &s->s)) {
+            rf_diag_add(dg, RF_ERROR, top(m), 0,
+                        "PARAM,NDAMP = %g: rflex takes it as HHT alpha = -NDAMP, so it must lie "
+                        "in [0, 1/3]",
+                        m->ndamp);
+            return -1;
+        }
+    }
     if (rf_hht_of(alpha, &s->s)) {
         rf_diag_add(dg, RF_ERROR, NULL, 0, "HHT alpha %g is outside [-1/3, 0]", alpha);
         return -1;
@@ -733,7 +745,6 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
             body_add_conm(&s->bd[m->conms[j].g], m->conms[j].M);
         for (size_t j = 0; j < m->nbeams; j++) {
             const rf_beam *e = &m->beams[j];
-            if (m->coupmass > 0) break;
             double R[9], L = rf_beam_frame(m, e, R), mh = e->m * L / 2.0;
             double jt = e->bar ? 0.0 : e->rhoJ * L / 2.0;
             for (int end = 0; end < 2; end++) {
@@ -744,23 +755,16 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
                         b->J[3 * i + k] += jt * R[i] * R[k];
             }
         }
-        if (m->coupmass > 0) { /* coupled mass: the linear matrix, constant */
-            rf_csc Kd = {0};
-            if (rf_csc_pattern(m, gmap, n, 0, &Kd)) {
-                free(gmap);
-                return -1;
-            }
-            rf_assemble_fset(m, gmap, &Kd, &s->Ml);
-            rf_csc_free(&Kd);
-            s->have_ml = 1;
+        /* A coupled mass matrix held in its reference orientation would load a
+           turning structure wrongly (a missile turned by phi would see its axial
+           acceleration through the transverse consistent mass): under LGDISP the
+           beams and rods lump their mass, as NASTRAN does by default. */
+        if (m->coupmass > 0)
             rf_diag_add(dg, RF_WARNING, top(m), 0,
-                        "PARAM,COUPMASS with LGDISP: the coupled mass matrix is kept in its "
-                        "reference orientation (exact only for small rotations)");
-            /* the CONM2s stay rigid bodies */
-        }
+                        "PARAM,COUPMASS is not used with LGDISP: the beam and rod masses are "
+                        "lumped at their grids");
         for (size_t j = 0; j < m->nrods; j++) {
             const rf_rod *e = &m->rods[j];
-            if (m->coupmass > 0) break;
             double dx[3];
             for (int i = 0; i < 3; i++)
                 dx[i] = m->grids[e->gb].x[i] - m->grids[e->ga].x[i];
@@ -812,6 +816,10 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
                     m->g);
     }
     free(gmap);
+    s->xscale = 1.0;
+    for (size_t g = 0; g < m->ngrids; g++)
+        for (int i = 0; i < 3; i++)
+            s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
     /* the DOFs with mass, for the predictor */
     s->massive = calloc(nb, 1);
     s->dup = calloc(nb, sizeof *s->dup);
@@ -934,7 +942,7 @@ typedef struct stepinfo {
 static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 {
     const rf_nlctl *c = &s->ctl;
-    double t = t0 + s->h, rn, rprev = INFINITY, ref;
+    double t = t0 + s->h, rn = 0, ref;
     int ndiv = 0;
     memset(si, 0, sizeof *si);
     predict(s);
@@ -944,18 +952,15 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
     /* the predicted increment, for E_U */
     for (size_t k = 0; k < s->n; k++)
         if (s->map[k] >= 0) s->Df[s->map[k]] = s->du[k];
-    int maxit = c->maxiter > 0 ? c->maxiter : 10;
+    int maxit = c->maxiter > 0 ? c->maxiter : 10, fresh = 0;
     for (int it = 0;; it++) {
-        int want = it == 0 ? refresh : 0;
-        /* AUTO and ADAPT: a new tangent when the residual fell by less than half
-           in the last iteration (TSTEP keeps its tangent through the step) */
-        if (it > 0 && s->lg && c->method != RF_NL_TSTEP && rn > 0.5 * rprev) want = 1;
-        if (forces(s, t, want, 0)) {
+        if (forces(s, t, 0, 0)) {
             snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
             return 1;
         }
         double rold = it ? rn : INFINITY;
         ref = residual(s, &rn);
+        int want = it == 0 ? refresh : 0;
         if (it > 0) {
             double dn = sqrt(dot(s->df, s->df, s->nf)), Dn = sqrt(dot(s->Df, s->Df, s->nf));
             si->eu = Dn > 0 ? dn / Dn : 0.0;
@@ -969,25 +974,44 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
                      (!(c->conv & RF_CONV_W) || si->ew <= c->epsw);
             if (rn == 0.0 || rn <= 1e-13 * ref) ok = 1; /* at round-off */
             /* at the floor of double precision: the correction is round-off of the
-               increment and the residual no longer falls */
-            if (si->eu < 1e-11 && rn > 0.5 * rold) ok = 1;
+               coordinates and the residual no longer falls */
+            if (rn > 0.5 * rold && s->dmax <= 1e-13 * s->xscale) ok = 1;
             if (ok && it >= c->miniter) {
                 si->iters = it;
                 return 0;
             }
-            ndiv = rn > rold ? ndiv + 1 : 0;
-            if (ndiv >= c->maxdiv) {
-                snprintf(si->why, sizeof si->why, "the residual grew in %d iterations", ndiv);
-                si->iters = it;
-                return 1;
+            /* a residual that grew: a divergence when the tangent was fresh (MAXDIV
+               of them stop the step), else first a fresh tangent */
+            if (rn > rold) {
+                if (fresh || !s->lg) {
+                    if (++ndiv >= c->maxdiv) {
+                        snprintf(si->why, sizeof si->why, "the residual grew in %d iterations",
+                                 ndiv);
+                        si->iters = it;
+                        return 1;
+                    }
+                } else {
+                    want = 1;
+                }
             }
             if (it >= maxit) {
                 snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
                 si->iters = it;
                 return 1;
             }
+            /* AUTO and ADAPT: a fresh tangent when the residual falls slowly, by
+               less than half, or by less than 10x from the third iteration on
+               (TSTEP keeps its tangent through the step unless it diverges) */
+            double rate = rn / rold;
+            if (s->lg && c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1)))
+                want = 1;
         }
-        rprev = rold;
+        if (want && forces(s, t, 1, 0)) { /* the same state, with its tangent */
+            snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
+            return 1;
+        }
+        if (want) ref = residual(s, &rn);
+        fresh = want;
         if (want) {
             long bad;
             int fr = factor(s, &bad);
@@ -1016,6 +1040,9 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
             return 1;
         }
         expand(s, s->df, s->rg);
+        s->dmax = 0;
+        for (size_t f = 0; f < s->nf; f++)
+            s->dmax = fmax(s->dmax, fabs(s->df[f]));
         apply(s, s->rg, 1.0);
         for (size_t f = 0; f < s->nf; f++)
             s->Df[f] += s->df[f];
