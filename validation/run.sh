@@ -109,6 +109,69 @@ for cfg in c1 c2 c3; do
         "mass-weighted strip centres (tools/gr1deck.c header)"
 done
 
+# ---- SOL 129 --------------------------------------------------------------------
+# colmax FILE EXPR: the largest |EXPR| over the rows of a CSV, EXPR an awk
+# expression of v["<column>"]
+colmax() {
+    awk -F, -v e="$2" 'NR == 1 { for (i = 1; i <= NF; i++) h[i] = $i; next }
+        { for (i = 1; i <= NF; i++) v[h[i]] = $i; x = 0 }
+        e == "tip41" { x = v["41.T2"] }
+        e == "bend" { x = v["21.T2"] - 0.5 * (v["1.T2"] + v["41.T2"]) }
+        { if (x < 0) x = -x; if (x > m) m = x } END { printf "%.10e", m }' "$1"
+}
+# the energy drift of a run: max |E - E0| / E0, E = kinetic + strain (no loads)
+edrift() {
+    awk -F, 'NR == 2 { e0 = $10 + $11 } NR > 1 { d = ($10 + $11 - e0) / e0; if (d < 0) d = -d;
+        if (d > m) m = d } END { printf "%.10e", m }' "$1"
+}
+# a flag check: 1 when the condition holds
+flag() {
+    st=$(awk -v r="$2" -v lim="$3" -v op="$4" 'BEGIN { ok = op == "<" ? r < lim : r > lim;
+        printf "%s", ok ? "pass" : "FAIL" }')
+    [ "$st" = FAIL ] && fails=$((fails + 1))
+    printf '| %s | %.4g | %s %s | | | %s |\n' "$1" "$2" "$4" "$3" "$st" >> "$report"
+    printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
+}
+for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi; do
+    run validation/sol129/$c.bdf
+done
+# free-free beam, 10 m, 270 kg, follower thrust 1000 N: the centre of mass at
+# t = 0.2 s (lumped masses 13.5 kg at the ends, 27 kg inside)
+cm=$(awk -F, 'NR == 3 { s = 0; for (i = 0; i <= 10; i++) { m = (i == 0 || i == 10) ? 13.5 : 27;
+    for (j = 1; j <= NF; j++) if (h[j] == (i + 1) ".T1") s += m * $j } printf "%.12e", s / 270 }
+    NR == 1 { for (j = 1; j <= NF; j++) h[j] = $j }' $out/thrust.disp.csv)
+check "SOL 129 follower thrust: centre of mass at 0.2 s" "$cm" \
+    "$(awk 'BEGIN { printf "%.17g", 0.5 * 1000 / 270 * 0.04 }')" 1e-7 \
+    "T t^2 / (2 M): momentum, the internal forces summing to zero"
+# element 5 (grids 5-6): N = -T (mass ahead) / M, mass ahead = 5 x 27 + 13.5
+n5=$(awk -F, 'NR == 1 { for (j = 1; j <= NF; j++) { if ($j == "5.T1") a = j; if ($j == "6.T1") b = j } next }
+    NR == 3 { printf "%.12e", 7e10 * 0.01 * ($b - $a) / 1.0 }' $out/thrust.disp.csv)
+check "SOL 129 follower thrust: axial force in element 5" "$n5" \
+    "$(awk 'BEGIN { printf "%.17g", -1000 * 148.5 / 270 }')" 1e-6 \
+    "N(x) = T (mass ahead of x) / M, once G/W3 damping has settled the axial vibration"
+flag "SOL 129 spin about the axis, 20 rad/s, 10,000 steps: energy drift" \
+    "$(edrift $out/spin_axial.nlstep.csv)" 1e-8 "<" \
+    "a rigid rotation keeps zero strain and its kinetic energy (corotational beam, Newmark on SO(3))"
+e1=$(edrift $out/tumble_1.nlstep.csv)
+e2=$(edrift $out/tumble_2.nlstep.csv)
+flag "SOL 129 tumbling at 1 rad/s, dt 1e-3: energy drift" "$e1" 2e-6 "<" \
+    "trapezoidal rule: energy error of order (omega dt)^2"
+check "SOL 129 tumbling: energy drift ratio when dt halves" \
+    "$(awk -v a="$e1" -v b="$e2" 'BEGIN { printf "%.10g", a / b }')" 4 0.05 \
+    "second-order accuracy: the error falls by 2^2"
+flag "SOL 129 Beck column at 0.99 p_cr: largest tip deflection [m]" \
+    "$(colmax $out/beck_lo.disp.csv tip41)" 2e-5 "<" \
+    "p_cr = 20.051 EI/L^2 (benchmarks.md 2): a 1e-6 perturbation stays bounded below it"
+flag "SOL 129 Beck column at 1.01 p_cr: largest tip deflection [m]" \
+    "$(colmax $out/beck_hi.disp.csv tip41)" 1e-3 ">" \
+    "p_cr = 20.051 EI/L^2: flutter, the perturbation grows by orders of magnitude above it"
+flag "SOL 129 free-free missile at 0.98 p_cr: largest bending [m]" \
+    "$(colmax $out/missile_lo.disp.csv bend)" 2e-5 "<" \
+    "p_cr = 109.69 EI/L^2 (Beal 1965, benchmarks.md 2): bounded below it"
+flag "SOL 129 free-free missile at 1.02 p_cr: largest bending [m]" \
+    "$(colmax $out/missile_hi.disp.csv bend)" 1e-3 ">" \
+    "p_cr = 109.69 EI/L^2: flutter by coalescence of the first two modes above it"
+
 {
     echo
     echo "GR-1 free-free bending frequencies (SOL 103, no independent reference yet; reported):"

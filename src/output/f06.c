@@ -1,6 +1,6 @@
 /* The .f06 listing, laid out like NASTRAN's so a user finds each table where
- * they look for it, and the CSV contract (docs/output.md): numbers in %.10e,
- * one header row, files written and flushed table by table. */
+ * they look for it, and the CSV contract (docs/output.md): numbers in %.16e (17 digits:
+ * they read back exactly), one header row, files written and flushed table by table. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -130,7 +130,7 @@ void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags)
     if (!c) return;
     const double *I = g->inertia;
     fprintf(c, "mass,cg_x,cg_y,cg_z,ixx,iyy,izz,ixy,ixz,iyz\n");
-    fprintf(c, "%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", g->mass, g->cg[0],
+    fprintf(c, "%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e\n", g->mass, g->cg[0],
             g->cg[1], g->cg[2], I[0], I[4], I[8], I[1], I[2], I[5]);
     fclose(c);
 }
@@ -172,7 +172,7 @@ static void csv_values(FILE *c, const rf_model *m, const rf_outreq *r, const dou
         if (!selected(m->deck, r, m->grids[g].id)) continue;
         int nd = m->grids[g].scalar ? 1 : 6;
         for (int k = 0; k < nd; k++)
-            fprintf(c, ",%.10e", v[m->grids[g].dof + k]);
+            fprintf(c, ",%.16e", v[m->grids[g].dof + k]);
     }
     fputc('\n', c);
     fflush(c);
@@ -270,7 +270,7 @@ void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_m
         fprintf(fp,
                 " %8zu  %8zu       %13.6E       %13.6E       %13.6E       %13.6E       %13.6E\n",
                 q + 1, q + 1, l, rad, cyc, md->mgen[q], md->kgen[q]);
-        if (c) fprintf(c, "%zu,%.10e,%.10e,%.10e,%.10e\n", q + 1, l, rad, cyc, md->mgen[q]);
+        if (c) fprintf(c, "%zu,%.16e,%.16e,%.16e,%.16e\n", q + 1, l, rad, cyc, md->mgen[q]);
     }
     if (c) fclose(c);
     fflush(fp);
@@ -419,12 +419,12 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         if (selected(m->deck, cols, m->beams[j].id)) {
             beam_values(k, m, &m->beams[j], u, v);
             for (int q = 0; q < k->nb; q++)
-                fprintf(c, ",%.10e", v[q]);
+                fprintf(c, ",%.16e", v[q]);
         }
     for (size_t j = 0; j < m->nrods; j++)
         if (selected(m->deck, cols, m->rods[j].id)) {
             rod_values(k, m, &m->rods[j], u, v);
-            fprintf(c, ",%.10e,%.10e", v[0], v[1]);
+            fprintf(c, ",%.16e,%.16e", v[0], v[1]);
         }
     fputc('\n', c);
     fflush(c);
@@ -469,7 +469,7 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
 /* A row of a time-history CSV: time, then the selected values */
 static void csv_time_row(FILE *c, const rf_model *m, const rf_outreq *r, double t, const double *v)
 {
-    fprintf(c, "%.10e", t);
+    fprintf(c, "%.16e", t);
     csv_values(c, m, r, v);
 }
 
@@ -525,7 +525,7 @@ void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags)
         fprintf(o->csv_nl, "step,time,dt,iterations,factorizations,bisections,eu,ep,ew,kinetic,"
                            "strain,external_work,damping_work\n");
     }
-    fprintf(o->csv_nl, "%zu,%.10e,%.10e,%d,%d,%d,%.6e,%.6e,%.6e,%.10e,%.10e,%.10e,%.10e\n", s->step,
+    fprintf(o->csv_nl, "%zu,%.16e,%.16e,%d,%d,%d,%.6e,%.6e,%.6e,%.16e,%.16e,%.16e,%.16e\n", s->step,
             s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin, s->estrain,
             s->wext, s->wdamp);
     fflush(o->csv_nl);
