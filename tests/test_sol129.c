@@ -10,7 +10,9 @@
  * - the tangent of follower loads against its absence (PARAM,FOLLOWK,NO):
  *   the same converged answer;
  * - a run that cannot converge stops with the step and the reason, keeping
- *   what it had computed. */
+ *   what it had computed;
+ * - SOL 106: a cantilever under a tip moment 2 pi EI/L rolls into a circle,
+ *   its tip at u = L (sin t / t - 1), v = (L / t)(1 - cos t) on the way. */
 #include <math.h>
 
 #include "rflex/model.h"
@@ -231,12 +233,63 @@ static void test_divergence_reported(void **state)
     hist_free(&h);
 }
 
+static void test_sol106_rollup(void **state)
+{
+    (void)state;
+    static char deck[8192];
+    snprintf(deck, sizeof deck,
+             "SOL 106\nCEND\nNLPARM = 1\nLOAD = 1\nSPC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+             "NLPARM,1,8,,AUTO,,25,PW,YES\n,1.-6,1.-6,1.-10\nSPC1,1,123456,1\n"
+             "MOMENT,1,21,,%#.17g,0.,0.,1.\n",
+             2 * M_PI);
+    /* 20 elements of EI = 1 over 1 m */
+    size_t k = strlen(deck);
+    k += (size_t)snprintf(deck + k, sizeof deck - k,
+                          "MAT1,1,1.+7,3.846154+6,,1000.\nPBEAM,1,1,1.-3,1.-7,1.-7,,2.-7\n");
+    for (int i = 0; i <= 20; i++)
+        k +=
+            (size_t)snprintf(deck + k, sizeof deck - k, "GRID,%d,,%#.17g,0.,0.\n", i + 1, i / 20.0);
+    for (int i = 0; i < 20; i++)
+        k += (size_t)snprintf(deck + k, sizeof deck - k, "CBEAM,%d,1,%d,%d,0.,0.,1.\n", i + 1,
+                              i + 1, i + 2);
+    strcat(deck, "ENDDATA\n");
+    rf_deck *d = whole(deck);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    hist h;
+    memset(&h, 0, sizeof h);
+    h.ndof = m->ndof;
+    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, keep, &h, logstep, &h);
+    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    assert_int_equal(h.n, 9); /* t = 0 and the 8 increments (INTOUT = YES) */
+    size_t tip = (size_t)m->grids[20].dof;
+    for (size_t q = 1; q < h.n; q++) {
+        double t = 2 * M_PI * h.t[q], u = h.u[q * h.ndof + tip], v = h.u[q * h.ndof + tip + 1];
+        double ur = sin(t) / t - 1, vr = (1 - cos(t)) / t;
+        /* 20 elements: the arc's chords fall short of it by about 1e-3 L at t = pi */
+        if (fabs(u - ur) > 2e-3 || fabs(v - vr) > 2e-3)
+            fail_msg("load %g: tip (%g, %g) against (%g, %g)", h.t[q], u, v, ur, vr);
+    }
+    /* closed into a circle: the tip at the root, turned by 2 pi (a zero rotation vector) */
+    assert_true(fabs(h.u[8 * h.ndof + tip] + 1.0) < 1e-3);
+    assert_true(fabs(h.u[8 * h.ndof + tip + 5]) < 1e-4);
+    hist_free(&h);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_follower_thrust),
         cmocka_unit_test(test_spin_energy),
         cmocka_unit_test(test_divergence_reported),
+        cmocka_unit_test(test_sol106_rollup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

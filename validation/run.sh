@@ -132,7 +132,8 @@ flag() {
     printf '| %s | %.4g | %s %s | | | %s |\n' "$1" "$2" "$4" "$3" "$st" >> "$report"
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
-for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi; do
+for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi rollup_106 \
+    rollup_129; do
     run validation/sol129/$c.bdf
 done
 # free-free beam, 10 m, 270 kg, follower thrust 1000 N: the centre of mass at
@@ -149,6 +150,18 @@ n5=$(awk -F, 'NR == 1 { for (j = 1; j <= NF; j++) { if ($j == "5.T1") a = j; if 
 check "SOL 129 follower thrust: axial force in element 5" "$n5" \
     "$(awk 'BEGIN { printf "%.17g", -1000 * 148.5 / 270 }')" 1e-6 \
     "N(x) = T (mass ahead of x) / M, once G/W3 damping has settled the axial vibration"
+# cantilever roll-up (benchmarks.md 4): with t = M L / EI the tip is at
+# u = L (sin t / t - 1), v = (L / t)(1 - cos t): at t = pi (load step 0.5)
+# u = -L, v = 2 L / pi; at t = 2 pi (1.0) the tip is back at the root, u = -L, v = 0
+check "SOL 106 roll-up, M = pi EI/L: tip u" "$(csv $out/rollup_106.disp.csv 11 21.T1)" -1 1e-3 \
+    "u = L (sin t / t - 1) (code_aster V6.04.138; 20 corotational elements, about 1e-3 L)"
+check "SOL 106 roll-up, M = pi EI/L: tip v" "$(csv $out/rollup_106.disp.csv 11 21.T2)" \
+    "$(awk 'BEGIN { printf "%.17g", 2 / atan2(0, -1) }')" 2e-3 "v = (L / t)(1 - cos t) = 2 L / pi"
+check "SOL 106 roll-up, M = 2 pi EI/L: tip u" "$(csv $out/rollup_106.disp.csv 21 21.T1)" -1 1e-3 \
+    "the beam closes into a full circle: the tip back at the root"
+check "SOL 129 roll-up, 2 pi EI/L applied over 25 s: tip u at 30 s" \
+    "$(csv $out/rollup_129.disp.csv 31 21.T1)" -1 1e-3 \
+    "as SOL 106, the load applied slowly and the motion damped (G/W3)"
 flag "SOL 129 spin about the axis, 20 rad/s, 10,000 steps: energy drift" \
     "$(edrift $out/spin_axial.nlstep.csv)" 1e-8 "<" \
     "a rigid rotation keeps zero strain and its kinetic energy (corotational beam, Newmark on SO(3))"

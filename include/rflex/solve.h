@@ -257,6 +257,7 @@ typedef struct rf_nlrun {
     double *u, *v, *a;   /* g-set, CD */
     double *R, *Om, *Am; /* per grid: rotation, material angular velocity, acceleration */
     double wext, wdamp;  /* work so far */
+    int32_t load;        /* SOL 106: the LOAD set the last subcase reached */
 } rf_nlrun;
 void rf_nlrun_free(rf_nlrun *r);
 
@@ -294,6 +295,17 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * every step. Returns 0, or -1 with located errors (the output so far
  * stays valid). */
 int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *diags,
+              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+
+/* SOL 106 on one subcase, the same Newton machinery without inertia or
+ * damping: NLPARM (NLPARM = n) gives NINC increments of the load, which goes
+ * from the previous subcase's LOAD set (none for the first) to this one's;
+ * KMETHOD AUTO/SEMI refresh the tangent as SOL 129's ADAPT, ITER every KSTEP
+ * increments; CONV, EPSU, EPSP, EPSW, MAXITER, MAXDIV, MAXBIS, RTOLB as
+ * TSTEPNL's. out gets the state at every increment (INTOUT = YES/ALL) or at
+ * the end, with t the load factor counted over subcases (NASTRAN's LOAD
+ * STEP: subcase k ends at k). */
+int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *diags,
               rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* ---- grid point weight generator ----------------------------------------- */

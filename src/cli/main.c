@@ -227,7 +227,8 @@ static void nl_log(void *vc, const rf_nlstep *s)
     c->cuts += (size_t)s->cuts;
 }
 
-/* One SOL 129 subcase, continuing from the state the previous one left. */
+/* One SOL 129 (or SOL 106) subcase, continuing from the state the previous one
+   left. */
 static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
                            double alpha, rf_nlrun *run)
 {
@@ -236,7 +237,8 @@ static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags 
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
-    rc = rf_sol129(m, sc, alpha, run, dg, tr_state, &c.tr, nl_log, &c);
+    rc = deck->sol == 106 ? rf_sol106(m, sc, run, dg, tr_state, &c.tr, nl_log, &c)
+                          : rf_sol129(m, sc, alpha, run, dg, tr_state, &c.tr, nl_log, &c);
     fprintf(stderr,
             "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
             "%zu bisections, %zu output times, largest displacement %.6g\n",
@@ -303,10 +305,10 @@ static int cmd_run(int argc, char **argv)
     }
     rf_out_diags(&out, &deck->diags);
     rc = 0;
-    if (deck->sol != 101 && deck->sol != 103 && deck->sol != 109 && deck->sol != 129) {
+    if (deck->sol != 101 && deck->sol != 103 && deck->sol != 106 && deck->sol != 109 &&
+        deck->sol != 129) {
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
-                    "SOL %d: rflex run solves SOL 101, 103, 109 and 129 so far (106 follows)",
-                    deck->sol);
+                    "SOL %d: rflex run solves SOL 101, 103, 106, 109 and 129", deck->sol);
         rc = -1;
     }
     int gpwg_done = 0;

@@ -76,6 +76,7 @@ typedef struct nl {
     const rf_model *m;
     rf_nlctl ctl;
     rf_hht s;
+    int statics; /* SOL 106: no inertia, no damping; "time" is the load factor */
     int lg, follow, followk;
     size_t n, nf;
     int32_t *map;
@@ -103,6 +104,8 @@ typedef struct nl {
     uint8_t *massive;          /* g-set: a translation or scalar DOF with mass */
     double *dup, hp;           /* the last step's increment (rf increment()) and length */
     double *du;                /* g-set: the increment of the step, u = u0 + du */
+    int32_t prev_load;         /* SOL 106: the previous subcase's LOAD set (0: none) */
+    double lam0;               /* SOL 106: the load step the subcase starts at */
     double h;
     double dmax;   /* the largest entry of the last correction */
     double xscale; /* the size of the coordinates (1 at least: rotations) */
@@ -235,6 +238,16 @@ static void scatter3(nl *s, int32_t ga, int ka, int32_t gb, int kb, const double
 static void kinematics(nl *s)
 {
     const rf_model *m = s->m;
+    if (s->statics) { /* positions only: the rotation entries of u */
+        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+            const rf_grid *gr = &m->grids[g];
+            if (gr->scalar) continue;
+            double tv[3];
+            rf_rot_log(s->R + 9 * g, tv);
+            m3tv(gr->T, tv, s->u + gr->dof + 3);
+        }
+        return;
+    }
     double h = s->h, be = s->s.beta, ga = s->s.gamma;
     for (size_t k = 0; k < s->n; k++) {
         /* from the increment itself, not u - u0: a rocket's kilometres would
@@ -280,7 +293,8 @@ static void predict(nl *s)
     const rf_model *m = s->m;
     double h = s->h, x = s->hp > 0 ? h / s->hp : 0.0;
     for (size_t k = 0; k < s->n; k++) {
-        s->du[k] = s->massive[k] ? h * s->v0[k] + 0.5 * h * h * s->a0[k] : x * s->dup[k];
+        s->du[k] =
+            s->massive[k] && !s->statics ? h * s->v0[k] + 0.5 * h * h * s->a0[k] : x * s->dup[k];
         s->u[k] = s->u0[k] + s->du[k];
     }
     if (!s->lg) return;
@@ -288,7 +302,7 @@ static void predict(nl *s)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double th[3], E[9], w[3];
-        if (s->hp > 0) {
+        if (s->hp > 0 || s->statics) {
             for (int i = 0; i < 3; i++)
                 w[i] = x * s->dup[gr->dof + 3 + i];
             m3v(gr->T, w, th);
@@ -404,6 +418,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     double h = s->h, be = s->s.beta, ga = s->s.gamma, c1 = 1 + s->s.alpha;
     double cI = mass_only ? 1.0 : 1.0 / (be * h * h), cC = mass_only ? 0.0 : ga / (be * h);
     double cK = mass_only ? 0.0 : c1;
+    if (s->statics) cI = cC = 0.0;
     memset(s->fi, 0, n * sizeof *s->fi);
     memset(s->fd, 0, n * sizeof *s->fd);
     memset(s->fI, 0, n * sizeof *s->fI);
@@ -414,8 +429,8 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         gemv(&s->Kl, 1.0, s->u, s->fi);
         s->estrain += 0.5 * dot(s->u, s->fi, n);
     }
-    if (s->have_cl) gemv(&s->Cl, 1.0, s->v, s->fd);
-    if (s->have_ml) gemv(&s->Ml, 1.0, s->a, s->fI);
+    if (s->have_cl && !s->statics) gemv(&s->Cl, 1.0, s->v, s->fd);
+    if (s->have_ml && !s->statics) gemv(&s->Ml, 1.0, s->a, s->fI);
     if (tangent) {
         const rf_csc *mats[3] = {&s->Kl, &s->Cl, &s->Ml};
         double cf[3] = {cK, c1 * cC, cI};
@@ -438,7 +453,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         disp_b(B, s->u, db);
         for (int i = 0; i < 3; i++)
             xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-        int needK = tangent || s->gk > 0;
+        int needK = tangent || (s->gk > 0 && !s->statics);
         if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, loc))
             return -1;
         s->estrain += 0.5 * dot(loc, loc + 7, 7); /* the local beam's energy */
@@ -450,7 +465,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
-        if (s->gk > 0) { /* damping (G / W3) K_t v_e: zero for rigid velocities */
+        if (s->gk > 0 && !s->statics) { /* damping (G / W3) K_t v_e: zero for rigid velocities */
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
@@ -472,7 +487,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         if (tangent && !mass_only) scatter12(s, c->ga, c->gb, K, cK * (1 + s->gk * cC));
     }
     /* grid rigid bodies */
-    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body; g++) {
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics; g++) {
         const body *b = &s->bd[g];
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
@@ -604,6 +619,33 @@ static void body_add_conm(body *b, const double M[36])
             b->J[3 * i + j] += M[6 * (3 + i) + 3 + j];
 }
 
+/* SOL 106: the load goes from the previous subcase's set to this one's as the
+ * load factor runs from 0 to 1: two TLOAD1s with F = 1 - lambda and lambda. */
+static int static_loads(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
+{
+    int32_t sets[2] = {s->prev_load, sc->sel[RF_SEL_LOAD]};
+    s->dl.ndof = m->ndof;
+    s->dl.t = calloc(2, sizeof *s->dl.t);
+    if (!s->dl.t) return -1;
+    s->have_dl = 1;
+    for (int k = 0; k < 2; k++) {
+        if (!sets[k]) continue;
+        rf_tload *tl = &s->dl.t[s->dl.n++];
+        tl->kind = 1;
+        tl->scale = 1.0;
+        tl->a = calloc(m->ndof ? m->ndof : 1, sizeof *tl->a);
+        tl->tab.kind = 1;
+        tl->tab.n = 2;
+        tl->tab.x = malloc(2 * sizeof(double));
+        tl->tab.y = malloc(2 * sizeof(double));
+        if (!tl->a || !tl->tab.x || !tl->tab.y) return -1;
+        tl->tab.x[0] = s->lam0, tl->tab.x[1] = s->lam0 + 1.0;
+        tl->tab.y[0] = k ? 0.0 : 1.0, tl->tab.y[1] = k ? 1.0 : 0.0;
+        if (rf_load_vector_follow(m, sets[k], dg, tl->a, s->follow ? &tl->fol : NULL)) return -1;
+    }
+    return 0;
+}
+
 static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg)
 {
     s->m = m;
@@ -663,7 +705,9 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
     }
 
     /* dynamic loads: follower cards kept apart under LGDISP = 1 */
-    if (sc->sel[RF_SEL_DLOAD]) {
+    if (s->statics) {
+        if (static_loads(s, m, sc, dg)) return -1;
+    } else if (sc->sel[RF_SEL_DLOAD]) {
         int rc = s->follow ? rf_dload_build_follow(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl)
                            : rf_dload_build(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl);
         if (rc) return -1;
@@ -1053,6 +1097,9 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 
 /* ---- the run --------------------------------------------------------------------- */
 
+static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
+                 rf_diags *dg, rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+
 int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *dg,
               rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
@@ -1065,6 +1112,70 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
                     sc->id, id);
         return -1;
     }
+    return solve(s, m, sc, alpha, run, dg, out, octx, log, lctx);
+}
+
+int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *dg, rf_state_fn out,
+              void *octx, rf_nlstep_fn log, void *lctx)
+{
+    const rf_deck *d = m->deck;
+    int32_t id = sc->sel[RF_SEL_NLPARM];
+    const rf_card *c = NULL;
+    uint32_t j;
+    for (j = 0; j < d->ncards && id; j++)
+        if (d->cards[j].type == RF_C_NLPARM && rf_card_int(&d->cards[j], 0) == id) {
+            c = &d->cards[j];
+            break;
+        }
+    if (!c) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    id ? "SUBCASE %d: NLPARM %d is not defined"
+                       : "SUBCASE %d: SOL 106 needs NLPARM = n selecting an NLPARM",
+                    sc->id, id);
+        return -1;
+    }
+    if (!sc->sel[RF_SEL_LOAD]) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line, "SUBCASE %d: SOL 106 needs LOAD = n", sc->id);
+        return -1;
+    }
+    nl S = {0}, *s = &S;
+    rf_nlctl *o = &s->ctl;
+    s->statics = 1;
+    s->prev_load = run ? run->load : 0;
+    s->lam0 = run ? run->t : 0.0;
+    o->id = id;
+    o->card = j;
+    o->ndt = (size_t)rf_card_int(c, RF_NLPARM_NINC);
+    o->dt = 1.0 / (double)o->ndt; /* load factor per increment */
+    char v[9];
+    rf_card_str(c, RF_NLPARM_INTOUT, v);
+    o->no = strcmp(v, "NO") ? 1 : (int)o->ndt;
+    rf_card_str(c, RF_NLPARM_KMETHOD, v);
+    o->method = !strcmp(v, "ITER") ? RF_NL_TSTEP : RF_NL_ADAPT; /* ITER: every KSTEP */
+    o->kstep = (int)rf_card_int(c, RF_NLPARM_KSTEP);
+    o->maxiter = abs((int)rf_card_int(c, RF_NLPARM_MAXITER));
+    rf_card_str(c, RF_NLPARM_CONV, v);
+    for (int k = 0; v[k]; k++)
+        o->conv |= v[k] == 'U' ? RF_CONV_U : v[k] == 'P' ? RF_CONV_P : v[k] == 'W' ? RF_CONV_W : 0;
+    o->epsu = rf_card_real(c, RF_NLPARM_EPSU);
+    o->epsp = rf_card_real(c, RF_NLPARM_EPSP);
+    o->epsw = rf_card_real(c, RF_NLPARM_EPSW);
+    o->maxdiv = abs((int)rf_card_int(c, RF_NLPARM_MAXDIV));
+    if (o->maxdiv < 1) o->maxdiv = 1;
+    o->maxqn = (int)rf_card_int(c, RF_NLPARM_MAXQN);
+    o->maxls = (int)rf_card_int(c, RF_NLPARM_MAXLS);
+    o->maxbis = abs((int)rf_card_int(c, RF_NLPARM_MAXBIS));
+    o->adjust = 1;
+    o->rtolb = rf_card_real(c, RF_NLPARM_RTOLB);
+    o->miniter = 1;
+    int rc = solve(s, m, sc, 0.0, run, dg, out, octx, log, lctx);
+    if (run && !rc) run->load = sc->sel[RF_SEL_LOAD];
+    return rc;
+}
+
+static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
+                 rf_diags *dg, rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+{
     int rc = -1;
     if (setup(s, m, sc, alpha, dg)) goto done;
     const rf_nlctl *c = &s->ctl;
@@ -1081,7 +1192,7 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
             memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
             memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
         }
-    } else {
+    } else if (!s->statics) {
         if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, s->u, s->v)) goto done;
         for (size_t g = 0; g < m->ngrids && s->lg; g++) {
             const rf_grid *gr = &m->grids[g];
