@@ -16,11 +16,10 @@ typedef struct hist {
     int32_t dof;
 } hist;
 
-static int keep(void *c, size_t step, double t, const double *u, const double *v, const double *a)
+static int keep(void *c, const rf_tstate *s)
 {
-    (void)v, (void)a;
     hist *h = c;
-    if (h->n < 200) h->t[h->n] = t, h->u[h->n] = u[h->dof], h->step[h->n++] = step;
+    if (h->n < 200) h->t[h->n] = s->t, h->u[h->n] = s->u[h->dof], h->step[h->n++] = s->step;
     return 0;
 }
 

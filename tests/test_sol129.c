@@ -24,13 +24,16 @@ typedef struct hist {
     double *t, *u, *v;
     rf_nlstep last, first;
     size_t nlog;
-    double emax; /* largest |E - E0| / E0 of kinetic + strain - work */
+    double emax;  /* largest |E - E0| / E0 of kinetic + strain - work */
+    double p6[6]; /* the applied load at grid 1 at the last output (OLOAD) */
 } hist;
 
-static int keep(void *vc, size_t step, double t, const double *u, const double *v, const double *a)
+static int keep(void *vc, const rf_tstate *s)
 {
-    (void)step, (void)a;
     hist *h = vc;
+    double t = s->t;
+    const double *u = s->u, *v = s->v;
+    memcpy(h->p6, s->p, sizeof h->p6);
     if (h->n == h->cap) {
         h->cap = h->cap ? 2 * h->cap : 64;
         h->t = realloc(h->t, h->cap * sizeof *h->t);
@@ -138,6 +141,8 @@ static void test_follower_thrust(void **state)
                 fprintf(stderr, "  N %d: %.10g against %.10g\n", i + 1, N, Nref);
             if (fabs(N - Nref) > 1e-6 * T) fail_msg("element %d: N %g against %g", i + 1, N, Nref);
         }
+        /* OLOAD: the thrust at grid 1 along the beam, which stays straight */
+        assert_true(fabs(h.p6[0] - T) < 1e-9 * T && fabs(h.p6[1]) < 1e-9 * T);
         /* the energy balance: kinetic + strain + damping work = applied work */
         assert_true(h.emax < 1e-6 || h.first.wext == 0);
         double bal = h.last.ekin + h.last.estrain + h.last.wdamp - h.last.wext;

@@ -25,8 +25,8 @@ typedef struct rf_out {
     rf_outreq force_cols;
     FILE *csv_stress; /* element stresses, one row per subcase */
     rf_outreq stress_cols;
-    FILE *csv_velo, *csv_accel; /* transient: one row per output time */
-    rf_outreq velo_cols, accel_cols;
+    FILE *csv_velo, *csv_accel, *csv_oload; /* transient: one row per output time */
+    rf_outreq velo_cols, accel_cols, oload_cols;
     FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
     int nl_head;   /* the .f06 convergence table header is written */
     FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
@@ -45,12 +45,12 @@ void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_m
  * as requested, and rows of DECK.disp.csv and DECK.spcf.csv. */
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
                     rf_diags *diags);
-/* SOL 109 results at one output time: DISPLACEMENT, VELOCITY and
- * ACCELERATION tables (SORT1, one block per time) as requested, and a row
- * of DECK.disp.csv, DECK.velo.csv, DECK.accel.csv (first column time),
- * each flushed as written. */
-void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
-                      const double *u, const double *v, const double *a, rf_diags *diags);
+/* Transient (SOL 106, 109, 129) results at one output time: DISPLACEMENT,
+ * VELOCITY, ACCELERATION and OLOAD tables (SORT1, one block per time) as
+ * requested, and a row of DECK.disp.csv, DECK.velo.csv, DECK.accel.csv,
+ * DECK.oload.csv (first column time), each flushed as written. */
+void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
+                      rf_diags *diags);
 /* SOL 129: one step's convergence and energy, a line of the .f06 table
  * (every step) and a row of DECK.nlstep.csv. */
 void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);

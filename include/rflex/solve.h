@@ -223,12 +223,23 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
  * alpha (0: Newmark average acceleration). out gets the g-set state at
  * t = 0 and at every output step (step counts from the start). Returns 0,
  * or -1 with located errors; a stop requested by out is not an error. */
+/* A transient solution's state at an output time: g-set vectors in the grids'
+ * CD systems; p the applied loads (OLOAD), followers at their current
+ * directions. */
+typedef struct rf_tstate {
+    size_t step; /* counted from the start of the run */
+    double t;
+    const double *u, *v, *a, *p;
+} rf_tstate;
+/* non-zero stops the run */
+typedef int (*rf_tstate_fn)(void *ctx, const rf_tstate *s);
+
 /* TIC of set sid into the g-set u0, v0 (CD components); 0 or -1 with a
  * located error (no TIC in the set, a grid not defined). */
 int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *diags, double *u0, double *v0);
 
 int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *diags,
-              rf_state_fn out, void *octx);
+              rf_tstate_fn out, void *octx);
 
 /* ---- SOL 129: nonlinear direct transient ----------------------------------- */
 
@@ -295,7 +306,7 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * every step. Returns 0, or -1 with located errors (the output so far
  * stays valid). */
 int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *diags,
-              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* SOL 106 on one subcase, the same Newton machinery without inertia or
  * damping: NLPARM (NLPARM = n) gives NINC increments of the load, which goes
@@ -306,7 +317,7 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
  * the end, with t the load factor counted over subcases (NASTRAN's LOAD
  * STEP: subcase k ends at k). */
 int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *diags,
-              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* ---- grid point weight generator ----------------------------------------- */
 

@@ -183,15 +183,14 @@ typedef struct tr_ctx {
     double umax, tlast;
 } tr_ctx;
 
-static int tr_state(void *vc, size_t step, double t, const double *u, const double *v,
-                    const double *a)
+static int tr_state(void *vc, const rf_tstate *s)
 {
     tr_ctx *c = vc;
-    rf_out_transient(c->out, c->m, c->sc, step, t, u, v, a, c->dg);
+    rf_out_transient(c->out, c->m, c->sc, s, c->dg);
     for (size_t i = 0; i < c->m->ndof; i++)
-        c->umax = fabs(u[i]) > c->umax ? fabs(u[i]) : c->umax;
+        c->umax = fabs(s->u[i]) > c->umax ? fabs(s->u[i]) : c->umax;
     c->nout++;
-    c->tlast = t;
+    c->tlast = s->t;
     return 0;
 }
 

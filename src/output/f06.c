@@ -473,20 +473,25 @@ static void csv_time_row(FILE *c, const rf_model *m, const rf_outreq *r, double 
     csv_values(c, m, r, v);
 }
 
-void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t step, double t,
-                      const double *u, const double *v, const double *a, rf_diags *diags)
+void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
+                      rf_diags *diags)
 {
-    static const char *const title[3] = {
+    static const char *const title[4] = {
         "                                             D I S P L A C E M E N T   V E C T O R",
         "                                                 V E L O C I T Y   V E C T O R",
-        "                                             A C C E L E R A T I O N   V E C T O R"};
-    static const char *const kind[3] = {"disp", "velo", "accel"};
-    static const int req[3] = {RF_OUT_DISPLACEMENT, RF_OUT_VELOCITY, RF_OUT_ACCELERATION};
-    FILE **keep[3] = {&o->csv_disp, &o->csv_velo, &o->csv_accel};
-    rf_outreq *cols[3] = {&o->disp_cols, &o->velo_cols, &o->accel_cols}; /* the first request's */
-    const double *val[3] = {u, v, a};
+        "                                             A C C E L E R A T I O N   V E C T O R",
+        "                                               L O A D   V E C T O R"};
+    static const char *const kind[4] = {"disp", "velo", "accel", "oload"};
+    static const int req[4] = {RF_OUT_DISPLACEMENT, RF_OUT_VELOCITY, RF_OUT_ACCELERATION,
+                               RF_OUT_OLOAD};
+    FILE **keep[4] = {&o->csv_disp, &o->csv_velo, &o->csv_accel, &o->csv_oload};
+    rf_outreq *cols[4] = {&o->disp_cols, &o->velo_cols, &o->accel_cols,
+                          &o->oload_cols}; /* the first request's */
+    const double *val[4] = {s->u, s->v, s->a, s->p};
+    size_t step = s->step;
+    double t = s->t;
     int any = 0;
-    for (int q = 0; q < 3; q++) {
+    for (int q = 0; q < 4; q++) {
         const rf_outreq *r = &sc->out[req[q]];
         if (!r->given || r->set == RF_OUT_NONE) continue;
         if (!any) {
@@ -494,7 +499,7 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, size_t
                     step);
             any = 1;
         }
-        vector_table(o, m, r, title[q], val[q], 0);
+        vector_table(o, m, r, title[q], val[q], q == 3);
         if (!*keep[q]) {
             FILE *c = csv_open(o, kind[q], diags);
             if (!c) continue;
@@ -536,6 +541,7 @@ void rf_out_close(rf_out *o, int status, const char *summary)
     if (o->csv_nl) fclose(o->csv_nl);
     if (o->csv_velo) fclose(o->csv_velo);
     if (o->csv_accel) fclose(o->csv_accel);
+    if (o->csv_oload) fclose(o->csv_oload);
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
     if (o->csv_force) fclose(o->csv_force);

@@ -1098,10 +1098,10 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 /* ---- the run --------------------------------------------------------------------- */
 
 static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
-                 rf_diags *dg, rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+                 rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *dg,
-              rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     int32_t id = sc->sel[RF_SEL_TSTEPNL] ? sc->sel[RF_SEL_TSTEPNL] : sc->sel[RF_SEL_TSTEP];
     nl S = {0}, *s = &S;
@@ -1115,8 +1115,8 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
     return solve(s, m, sc, alpha, run, dg, out, octx, log, lctx);
 }
 
-int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *dg, rf_state_fn out,
-              void *octx, rf_nlstep_fn log, void *lctx)
+int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *dg,
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     const rf_deck *d = m->deck;
     int32_t id = sc->sel[RF_SEL_NLPARM];
@@ -1174,7 +1174,7 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
 }
 
 static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
-                 rf_diags *dg, rf_state_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+                 rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     int rc = -1;
     if (setup(s, m, sc, alpha, dg)) goto done;
@@ -1265,7 +1265,8 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
     rep.estrain = s->estrain;
     rep.wext = wext, rep.wdamp = wdamp;
     if (!run || !run->u) {
-        if (out && out(octx, step0, t, s->u, s->v, s->a)) {
+        rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p};
+        if (out && out(octx, &ts)) {
             rc = 0;
             goto done;
         }
@@ -1356,9 +1357,8 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
         r.estrain = s->estrain;
         r.wext = wext, r.wdamp = wdamp;
         if (log) log(lctx, &r);
-        if ((k % (size_t)c->no == 0 || k == c->ndt) && out &&
-            out(octx, step0 + k, t, s->u, s->v, s->a))
-            break;
+        rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p};
+        if ((k % (size_t)c->no == 0 || k == c->ndt) && out && out(octx, &ts)) break;
     }
     free(pold), free(fdold);
     if (run) { /* the end state, for the next subcase */

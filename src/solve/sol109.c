@@ -19,7 +19,8 @@ typedef struct run {
     size_t step0, no;          /* steps before the segment, output interval */
     double *pg, *ug, *vg, *ag; /* g-set work */
     double *uf, *vf;           /* f-set state carried between segments */
-    rf_state_fn out;
+    rf_tstate_fn out;
+    double *pout; /* g-set applied loads at an output time */
     void *octx;
     int stopped;
 } run;
@@ -53,7 +54,10 @@ static int state(void *vc, size_t step, double t, const double *u, const double 
     scatter(r, u, r->ug);
     scatter(r, v, r->vg);
     scatter(r, a, r->ag);
-    if (r->out && r->out(r->octx, r->step0 + step, r->t0 + t, r->ug, r->vg, r->ag)) {
+    memset(r->pout, 0, r->n * sizeof *r->pout);
+    if (r->have_dl) rf_dload_eval(&r->dl, r->t0 + t, r->pout);
+    rf_tstate ts = {r->step0 + step, r->t0 + t, r->ug, r->vg, r->ag, r->pout};
+    if (r->out && r->out(r->octx, &ts)) {
         r->stopped = 1;
         return 1;
     }
@@ -91,7 +95,7 @@ int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *
     return 0;
 }
 
-int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg, rf_state_fn out,
+int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg, rf_tstate_fn out,
               void *octx)
 {
     const rf_deck *d = m->deck;
@@ -127,9 +131,10 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
     size_t nb = n ? n : 1;
     r.pg = malloc(nb * sizeof *r.pg), r.ug = calloc(nb, sizeof *r.ug);
     r.vg = calloc(nb, sizeof *r.vg), r.ag = malloc(nb * sizeof *r.ag);
+    r.pout = calloc(nb, sizeof *r.pout);
     rf_csc K = {0}, M = {0}, C = {0};
     int rc = -1, have_c = 0;
-    if (!map || !r.pg || !r.ug || !r.vg || !r.ag) goto done;
+    if (!map || !r.pg || !r.ug || !r.vg || !r.ag || !r.pout) goto done;
     for (size_t k = 0; k < n; k++)
         map[k] = rf_model_free_dof(m, k) ? (int32_t)nf++ : -1;
     r.map = map, r.nf = nf;
@@ -224,6 +229,6 @@ done:
     if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 109");
     if (r.have_dl) rf_dload_free(&r.dl);
     rf_csc_free(&K), rf_csc_free(&M), rf_csc_free(&C);
-    free(map), free(r.pg), free(r.ug), free(r.vg), free(r.ag), free(r.uf), free(r.vf);
+    free(map), free(r.pg), free(r.ug), free(r.vg), free(r.ag), free(r.uf), free(r.vf), free(r.pout);
     return rc;
 }
