@@ -15,6 +15,7 @@
  *   its tip at u = L (sin t / t - 1), v = (L / t)(1 - cos t) on the way. */
 #include <math.h>
 
+#include "rflex/elem.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "testutil.h"
@@ -24,8 +25,9 @@ typedef struct hist {
     double *t, *u, *v;
     rf_nlstep last, first;
     size_t nlog;
-    double emax;  /* largest |E - E0| / E0 of kinetic + strain - work */
-    double p6[6]; /* the applied load at grid 1 at the last output (OLOAD) */
+    double emax;           /* largest |E - E0| / E0 of kinetic + strain - work */
+    double p6[6];          /* the applied load at grid 1 at the last output (OLOAD) */
+    double ef[RF_BEAM_NF]; /* the first beam's forces at the last output (LGDISP) */
 } hist;
 
 static int keep(void *vc, const rf_tstate *s)
@@ -34,6 +36,7 @@ static int keep(void *vc, const rf_tstate *s)
     double t = s->t;
     const double *u = s->u, *v = s->v;
     memcpy(h->p6, s->p, sizeof h->p6);
+    if (s->ef) memcpy(h->ef, s->ef, sizeof h->ef);
     if (h->n == h->cap) {
         h->cap = h->cap ? 2 * h->cap : 64;
         h->t = realloc(h->t, h->cap * sizeof *h->t);
@@ -282,6 +285,10 @@ static void test_sol106_rollup(void **state)
     /* closed into a circle: the tip at the root, turned by 2 pi (a zero rotation vector) */
     assert_true(fabs(h.u[8 * h.ndof + tip] + 1.0) < 1e-3);
     assert_true(fabs(h.u[8 * h.ndof + tip + 5]) < 1e-4);
+    /* the bending moment is the tip moment all along, however turned (plane 2:
+       the orientation vector is z); no shear, no axial force */
+    assert_true(fabs(fabs(h.ef[1]) - 2 * M_PI) < 1e-6 && fabs(fabs(h.ef[3]) - 2 * M_PI) < 1e-6);
+    assert_true(fabs(h.ef[5]) < 1e-6 && fabs(h.ef[6]) < 1e-6);
     hist_free(&h);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);

@@ -36,6 +36,14 @@ void rf_beam_forces(const rf_model *m, const rf_beam *e, const double *u, double
  * SAMIN, SBMAX, SBMIN. */
 #define RF_BEAM_NS 13
 void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, double out[RF_BEAM_NS]);
+/* The same stresses from the element forces f (rf_beam_forces' order). */
+void rf_beam_stresses_of(const rf_model *m, const rf_beam *e, const double f[RF_BEAM_NF],
+                         double out[RF_BEAM_NS]);
+/* The element forces (rf_beam_forces' order and signs) of the local
+ * deformations d7 = (stretch, end rotations) of a corotational beam: its
+ * linear element on them, in its current frame. */
+void rf_beam_local_forces(const rf_model *m, const rf_beam *e, const double d7[7],
+                          double out[RF_BEAM_NF]);
 
 /* Rod: axial force (tension positive) and torque. */
 void rf_rod_forces(const rf_model *m, const rf_rod *e, const double *u, double out[2]);

@@ -230,6 +230,10 @@ typedef struct rf_tstate {
     size_t step; /* counted from the start of the run */
     double t;
     const double *u, *v, *a, *p;
+    /* element forces (RF_BEAM_NF per beam, then axial force and torque per
+       rod) when the solution has them from large displacements; NULL: they
+       follow from u by the linear elements */
+    const double *ef;
 } rf_tstate;
 /* non-zero stops the run */
 typedef int (*rf_tstate_fn)(void *ctx, const rf_tstate *s);

@@ -540,6 +540,30 @@ void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, doub
 {
     double f[RF_BEAM_NF];
     rf_beam_forces(m, e, u, f);
+    rf_beam_stresses_of(m, e, f, out);
+}
+
+void rf_beam_local_forces(const rf_model *m, const rf_beam *e, const double d7[7],
+                          double out[RF_BEAM_NF])
+{
+    double R[9], Kl[144], d[12] = {0}, f[12];
+    rf_beam_local(m, e, R, Kl);
+    d[3] = d7[1], d[4] = d7[2], d[5] = d7[3], d[6] = d7[0], d[9] = d7[4], d[10] = d7[5],
+    d[11] = d7[6];
+    for (int i = 0; i < 12; i++) {
+        double s = 0;
+        for (int j = 0; j < 12; j++)
+            s += Kl[12 * i + j] * d[j];
+        f[i] = s;
+    }
+    /* NASTRAN's CBAR convention, as rf_beam_forces */
+    out[0] = -f[5] + 0.0, out[1] = f[4] + 0.0, out[2] = f[11] + 0.0, out[3] = -f[10] + 0.0;
+    out[4] = f[7] + 0.0, out[5] = f[8] + 0.0, out[6] = f[6] + 0.0, out[7] = f[9] + 0.0;
+}
+
+void rf_beam_stresses_of(const rf_model *m, const rf_beam *e, const double f[RF_BEAM_NF],
+                         double out[RF_BEAM_NS])
+{
     /* each end's own section: a tapered beam's end B is its last station */
     double sec[2][4] = {{e->A, e->I1, e->I2, e->I12}, {e->A, e->I1, e->I2, e->I12}};
     if (e->nst > 1) {

@@ -352,29 +352,44 @@ static const elem_kind kinds[2] = {
      "  ELEMENT    AXIAL STRESS   TORSIONAL STRESS", RF_BEAM_NS, stress_b, stress_r},
 };
 
-static void beam_values(const elem_kind *k, const rf_model *m, const rf_beam *e, const double *u,
-                        double *v)
+/* beam j's forces or stresses: from u, or from the solution's forces ef */
+static void beam_values(const elem_kind *k, const rf_model *m, size_t j, const double *u,
+                        const double *ef, double *v)
 {
-    if (k->req == RF_OUT_FORCE)
-        rf_beam_forces(m, e, u, v);
+    const rf_beam *e = &m->beams[j];
+    double f[RF_BEAM_NF];
+    if (ef)
+        memcpy(f, ef + RF_BEAM_NF * j, sizeof f);
     else
-        rf_beam_stresses(m, e, u, v);
+        rf_beam_forces(m, e, u, f);
+    if (k->req == RF_OUT_FORCE)
+        memcpy(v, f, sizeof f);
+    else
+        rf_beam_stresses_of(m, e, f, v);
 }
 
 /* rod stresses: axial F/A, torsional C T / J (PROD/CONROD C) */
-static void rod_values(const elem_kind *k, const rf_model *m, const rf_rod *e, const double *u,
-                       double *v)
+static void rod_values(const elem_kind *k, const rf_model *m, size_t j, const double *u,
+                       const double *ef, double *v)
 {
-    rf_rod_forces(m, e, u, v);
+    const rf_rod *e = &m->rods[j];
+    if (ef)
+        v[0] = ef[RF_BEAM_NF * m->nbeams + 2 * j], v[1] = ef[RF_BEAM_NF * m->nbeams + 2 * j + 1];
+    else
+        rf_rod_forces(m, e, u, v);
     if (k->req == RF_OUT_STRESS) {
         v[0] = e->A > 0 ? v[0] / e->A : 0.0;
         v[1] = e->J > 0 ? e->C * v[1] / e->J : 0.0;
     }
 }
 
+/* The FORCE or STRESS tables and a CSV row: first column the subcase (ts
+ * NULL) or the time of the transient state ts */
 static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, const double *u,
-                            const elem_kind *k, FILE **keep, rf_outreq *cols, rf_diags *diags)
+                            const rf_tstate *ts, const elem_kind *k, FILE **keep, rf_outreq *cols,
+                            rf_diags *diags)
 {
+    const double *ef = ts ? ts->ef : NULL;
     const rf_outreq *r = &sc->out[k->req];
     if (!r->given || r->set == RF_OUT_NONE) return;
     FILE *fp = o->f06;
@@ -383,7 +398,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fprintf(fp, "\n%s\n%s\n", k->beam_title, k->beam_head);
         for (size_t j = 0; j < m->nbeams; j++) {
             if (!selected(m->deck, r, m->beams[j].id)) continue;
-            beam_values(k, m, &m->beams[j], u, v);
+            beam_values(k, m, j, u, ef, v);
             fprintf(fp, "%10d", m->beams[j].id);
             for (int q = 0; q < k->nb; q++)
                 fprintf(fp, "%s %13.6E", q && q % 8 == 0 ? "\n          " : "", v[q]);
@@ -394,7 +409,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fprintf(fp, "\n%s\n%s\n", k->rod_title, k->rod_head);
         for (size_t j = 0; j < m->nrods; j++) {
             if (!selected(m->deck, r, m->rods[j].id)) continue;
-            rod_values(k, m, &m->rods[j], u, v);
+            rod_values(k, m, j, u, ef, v);
             fprintf(fp, "%10d  %14.6E  %14.6E\n", m->rods[j].id, v[0], v[1]);
         }
     }
@@ -402,7 +417,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         *keep = csv_open(o, k->csv, diags);
         if (!*keep) return;
         *cols = *r;
-        fprintf(*keep, "subcase");
+        fprintf(*keep, ts ? "time" : "subcase");
         for (size_t j = 0; j < m->nbeams; j++)
             if (selected(m->deck, r, m->beams[j].id))
                 for (int q = 0; q < k->nb; q++)
@@ -414,16 +429,19 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fputc('\n', *keep);
     }
     FILE *c = *keep;
-    fprintf(c, "%d", sc->id);
+    if (ts)
+        fprintf(c, "%.16e", ts->t);
+    else
+        fprintf(c, "%d", sc->id);
     for (size_t j = 0; j < m->nbeams; j++)
         if (selected(m->deck, cols, m->beams[j].id)) {
-            beam_values(k, m, &m->beams[j], u, v);
+            beam_values(k, m, j, u, ef, v);
             for (int q = 0; q < k->nb; q++)
                 fprintf(c, ",%.16e", v[q]);
         }
     for (size_t j = 0; j < m->nrods; j++)
         if (selected(m->deck, cols, m->rods[j].id)) {
-            rod_values(k, m, &m->rods[j], u, v);
+            rod_values(k, m, j, u, ef, v);
             fprintf(c, ",%.16e,%.16e", v[0], v[1]);
         }
     fputc('\n', c);
@@ -461,8 +479,8 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
         if (c) csv_row(c, m, &o->spcf_cols, sc->id, st->spcf);
         pch_block(o, m, sc, s, "$SPCF", NULL, st->spcf, diags);
     }
-    element_results(o, m, sc, st->u, &kinds[0], &o->csv_force, &o->force_cols, diags);
-    element_results(o, m, sc, st->u, &kinds[1], &o->csv_stress, &o->stress_cols, diags);
+    element_results(o, m, sc, st->u, NULL, &kinds[0], &o->csv_force, &o->force_cols, diags);
+    element_results(o, m, sc, st->u, NULL, &kinds[1], &o->csv_stress, &o->stress_cols, diags);
     fflush(o->f06);
 }
 
@@ -508,6 +526,17 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
             *cols[q] = *r;
         }
         csv_time_row(*keep[q], m, cols[q], t, val[q]);
+    }
+    for (int q = 0; q < 2; q++) {
+        const rf_outreq *r = &sc->out[kinds[q].req];
+        if (!r->given || r->set == RF_OUT_NONE) continue;
+        if (!any) {
+            fprintf(o->f06, "\n      SUBCASE %d      TIME = %14.6E   (STEP %zu)\n", sc->id, t,
+                    step);
+            any = 1;
+        }
+        element_results(o, m, sc, s->u, s, &kinds[q], q ? &o->csv_stress : &o->csv_force,
+                        q ? &o->stress_cols : &o->force_cols, diags);
     }
     fflush(o->f06);
 }

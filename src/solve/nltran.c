@@ -105,6 +105,7 @@ typedef struct nl {
     double *dup, hp;           /* the last step's increment (rf increment()) and length */
     double *du;                /* g-set: the increment of the step, u = u0 + du */
     int32_t prev_load;         /* SOL 106: the previous subcase's LOAD set (0: none) */
+    double *ef;                /* LGDISP: element forces at an output time */
     double lam0;               /* SOL 106: the load step the subcase starts at */
     double h;
     double dmax;   /* the largest entry of the last correction */
@@ -828,10 +829,22 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
             free(gmap);
             return -1;
         }
+        /* beams then rods, in the model's order (the element forces rely on it) */
         for (size_t j = 0; j < m->nbeams; j++)
-            if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++])) s->nel--;
+            if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++])) {
+                free(gmap);
+                return -1; /* a zero length: the model rejects it first */
+            }
         for (size_t j = 0; j < m->nrods; j++)
-            if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) s->nel--;
+            if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) {
+                free(gmap);
+                return -1;
+            }
+        s->ef = calloc(RF_BEAM_NF * m->nbeams + 2 * m->nrods + 1, sizeof *s->ef);
+        if (!s->ef) {
+            free(gmap);
+            return -1;
+        }
     }
     /* damping: CDAMP1/2; (G / W3) K on the linear K, or per element on K_t */
     for (size_t j = 0; j < m->nscalars; j++) {
@@ -892,7 +905,7 @@ static void teardown(nl *s)
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
-    free(s->dup), free(s->du);
+    free(s->dup), free(s->du), free(s->ef);
     rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
     rf_csc_free(&s->S), rf_csc_free(&s->Su);
     rf_linsys_destroy(&s->ls);
@@ -1095,6 +1108,32 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
     }
 }
 
+/* Under LGDISP, the element forces of the current state for the output:
+ * each beam's linear element on its corotational deformations, each rod's
+ * axial force and torque; NULL with linear elements. */
+static const double *elem_forces(nl *s)
+{
+    if (!s->lg) return NULL;
+    const rf_model *m = s->m;
+    for (size_t e = 0; e < s->nel; e++) {
+        const rf_corot *c = &s->el[e];
+        const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
+        double xa[3], xb[3], da[3], db[3], f[12], loc[14];
+        disp_b(A, s->u, da);
+        disp_b(B, s->u, db);
+        for (int i = 0; i < 3; i++)
+            xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
+        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, NULL, loc)) continue;
+        if (e < m->nbeams) {
+            rf_beam_local_forces(m, &m->beams[e], loc + 7, s->ef + RF_BEAM_NF * e);
+        } else {
+            double *r = s->ef + RF_BEAM_NF * m->nbeams + 2 * (e - m->nbeams);
+            r[0] = loc[0] + 0.0, r[1] = loc[4] + 0.0; /* tension positive; torque at B */
+        }
+    }
+    return s->ef;
+}
+
 /* ---- the run --------------------------------------------------------------------- */
 
 static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
@@ -1265,7 +1304,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
     rep.estrain = s->estrain;
     rep.wext = wext, rep.wdamp = wdamp;
     if (!run || !run->u) {
-        rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p};
+        rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p, elem_forces(s)};
         if (out && out(octx, &ts)) {
             rc = 0;
             goto done;
@@ -1357,8 +1396,10 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
         r.estrain = s->estrain;
         r.wext = wext, r.wdamp = wdamp;
         if (log) log(lctx, &r);
-        rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p};
-        if ((k % (size_t)c->no == 0 || k == c->ndt) && out && out(octx, &ts)) break;
+        if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
+            rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p, elem_forces(s)};
+            if (out(octx, &ts)) break;
+        }
     }
     free(pold), free(fdold);
     if (run) { /* the end state, for the next subcase */
