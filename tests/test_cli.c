@@ -94,12 +94,62 @@ static void test_punch(void **st)
     assert_true(fabs(u2 - 2.142857e-4) < 1e-10);
 }
 
+/* SOL 129: the SORT2 punch, a block per point with a row per output time,
+ * the same values as DECK.disp.csv */
+static void test_punch_sort2(void **st)
+{
+    (void)st;
+    static char out[1 << 14];
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s run --out build/tests tests/punch129.bdf 2>/dev/null", bin());
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    FILE *fp = fopen("build/tests/punch129.pch", "r");
+    assert_non_null(fp);
+    char line[256];
+    long n = 0;
+    int point = 0, rows[2] = {0, 0};
+    double t_last = -1, u_last = 0;
+    while (fgets(line, sizeof line, fp)) {
+        n++;
+        assert_int_equal(strlen(line), 81);
+        assert_int_equal(atol(line + 72), n);
+        if (!strncmp(line, "$POINT ID =", 11)) {
+            point = atoi(line + 11);
+            assert_true(strstr(line, "IDENTIFIED BY TIME") != NULL);
+        } else if (line[0] != '$' && strncmp(line, "-CONT-", 6) && (point == 1 || point == 11)) {
+            rows[point == 11]++;
+            if (point == 11) t_last = atof(line), u_last = atof(line + 18);
+        }
+    }
+    fclose(fp);
+    /* t = 0 and every 100th of 400 steps: 5 rows per point */
+    assert_int_equal(rows[0], 5);
+    assert_int_equal(rows[1], 5);
+    assert_true(fabs(t_last - 0.2) < 1e-12);
+    /* the nose at t = 0.2 s: T t^2 / 2M = 0.0740741, less its share of the
+       compression; the punch has 7 digits */
+    FILE *c = fopen("build/tests/punch129.disp.csv", "r");
+    assert_non_null(c);
+    static char row[1 << 14];
+    double u11 = 0;
+    while (fgets(row, sizeof row, c)) {
+        char *f = row;
+        for (int k = 0; k < 7 && f; k++) /* time, then grid 1's six, then 11.T1 */
+            f = strchr(f, ',') ? strchr(f, ',') + 1 : NULL;
+        if (f) u11 = atof(f);
+    }
+    fclose(c);
+    assert_true(fabs(u_last - u11) < 1e-6 * fabs(u11));
+    assert_true(fabs(u11 - 0.0740741) < 1e-4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exit_status),
         cmocka_unit_test(test_echo),
         cmocka_unit_test(test_punch),
+        cmocka_unit_test(test_punch_sort2),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -27,10 +27,15 @@ typedef struct rf_out {
     rf_outreq stress_cols;
     FILE *csv_velo, *csv_accel, *csv_oload; /* transient: one row per output time */
     rf_outreq velo_cols, accel_cols, oload_cols;
-    FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
-    int nl_head;   /* the .f06 convergence table header is written */
-    FILE *pch;     /* DECK.pch, opened at the first PUNCH request */
-    long pch_line; /* punch line counter (columns 73-80) */
+    FILE *csv_nl;        /* SOL 129: DECK.nlstep.csv, one row per step */
+    int nl_head;         /* the .f06 convergence table header is written */
+    struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the
+                            subcase ends (rf_out_transient_end) */
+        size_t n, cap, ndof;
+        double *t, *v; /* owned: n times, n g-set vectors */
+    } ph[4];           /* DISPLACEMENT, VELOCITY, ACCELERATION, OLOAD */
+    FILE *pch;         /* DECK.pch, opened at the first PUNCH request */
+    long pch_line;     /* punch line counter (columns 73-80) */
 } rf_out;
 
 /* Open DECK.f06; 0 or -1 with a message in diags. */
@@ -51,6 +56,10 @@ void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf
  * DECK.oload.csv (first column time), each flushed as written. */
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
                       rf_diags *diags);
+/* The end of a transient subcase (also one that stopped): the SORT2 punch
+ * blocks of its PUNCH requests, a block per point with a row per output
+ * time. */
+void rf_out_transient_end(rf_out *o, const rf_model *m, const rf_subcase *sc, rf_diags *diags);
 /* SOL 129: one step's convergence and energy, a line of the .f06 table
  * (every step) and a row of DECK.nlstep.csv. */
 void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);

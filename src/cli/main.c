@@ -204,6 +204,7 @@ static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *d
     if (rc) goto done;
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
     rc = rf_sol109(m, sc, isnan(alpha) ? 0.0 : alpha, dg, tr_state, &c);
+    rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
             sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
 done:
@@ -238,6 +239,7 @@ static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags 
     nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
     rc = deck->sol == 106 ? rf_sol106(m, sc, run, dg, tr_state, &c.tr, nl_log, &c)
                           : rf_sol129(m, sc, alpha, run, dg, tr_state, &c.tr, nl_log, &c);
+    rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr,
             "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
             "%zu bisections, %zu output times, largest displacement %.6g\n",

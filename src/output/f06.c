@@ -491,6 +491,53 @@ static void csv_time_row(FILE *c, const rf_model *m, const rf_outreq *r, double 
     csv_values(c, m, r, v);
 }
 
+static const char *const pch_table[4] = {"$DISPLACEMENTS", "$VELOCITY", "$ACCELERATION", "$OLOAD"};
+
+void rf_out_transient_end(rf_out *o, const rf_model *m, const rf_subcase *sc, rf_diags *diags)
+{
+    static const int req[4] = {RF_OUT_DISPLACEMENT, RF_OUT_VELOCITY, RF_OUT_ACCELERATION,
+                               RF_OUT_OLOAD};
+    for (int q = 0; q < 4; q++) {
+        struct rf_pch_hist *h = &o->ph[q];
+        const rf_outreq *r = &sc->out[req[q]];
+        if (h->n && !pch_open(o, diags)) {
+            char t[160];
+            for (size_t g = 0; g < m->ngrids; g++) {
+                const rf_grid *gr = &m->grids[g];
+                if (!selected(m->deck, r, gr->id)) continue;
+                snprintf(t, sizeof t, "$TITLE   = %s", sc->title);
+                pch_put(o, t);
+                snprintf(t, sizeof t, "$SUBTITLE= %s", sc->subtitle);
+                pch_put(o, t);
+                snprintf(t, sizeof t, "$LABEL   = %s", sc->label);
+                pch_put(o, t);
+                pch_put(o, pch_table[q]);
+                pch_put(o, "$REAL OUTPUT");
+                snprintf(t, sizeof t, "$SUBCASE ID = %11d", sc->id);
+                pch_put(o, t);
+                snprintf(t, sizeof t, "$POINT ID = %10d  IDENTIFIED BY TIME", gr->id);
+                pch_put(o, t);
+                for (size_t k = 0; k < h->n; k++) {
+                    const double *x = h->v + k * h->ndof + gr->dof;
+                    if (gr->scalar) {
+                        snprintf(t, sizeof t, "%14.6E   S%18.6E", h->t[k], x[0]);
+                        pch_put(o, t);
+                        continue;
+                    }
+                    snprintf(t, sizeof t, "%14.6E   G%18.6E%18.6E%18.6E", h->t[k], x[0], x[1],
+                             x[2]);
+                    pch_put(o, t);
+                    snprintf(t, sizeof t, "-CONT-            %18.6E%18.6E%18.6E", x[3], x[4], x[5]);
+                    pch_put(o, t);
+                }
+            }
+            fflush(o->pch);
+        }
+        free(h->t), free(h->v);
+        memset(h, 0, sizeof *h);
+    }
+}
+
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
                       rf_diags *diags)
 {
@@ -526,6 +573,29 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
             *cols[q] = *r;
         }
         csv_time_row(*keep[q], m, cols[q], t, val[q]);
+        if (!(r->media & RF_OUT_PUNCH)) continue;
+        if (r->sort == 1) { /* SORT1 asked for: a block per time */
+            char extra[40];
+            snprintf(extra, sizeof extra, "$TIME = %13.6E", t);
+            pch_block(o, m, sc, r, pch_table[q], extra, val[q], diags);
+            continue;
+        }
+        struct rf_pch_hist *h = &o->ph[q];
+        if (h->n == h->cap) {
+            size_t cap = h->cap ? 2 * h->cap : 64;
+            double *nt = realloc(h->t, cap * sizeof *nt);
+            if (nt) h->t = nt;
+            double *nv = nt ? realloc(h->v, cap * m->ndof * sizeof *nv) : NULL;
+            if (!nt || !nv) {
+                rf_diag_add(diags, RF_ERROR, NULL, 0, "out of memory for the punch history");
+                continue;
+            }
+            h->v = nv, h->cap = cap;
+        }
+        h->ndof = m->ndof;
+        h->t[h->n] = t;
+        memcpy(h->v + h->n * m->ndof, val[q], m->ndof * sizeof *h->v);
+        h->n++;
     }
     for (int q = 0; q < 2; q++) {
         const rf_outreq *r = &sc->out[kinds[q].req];
@@ -571,6 +641,8 @@ void rf_out_close(rf_out *o, int status, const char *summary)
     if (o->csv_velo) fclose(o->csv_velo);
     if (o->csv_accel) fclose(o->csv_accel);
     if (o->csv_oload) fclose(o->csv_oload);
+    for (int q = 0; q < 4; q++)
+        free(o->ph[q].t), free(o->ph[q].v);
     if (o->csv_disp) fclose(o->csv_disp);
     if (o->csv_spcf) fclose(o->csv_spcf);
     if (o->csv_force) fclose(o->csv_force);
