@@ -194,7 +194,7 @@ static void nl_bench(rf_diags *dg)
     rf_model_build(d, 0, dg, &m);
     nl_count c = {0};
     double t0 = now();
-    int rc = rf_sol129(m, &d->cc.sub[0], NAN, NULL, dg, NULL, NULL, nl_count_step, &c);
+    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, NULL, NULL, nl_count_step, &c);
     double t1 = now();
     size_t ns = c.steps > 1 ? c.steps - 1 : 1; /* the log has t = 0 too */
     printf("SOL 129 (LGDISP 1, follower thrust), free-free 72 CBEAM, %zu DOFs, %zu steps: %.3f s, "

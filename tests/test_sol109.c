@@ -32,7 +32,7 @@ static void solve(const char *text, hist *h, rf_diags *dg, int want)
     assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
     memset(h, 0, sizeof *h);
     h->dof = m->grids[rf_model_grid(m, 1)].dof; /* grid 1 T1 */
-    int rc = rf_sol109(m, &d->cc.sub[0], 0.0, dg, keep, h);
+    int rc = rf_sol109(m, &d->cc.sub[0], NULL, dg, keep, h);
     if (rc != want) rf_diags_print(dg, stderr, RF_NOTE);
     assert_int_equal(rc, want);
     rf_model_destroy(&m);

@@ -69,7 +69,9 @@ static int run(const char *text, hist *h, rf_diags *dg)
     assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
     memset(h, 0, sizeof *h);
     h->ndof = m->ndof;
-    int rc = rf_sol129(m, &d->cc.sub[0], 0.0, NULL, dg, keep, h, logstep, h);
+    rf_hht newmark; /* the trapezoidal rule: the energy laws below are its own */
+    rf_hht_of(0.0, &newmark);
+    int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, dg, keep, h, logstep, h);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     return rc;

@@ -129,12 +129,74 @@ static void test_hht_damping(void **st)
     assert_int_equal(rf_hht_of(0.1, &s), -1);
 }
 
+/* Generalised-alpha against the reference values of its amplification
+ * matrix (benchmarks.md section 5, from the SDOF recurrence):
+ * rho_inf = 0.8 gives a spectral radius 0.99948 and a period error +0.0826
+ * at w dt = 1, and 0.8 as w dt grows; rho_inf = 0.5 is HHT alpha = -1/3. */
+static void test_genalpha(void **st)
+{
+    (void)st;
+    static hist h;
+    rf_hht g, hh;
+    assert_int_equal(rf_genalpha_of(0.5, &g), 0);
+    assert_int_equal(rf_hht_of(-1.0 / 3.0, &hh), 0);
+    assert_true(fabs(g.alpha - hh.alpha) < 1e-15 && fabs(g.beta - hh.beta) < 1e-15 &&
+                fabs(g.gamma - hh.gamma) < 1e-15 && g.alpha_m == 0.0);
+    assert_int_equal(rf_genalpha_of(1.5, &g), -1);
+    assert_int_equal(rf_genalpha_of(0.8, &g), 0);
+    sdof s;
+    rf_diags dg;
+    rf_diags_init(&dg, 10);
+    double u0 = 1.0, v0 = 0.0;
+    load_value = 0.0;
+    /* w dt = 1: 4,000 steps; the amplitude falls as rho^n (u^2 + v^2 is the
+       squared amplitude for w = 1, up to the scheme's O(dt) distortion, which
+       averages out over a period), the zero crossings come every T/2 */
+    sdof_init(&s, 1.0, 1.0);
+    assert_int_equal(rf_transient_linear(&s.K, NULL, &s.M, g, 1.0, 4000, &u0, &v0, constant, NULL,
+                                         keep, &h, &dg),
+                     0);
+    double e1 = 0, e2 = 0;
+    for (size_t q = 100; q < 200; q++)
+        e1 += h.u[q] * h.u[q] + h.v[q] * h.v[q];
+    for (size_t q = 3800; q < 3900; q++)
+        e2 += h.u[q] * h.u[q] + h.v[q] * h.v[q];
+    double rho = pow(e2 / e1, 1.0 / (2.0 * 3700.0));
+    double first = -1, last = -1;
+    int crossings = 0;
+    for (size_t q = 100; q < 4000; q++)
+        if ((h.u[q] > 0) != (h.u[q + 1] > 0)) {
+            double x = (double)q + h.u[q] / (h.u[q] - h.u[q + 1]);
+            if (first < 0) first = x;
+            last = x, crossings++;
+        }
+    double period = 2.0 * (last - first) / (crossings - 1); /* in steps = in units of dt */
+    fprintf(stderr, "generalised-alpha rho_inf 0.8, w dt 1: rho %.6f, period error %.5f\n", rho,
+            period / (2 * M_PI) - 1);
+    /* the table's 5 digits */
+    assert_true(fabs(rho - 0.99948) < 1e-5);
+    assert_true(fabs(period / (2 * M_PI) - 1 - 0.0826) < 1e-4);
+    /* w dt = 1e6: the stiff roots' modulus per step tends to rho_inf. They are
+       a double root there, so u(n) ~ (a + b n) rho^n and the mean ratio over
+       steps 980-1000 is rho (1 + O(1/1000)): within 2e-3 of it */
+    sdof_init(&s, 1e12, 1.0);
+    u0 = 1.0, v0 = 0.0;
+    assert_int_equal(rf_transient_linear(&s.K, NULL, &s.M, g, 1.0, 1000, &u0, &v0, constant, NULL,
+                                         keep, &h, &dg),
+                     0);
+    double ratio = pow(fabs(h.u[1000] / h.u[980]), 1.0 / 20.0);
+    fprintf(stderr, "generalised-alpha rho_inf 0.8, w dt 1e6: |u(n+1)/u(n)| %.6f\n", ratio);
+    assert_true(fabs(ratio - 0.8) < 2e-3);
+    rf_diags_free(&dg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_newmark_discrete_exact),
         cmocka_unit_test(test_second_order),
         cmocka_unit_test(test_hht_damping),
+        cmocka_unit_test(test_genalpha),
     };
     return cmocka_run_group_tests_name("transient", tests, NULL, NULL);
 }

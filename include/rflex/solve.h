@@ -193,10 +193,19 @@ void rf_dload_free(rf_dload *d);
  * frequencies (spectral radius (1 + alpha) / (1 - alpha) as omega dt grows). */
 typedef struct rf_hht {
     double alpha, beta, gamma;
+    double alpha_m; /* generalised-alpha: the inertia at (1 - alpha_m) a(n+1) + alpha_m a(n);
+                       0 for HHT */
 } rf_hht;
 
 /* The scheme of a given alpha; -1 when alpha is outside [-1/3, 0]. */
 int rf_hht_of(double alpha, rf_hht *s);
+/* Chung and Hulbert's generalised-alpha of spectral radius rho at infinite
+ * frequency, rho in [0, 1]: alpha_m = (2 rho - 1) / (rho + 1), alpha_f =
+ * rho / (rho + 1) (alpha = -alpha_f), gamma = 1/2 - alpha_m + alpha_f, beta =
+ * (1 - alpha_m + alpha_f)^2 / 4; second order, unconditionally stable, with
+ * the least low-frequency damping for its rho (rho = 1/2 is HHT alpha =
+ * -1/3, rho = 1 the trapezoidal rule); -1 when rho is outside [0, 1]. */
+int rf_genalpha_of(double rho, rf_hht *s);
 
 /* p (n values) at time t */
 typedef void (*rf_force_fn)(void *ctx, double t, double *p);
@@ -242,7 +251,7 @@ typedef int (*rf_tstate_fn)(void *ctx, const rf_tstate *s);
  * located error (no TIC in the set, a grid not defined). */
 int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *diags, double *u0, double *v0);
 
-int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *diags,
+int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *diags,
               rf_tstate_fn out, void *octx);
 
 /* ---- SOL 129: nonlinear direct transient ----------------------------------- */
@@ -293,13 +302,12 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * corotational and FORCE1/2, MOMENT1/2 followers (their stiffness in the
  * tangent unless PARAM,FOLLOWK,NO; the tangent is then unsymmetric and
  * UMFPACK solves it, else CHOLMOD); LGDISP 2 keeps the loads' directions.
- * HHT alpha as rf_transient_linear; NAN takes -PARAM,NDAMP (0.01 by
- * default, as SOL 129's numerical damping). Newton-Raphson on the effective tangent,
- * refreshed every KSTEP iterations and when the residual falls by less than
- * half (AUTO, ADAPT), or only at every KSTEP-th step (TSTEP); converged when
- * the CONV criteria fall below EPSU, EPSP, EPSW:
- *   E_U = |du| / |u(n+1) - u(n)|,  E_P = |r| / |forces|,
- *   E_W = |du . r| / sum |(u(n+1) - u(n)) forces|,
+ * The scheme (HHT-alpha or generalised-alpha); NULL takes HHT alpha =
+ * -PARAM,NDAMP (0.01 by default, as SOL 129's numerical damping). Newton-Raphson on the effective
+ * tangent, refreshed every KSTEP iterations and when the residual falls by less than half (AUTO,
+ * ADAPT), or only at every KSTEP-th step (TSTEP); converged when the CONV criteria fall below EPSU,
+ * EPSP, EPSW: E_U = |du| / |u(n+1) - u(n)|,  E_P = |r| / |forces|, E_W = |du . r| / sum |(u(n+1) -
+ * u(n)) forces|,
  * (|forces| the sum of the inertia, internal, damping and applied forces'
  * magnitudes). A step that diverges (MAXDIV growths of |r|, MAXITER
  * iterations, a correction turning a grid more than RTOLB degrees) is
@@ -309,8 +317,8 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * velocity and acceleration, CD) at t = 0 and every NO-th step; log gets
  * every step. Returns 0, or -1 with located errors (the output so far
  * stays valid). */
-int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *diags,
-              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_nlrun *run,
+              rf_diags *diags, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* SOL 106 on one subcase, the same Newton machinery without inertia or
  * damping: NLPARM (NLPARM = n) gives NINC increments of the load, which goes

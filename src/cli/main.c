@@ -22,7 +22,7 @@ static void usage(FILE *fp)
     fprintf(fp,
             "usage: rflex check [--echo] [--strict] [--tolerant] [--bulk] [--notes]\n"
             "                   [--max-errors N] DECK\n"
-            "       rflex run [--out DIR] [--alpha A] [--strict] [--tolerant] DECK\n"
+            "       rflex run [--out DIR] [--alpha A | --rho-inf R] [--strict] [--tolerant] DECK\n"
             "       rflex cards     (the card reference, Markdown)\n"
             "       rflex --version\n"
             "\n"
@@ -44,7 +44,9 @@ static void usage(FILE *fp)
             "  --out DIR     write the results in DIR instead\n"
             "  --alpha A     HHT-alpha of the transients, in [-1/3, 0]; default 0\n"
             "                (Newmark's average acceleration) in SOL 109, -NDAMP in\n"
-            "                SOL 129 (PARAM,NDAMP, 0.01 unless given)\n",
+            "                SOL 129 (PARAM,NDAMP, 0.01 unless given)\n"
+            "  --rho-inf R   generalised-alpha (Chung-Hulbert) of spectral radius R\n"
+            "                at infinite frequency, in [0, 1], instead\n",
             RF_DIAG_MAX_ERRORS);
 }
 
@@ -196,14 +198,14 @@ static int tr_state(void *vc, const rf_tstate *s)
 
 /* One SOL 109 subcase: model, GPWG, the transient, output as it goes. */
 static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
-                         double alpha)
+                         const rf_hht *scheme)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
-    rc = rf_sol109(m, sc, isnan(alpha) ? 0.0 : alpha, dg, tr_state, &c);
+    rc = rf_sol109(m, sc, scheme, dg, tr_state, &c);
     rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
             sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
@@ -230,7 +232,7 @@ static void nl_log(void *vc, const rf_nlstep *s)
 /* One SOL 129 (or SOL 106) subcase, continuing from the state the previous one
    left. */
 static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
-                           double alpha, rf_nlrun *run)
+                           const rf_hht *scheme, rf_nlrun *run)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
@@ -238,7 +240,7 @@ static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags 
     if (rc) goto done;
     nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
     rc = deck->sol == 106 ? rf_sol106(m, sc, run, dg, tr_state, &c.tr, nl_log, &c)
-                          : rf_sol129(m, sc, alpha, run, dg, tr_state, &c.tr, nl_log, &c);
+                          : rf_sol129(m, sc, scheme, run, dg, tr_state, &c.tr, nl_log, &c);
     rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr,
             "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
@@ -254,7 +256,7 @@ static int cmd_run(int argc, char **argv)
 {
     rf_read_opts opts = {0};
     const char *path = NULL, *outdir = NULL;
-    double alpha = NAN; /* not given: 0 for SOL 109, -NDAMP for SOL 129 */
+    rf_hht scheme_v, *scheme = NULL; /* not given: Newmark for SOL 109, -NDAMP for SOL 129 */
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--strict") == 0)
@@ -263,14 +265,20 @@ static int cmd_run(int argc, char **argv)
             opts.tolerant = 1;
         else if (strcmp(a, "--out") == 0 && i + 1 < argc)
             outdir = argv[++i];
-        else if (strcmp(a, "--alpha") == 0 && i + 1 < argc) {
+        else if ((strcmp(a, "--alpha") == 0 || strcmp(a, "--rho-inf") == 0) && i + 1 < argc) {
             char *end;
-            alpha = strtod(argv[++i], &end);
-            if (*end || !(alpha >= -1.0 / 3.0 && alpha <= 0.0)) {
-                fprintf(stderr, "rflex run: --alpha takes a number in [-1/3, 0], got %s\n",
-                        argv[i]);
+            double x = strtod(argv[++i], &end);
+            int hht = a[2] == 'a';
+            if (scheme) {
+                fprintf(stderr, "rflex run: give one of --alpha and --rho-inf, once\n");
                 return 2;
             }
+            if (*end || (hht ? rf_hht_of(x, &scheme_v) : rf_genalpha_of(x, &scheme_v))) {
+                fprintf(stderr, "rflex run: %s takes a number in %s, got %s\n", a,
+                        hht ? "[-1/3, 0]" : "[0, 1]", argv[i]);
+                return 2;
+            }
+            scheme = &scheme_v;
         } else if (a[0] == '-' && a[1]) {
             fprintf(stderr, "rflex run: unknown option %s\n", a);
             usage(stderr);
@@ -317,8 +325,8 @@ static int cmd_run(int argc, char **argv)
     for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
         rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
              : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 109 ? run_transient(deck, k, &out, &dg, &gpwg_done, alpha)
-                                : run_nltransient(deck, k, &out, &dg, &gpwg_done, alpha, &run);
+             : deck->sol == 109 ? run_transient(deck, k, &out, &dg, &gpwg_done, scheme)
+                                : run_nltransient(deck, k, &out, &dg, &gpwg_done, scheme, &run);
     rf_nlrun_free(&run);
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_out_diags(&out, &dg);

@@ -10,8 +10,21 @@ int rf_hht_of(double alpha, rf_hht *s)
 {
     if (!(alpha >= -1.0 / 3.0 && alpha <= 0.0)) return -1;
     s->alpha = alpha;
+    s->alpha_m = 0.0;
     s->beta = 0.25 * (1.0 - alpha) * (1.0 - alpha);
     s->gamma = 0.5 - alpha;
+    return 0;
+}
+
+int rf_genalpha_of(double rho, rf_hht *s)
+{
+    if (!(rho >= 0.0 && rho <= 1.0)) return -1;
+    double am = (2.0 * rho - 1.0) / (rho + 1.0), af = rho / (rho + 1.0);
+    /* alpha_f weighs the step's start: HHT's -alpha */
+    s->alpha = -af;
+    s->alpha_m = am;
+    s->gamma = 0.5 - am + af;
+    s->beta = 0.25 * (1.0 - am + af) * (1.0 - am + af);
     return 0;
 }
 
@@ -120,9 +133,9 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
         goto done;
     }
     /* effective matrix, factored once */
-    double ck = (1 + al) * be * dt * dt, cc = (1 + al) * ga * dt;
+    double ck = (1 + al) * be * dt * dt, cc = (1 + al) * ga * dt, am = s.alpha_m;
     for (size_t q = 0; q < nnz; q++)
-        E.x[q] = M->x[q] + ck * K->x[q] + (C ? cc * C->x[q] : 0.0);
+        E.x[q] = (1 - am) * M->x[q] + ck * K->x[q] + (C ? cc * C->x[q] : 0.0);
     fr = rf_linsys_factor(ls, &E, &bad);
     if (fr) {
         if (fr > 0)
@@ -146,6 +159,7 @@ int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hh
            product per matrix and step */
         rf_csc_symv(K, -1.0, wu, r);
         if (C) rf_csc_symv(C, -1.0, wv, r);
+        if (am != 0.0) rf_csc_symv(M, -am, a, r); /* generalised-alpha: alpha_m M a(n) */
         if (rf_linsys_solve(ls, r, a)) goto done;
         for (size_t i = 0; i < n; i++) {
             u[i] = ut[i] + be * dt * dt * a[i];

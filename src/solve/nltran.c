@@ -98,6 +98,7 @@ typedef struct nl {
     double *u, *v, *a, *R, *Om, *Am;
     double *u0, *v0, *a0, *R0, *Om0, *Am0;
     double *gn, *gn0; /* (f_int + f_damp - p) at the step start (HHT) */
+    double *gI, *gI0; /* the inertia force at the step start (generalised-alpha) */
     double *fi, *fd, *fI, *p, *rg, *ref;
     double *rf, *df, *Df, *wf; /* f-set residual, correction, increment, work */
     uint8_t *isrot;            /* f-set: a rotation DOF */
@@ -420,6 +421,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     double cI = mass_only ? 1.0 : 1.0 / (be * h * h), cC = mass_only ? 0.0 : ga / (be * h);
     double cK = mass_only ? 0.0 : c1;
     if (s->statics) cI = cC = 0.0;
+    if (!mass_only) cI *= 1.0 - s->s.alpha_m; /* generalised-alpha */
     memset(s->fi, 0, n * sizeof *s->fi);
     memset(s->fd, 0, n * sizeof *s->fd);
     memset(s->fI, 0, n * sizeof *s->fI);
@@ -542,7 +544,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             rf_skew(Jw, SJw);
             m3m(Sw, Js, SwJ);
             for (int i = 0; i < 9; i++)
-                Bk[i] += cC * (SwJ[i] - SJw[i]);
+                Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
         }
         scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
     }
@@ -561,9 +563,10 @@ static int forces(nl *s, double t, int tangent, int mass_only)
 static double residual(nl *s, double *rnorm)
 {
     size_t n = s->n;
-    double al = s->s.alpha, c1 = 1 + al;
+    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m;
     for (size_t k = 0; k < n; k++) {
-        s->rg[k] = -(s->fI[k] + c1 * (s->fi[k] + s->fd[k] - s->p[k]) - al * s->gn0[k]);
+        s->rg[k] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * (s->fi[k] + s->fd[k] - s->p[k]) -
+                     al * s->gn0[k]);
         s->ref[k] = fabs(s->fI[k]) + c1 * (fabs(s->fi[k]) + fabs(s->fd[k]) + fabs(s->p[k]));
     }
     rf_model_mpc_spread(s->m, s->rg);
@@ -647,25 +650,21 @@ static int static_loads(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags
     return 0;
 }
 
-static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg)
+static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *dg)
 {
     s->m = m;
     s->n = m->ndof;
     size_t n = s->n, nb = n ? n : 1;
-    if (isnan(alpha)) { /* NASTRAN's numerical damping of SOL 129 */
-        alpha = -m->ndamp;
-        if (rf_hht_of(alpha, &s->s)) {
-            rf_diag_add(dg, RF_ERROR, top(m), 0,
-                        "PARAM,NDAMP = %g: rflex takes it as HHT alpha = -NDAMP, so it must lie "
-                        "in [0, 1/3]",
-                        m->ndamp);
-            return -1;
-        }
-    }
-    if (rf_hht_of(alpha, &s->s)) {
-        rf_diag_add(dg, RF_ERROR, NULL, 0, "HHT alpha %g is outside [-1/3, 0]", alpha);
+    if (scheme) {
+        s->s = *scheme;
+    } else if (rf_hht_of(-m->ndamp, &s->s)) { /* NASTRAN's numerical damping of SOL 129 */
+        rf_diag_add(dg, RF_ERROR, top(m), 0,
+                    "PARAM,NDAMP = %g: rflex takes it as HHT alpha = -NDAMP, so it must lie in "
+                    "[0, 1/3]",
+                    m->ndamp);
         return -1;
     }
+    if (s->statics) rf_hht_of(0.0, &s->s);
     s->lg = m->lgdisp >= 1;
     s->follow = m->lgdisp == 1;
     s->followk = m->followk;
@@ -678,8 +677,8 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
             return -1;
         }
     s->map = malloc(nb * sizeof *s->map);
-    double **vecs[] = {&s->u,   &s->v,  &s->a,  &s->u0, &s->v0, &s->a0, &s->gn,
-                       &s->gn0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref};
+    double **vecs[] = {&s->u,  &s->v,   &s->a,  &s->u0, &s->v0, &s->a0, &s->gn, &s->gn0,
+                       &s->gI, &s->gI0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         if (!(*vecs[q] = calloc(nb, sizeof(double)))) return -1;
     size_t ng = m->ngrids ? m->ngrids : 1;
@@ -899,9 +898,9 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
 
 static void teardown(nl *s)
 {
-    double **vecs[] = {&s->u,  &s->v,   &s->a,  &s->u0,  &s->v0, &s->a0,  &s->gn, &s->gn0,
-                       &s->fi, &s->fd,  &s->fI, &s->p,   &s->rg, &s->ref, &s->R,  &s->R0,
-                       &s->Om, &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df,  &s->Df, &s->wf};
+    double **vecs[] = {&s->u,   &s->v,   &s->a,  &s->u0,  &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
+                       &s->gI0, &s->fi,  &s->fd, &s->fI,  &s->p,  &s->rg, &s->ref, &s->R,   &s->R0,
+                       &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->wf};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
@@ -921,6 +920,7 @@ static void save(nl *s)
     memcpy(s->v0, s->v, n * sizeof *s->v);
     memcpy(s->a0, s->a, n * sizeof *s->a);
     memcpy(s->gn0, s->gn, n * sizeof *s->gn);
+    memcpy(s->gI0, s->gI, n * sizeof *s->gI);
     memcpy(s->R0, s->R, 9 * ng * sizeof *s->R);
     memcpy(s->Om0, s->Om, 3 * ng * sizeof *s->Om);
     memcpy(s->Am0, s->Am, 3 * ng * sizeof *s->Am);
@@ -933,6 +933,7 @@ static void restore(nl *s)
     memcpy(s->v, s->v0, n * sizeof *s->v);
     memcpy(s->a, s->a0, n * sizeof *s->a);
     memcpy(s->gn, s->gn0, n * sizeof *s->gn);
+    memcpy(s->gI, s->gI0, n * sizeof *s->gI);
     memcpy(s->R, s->R0, 9 * ng * sizeof *s->R);
     memcpy(s->Om, s->Om0, 3 * ng * sizeof *s->Om);
     memcpy(s->Am, s->Am0, 3 * ng * sizeof *s->Am);
@@ -1136,11 +1137,12 @@ static const double *elem_forces(nl *s)
 
 /* ---- the run --------------------------------------------------------------------- */
 
-static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
-                 rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme,
+                 rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
+                 void *lctx);
 
-int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run, rf_diags *dg,
-              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_nlrun *run,
+              rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     int32_t id = sc->sel[RF_SEL_TSTEPNL] ? sc->sel[RF_SEL_TSTEPNL] : sc->sel[RF_SEL_TSTEP];
     nl S = {0}, *s = &S;
@@ -1151,7 +1153,7 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *r
                     sc->id, id);
         return -1;
     }
-    return solve(s, m, sc, alpha, run, dg, out, octx, log, lctx);
+    return solve(s, m, sc, scheme, run, dg, out, octx, log, lctx);
 }
 
 int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *dg,
@@ -1207,16 +1209,17 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
     o->adjust = 1;
     o->rtolb = rf_card_real(c, RF_NLPARM_RTOLB);
     o->miniter = 1;
-    int rc = solve(s, m, sc, 0.0, run, dg, out, octx, log, lctx);
+    int rc = solve(s, m, sc, NULL, run, dg, out, octx, log, lctx);
     if (run && !rc) run->load = sc->sel[RF_SEL_LOAD];
     return rc;
 }
 
-static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, rf_nlrun *run,
-                 rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme,
+                 rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
+                 void *lctx)
 {
     int rc = -1;
-    if (setup(s, m, sc, alpha, dg)) goto done;
+    if (setup(s, m, sc, scheme, dg)) goto done;
     const rf_nlctl *c = &s->ctl;
     size_t n = s->n;
     double t = run ? run->t : 0.0;
@@ -1250,9 +1253,9 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
         if (forces(s, t, 1, 1)) goto done;
         double rn;
         memset(s->gn0, 0, n * sizeof *s->gn0);
-        /* residual with alpha = 0: -(fI + fi + fd - p) */
+        /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
         rf_hht keep = s->s;
-        s->s.alpha = 0;
+        s->s.alpha = 0, s->s.alpha_m = 0;
         residual(s, &rn);
         s->s = keep;
         for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
@@ -1297,7 +1300,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
     s->h = c->dt;
     if (forces(s, t, 0, 0)) goto done;
     for (size_t k = 0; k < n; k++)
-        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k];
+        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
     double wext = run ? run->wext : 0.0, wdamp = run ? run->wdamp : 0.0;
     rf_nlstep rep = {.step = step0, .t = t, .dt = c->dt};
     rep.ekin = kinetic(s);
@@ -1380,7 +1383,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, double alpha, r
             memcpy(pold, s->p, n * sizeof *pold);
             memcpy(fdold, s->fd, n * sizeof *fdold);
             for (size_t q = 0; q < n; q++)
-                s->gn[q] = s->fi[q] + s->fd[q] - s->p[q];
+                s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
             t += s->h;
             r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
             /* back towards DT after ADJUST good steps (ADAPT) */

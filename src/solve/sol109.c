@@ -95,8 +95,8 @@ int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *
     return 0;
 }
 
-int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *dg, rf_tstate_fn out,
-              void *octx)
+int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *dg,
+              rf_tstate_fn out, void *octx)
 {
     const rf_deck *d = m->deck;
     int32_t ts = sc->sel[RF_SEL_TSTEP];
@@ -113,10 +113,10 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, double alpha, rf_diags *d
         return -1;
     }
     rf_hht s;
-    if (rf_hht_of(alpha, &s)) {
-        rf_diag_add(dg, RF_ERROR, NULL, 0, "HHT alpha %g is outside [-1/3, 0]", alpha);
-        return -1;
-    }
+    if (scheme)
+        s = *scheme;
+    else
+        rf_hht_of(0.0, &s); /* Newmark's average acceleration */
     size_t n = m->ndof, nf = 0;
     for (size_t k = 0; k < n; k++)
         if (m->spc[k] && m->spcval[k] != 0.0) {
