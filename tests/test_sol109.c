@@ -67,37 +67,47 @@ static void test_sdof_segments(void **st)
     rf_diags_free(&dg);
 }
 
-/* Damping from a CDAMP2 (b = 0.4) and from PARAM,G 0.05 with W3 = 2
- * (c = G/W3 k = 0.2): c = 0.6 in all, free vibration from u0 = 1. The
- * reference is the trapezoidal rule on y' = A y, A = [0 1; -k/m -c/m]:
+/* The same damping c = 0.6 on m = 2, k = 8 from each source: a CDAMP2 (b =
+ * 0.4) with PARAM,G 0.05 and W3 = 2 (G/W3 k = 0.2); Rayleigh PARAM,ALPHA1 0.3
+ * (c = ALPHA1 m) and PARAM,ALPHA2 0.075 (ALPHA2 k); the spring's GE 0.15 with
+ * W4 = 2 (GE/W4 k). Free vibration from u0 = 1. The reference is the
+ * trapezoidal rule on y' = A y, A = [0 1; -k/m -c/m]:
  * y(n+1) = (I - A dt/2)^-1 (I + A dt/2) y(n). */
 static void test_sdof_damped(void **st)
 {
     (void)st;
-    const char *text = "SOL 109\nCEND\nTSTEP = 1\nSPC = 1\nIC = 3\nBEGIN BULK\nGRID,1\n"
-                       "SPC1,1,23456,1\nCONM2,1,1,,2.\nCELAS2,2,8.,1,1\nCDAMP2,7,0.4,1,1\n"
-                       "PARAM,G,0.05\nPARAM,W3,2.\nTIC,3,1,1,1.\nTSTEP,1,40,0.1\nENDDATA\n";
-    hist h;
-    rf_diags dg;
-    solve(text, &h, &dg, 0);
-    assert_int_equal(h.n, 41);
-    double m = 2, k = 8, c = 0.6, dt = 0.1;
-    double A[2][2] = {{0, 1}, {-k / m, -c / m}};
-    double L[2][2] = {{1 - A[0][0] * dt / 2, -A[0][1] * dt / 2},
-                      {-A[1][0] * dt / 2, 1 - A[1][1] * dt / 2}};
-    double Rr[2][2] = {{1 + A[0][0] * dt / 2, A[0][1] * dt / 2},
-                       {A[1][0] * dt / 2, 1 + A[1][1] * dt / 2}};
-    double det = L[0][0] * L[1][1] - L[0][1] * L[1][0];
-    double Li[2][2] = {{L[1][1] / det, -L[0][1] / det}, {-L[1][0] / det, L[0][0] / det}};
-    double y[2] = {1, 0};
-    for (size_t q = 0; q < h.n; q++) {
-        if (fabs(h.u[q] - y[0]) > 1e-12)
-            fail_msg("step %zu: u %.15g, trapezoid %.15g", q, h.u[q], y[0]);
-        double z[2] = {Rr[0][0] * y[0] + Rr[0][1] * y[1], Rr[1][0] * y[0] + Rr[1][1] * y[1]};
-        y[0] = Li[0][0] * z[0] + Li[0][1] * z[1];
-        y[1] = Li[1][0] * z[0] + Li[1][1] * z[1];
+    static const char *const damp[4] = {
+        "CELAS2,2,8.,1,1\nCDAMP2,7,0.4,1,1\nPARAM,G,0.05\nPARAM,W3,2.\n",
+        "CELAS2,2,8.,1,1\nPARAM,ALPHA1,0.3\n", "CELAS2,2,8.,1,1\nPARAM,ALPHA2,0.075\n",
+        "CELAS2,2,8.,1,1,,,0.15\nPARAM,W4,2.\n"};
+    for (int v = 0; v < 4; v++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "SOL 109\nCEND\nTSTEP = 1\nSPC = 1\nIC = 3\nBEGIN BULK\nGRID,1\n"
+                 "SPC1,1,23456,1\nCONM2,1,1,,2.\n%sTIC,3,1,1,1.\nTSTEP,1,40,0.1\nENDDATA\n",
+                 damp[v]);
+        hist h;
+        rf_diags dg;
+        solve(text, &h, &dg, 0);
+        assert_int_equal(h.n, 41);
+        double m = 2, k = 8, c = 0.6, dt = 0.1;
+        double A[2][2] = {{0, 1}, {-k / m, -c / m}};
+        double L[2][2] = {{1 - A[0][0] * dt / 2, -A[0][1] * dt / 2},
+                          {-A[1][0] * dt / 2, 1 - A[1][1] * dt / 2}};
+        double Rr[2][2] = {{1 + A[0][0] * dt / 2, A[0][1] * dt / 2},
+                           {A[1][0] * dt / 2, 1 + A[1][1] * dt / 2}};
+        double det = L[0][0] * L[1][1] - L[0][1] * L[1][0];
+        double Li[2][2] = {{L[1][1] / det, -L[0][1] / det}, {-L[1][0] / det, L[0][0] / det}};
+        double y[2] = {1, 0};
+        for (size_t q = 0; q < h.n; q++) {
+            if (fabs(h.u[q] - y[0]) > 1e-12)
+                fail_msg("damping %d, step %zu: u %.15g, trapezoid %.15g", v, q, h.u[q], y[0]);
+            double z[2] = {Rr[0][0] * y[0] + Rr[0][1] * y[1], Rr[1][0] * y[0] + Rr[1][1] * y[1]};
+            y[0] = Li[0][0] * z[0] + Li[0][1] * z[1];
+            y[1] = Li[1][0] * z[0] + Li[1][1] * z[1];
+        }
+        rf_diags_free(&dg);
     }
-    rf_diags_free(&dg);
 }
 
 /* A massless DOF: mass 2 at grid 1 T1, spring k1 = 8 to grid 2 (no mass),

@@ -100,14 +100,23 @@ static void test_follower_thrust(void **state)
     (void)state;
     static char deck[8192];
     const double T = 1000.0, M = 270.0, L = 10.0;
-    for (int followk = 1; followk >= 0; followk--) {
+    /* with the follower's tangent; without it; the damping from MAT1 GE with
+       PARAM,W4 instead of PARAM,G with W3 */
+    for (int variant = 0; variant < 3; variant++) {
+        int followk = variant != 1;
         snprintf(deck, sizeof deck,
-                 "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s"
-                 "PARAM,G,0.2\nPARAM,W3,1600.\n"
+                 "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s%s"
                  "TSTEPNL,1,400,5.-4,400,,,,,\n,1.-8,1.-8,1.-12\n"
                  "FORCE1,5,1,%.1f,1,2\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
-                 followk ? "" : "PARAM,FOLLOWK,NO\n", T);
+                 followk ? "" : "PARAM,FOLLOWK,NO\n",
+                 variant == 2 ? "PARAM,W4,1600.\n" : "PARAM,G,0.2\nPARAM,W3,1600.\n", T);
         beam_cards(deck, sizeof deck, 10, 0.0, L);
+        if (variant == 2) { /* GE = 0.2 on the MAT1 */
+            char *mat = strstr(deck, "MAT1,1,7.E10,2.7E10,,2700.\n");
+            assert_non_null(mat);
+            memmove(mat + 32, mat + 26, strlen(mat + 26) + 1); /* before its newline */
+            memcpy(mat + 26, ",,,0.2", 6);
+        }
         strcat(deck, "ENDDATA\n");
         hist h;
         rf_diags dg;

@@ -36,6 +36,7 @@ typedef struct rf_beam {
     double wa[3];   /* offset vectors from the grids to the beam ends, basic */
     double wb[3];
     double E, G; /* MAT1 */
+    double ge;   /* MAT1 GE: structural damping, with PARAM,W4 in the transients */
     double A, I1, I2, I12, J;
     double phi_k1, phi_k2; /* shear-area factors K1, K2; 0 = rigid in shear */
     double m;              /* mass per length, WTMASS applied: rho A + NSM */
@@ -56,7 +57,8 @@ typedef struct rf_rod {
     uint32_t card;
     int32_t ga, gb;
     double E, G, A, J, m;
-    double C; /* torsional stress coefficient (PROD, CONROD C) */
+    double ge; /* MAT1 GE */
+    double C;  /* torsional stress coefficient (PROD, CONROD C) */
 } rf_rod;
 
 /* CONM2 or CONM1 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */
@@ -122,6 +124,8 @@ typedef struct rf_model {
                        displacements with loads in their initial directions */
     int followk;    /* PARAM,FOLLOWK (YES): the follower loads' stiffness in the tangent */
     double ndamp;   /* PARAM,NDAMP (0.01): SOL 129's numerical damping, HHT alpha = -NDAMP */
+    double w4;      /* PARAM,W4 (0): element damping (GE / W4) K_e when W4 > 0 */
+    double alpha1, alpha2; /* PARAM,ALPHA1, ALPHA2 (0): Rayleigh damping ALPHA1 M + ALPHA2 K */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

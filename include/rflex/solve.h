@@ -247,6 +247,15 @@ typedef struct rf_tstate {
 /* non-zero stops the run */
 typedef int (*rf_tstate_fn)(void *ctx, const rf_tstate *s);
 
+/* Add the transient damping to C, on the DOFs with map[g] >= 0 (C of the
+ * pattern of K and M, which may be NULL): CDAMP1/2; (GE / W4) of the
+ * CELAS springs; (G / W3 + ALPHA2) K and ALPHA1 M when the matrices are given
+ * (PARAM,G, W3, ALPHA1, ALPHA2; G without W3 gives nothing, as NASTRAN);
+ * with elements, (GE / W4) K_e of each beam and rod (MAT1 GE, PARAM,W4).
+ * Returns 1 when it added anything. */
+int rf_assemble_damping(const rf_model *m, const int32_t *map, const rf_csc *K, const rf_csc *M,
+                        int elements, rf_csc *C);
+
 /* TIC of set sid into the g-set u0, v0 (CD components); 0 or -1 with a
  * located error (no TIC in the set, a grid not defined). */
 int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *diags, double *u0, double *v0);

@@ -319,6 +319,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     }
     double rho = rf_card_real(mat, RF_MAT1_RHO), w = b->m->wtmass;
     e->E = rf_card_real(mat, RF_MAT1_E);
+    e->ge = rf_card_real(mat, RF_MAT1_GE);
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = s.A, e->I1 = s.I1, e->I2 = s.I2, e->J = s.J, e->I12 = s.I12;
     e->phi_k1 = s.K1, e->phi_k2 = s.K2;
@@ -393,6 +394,7 @@ static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const
     const rf_card *mat = material(b, card, mats, nm, (int32_t)rf_card_int(p, mid));
     if (!mat) return -1;
     e->E = rf_card_real(mat, RF_MAT1_E);
+    e->ge = rf_card_real(mat, RF_MAT1_GE);
     e->G = rf_card_real(mat, RF_MAT1_G);
     e->A = rf_card_real(p, sa);
     e->J = rf_card_real(p, sj);

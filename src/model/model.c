@@ -136,6 +136,9 @@ static void build_params(rf_build *b)
     m->lgdisp = -1;
     if ((p = param(b->deck, "LGDISP"))) m->lgdisp = (int)rf_card_int(p, RF_PARAM_V1);
     char v[9];
+    if ((p = param(b->deck, "W4"))) m->w4 = rf_card_real(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "ALPHA1"))) m->alpha1 = rf_card_real(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "ALPHA2"))) m->alpha2 = rf_card_real(p, RF_PARAM_V1);
     m->ndamp = 0.01;
     if ((p = param(b->deck, "NDAMP"))) m->ndamp = rf_card_real(p, RF_PARAM_V1);
     m->followk = 1;

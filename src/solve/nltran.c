@@ -86,10 +86,11 @@ typedef struct nl {
     int has_body;
     rf_csc Kl, Ml, Cl; /* constant matrices (full pattern): linear elements or scalars */
     int have_kl, have_ml, have_cl;
-    double gk; /* (G / W3): element damping proportional to the element tangent */
-    rf_csc S;  /* effective tangent, full pattern */
-    rf_csc Su; /* its symmetric part, upper (CHOLMOD) */
-    int *up;   /* for each entry of S, its slot in Su, or -1 below the diagonal */
+    double gk;  /* 1 when some element is damped (ec) */
+    double *ec; /* per corotational element: its damping over its tangent */
+    rf_csc S;   /* effective tangent, full pattern */
+    rf_csc Su;  /* its symmetric part, upper (CHOLMOD) */
+    int *up;    /* for each entry of S, its slot in Su, or -1 below the diagonal */
     int sym;
     rf_linsys *ls;
     rf_dload dl;
@@ -456,7 +457,8 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         disp_b(B, s->u, db);
         for (int i = 0; i < 3; i++)
             xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-        int needK = tangent || (s->gk > 0 && !s->statics);
+        double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
+        int needK = tangent || ce != 0.0;
         if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, loc))
             return -1;
         s->estrain += 0.5 * dot(loc, loc + 7, 7); /* the local beam's energy */
@@ -468,7 +470,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
-        if (s->gk > 0 && !s->statics) { /* damping (G / W3) K_t v_e: zero for rigid velocities */
+        if (ce != 0.0) { /* damping c K_t v_e: zero for rigid velocities */
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
@@ -477,7 +479,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                 double sum = 0;
                 for (int j = 0; j < 12; j++)
                     sum += K[12 * i + j] * ve[j];
-                fdv[i] = s->gk * sum;
+                fdv[i] = ce * sum;
             }
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++) {
@@ -487,7 +489,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                         s->fd[g2[end]->dof + 3 * k + i] += vc[i];
                 }
         }
-        if (tangent && !mass_only) scatter12(s, c->ga, c->gb, K, cK * (1 + s->gk * cC));
+        if (tangent && !mass_only) scatter12(s, c->ga, c->gb, K, cK * (1 + ce * cC));
     }
     /* grid rigid bodies */
     for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics; g++) {
@@ -523,21 +525,35 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         m3tv(gr->T, Mo, Mc);
         for (int i = 0; i < 3; i++)
             s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
+        double a1 = m->alpha1;
+        if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
+            double vb[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
+            m3v(gr->T, s->v + gr->dof, vb);
+            crs(w, r, wr);
+            crs(r, vb, rv);
+            m3v(Js, w, Jwv);
+            for (int i = 0; i < 3; i++)
+                Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
+            m3tv(gr->T, Fd, Fc);
+            m3tv(gr->T, Md, Mc);
+            for (int i = 0; i < 3; i++)
+                s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
+        }
         if (!tangent) continue;
-        double Sr[9], Bk[9];
+        double Sr[9], Bk[9], cm = cI + (mass_only ? 0.0 : c1 * cC * a1);
         rf_skew(r, Sr);
         double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cI * I3[i];
+            Bk[i] = b->m * cm * I3[i];
         scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
         for (int i = 0; i < 9; i++)
-            Bk[i] = -b->m * cI * Sr[i];
+            Bk[i] = -b->m * cm * Sr[i];
         scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
         for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cI * Sr[i];
+            Bk[i] = b->m * cm * Sr[i];
         scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
         for (int i = 0; i < 9; i++)
-            Bk[i] = cI * Js[i];
+            Bk[i] = cm * Js[i];
         if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
             double Sw[9], SJw[9], SwJ[9];
             rf_skew(w, Sw);
@@ -845,32 +861,32 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             return -1;
         }
     }
-    /* damping: CDAMP1/2; (G / W3) K on the linear K, or per element on K_t */
-    for (size_t j = 0; j < m->nscalars; j++) {
-        const rf_scalar *e = &m->scalars[j];
-        if (e->kind != RF_SCALAR_DAMPER) continue;
-        int32_t a = e->dof[0], b = e->dof[1];
-        rf_csc_add(&s->Cl, a, a, e->value);
-        if (b >= 0) {
-            rf_csc_add(&s->Cl, b, b, e->value);
-            rf_csc_add(&s->Cl, a, b, -e->value);
-            rf_csc_add(&s->Cl, b, a, -e->value);
+    /* damping: with linear elements all of it on the constant matrices; under
+       LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
+       GE / W4) times its current tangent, ALPHA1 times each grid body's mass */
+    s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
+    if (s->lg) {
+        s->ec = calloc(s->nel + 1, sizeof *s->ec);
+        if (!s->ec) {
+            free(gmap);
+            return -1;
         }
-        s->have_cl = 1;
+        double c0 = (m->w3 > 0.0 ? m->g / m->w3 : 0.0) + m->alpha2;
+        for (size_t e = 0; e < s->nel; e++) {
+            double ge = e < m->nbeams ? m->beams[e].ge : m->rods[e - m->nbeams].ge;
+            s->ec[e] = c0 + (m->w4 > 0.0 ? ge / m->w4 : 0.0);
+            if (s->ec[e] != 0.0) s->gk = 1;
+        }
     }
-    if (m->g != 0.0 && m->w3 > 0.0) {
-        if (!s->lg) {
-            for (size_t q = 0; q < s->Kl.nnz; q++)
-                s->Cl.x[q] += m->g / m->w3 * s->Kl.x[q];
-            s->have_cl = 1;
-        } else {
-            s->gk = m->g / m->w3;
-        }
-    } else if (m->g != 0.0) {
+    if (m->g != 0.0 && !(m->w3 > 0.0))
         rf_diag_add(dg, RF_WARNING, top(m), 0,
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
                     m->g);
-    }
+    if (s->lg && m->alpha1 != 0.0 && !s->statics)
+        rf_diag_add(dg, RF_WARNING, top(m), 0,
+                    "PARAM,ALPHA1 = %g damps the rigid-body motion too: a free body loses its "
+                    "speed",
+                    m->alpha1);
     free(gmap);
     s->xscale = 1.0;
     for (size_t g = 0; g < m->ngrids; g++)
@@ -904,7 +920,7 @@ static void teardown(nl *s)
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
-    free(s->dup), free(s->du), free(s->ef);
+    free(s->dup), free(s->du), free(s->ef), free(s->ec);
     rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
     rf_csc_free(&s->S), rf_csc_free(&s->Su);
     rf_linsys_destroy(&s->ls);

@@ -161,33 +161,12 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_
                     sc->id, id, comp);
         goto done;
     }
-    /* damping: CDAMP1/2, and (G / W3) K */
-    for (size_t j = 0; j < m->nscalars; j++) {
-        const rf_scalar *e = &m->scalars[j];
-        if (e->kind != RF_SCALAR_DAMPER) continue;
-        int32_t a = e->dof[0], b = e->dof[1];
-        if (m->mdep[a] >= 0 || (b >= 0 && m->mdep[b] >= 0)) {
-            uint32_t line;
-            const char *file = rf_model_where(m, e->card, &line);
-            rf_diag_add(dg, RF_ERROR, file, line,
-                        "CDAMP %d: a damper on an MPC-dependent DOF is not supported yet", e->id);
-            goto done;
-        }
-        int32_t fa = map[a], fb = b >= 0 ? map[b] : -1;
-        if (fa >= 0) rf_csc_add(&C, fa, fa, e->value);
-        if (fb >= 0) rf_csc_add(&C, fb, fb, e->value);
-        if (fa >= 0 && fb >= 0) rf_csc_add(&C, fa < fb ? fa : fb, fa < fb ? fb : fa, -e->value);
-        have_c = 1;
-    }
-    if (m->g != 0.0 && m->w3 > 0.0) {
-        for (size_t q = 0; q < K.nnz; q++)
-            C.x[q] += m->g / m->w3 * K.x[q];
-        have_c = 1;
-    } else if (m->g != 0.0) {
+    /* damping: CDAMP1/2, springs' and elements' GE / W4, (G / W3) K, Rayleigh */
+    have_c = rf_assemble_damping(m, map, &K, &M, 1, &C);
+    if (m->g != 0.0 && !(m->w3 > 0.0))
         rf_diag_add(dg, RF_WARNING, top(m), 0,
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
                     m->g);
-    }
     double *u0 = r.ug, *v0 = r.vg; /* g-set initial values, gathered below */
     if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, u0, v0)) goto done;
     for (size_t k = 0; k < n; k++)
