@@ -87,7 +87,16 @@ typedef struct rf_corot {
     double R0[9];        /* reference element axes as columns, basic */
     double wa[3], wb[3]; /* offsets in the reference configuration, basic */
     double K7[49];       /* local stiffness on (u, theta_a, theta_b) */
+    double K12[144];     /* the local 12x12 linear stiffness at the offset ends */
 } rf_corot;
+
+/* What rf_corot_eval finds on the way: the local forces (axial force, end
+ * moments in the element frame) and the seven deformations they come from,
+ * so 1/2 f7 . d7 is the strain energy; the element frame Rr (columns, basic)
+ * and the offsets as turned, ra = Ra wa, rb = Rb wb. */
+typedef struct rf_corot_local {
+    double f7[7], d7[7], Rr[9], ra[3], rb[3];
+} rf_corot_local;
 
 int rf_corot_beam(const rf_model *m, const rf_beam *e, rf_corot *c);
 int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c);
@@ -95,11 +104,16 @@ int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c);
  * element with its grids at xa, xb and turned by Ra, Rb (from the reference),
  * and, when K is not NULL, the tangent K = df / d(dx_a, dw_a, dx_b, dw_b)
  * (12x12 row-major, dw spatial spins). loc (may be NULL) gets the local
- * forces (axial force, end moments in the element frame) and then the seven
- * deformations they come from, so 1/2 loc[0..6] . loc[7..13] is the strain
- * energy. Returns 0, or -1 when
+ * quantities of rf_corot_local. Returns 0, or -1 when
  * the element has collapsed (zero length, or its ends' y axes on the chord). */
 int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
-                  const double Rb[9], double f[12], double *K, double loc[14]);
+                  const double Rb[9], double f[12], double *K, rf_corot_local *loc);
+/* Stiffness-proportional damping of the element in its current frame: fd =
+ * c T^T E K12 E^T T v for the grid velocities v (translation and spatial
+ * angular velocity of grid A, then B; basic), E the frame loc->Rr, T the
+ * offsets' rigid links; a rigid motion of the element excites it only through
+ * its strain. Cd (may be NULL) gets the 12x12 matrix itself. */
+void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[12], double coef,
+                   double fd[12], double *Cd);
 
 #endif

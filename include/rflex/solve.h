@@ -306,8 +306,8 @@ typedef struct rf_nlstep {
 typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
 
 /* SOL 129 on one subcase: TSTEPNL (TSTEPNL = n, or TSTEP = n naming one),
- * DLOAD, IC (first subcase), damping as SOL 109 (G/W3 per element on its
- * tangent under LGDISP). PARAM,LGDISP,1 makes the beams and rods
+ * DLOAD, IC (first subcase), damping as SOL 109 (under LGDISP the stiffness-
+ * proportional part per element, in its current frame). PARAM,LGDISP,1 makes the beams and rods
  * corotational and FORCE1/2, MOMENT1/2 followers (their stiffness in the
  * tangent unless PARAM,FOLLOWK,NO; the tangent is then unsymmetric and
  * UMFPACK solves it, else CHOLMOD); LGDISP 2 keeps the loads' directions.

@@ -67,6 +67,7 @@ int rf_corot_beam(const rf_model *m, const rf_beam *e, rf_corot *c)
     for (int i = 0; i < 7; i++)
         for (int j = 0; j < 7; j++)
             c->K7[7 * i + j] = Kl[12 * k7[i] + k7[j]];
+    memcpy(c->K12, Kl, sizeof c->K12);
     return 0;
 }
 
@@ -97,11 +98,82 @@ int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c)
     double kt = e->G * e->J / L; /* torsion: theta_a1 against theta_b1 */
     c->K7[7 * 1 + 1] = c->K7[7 * 4 + 4] = kt;
     c->K7[7 * 1 + 4] = c->K7[7 * 4 + 1] = -kt;
+    double ka = c->K7[0]; /* the 12x12: axial 0-6, torsion 3-9 */
+    c->K12[0] = c->K12[12 * 6 + 6] = ka, c->K12[6] = c->K12[12 * 6] = -ka;
+    c->K12[13 * 3] = c->K12[13 * 9] = kt, c->K12[12 * 3 + 9] = c->K12[12 * 9 + 3] = -kt;
     return 0;
 }
 
+void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[12], double coef,
+                   double fd[12], double *Cd)
+{
+    const double *Rr = loc->Rr, *r[2] = {loc->ra, loc->rb};
+    double vl[12], fl[12];
+    for (int s = 0; s < 2; s++) { /* end velocities, then into the frame */
+        double ve[3], wr[3];
+        cross(v + 6 * s + 3, r[s], wr);
+        for (int i = 0; i < 3; i++)
+            ve[i] = v[6 * s + i] + wr[i];
+        mat3tv(Rr, ve, vl + 6 * s);
+        mat3tv(Rr, v + 6 * s + 3, vl + 6 * s + 3);
+    }
+    for (int i = 0; i < 12; i++) {
+        double sum = 0;
+        for (int j = 0; j < 12; j++)
+            sum += c->K12[12 * i + j] * vl[j];
+        fl[i] = coef * sum;
+    }
+    for (int s = 0; s < 2; s++) {
+        double fe[3], me[3], rf[3];
+        mat3v(Rr, fl + 6 * s, fe);
+        mat3v(Rr, fl + 6 * s + 3, me);
+        cross(r[s], fe, rf);
+        for (int i = 0; i < 3; i++)
+            fd[6 * s + i] = fe[i], fd[6 * s + 3 + i] = me[i] + rf[i];
+    }
+    if (!Cd) return;
+    /* Cd = T^T (E K12 E^T) T c, T = [I -S(r); 0 I] per end */
+    double G[144], Tm[144] = {0}, X[144];
+    for (int bi = 0; bi < 4; bi++)
+        for (int bj = 0; bj < 4; bj++) {
+            double blk[9], t1[9];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    blk[3 * i + j] = coef * c->K12[12 * (3 * bi + i) + 3 * bj + j];
+            mat3m(Rr, blk, t1);
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    G[12 * (3 * bi + i) + 3 * bj + j] = t1[3 * i] * Rr[3 * j] +
+                                                        t1[3 * i + 1] * Rr[3 * j + 1] +
+                                                        t1[3 * i + 2] * Rr[3 * j + 2];
+        }
+    for (int s = 0; s < 2; s++) {
+        double S[9];
+        rf_skew(r[s], S);
+        for (int i = 0; i < 6; i++)
+            Tm[12 * (6 * s + i) + 6 * s + i] = 1;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                Tm[12 * (6 * s + i) + 6 * s + 3 + j] = -S[3 * i + j];
+    }
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++) {
+            double sum = 0;
+            for (int k = 0; k < 12; k++)
+                sum += G[12 * i + k] * Tm[12 * k + j];
+            X[12 * i + j] = sum;
+        }
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++) {
+            double sum = 0;
+            for (int k = 0; k < 12; k++)
+                sum += Tm[12 * k + i] * X[12 * k + j];
+            Cd[12 * i + j] = sum;
+        }
+}
+
 int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
-                  const double Rb[9], double f[12], double *K, double loc[14])
+                  const double Rb[9], double f[12], double *K, rf_corot_local *loc)
 {
     double ra[3], rb[3], ea[3], eb[3], d[3];
     mat3v(Ra, c->wa, ra);
@@ -147,8 +219,11 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
         fl[i] = s;
     }
     if (loc) {
-        memcpy(loc, fl, sizeof fl);
-        memcpy(loc + 7, dl, sizeof dl);
+        memcpy(loc->f7, fl, sizeof fl);
+        memcpy(loc->d7, dl, sizeof dl);
+        memcpy(loc->Rr, Rr, sizeof Rr);
+        memcpy(loc->ra, ra, sizeof ra);
+        memcpy(loc->rb, rb, sizeof rb);
     }
     double N = fl[0], mb[6]; /* moments conjugate to the spins: T^-T m */
     mat3tv(Ta, fl + 1, mb);

@@ -452,16 +452,17 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     for (size_t e = 0; e < s->nel && s->lg; e++) {
         const rf_corot *c = &s->el[e];
         const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
-        double xa[3], xb[3], da[3], db[3], f[12], K[144], loc[14];
+        double xa[3], xb[3], da[3], db[3], f[12], K[144];
+        rf_corot_local loc;
         disp_b(A, s->u, da);
         disp_b(B, s->u, db);
         for (int i = 0; i < 3; i++)
             xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
         double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
-        int needK = tangent || ce != 0.0;
-        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, loc))
+        int needK = tangent && !mass_only;
+        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
             return -1;
-        s->estrain += 0.5 * dot(loc, loc + 7, 7); /* the local beam's energy */
+        s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
         const rf_grid *g2[2] = {A, B};
         for (int end = 0; end < 2; end++)
             for (int k = 0; k < 2; k++) {
@@ -470,17 +471,13 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
-        if (ce != 0.0) { /* damping c K_t v_e: zero for rigid velocities */
+        double Cd[144];
+        if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
                     m3v(g2[end]->T, s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
-            for (int i = 0; i < 12; i++) {
-                double sum = 0;
-                for (int j = 0; j < 12; j++)
-                    sum += K[12 * i + j] * ve[j];
-                fdv[i] = ce * sum;
-            }
+            rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++) {
                     double vc[3];
@@ -489,7 +486,12 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                         s->fd[g2[end]->dof + 3 * k + i] += vc[i];
                 }
         }
-        if (tangent && !mass_only) scatter12(s, c->ga, c->gb, K, cK * (1 + ce * cC));
+        if (needK) {
+            if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
+                for (int i = 0; i < 144; i++)
+                    K[i] += cC * Cd[i];
+            scatter12(s, c->ga, c->gb, K, cK);
+        }
     }
     /* grid rigid bodies */
     for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics; g++) {
@@ -863,7 +865,8 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     }
     /* damping: with linear elements all of it on the constant matrices; under
        LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
-       GE / W4) times its current tangent, ALPHA1 times each grid body's mass */
+       GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
+       ALPHA1 times each grid body's mass */
     s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
     if (s->lg) {
         s->ec = calloc(s->nel + 1, sizeof *s->ec);
@@ -1135,17 +1138,18 @@ static const double *elem_forces(nl *s)
     for (size_t e = 0; e < s->nel; e++) {
         const rf_corot *c = &s->el[e];
         const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
-        double xa[3], xb[3], da[3], db[3], f[12], loc[14];
+        double xa[3], xb[3], da[3], db[3], f[12];
+        rf_corot_local loc;
         disp_b(A, s->u, da);
         disp_b(B, s->u, db);
         for (int i = 0; i < 3; i++)
             xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, NULL, loc)) continue;
+        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, NULL, &loc)) continue;
         if (e < m->nbeams) {
-            rf_beam_local_forces(m, &m->beams[e], loc + 7, s->ef + RF_BEAM_NF * e);
+            rf_beam_local_forces(m, &m->beams[e], loc.d7, s->ef + RF_BEAM_NF * e);
         } else {
             double *r = s->ef + RF_BEAM_NF * m->nbeams + 2 * (e - m->nbeams);
-            r[0] = loc[0] + 0.0, r[1] = loc[4] + 0.0; /* tension positive; torque at B */
+            r[0] = loc.f7[0] + 0.0, r[1] = loc.f7[4] + 0.0; /* tension positive; torque at B */
         }
     }
     return s->ef;
