@@ -274,15 +274,31 @@ static void kinematics(nl *s)
             Am[i] = (th[i] - h * Om0[i] - h * h * (0.5 - be) * Am0[i]) / (be * h * h);
             Om[i] = Om0[i] + h * ((1 - ga) * Am0[i] + ga * Am[i]);
         }
-        /* the g-set rotation entries: rotation vector, spatial angular velocity and
+        /* the g-set rotation entries: rotation vector (only where a spring reads
+           it; rotvec() fills them for the output), spatial angular velocity and
            acceleration, in CD */
-        double tv[3];
-        rf_rot_log(R, tv);
+        if (s->have_kl) {
+            double tv[3];
+            rf_rot_log(R, tv);
+            m3tv(gr->T, tv, s->u + gr->dof + 3);
+        }
         m3v(R, Om, w);
         m3v(R, Am, al);
-        m3tv(gr->T, tv, s->u + gr->dof + 3);
         m3tv(gr->T, w, s->v + gr->dof + 3);
         m3tv(gr->T, al, s->a + gr->dof + 3);
+    }
+}
+
+/* The rotation entries of u: each grid's rotation vector, in CD. */
+static void rotvec(nl *s)
+{
+    const rf_model *m = s->m;
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double tv[3];
+        rf_rot_log(s->R + 9 * g, tv);
+        m3tv(gr->T, tv, s->u + gr->dof + 3);
     }
 }
 
@@ -1327,6 +1343,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     rep.estrain = s->estrain;
     rep.wext = wext, rep.wdamp = wdamp;
     if (!run || !run->u) {
+        rotvec(s);
         rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p, elem_forces(s)};
         if (out && out(octx, &ts)) {
             rc = 0;
@@ -1420,6 +1437,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         r.wext = wext, r.wdamp = wdamp;
         if (log) log(lctx, &r);
         if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
+            rotvec(s);
             rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p, elem_forces(s)};
             if (out(octx, &ts)) break;
         }
@@ -1439,6 +1457,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                 goto done;
             }
         }
+        rotvec(s);
         memcpy(run->u, s->u, n * sizeof *s->u);
         memcpy(run->v, s->v, n * sizeof *s->v);
         memcpy(run->a, s->a, n * sizeof *s->a);
