@@ -60,7 +60,28 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
     o->adjust = (int)rf_card_int(c, RF_TSTEPNL_ADJUST);
     o->rtolb = rf_card_real(c, RF_TSTEPNL_RTOLB);
     o->miniter = (int)rf_card_int(c, RF_TSTEPNL_MINITER);
-    (void)dg;
+    /* the fields rflex reads but does not act on, said when they differ from
+       NASTRAN's defaults */
+    uint32_t line;
+    const char *file = rf_model_where(m, j, &line);
+    if (o->maxqn != 10)
+        rf_diag_add(dg, RF_WARNING, file, line,
+                    "TSTEPNL %d field MAXQN = %d is not used: rflex refreshes the tangent "
+                    "instead of quasi-Newton updates",
+                    id, o->maxqn);
+    if (o->maxls != 2)
+        rf_diag_add(dg, RF_WARNING, file, line,
+                    "TSTEPNL %d field MAXLS = %d is not used: rflex has no line search", id,
+                    o->maxls);
+    if (rf_card_real(c, RF_TSTEPNL_FSTRESS) != 0.2)
+        rf_diag_add(dg, RF_WARNING, file, line,
+                    "TSTEPNL %d field FSTRESS is not used: rflex's materials are elastic", id);
+    if (rf_card_kind(c, RF_TSTEPNL_MSTEP) == RF_INT || rf_card_real(c, RF_TSTEPNL_RB) != 0.6 ||
+        rf_card_real(c, RF_TSTEPNL_MAXR) != 32.0 || rf_card_real(c, RF_TSTEPNL_UTOL) != 0.1)
+        rf_diag_add(dg, RF_WARNING, file, line,
+                    "TSTEPNL %d fields MSTEP, RB, MAXR, UTOL are not used: rflex bisects a "
+                    "step that fails and returns to DT, but never lengthens it beyond DT",
+                    id);
     return 0;
 }
 
@@ -87,7 +108,7 @@ typedef struct nl {
     rf_csc Kl, Ml, Cl; /* constant matrices (full pattern): linear elements or scalars */
     int have_kl, have_ml, have_cl;
     double gk;  /* 1 when some element is damped (ec) */
-    double *ec; /* per corotational element: its damping over its tangent */
+    double *ec; /* per corotational element: its damping coefficient (times its stiffness) */
     rf_csc S;   /* effective tangent, full pattern */
     rf_csc Su;  /* its symmetric part, upper (CHOLMOD) */
     int *up;    /* for each entry of S, its slot in Su, or -1 below the diagonal */
@@ -101,14 +122,14 @@ typedef struct nl {
     double *gn, *gn0; /* (f_int + f_damp - p) at the step start (HHT) */
     double *gI, *gI0; /* the inertia force at the step start (generalised-alpha) */
     double *fi, *fd, *fI, *p, *rg, *ref;
-    double *rf, *df, *Df, *wf; /* f-set residual, correction, increment, work */
-    uint8_t *isrot;            /* f-set: a rotation DOF */
-    uint8_t *massive;          /* g-set: a translation or scalar DOF with mass */
-    double *dup, hp;           /* the last step's increment (rf increment()) and length */
-    double *du;                /* g-set: the increment of the step, u = u0 + du */
-    int32_t prev_load;         /* SOL 106: the previous subcase's LOAD set (0: none) */
-    double *ef;                /* LGDISP: element forces at an output time */
-    double lam0;               /* SOL 106: the load step the subcase starts at */
+    double *rf, *df, *Df; /* f-set residual, correction, increment */
+    uint8_t *isrot;       /* f-set: a rotation DOF */
+    uint8_t *massive;     /* g-set: a translation or scalar DOF with mass */
+    double *dup, hp;      /* the last step's increment (rf increment()) and length */
+    double *du;           /* g-set: the increment of the step, u = u0 + du */
+    int32_t prev_load;    /* SOL 106: the previous subcase's LOAD set (0: none) */
+    double *ef;           /* LGDISP: element forces at an output time */
+    double lam0;          /* SOL 106: the load step the subcase starts at */
     double h;
     double dmax;   /* the largest entry of the last correction */
     double xscale; /* the size of the coordinates (1 at least: rotations) */
@@ -728,9 +749,9 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         s->map[k] = rf_model_free_dof(m, k) ? (int32_t)s->nf++ : -1;
     size_t nfb = s->nf ? s->nf : 1;
     s->rf = calloc(nfb, sizeof *s->rf), s->df = calloc(nfb, sizeof *s->df);
-    s->Df = calloc(nfb, sizeof *s->Df), s->wf = calloc(nfb, sizeof *s->wf);
+    s->Df = calloc(nfb, sizeof *s->Df);
     s->isrot = calloc(nfb, 1);
-    if (!s->rf || !s->df || !s->Df || !s->wf || !s->isrot) return -1;
+    if (!s->rf || !s->df || !s->Df || !s->isrot) return -1;
     for (size_t k = 0; k < n; k++) {
         int32_t id;
         int comp;
@@ -935,7 +956,7 @@ static void teardown(nl *s)
 {
     double **vecs[] = {&s->u,   &s->v,   &s->a,  &s->u0,  &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
                        &s->gI0, &s->fi,  &s->fd, &s->fI,  &s->p,  &s->rg, &s->ref, &s->R,   &s->R0,
-                       &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->wf};
+                       &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
