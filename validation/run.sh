@@ -109,6 +109,44 @@ for cfg in c1 c2 c3; do
         "mass-weighted strip centres (tools/gr1deck.c header)"
 done
 
+# ---- SOL 109: the integrator on a spring-mass (omega = 1 rad/s) ------------------
+# period: mean spacing of the zero crossings of u (in time units), over the run
+period() {
+    awk -F, 'NR > 1 { t = $1; u = $2; if (NR > 2 && (u > 0) != (up > 0)) {
+        x = tp + (t - tp) * up / (up - u); if (!n++) f = x; l = x } tp = t; up = u }
+        END { printf "%.15g", 2 * (l - f) / (n - 1) }' "$1"
+}
+# spectral radius: the decay of u^2 + v^2 per step, steps 50-100 against 350-400
+radius() {
+    awk -F, -v f="$2" 'FNR == 1 { next } FILENAME == f { v[FNR] = $2; next }
+        { e = $2 * $2 + v[FNR] * v[FNR]; if (FNR > 51 && FNR <= 101) a += e;
+          if (FNR > 351 && FNR <= 401) b += e } END { printf "%.15g", exp(log(b / a) / 600) }' \
+        "$2" "$1"
+}
+run validation/sol109/sdof_dt1.bdf
+run validation/sol109/sdof_dt2.bdf
+pi=$(awk 'BEGIN { printf "%.17g", atan2(0, -1) }')
+check "SOL 109 Newmark, omega dt = 0.1: period elongation" \
+    "$(awk -v p="$(period $out/sdof_dt1.disp.csv)" -v pi="$pi" 'BEGIN { printf "%.15g", p / (2 * pi) - 1 }')" \
+    "$(awk 'BEGIN { printf "%.17g", 0.01 / 12 }')" 1e-3 \
+    "(omega dt)^2 / 12 (benchmarks.md 5; the next term is O((omega dt)^4))"
+e1=$(awk -F, 'NR == 202 { e = $2 - cos(20); printf "%.15g", e < 0 ? -e : e }' $out/sdof_dt1.disp.csv)
+e2=$(awk -F, 'NR == 202 { e = $2 - cos(20); printf "%.15g", e < 0 ? -e : e }' $out/sdof_dt2.disp.csv)
+check "SOL 109 Newmark: error at t = 20 s, ratio when dt halves" \
+    "$(awk -v a="$e1" -v b="$e2" 'BEGIN { printf "%.10g", a / b }')" 4 0.02 \
+    "second order: the error against cos(t) falls by 2^2"
+for sch in "--alpha -0.05 0.99649 0.0871" "--rho-inf 0.8 0.99948 0.0826"; do
+    set -- $sch
+    mkdir -p $out/w1
+    build/rflex run --out $out/w1 $1 $2 validation/sol109/sdof_w1.bdf > /dev/null 2>&1 || fails=$((fails + 1))
+    check "SOL 109 $1 $2 at omega dt = 1: spectral radius" \
+        "$(radius $out/w1/sdof_w1.disp.csv $out/w1/sdof_w1.velo.csv)" $3 2e-5 \
+        "the amplification matrix's principal roots (benchmarks.md 5, 5 digits)"
+    check "SOL 109 $1 $2 at omega dt = 1: period error" \
+        "$(awk -v p="$(period $out/w1/sdof_w1.disp.csv)" -v pi="$pi" 'BEGIN { printf "%.15g", p / (2 * pi) - 1 }')" \
+        $4 2e-3 "the same roots' phase (benchmarks.md 5, 3 digits)"
+done
+
 # ---- SOL 129 --------------------------------------------------------------------
 # colmax FILE EXPR: the largest |EXPR| over the rows of a CSV, EXPR an awk
 # expression of v["<column>"]
