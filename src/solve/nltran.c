@@ -1415,10 +1415,13 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                     uint32_t line;
                     const char *file = rf_model_where(m, c->card, &line);
                     rf_diag_add(dg, RF_ERROR, file, line,
-                                "TSTEPNL %d: the step from t = %.6g did not converge after %d "
+                                "%s %d: the %s from %s = %.6g did not converge after %d "
                                 "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
-                                "results up to t = %.6g are kept",
-                                c->id, t, level, si.why, si.eu, si.ep, si.ew, t);
+                                "results up to %s = %.6g are kept",
+                                s->statics ? "NLPARM" : "TSTEPNL", c->id,
+                                s->statics ? "load increment" : "step",
+                                s->statics ? "load step" : "t", t, level, si.why, si.eu, si.ep,
+                                si.ew, s->statics ? "load step" : "t", t);
                     rc = -1;
                     break;
                 }
