@@ -87,6 +87,18 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
 
 /* ---- the model in motion ------------------------------------------------------ */
 
+/* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
+ * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
+ * backward-difference velocity (u - u(n)) / dt, as NASTRAN defines it. */
+typedef struct nolin {
+    int kind; /* 1..4 */
+    uint32_t card;
+    int32_t i, j, k; /* g-set DOFs (k: NOLIN2 only, else -1) */
+    int vj, vk;      /* 1: the velocity of j (k) */
+    double S, A;
+    rf_table tab; /* NOLIN1 */
+} nolin;
+
 /* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
  * about the grid, in the reference configuration (basic). */
 typedef struct body {
@@ -116,6 +128,8 @@ typedef struct nl {
     rf_linsys *ls;
     rf_dload dl;
     int have_dl;
+    nolin *nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
+    size_t nnol;
     /* state: g-set, CD; per grid R (9), material Om, Am (3) */
     double *u, *v, *a, *R, *Om, *Am;
     double *u0, *v0, *a0, *R0, *Om0, *Am0;
@@ -298,7 +312,7 @@ static void kinematics(nl *s)
         /* the g-set rotation entries: rotation vector (only where a spring reads
            it; rotvec() fills them for the output), spatial angular velocity and
            acceleration, in CD */
-        if (s->have_kl) {
+        if (s->have_kl || s->nnol) {
             double tv[3];
             rf_rot_log(R, tv);
             m3tv(gr->T, tv, s->u + gr->dof + 3);
@@ -443,6 +457,53 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
             for (int e = 0; e < (fo->two ? 4 : 2); e++)
                 scatter3(s, fo->g, k0, fo->gg[e], 0, D[e], -c);
         }
+    }
+}
+
+/* x of a NOLIN DOF and dx/du */
+static double nolin_x(const nl *s, int32_t d, int vel, double *dx)
+{
+    if (!vel) {
+        *dx = 1.0;
+        return s->u[d];
+    }
+    *dx = 1.0 / s->h;
+    return s->du[d] / s->h;
+}
+
+/* NOLIN loads into p, and with the tangent their -dP/du times c = 1 + alpha */
+static void nolins(nl *s, double *p, int tangent, double c)
+{
+    for (size_t q = 0; q < s->nnol; q++) {
+        const nolin *e = &s->nol[q];
+        double dxj, dxk = 0, xj = nolin_x(s, e->j, e->vj, &dxj), P = 0, dPj = 0, dPk = 0;
+        switch (e->kind) {
+        case 1: {
+            P = e->S * rf_table_eval(&e->tab, xj);
+            double hx = 1e-7 * fmax(1.0, fabs(xj)); /* the table's slope: exact on a segment */
+            dPj = e->S * (rf_table_eval(&e->tab, xj + hx) - rf_table_eval(&e->tab, xj - hx)) /
+                  (2 * hx);
+            break;
+        }
+        case 2: {
+            double xk = nolin_x(s, e->k, e->vk, &dxk);
+            P = e->S * xj * xk;
+            dPj = e->S * xk, dPk = e->S * xj;
+            break;
+        }
+        case 3:
+            if (xj > 0) P = e->S * pow(xj, e->A), dPj = e->S * e->A * pow(xj, e->A - 1);
+            break;
+        default:
+            if (xj < 0) P = -e->S * pow(-xj, e->A), dPj = e->S * e->A * pow(-xj, e->A - 1);
+            break;
+        }
+        p[e->i] += P;
+        if (!tangent) continue;
+        int32_t fi = s->map[e->i], fj = s->map[e->j];
+        if (fi >= 0 && fj >= 0 && dPj != 0) rf_csc_add(&s->S, fi, fj, -c * dPj * dxj);
+        if (e->kind == 2 && fi >= 0 && s->map[e->k] >= 0 && dPk != 0)
+            rf_csc_add(&s->S, fi, s->map[e->k], -c * dPk * dxk);
     }
 }
 
@@ -610,6 +671,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     } else {
         memset(s->p, 0, n * sizeof *s->p);
     }
+    if (s->nnol) nolins(s, s->p, tangent && !mass_only, c1);
     return 0;
 }
 
@@ -676,6 +738,123 @@ static void body_add_conm(body *b, const double M[36])
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             b->J[3 * i + j] += M[6 * (3 + i) + 3 + j];
+}
+
+static int32_t grid_of(const rf_model *m, int32_t dof)
+{
+    long lo = 0, hi = (long)m->ngrids - 1;
+    while (lo < hi) {
+        long mid = (lo + hi + 1) / 2;
+        if (m->grids[mid].dof <= dof)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return (int32_t)lo;
+}
+
+/* A NOLIN's DOF from its grid/point id and component, with NASTRAN's codes:
+ * 1-6 a grid's displacement, 11-16 its velocity, 0 (blank) or 10 a scalar or
+ * extra point's. -1 with a located error when it is not a free DOF. */
+static int32_t nolin_dof(const rf_model *m, uint32_t card, int64_t id, int64_t code, int *vel,
+                         const char *what, rf_diags *dg)
+{
+    const rf_card *c = &m->deck->cards[card];
+    uint32_t line;
+    const char *file = rf_model_where(m, card, &line);
+    const char *name = rf_card_name(c->type);
+    int32_t sid = (int32_t)rf_card_int(c, RF_NOLIN_SID);
+    long g = rf_model_grid(m, (int32_t)id);
+    *vel = code >= 10;
+    int comp = (int)(code % 10);
+    if (g < 0) {
+        rf_diag_add(dg, RF_ERROR, file, line, "%s %d: %s %lld is not defined", name, sid, what,
+                    (long long)id);
+        return -1;
+    }
+    const rf_grid *gr = &m->grids[g];
+    if (gr->scalar ? comp != 0 : (comp < 1 || comp > 6)) {
+        rf_diag_add(dg, RF_ERROR, file, line,
+                    "%s %d: %s %lld is a %s: its component is %s, got %lld", name, sid, what,
+                    (long long)id, gr->scalar ? "scalar point" : "grid",
+                    gr->scalar ? "0 (or 10 for its velocity)" : "1-6 (or 11-16 for a velocity)",
+                    (long long)code);
+        return -1;
+    }
+    int32_t d = gr->dof + (gr->scalar ? 0 : comp - 1);
+    if (m->mdep[d] >= 0 || m->spc[d]) {
+        rf_diag_add(dg, RF_ERROR, file, line,
+                    "%s %d: %s %lld component %d is %s: a NOLIN may refer only to DOFs that are "
+                    "solved for (as in NASTRAN; a transfer function can stand for an MPC "
+                    "equation)",
+                    name, sid, what, (long long)id, comp,
+                    m->mdep[d] >= 0 ? "MPC-dependent" : "constrained");
+        return -1;
+    }
+    return d;
+}
+
+static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
+{
+    const rf_deck *d = m->deck;
+    size_t cap = 0;
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        int t = c->type;
+        if ((t != RF_C_NOLIN1 && t != RF_C_NOLIN2 && t != RF_C_NOLIN3 && t != RF_C_NOLIN4) ||
+            rf_card_int(c, RF_NOLIN_SID) != sid)
+            continue;
+        if (s->nnol == cap) {
+            cap = cap ? 2 * cap : 16;
+            nolin *v = realloc(s->nol, cap * sizeof *v);
+            if (!v) return -1;
+            s->nol = v;
+        }
+        nolin *e = &s->nol[s->nnol];
+        memset(e, 0, sizeof *e);
+        e->kind = t == RF_C_NOLIN1 ? 1 : t == RF_C_NOLIN2 ? 2 : t == RF_C_NOLIN3 ? 3 : 4;
+        e->card = (uint32_t)j;
+        e->S = rf_card_real(c, RF_NOLIN_S);
+        e->k = -1;
+        int vi;
+        e->i = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_GI), rf_card_int(c, RF_NOLIN_CI),
+                         &vi, "GI", dg);
+        e->j = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_GJ), rf_card_int(c, RF_NOLIN_CJ),
+                         &e->vj, "GJ", dg);
+        if (e->i < 0 || e->j < 0) return -1;
+        if (e->kind == 2) {
+            /* a blank GK is GJ-CJ again (the reader fills it: docs/cards.md) */
+            e->k = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_T),
+                             rf_card_int(c, RF_NOLIN_CK), &e->vk, "GK", dg);
+            if (e->k < 0) return -1;
+        } else if (e->kind == 1) {
+            int32_t tid = (int32_t)rf_card_int(c, RF_NOLIN_T);
+            const rf_card *tc = NULL;
+            for (size_t q = 0; q < d->ncards && !tc; q++) {
+                int tt = d->cards[q].type;
+                if ((tt == RF_C_TABLED1 || tt == RF_C_TABLED2 || tt == RF_C_TABLED3 ||
+                     tt == RF_C_TABLED4) &&
+                    rf_card_int(&d->cards[q], 0) == tid)
+                    tc = &d->cards[q];
+            }
+            if (!tc) {
+                uint32_t line;
+                const char *file = rf_model_where(m, (uint32_t)j, &line);
+                rf_diag_add(dg, RF_ERROR, file, line, "NOLIN1 %d: TABLEDi %d is not defined", sid,
+                            tid);
+                return -1;
+            }
+            if (rf_table_build(tc, &e->tab)) return -1;
+        } else {
+            e->A = rf_card_real(c, RF_NOLIN_T);
+        }
+        s->nnol++;
+    }
+    if (!s->nnol) {
+        rf_diag_add(dg, RF_ERROR, top(m), 0, "NONLINEAR = %d: no NOLIN1-4 with that SID", sid);
+        return -1;
+    }
+    return 0;
 }
 
 /* SOL 106: the load goes from the previous subcase's set to this one's as the
@@ -768,12 +947,15 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         if (rc) return -1;
         s->have_dl = 1;
     }
-    /* the pattern: elements, MPCs, and the grids a follower load's direction
-       depends on */
+    if (!s->statics && sc->sel[RF_SEL_NONLINEAR] &&
+        nolin_build(s, m, sc->sel[RF_SEL_NONLINEAR], dg))
+        return -1;
+    /* the pattern: elements, MPCs, the grids a follower load's direction
+       depends on, and those a NOLIN load depends on */
     size_t nx = 0;
     for (size_t q = 0; q < s->dl.n; q++)
         nx += 4 * s->dl.t[q].fol.n;
-    int32_t *extra = malloc((nx ? nx : 1) * 2 * sizeof *extra);
+    int32_t *extra = malloc((nx + 2 * s->nnol + 1) * 2 * sizeof *extra);
     if (!extra) return -1;
     nx = 0;
     for (size_t q = 0; q < s->dl.n; q++)
@@ -782,10 +964,16 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             for (int e = 0; e < (fo->two ? 4 : 2); e++)
                 extra[2 * nx] = fo->g, extra[2 * nx + 1] = fo->gg[e], nx++;
         }
+    size_t nfol = nx;
+    for (size_t q = 0; q < s->nnol; q++) {
+        const nolin *e = &s->nol[q];
+        extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->j), nx++;
+        if (e->k >= 0) extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->k), nx++;
+    }
     int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
     free(extra);
     if (prc) return -1;
-    s->sym = !(s->follow && nx && s->followk);
+    s->sym = !(s->follow && nfol && s->followk) && !s->nnol;
     /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
     if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &s->ls)) return -1;
     if (s->sym) {
@@ -961,6 +1149,9 @@ static void teardown(nl *s)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
     free(s->dup), free(s->du), free(s->ef), free(s->ec);
+    for (size_t q = 0; q < s->nnol; q++)
+        rf_table_free(&s->nol[q].tab);
+    free(s->nol);
     rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
     rf_csc_free(&s->S), rf_csc_free(&s->Su);
     rf_linsys_destroy(&s->ls);
