@@ -130,6 +130,13 @@ typedef struct nl {
     int have_dl;
     nolin *nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
     size_t nnol;
+    /* TFL: transfer-function terms, row d, column i: (K, C, M) += (a0, a1, a2) */
+    struct tfterm {
+        int32_t d, i;
+        double a[3];
+    } * tf;
+    size_t ntf;
+    int32_t *pairs; /* the extra grid pairs of the patterns */
     /* state: g-set, CD; per grid R (9), material Om, Am (3) */
     double *u, *v, *a, *R, *Om, *Am;
     double *u0, *v0, *a0, *R0, *Om0, *Am0;
@@ -857,6 +864,81 @@ static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
     return 0;
 }
 
+/* A TF DOF (grid or point id, component 0-6); -1 with a located error. */
+static int32_t tf_dof(const rf_model *m, uint32_t card, int64_t id, int64_t comp, int dep,
+                      rf_diags *dg)
+{
+    uint32_t line;
+    const char *file = rf_model_where(m, card, &line);
+    int32_t sid = (int32_t)rf_card_int(&m->deck->cards[card], 0);
+    long g = rf_model_grid(m, (int32_t)id);
+    if (g < 0) {
+        rf_diag_add(dg, RF_ERROR, file, line, "TF %d: point %lld is not defined", sid,
+                    (long long)id);
+        return -1;
+    }
+    const rf_grid *gr = &m->grids[g];
+    if (gr->scalar ? comp > 1 : (comp < 1 || comp > 6)) {
+        rf_diag_add(dg, RF_ERROR, file, line, "TF %d: %s %lld takes component %s, got %lld", sid,
+                    gr->scalar ? "scalar point" : "grid", (long long)id,
+                    gr->scalar ? "0 or blank" : "1-6", (long long)comp);
+        return -1;
+    }
+    int32_t d = gr->dof + (gr->scalar ? 0 : (int32_t)comp - 1);
+    if (dep && (m->mdep[d] >= 0 || m->spc[d])) {
+        rf_diag_add(dg, RF_ERROR, file, line,
+                    "TF %d: its dependent DOF %lld-%lld is %s: a transfer function writes the "
+                    "equation of a DOF that is solved for",
+                    sid, (long long)id, (long long)comp,
+                    m->mdep[d] >= 0 ? "MPC-dependent" : "constrained");
+        return -1;
+    }
+    return d;
+}
+
+/* The TF cards of the subcase's TFL sets into s->tf */
+static int tf_build(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
+{
+    const rf_deck *d = m->deck;
+    size_t cap = 0;
+    for (size_t q = 0; q < sc->ntfl; q++) {
+        int found = 0;
+        for (size_t j = 0; j < d->ncards; j++) {
+            const rf_card *c = &d->cards[j];
+            if (c->type != RF_C_TF || rf_card_int(c, 0) != sc->tfl[q]) continue;
+            found = 1;
+            int32_t dd = tf_dof(m, (uint32_t)j, rf_card_int(c, 1), rf_card_int(c, 2), 1, dg);
+            if (dd < 0) return -1;
+            for (uint32_t base = 0; base < c->n; base += 8) {
+                int32_t i = dd;
+                uint32_t a0 = base ? base + 2 : 3; /* line 1: B0 B1 B2 at slots 3-5 */
+                if (base) {
+                    if (rf_card_kind(c, base) == RF_BLANK) continue;
+                    i = tf_dof(m, (uint32_t)j, rf_card_int(c, base), rf_card_int(c, base + 1), 0,
+                               dg);
+                    if (i < 0) return -1;
+                }
+                if (s->ntf == cap) {
+                    cap = cap ? 2 * cap : 16;
+                    struct tfterm *v = realloc(s->tf, cap * sizeof *v);
+                    if (!v) return -1;
+                    s->tf = v;
+                }
+                struct tfterm *t = &s->tf[s->ntf++];
+                t->d = dd, t->i = i;
+                for (int k = 0; k < 3; k++)
+                    t->a[k] = a0 + (uint32_t)k < c->n ? rf_card_real(c, a0 + (uint32_t)k) : 0.0;
+            }
+        }
+        if (!found) {
+            rf_diag_add(dg, RF_ERROR, top(m), sc->line, "SUBCASE %d: TFL = %d: no TF with that SID",
+                        sc->id, sc->tfl[q]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* SOL 106: the load goes from the previous subcase's set to this one's as the
  * load factor runs from 0 to 1: two TLOAD1s with F = 1 - lambda and lambda. */
 static int static_loads(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
@@ -950,12 +1032,13 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     if (!s->statics && sc->sel[RF_SEL_NONLINEAR] &&
         nolin_build(s, m, sc->sel[RF_SEL_NONLINEAR], dg))
         return -1;
+    if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     /* the pattern: elements, MPCs, the grids a follower load's direction
        depends on, and those a NOLIN load depends on */
     size_t nx = 0;
     for (size_t q = 0; q < s->dl.n; q++)
         nx += 4 * s->dl.t[q].fol.n;
-    int32_t *extra = malloc((nx + 2 * s->nnol + 1) * 2 * sizeof *extra);
+    int32_t *extra = malloc((nx + 2 * s->nnol + s->ntf + 1) * 2 * sizeof *extra);
     if (!extra) return -1;
     nx = 0;
     for (size_t q = 0; q < s->dl.n; q++)
@@ -970,10 +1053,15 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->j), nx++;
         if (e->k >= 0) extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->k), nx++;
     }
+    size_t ntfx = nx;
+    for (size_t q = 0; q < s->ntf; q++)
+        extra[2 * nx] = grid_of(m, s->tf[q].d), extra[2 * nx + 1] = grid_of(m, s->tf[q].i), nx++;
     int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
-    free(extra);
+    s->pairs = extra; /* its TF pairs make the g-set pattern below */
+    int32_t *tfx = extra + 2 * ntfx;
+    size_t ntfp = nx - ntfx;
     if (prc) return -1;
-    s->sym = !(s->follow && nfol && s->followk) && !s->nnol;
+    s->sym = !(s->follow && nfol && s->followk) && !s->nnol && !s->ntf;
     /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
     if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &s->ls)) return -1;
     if (s->sym) {
@@ -1001,8 +1089,9 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     if (!gmap) return -1;
     for (size_t k = 0; k < n; k++)
         gmap[k] = (int32_t)k;
-    if (rf_csc_pattern(m, gmap, n, 0, &s->Kl) || rf_csc_pattern(m, gmap, n, 0, &s->Ml) ||
-        rf_csc_pattern(m, gmap, n, 0, &s->Cl)) {
+    if (rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Kl) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Ml) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Cl)) {
         free(gmap);
         return -1;
     }
@@ -1093,6 +1182,15 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
        GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
        ALPHA1 times each grid body's mass */
     s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
+    /* the transfer functions' rows (after the damping, which they are not part of): (B0, B1, B2)
+     * and (A0, A1, A2) into K, C, M */
+    for (size_t q = 0; q < s->ntf; q++) {
+        const struct tfterm *t = &s->tf[q];
+        rf_csc *mats[3] = {&s->Kl, &s->Cl, &s->Ml};
+        int *have[3] = {&s->have_kl, &s->have_cl, &s->have_ml};
+        for (int k = 0; k < 3; k++)
+            if (t->a[k] != 0.0) rf_csc_add(mats[k], t->d, t->i, t->a[k]), *have[k] = 1;
+    }
     if (s->lg) {
         s->ec = calloc(s->nel + 1, sizeof *s->ec);
         if (!s->ec) {
@@ -1151,7 +1249,7 @@ static void teardown(nl *s)
     free(s->dup), free(s->du), free(s->ef), free(s->ec);
     for (size_t q = 0; q < s->nnol; q++)
         rf_table_free(&s->nol[q].tab);
-    free(s->nol);
+    free(s->nol), free(s->tf), free(s->pairs);
     rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
     rf_csc_free(&s->S), rf_csc_free(&s->Su);
     rf_linsys_destroy(&s->ls);

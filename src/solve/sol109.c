@@ -112,6 +112,13 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_
                     sc->id, ts);
         return -1;
     }
+    if (sc->ntfl || sc->sel[RF_SEL_NONLINEAR]) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    "SUBCASE %d: %s is not supported in SOL 109 yet; SOL 129 runs it (the same "
+                    "deck with SOL 129 and a TSTEPNL)",
+                    sc->id, sc->ntfl ? "TFL" : "NONLINEAR");
+        return -1;
+    }
     rf_hht s;
     if (scheme)
         s = *scheme;
