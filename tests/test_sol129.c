@@ -306,13 +306,64 @@ static void test_sol106_rollup(void **state)
     rf_diags_free(&dg);
 }
 
+/* The seed's dummy ROD: a rod of unit stiffness (E A / L = 1) from a fixed
+ * grid to a massless one loaded by a TLOAD1 table; the loaded grid's
+ * displacement is the signal. Under LGDISP it stretches by thousands of
+ * lengths and its axial force stays E A (l - l0) / l0, so the displacement
+ * equals the table at every step (to the Newton tolerance, 1e-10 here). */
+typedef struct sig {
+    double err;
+    size_t n;
+    int32_t dof;
+} sig;
+
+static double signal(double t)
+{
+    return t < 1.0 ? 5000.0 * t : 5000.0 - 3000.0 * (t - 1.0);
+}
+
+static int keep_signal(void *c, const rf_tstate *s)
+{
+    sig *g = c;
+    double want = signal(s->t);
+    g->err = fmax(g->err, fabs(s->u[g->dof] - want) / 5000.0);
+    g->n++;
+    return 0;
+}
+
+static void test_dummy_rod(void **state)
+{
+    (void)state;
+    const char *text = "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nSPC = 1\nBEGIN BULK\n"
+                       "PARAM,LGDISP,1\nTSTEPNL,1,200,0.01,1,,,,,\n,1.-10,1.-10,1.-14\n"
+                       "GRID,10\nGRID,11,,1.\nSPC1,1,123456,10\nSPC1,1,23456,11\n"
+                       "MAT1,9,1.,,0.3,0.\nPROD,9,9,1.\nCROD,9,9,10,11\n"
+                       "DAREA,5,11,1,1.\nTLOAD1,1,5,,,7\n"
+                       "TABLED1,7\n,0.,0.,1.,5000.,2.,2000.,ENDT\nENDDATA\n";
+    rf_deck *d = whole(text);
+    assert_clean(d);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = NULL;
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    sig g = {0, 0, m->grids[rf_model_grid(m, 11)].dof};
+    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_signal, &g, NULL, NULL);
+    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    assert_int_equal(g.n, 201);
+    fprintf(stderr, "dummy ROD: largest error %.3e of the signal's 5000\n", g.err);
+    assert_true(g.err < 1e-6);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_follower_thrust),
-        cmocka_unit_test(test_spin_energy),
-        cmocka_unit_test(test_divergence_reported),
-        cmocka_unit_test(test_sol106_rollup),
+        cmocka_unit_test(test_follower_thrust),     cmocka_unit_test(test_spin_energy),
+        cmocka_unit_test(test_divergence_reported), cmocka_unit_test(test_sol106_rollup),
+        cmocka_unit_test(test_dummy_rod),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
