@@ -147,6 +147,20 @@ for sch in "--alpha -0.05 0.99649 0.0871" "--rho-inf 0.8 0.99948 0.0826"; do
         $4 2e-3 "the same roots' phase (benchmarks.md 5, 3 digits)"
 done
 
+# cantilever, 20 elements (coupled mass), 1 N at the tip from t = 0: the tip at
+# t = 0.03 s against the modal series of the Euler-Bernoulli cantilever,
+# u = sum 4 P / (m L w_n^2) (1 - cos w_n t), w_n = (beta_n L)^2 sqrt(EI / m L^4),
+# modes normalised to phi(L)^2 = 4; ten modes (the rest, sum 1/(beta L)^4 over n > 10,
+# add less than 1e-4 of it)
+run validation/sol109/cantilever_step.bdf
+check "SOL 109 cantilever step load: tip deflection at 0.03 s" \
+    "$(awk -F, 'NR == 32 { print $3 }' $out/cantilever_step.disp.csv)" \
+    "$(awk 'BEGIN { split("1.875104069 4.694091133 7.854757438 10.99554073 14.13716839 17.27875953 20.42035225 23.5619449 26.70353756 29.84513021", b, " ");
+        EI = 7e10 * 1.3333333333333e-8; m = 2700 * 4e-4; u = 0;
+        for (n = 1; n <= 10; n++) { w = b[n] * b[n] * sqrt(EI / m); u += 4 / (m * w * w) * (1 - cos(w * 0.03)) }
+        printf "%.17g", u }')" 1e-3 \
+    "the closed-form modal solution (20 elements and dt = 5e-5 s: 2e-4 measured)"
+
 # ---- SOL 129 --------------------------------------------------------------------
 # colmax FILE EXPR: the largest |EXPR| over the rows of a CSV, EXPR an awk
 # expression of v["<column>"]
