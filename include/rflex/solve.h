@@ -306,26 +306,30 @@ typedef struct rf_nlstep {
 typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
 
 /* SOL 129 on one subcase: TSTEPNL (TSTEPNL = n, or TSTEP = n naming one),
- * DLOAD, IC (first subcase), damping as SOL 109 (under LGDISP the stiffness-
- * proportional part per element, in its current frame). PARAM,LGDISP,1 makes the beams and rods
+ * DLOAD, IC (first subcase), NONLINEAR (NOLIN1-4), TFL (TF rows), damping as
+ * SOL 109 (under LGDISP its stiffness-proportional part per element, in the
+ * element's current frame). PARAM,LGDISP,1 makes the beams and rods
  * corotational and FORCE1/2, MOMENT1/2 followers (their stiffness in the
- * tangent unless PARAM,FOLLOWK,NO; the tangent is then unsymmetric and
- * UMFPACK solves it, else CHOLMOD); LGDISP 2 keeps the loads' directions.
- * The scheme (HHT-alpha or generalised-alpha); NULL takes HHT alpha =
- * -PARAM,NDAMP (0.01 by default, as SOL 129's numerical damping). Newton-Raphson on the effective
- * tangent, refreshed every KSTEP iterations and when the residual falls by less than half (AUTO,
- * ADAPT), or only at every KSTEP-th step (TSTEP); converged when the CONV criteria fall below EPSU,
- * EPSP, EPSW: E_U = |du| / |u(n+1) - u(n)|,  E_P = |r| / |forces|, E_W = |du . r| / sum |(u(n+1) -
- * u(n)) forces|,
- * (|forces| the sum of the inertia, internal, damping and applied forces'
- * magnitudes). A step that diverges (MAXDIV growths of |r|, MAXITER
+ * tangent unless PARAM,FOLLOWK,NO); LGDISP 2 keeps the loads' directions.
+ * An unsymmetric tangent (followers, NOLIN, TF) goes to UMFPACK, else the
+ * symmetric part to CHOLMOD. The scheme: HHT-alpha or generalised-alpha;
+ * NULL takes HHT alpha = -PARAM,NDAMP (0.01 by default, SOL 129's numerical
+ * damping). Newton-Raphson: the tangent is refreshed at a step's start when
+ * the step length changed or the last step took more than two iterations,
+ * and within a step when the residual fell by less than half, or by less
+ * than 10x from the third iteration on (AUTO, ADAPT); TSTEP refreshes it
+ * every KSTEP steps. Converged when the CONV criteria fall below EPSU, EPSP,
+ * EPSW: E_U = |du| / |u(n+1) - u(n)|, E_P = |r| / |forces|, E_W = |du . r| /
+ * sum |(u(n+1) - u(n)) forces| (|forces| the sum of the inertia, internal,
+ * damping and applied forces' magnitudes), or at the round-off floor. A step
+ * that diverges (MAXDIV growths of |r| on a fresh tangent, MAXITER
  * iterations, a correction turning a grid more than RTOLB degrees) is
  * bisected up to MAXBIS times; ADAPT doubles back after ADJUST good
  * substeps. run carries the state between subcases (NULL: one subcase).
  * out gets the g-set state (rotations: rotation vector, spatial angular
- * velocity and acceleration, CD) at t = 0 and every NO-th step; log gets
- * every step. Returns 0, or -1 with located errors (the output so far
- * stays valid). */
+ * velocity and acceleration, CD), the applied loads and, under LGDISP, the
+ * element forces, at t = 0 and every NO-th step; log gets every step.
+ * Returns 0, or -1 with located errors (the output so far stays valid). */
 int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_nlrun *run,
               rf_diags *diags, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
