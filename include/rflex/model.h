@@ -108,23 +108,23 @@ typedef struct rf_model {
     size_t nstations;
     rf_scalar *scalars; /* owned */
     size_t nscalars;
-    uint8_t *spc;   /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
-    int32_t *mdep;  /* owned, ndof: its MPC equation when the DOF is dependent, else -1 */
-    size_t nmpc;    /* MPC equations: u_d = sum mcoef u_mdof over [mstart[e], mstart[e+1]) */
-    size_t *mstart; /* owned, nmpc + 1 */
-    int32_t *mdof;  /* owned: independent DOFs */
-    double *mcoef;  /* owned: their coefficients -A_j / A_1 */
-    double *spcval; /* owned, ndof: enforced value (SPC D), 0 elsewhere */
-    double wtmass;  /* PARAM,WTMASS (1.0) */
-    int coupmass;   /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
-    int grdpnt;     /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
-    int autospc;    /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
-    double g, w3;   /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
-    int lgdisp;     /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
-                       displacements with loads in their initial directions */
-    int followk;    /* PARAM,FOLLOWK (YES): the follower loads' stiffness in the tangent */
-    double ndamp;   /* PARAM,NDAMP (0.01): SOL 129's numerical damping, HHT alpha = -NDAMP */
-    double w4;      /* PARAM,W4 (0): element damping (GE / W4) K_e when W4 > 0 */
+    uint8_t *spc;          /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
+    int32_t *mdep;         /* owned, ndof: its MPC equation when the DOF is dependent, else -1 */
+    size_t nmpc;           /* MPC equations: u_d = sum mcoef u_mdof over [mstart[e], mstart[e+1]) */
+    size_t *mstart;        /* owned, nmpc + 1 */
+    int32_t *mdof;         /* owned: independent DOFs */
+    double *mcoef;         /* owned: their coefficients -A_j / A_1 */
+    double *spcval;        /* owned, ndof: enforced value (SPC D), 0 elsewhere */
+    double wtmass;         /* PARAM,WTMASS (1.0) */
+    int coupmass;          /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
+    int grdpnt;            /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
+    int autospc;           /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
+    double g, w3;          /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
+    int lgdisp;            /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
+                              displacements with loads in their initial directions */
+    int followk;           /* PARAM,FOLLOWK (YES): the follower loads' stiffness in the tangent */
+    double ndamp;          /* PARAM,NDAMP (0.01): SOL 129's numerical damping, HHT alpha = -NDAMP */
+    double w4;             /* PARAM,W4 (0): element damping (GE / W4) K_e when W4 > 0 */
     double alpha1, alpha2; /* PARAM,ALPHA1, ALPHA2 (0): Rayleigh damping ALPHA1 M + ALPHA2 K */
 } rf_model;
 
@@ -158,6 +158,8 @@ const rf_coord *rf_model_coord(const rf_model *m, int32_t id);
 
 /* The index of grid or scalar point id, or -1. */
 long rf_model_grid(const rf_model *m, int32_t id);
+/* The index of the grid or scalar point DOF k belongs to. */
+long rf_model_grid_of_dof(const rf_model *m, int32_t k);
 
 /* The file and line of card k of the deck, for messages. */
 const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);

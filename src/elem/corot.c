@@ -14,41 +14,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "../util/mat3.h"
 #include "rflex/elem.h"
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void mat3v(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
-static void mat3tv(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[i] * x[0] + A[3 + i] * x[1] + A[6 + i] * x[2];
-}
-
-/* C = A^T B (3x3) */
-static void mat3tm(const double A[9], const double B[9], double C[9])
-{
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[i] * B[j] + A[3 + i] * B[3 + j] + A[6 + i] * B[6 + j];
-}
-
-static void mat3m(const double A[9], const double B[9], double C[9])
-{
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
-}
 
 int rf_corot_beam(const rf_model *m, const rf_beam *e, rf_corot *c)
 {
@@ -84,11 +51,11 @@ int rf_corot_rod(const rf_model *m, const rf_rod *e, rf_corot *c)
     v[fabs(x[0]) <= fabs(x[1]) && fabs(x[0]) <= fabs(x[2]) ? 0
       : fabs(x[1]) <= fabs(x[2])                           ? 1
                                                            : 2] = 1;
-    cross(x, v, z);
+    rf_cross(x, v, z);
     double nz = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
     for (int i = 0; i < 3; i++)
         z[i] /= nz;
-    cross(z, x, y);
+    rf_cross(z, x, y);
     memset(c, 0, sizeof *c);
     c->ga = e->ga, c->gb = e->gb;
     c->l0 = L;
@@ -111,11 +78,11 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
     double vl[12], fl[12];
     for (int s = 0; s < 2; s++) { /* end velocities, then into the frame */
         double ve[3], wr[3];
-        cross(v + 6 * s + 3, r[s], wr);
+        rf_cross(v + 6 * s + 3, r[s], wr);
         for (int i = 0; i < 3; i++)
             ve[i] = v[6 * s + i] + wr[i];
-        mat3tv(Rr, ve, vl + 6 * s);
-        mat3tv(Rr, v + 6 * s + 3, vl + 6 * s + 3);
+        rf_m3tv(Rr, ve, vl + 6 * s);
+        rf_m3tv(Rr, v + 6 * s + 3, vl + 6 * s + 3);
     }
     for (int i = 0; i < 12; i++) {
         double sum = 0;
@@ -125,9 +92,9 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
     }
     for (int s = 0; s < 2; s++) {
         double fe[3], me[3], rf[3];
-        mat3v(Rr, fl + 6 * s, fe);
-        mat3v(Rr, fl + 6 * s + 3, me);
-        cross(r[s], fe, rf);
+        rf_m3v(Rr, fl + 6 * s, fe);
+        rf_m3v(Rr, fl + 6 * s + 3, me);
+        rf_cross(r[s], fe, rf);
         for (int i = 0; i < 3; i++)
             fd[6 * s + i] = fe[i], fd[6 * s + 3 + i] = me[i] + rf[i];
     }
@@ -140,7 +107,7 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
                     blk[3 * i + j] = coef * c->K12[12 * (3 * bi + i) + 3 * bj + j];
-            mat3m(Rr, blk, t1);
+            rf_m3m(Rr, blk, t1);
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
                     G[12 * (3 * bi + i) + 3 * bj + j] = t1[3 * i] * Rr[3 * j] +
@@ -176,8 +143,8 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
                   const double Rb[9], double f[12], double *K, rf_corot_local *loc)
 {
     double ra[3], rb[3], ea[3], eb[3], d[3];
-    mat3v(Ra, c->wa, ra);
-    mat3v(Rb, c->wb, rb);
+    rf_m3v(Ra, c->wa, ra);
+    rf_m3v(Rb, c->wb, rb);
     for (int i = 0; i < 3; i++) {
         ea[i] = xa[i] + ra[i];
         eb[i] = xb[i] + rb[i];
@@ -187,16 +154,16 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     if (!(ln > 1e-9 * c->l0)) return -1;
     double r1[3] = {d[0] / ln, d[1] / ln, d[2] / ln}, y0[3] = {c->R0[1], c->R0[4], c->R0[7]};
     double qa[3], qb[3], q[3], r2[3], r3[3];
-    mat3v(Ra, y0, qa);
-    mat3v(Rb, y0, qb);
+    rf_m3v(Ra, y0, qa);
+    rf_m3v(Rb, y0, qb);
     for (int i = 0; i < 3; i++)
         q[i] = 0.5 * (qa[i] + qb[i]);
-    cross(r1, q, r3);
+    rf_cross(r1, q, r3);
     double n3 = sqrt(r3[0] * r3[0] + r3[1] * r3[1] + r3[2] * r3[2]);
     if (!(n3 > 1e-9)) return -1; /* the ends' y axes turned onto the chord */
     for (int i = 0; i < 3; i++)
         r3[i] /= n3;
-    cross(r3, r1, r2);
+    rf_cross(r3, r1, r2);
     double Rr[9];
     for (int i = 0; i < 3; i++)
         Rr[3 * i] = r1[i], Rr[3 * i + 1] = r2[i], Rr[3 * i + 2] = r3[i];
@@ -204,8 +171,8 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     /* local deformations and forces */
     double Ta[9], Tb[9], th[2][3], W[9], X[9];
     for (int s = 0; s < 2; s++) {
-        mat3tm(Rr, s ? Rb : Ra, W);
-        mat3m(W, c->R0, X);
+        rf_m3tm(Rr, s ? Rb : Ra, W);
+        rf_m3m(W, c->R0, X);
         rf_rot_log(X, th[s]);
     }
     rf_rot_tinv(th[0], Ta);
@@ -226,14 +193,14 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
         memcpy(loc->rb, rb, sizeof rb);
     }
     double N = fl[0], mb[6]; /* moments conjugate to the spins: T^-T m */
-    mat3tv(Ta, fl + 1, mb);
-    mat3tv(Tb, fl + 4, mb + 3);
+    rf_m3tv(Ta, fl + 1, mb);
+    rf_m3tv(Tb, fl + 4, mb + 3);
 
     /* the frame's spin G^T (3x12, local) and P = [I_a; I_b] - [G^T; G^T] */
     double qq[3], qla[3], qlb[3];
-    mat3tv(Rr, q, qq);
-    mat3tv(Rr, qa, qla);
-    mat3tv(Rr, qb, qlb);
+    rf_m3tv(Rr, q, qq);
+    rf_m3tv(Rr, qa, qla);
+    rf_m3tv(Rr, qb, qlb);
     double q2 = qq[1], eta = qq[0] / q2;
     double e11 = qla[0] / q2, e12 = qla[1] / q2, e21 = qlb[0] / q2, e22 = qlb[1] / q2;
     double GT[3][12];
@@ -261,13 +228,13 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     /* to basic, then from the offset ends to the grids */
     double fe[12];
     for (int k = 0; k < 4; k++)
-        mat3v(Rr, floc + 3 * k, fe + 3 * k);
+        rf_m3v(Rr, floc + 3 * k, fe + 3 * k);
     memcpy(f, fe, sizeof fe);
     double mo[3];
-    cross(ra, fe, mo);
+    rf_cross(ra, fe, mo);
     for (int i = 0; i < 3; i++)
         f[3 + i] += mo[i];
-    cross(rb, fe + 6, mo);
+    rf_cross(rb, fe + 6, mo);
     for (int i = 0; i < 3; i++)
         f[9 + i] += mo[i];
     if (!K) return 0;
@@ -297,11 +264,11 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
         }
     rf_rot_tinv_dm(th[0], fl + 1, Ha);
     rf_rot_tinv_dm(th[1], fl + 4, Hb);
-    mat3m(Ha, Ta, HT);
+    rf_m3m(Ha, Ta, HT);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             Ka[7 * (1 + i) + 1 + j] += HT[3 * i + j];
-    mat3m(Hb, Tb, HT);
+    rf_m3m(Hb, Tb, HT);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             Ka[7 * (4 + i) + 4 + j] += HT[3 * i + j];
@@ -378,7 +345,7 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
                     blk[3 * i + j] = Kl[12 * (3 * bi + i) + 3 * bj + j];
-            mat3m(Rr, blk, t1);
+            rf_m3m(Rr, blk, t1);
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
                     t2[3 * i + j] = t1[3 * i] * Rr[3 * j] + t1[3 * i + 1] * Rr[3 * j + 1] +

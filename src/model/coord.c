@@ -17,9 +17,9 @@ static int axes_from_points(const double a[3], const double b[3], const double c
     for (int i = 0; i < 3; i++)
         ez[i] = b[i] - a[i], ac[i] = c[i] - a[i];
     if (rf_vnorm(ez) == 0.0) return -1;
-    rf_vcross(ez, ac, ey);
+    rf_cross(ez, ac, ey);
     if (rf_vnorm(ey) == 0.0) return -1;
-    rf_vcross(ey, ez, ex);
+    rf_cross(ey, ez, ex);
     for (int i = 0; i < 3; i++) {
         T[3 * i + 0] = ex[i];
         T[3 * i + 1] = ey[i];

@@ -241,7 +241,7 @@ static void vec_basic(const rf_grid *g, char sys, const double in[3], double out
     if (sys == 'B')
         memcpy(out, in, 3 * sizeof *out);
     else
-        rf_mat3_apply(g->T, in, out);
+        rf_m3v(g->T, in, out);
 }
 
 static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, const idx *mats,
@@ -281,7 +281,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
                      e->id);
         return -1;
     }
-    rf_vcross(x0, e->v, z0);
+    rf_cross(x0, e->v, z0);
     if (rf_vnorm(z0) == 0.0) {
         rf_build_err(b, card,
                      "%s %d: the orientation vector is zero or parallel to the element "
@@ -289,7 +289,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
                      rf_card_name(c->type), e->id);
         return -1;
     }
-    rf_vcross(z0, x0, y0);
+    rf_cross(z0, x0, y0);
     for (int end = 0; end < 2; end++) {
         const rf_grid *g = end ? B : A;
         double w[3] = {rf_card_real(c, (uint32_t)(RF_CBEAM_W1A + 3 * end)),
@@ -434,7 +434,7 @@ static int conm2_of(rf_build *b, uint32_t card, rf_conm *e)
             rf_build_err(b, card, "CONM2 %d: CID %d is not defined", e->id, cid);
             return -1;
         }
-        rf_mat3_apply(cs->T, x, r);
+        rf_m3v(cs->T, x, r);
         /* I_basic = T I_cid T^T */
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++) {

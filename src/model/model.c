@@ -473,3 +473,16 @@ void rf_model_dof_name(const rf_model *m, size_t k, int32_t *id, int *comp)
     *id = m->grids[lo].id;
     *comp = m->grids[lo].scalar ? 0 : (int)(k - (size_t)m->grids[lo].dof) + 1;
 }
+
+long rf_model_grid_of_dof(const rf_model *m, int32_t k)
+{
+    long lo = 0, hi = (long)m->ngrids - 1; /* grids are in DOF order */
+    while (lo < hi) {
+        long mid = (lo + hi + 1) / 2;
+        if (m->grids[mid].dof <= k)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}

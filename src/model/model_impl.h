@@ -4,6 +4,7 @@
 
 #include <math.h>
 
+#include "../util/mat3.h"
 #include "rflex/model.h"
 
 typedef struct rf_csys {
@@ -44,17 +45,4 @@ static inline double rf_vnorm(double v[3])
             v[i] /= n;
     return n;
 }
-static inline void rf_vcross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-/* y = T x (T row-major 3x3) */
-static inline void rf_mat3_apply(const double T[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = T[3 * i] * x[0] + T[3 * i + 1] * x[1] + T[3 * i + 2] * x[2];
-}
-
 #endif

@@ -204,12 +204,9 @@ static int pch_open(rf_out *o, rf_diags *diags)
     return o->pch ? 0 : -1;
 }
 
-/* A block: title lines, the table name, the subcase, then each point
- * "ID G/S T1 T2 T3" and "-CONT- R1 R2 R3" (SORT1, real). */
-static void pch_block(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_outreq *r,
-                      const char *table, const char *extra, const double *v, rf_diags *diags)
+/* A block's head: title lines, the table name, real output, the subcase */
+static void pch_head(rf_out *o, const rf_subcase *sc, const char *table)
 {
-    if (!(r->media & RF_OUT_PUNCH) || pch_open(o, diags)) return;
     char t[160];
     snprintf(t, sizeof t, "$TITLE   = %s", sc->title);
     pch_put(o, t);
@@ -221,6 +218,16 @@ static void pch_block(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
     pch_put(o, "$REAL OUTPUT");
     snprintf(t, sizeof t, "$SUBCASE ID = %11d", sc->id);
     pch_put(o, t);
+}
+
+/* A block: title lines, the table name, the subcase, then each point
+ * "ID G/S T1 T2 T3" and "-CONT- R1 R2 R3" (SORT1, real). */
+static void pch_block(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_outreq *r,
+                      const char *table, const char *extra, const double *v, rf_diags *diags)
+{
+    if (!(r->media & RF_OUT_PUNCH) || pch_open(o, diags)) return;
+    char t[160];
+    pch_head(o, sc, table);
     if (extra) pch_put(o, extra);
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
@@ -505,16 +512,7 @@ void rf_out_transient_end(rf_out *o, const rf_model *m, const rf_subcase *sc, rf
             for (size_t g = 0; g < m->ngrids; g++) {
                 const rf_grid *gr = &m->grids[g];
                 if (!selected(m->deck, r, gr->id)) continue;
-                snprintf(t, sizeof t, "$TITLE   = %s", sc->title);
-                pch_put(o, t);
-                snprintf(t, sizeof t, "$SUBTITLE= %s", sc->subtitle);
-                pch_put(o, t);
-                snprintf(t, sizeof t, "$LABEL   = %s", sc->label);
-                pch_put(o, t);
-                pch_put(o, pch_table[q]);
-                pch_put(o, "$REAL OUTPUT");
-                snprintf(t, sizeof t, "$SUBCASE ID = %11d", sc->id);
-                pch_put(o, t);
+                pch_head(o, sc, pch_table[q]);
                 snprintf(t, sizeof t, "$POINT ID = %10d  IDENTIFIED BY TIME", gr->id);
                 pch_put(o, t);
                 for (size_t k = 0; k < h->n; k++) {

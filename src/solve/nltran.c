@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../util/mat3.h"
 #include "rflex/elem.h"
 #include "rflex/solve.h"
 
@@ -158,32 +159,6 @@ typedef struct nl {
     int factors;
 } nl;
 
-static void m3v(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
-static void m3tv(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[i] * x[0] + A[3 + i] * x[1] + A[6 + i] * x[2];
-}
-
-static void m3m(const double A[9], const double B[9], double C[9])
-{
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
-}
-
-static void crs(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 static double dot(const double *a, const double *b, size_t n)
 {
     double s = 0;
@@ -203,14 +178,14 @@ static void gemv(const rf_csc *A, double c, const double *x, double *y)
 /* translation of grid g in basic */
 static void disp_b(const rf_grid *gr, const double *u, double d[3])
 {
-    m3v(gr->T, u + gr->dof, d);
+    rf_m3v(gr->T, u + gr->dof, d);
 }
 
 /* 3x3 block (CD rows of grid a, CD columns of grid b) of a basic block B: Ta^T B Tb */
 static void to_cd(const double Ta[9], const double B[9], const double Tb[9], double O[9])
 {
     double X[9];
-    m3m(B, Tb, X);
+    rf_m3m(B, Tb, X);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             O[3 * i + j] = Ta[i] * X[j] + Ta[3 + i] * X[3 + j] + Ta[6 + i] * X[6 + j];
@@ -279,18 +254,25 @@ static void scatter3(nl *s, int32_t ga, int ka, int32_t gb, int kb, const double
 
 /* ---- kinematics of the step ---------------------------------------------------- */
 
+/* The rotation entries of u: each grid's rotation vector, in CD. */
+static void rotvec(nl *s)
+{
+    const rf_model *m = s->m;
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double tv[3];
+        rf_rot_log(s->R + 9 * g, tv);
+        rf_m3tv(gr->T, tv, s->u + gr->dof + 3);
+    }
+}
+
 /* v and a (and Om, Am) from the current u and R by Newmark's rule over h */
 static void kinematics(nl *s)
 {
     const rf_model *m = s->m;
     if (s->statics) { /* positions only: the rotation entries of u */
-        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-            const rf_grid *gr = &m->grids[g];
-            if (gr->scalar) continue;
-            double tv[3];
-            rf_rot_log(s->R + 9 * g, tv);
-            m3tv(gr->T, tv, s->u + gr->dof + 3);
-        }
+        rotvec(s);
         return;
     }
     double h = s->h, be = s->s.beta, ga = s->s.gamma;
@@ -322,25 +304,12 @@ static void kinematics(nl *s)
         if (s->have_kl || s->nnol) {
             double tv[3];
             rf_rot_log(R, tv);
-            m3tv(gr->T, tv, s->u + gr->dof + 3);
+            rf_m3tv(gr->T, tv, s->u + gr->dof + 3);
         }
-        m3v(R, Om, w);
-        m3v(R, Am, al);
-        m3tv(gr->T, w, s->v + gr->dof + 3);
-        m3tv(gr->T, al, s->a + gr->dof + 3);
-    }
-}
-
-/* The rotation entries of u: each grid's rotation vector, in CD. */
-static void rotvec(nl *s)
-{
-    const rf_model *m = s->m;
-    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-        const rf_grid *gr = &m->grids[g];
-        if (gr->scalar) continue;
-        double tv[3];
-        rf_rot_log(s->R + 9 * g, tv);
-        m3tv(gr->T, tv, s->u + gr->dof + 3);
+        rf_m3v(R, Om, w);
+        rf_m3v(R, Am, al);
+        rf_m3tv(gr->T, w, s->v + gr->dof + 3);
+        rf_m3tv(gr->T, al, s->a + gr->dof + 3);
     }
 }
 
@@ -366,14 +335,14 @@ static void predict(nl *s)
         if (s->hp > 0 || s->statics) {
             for (int i = 0; i < 3; i++)
                 w[i] = x * s->dup[gr->dof + 3 + i];
-            m3v(gr->T, w, th);
+            rf_m3v(gr->T, w, th);
             rf_rot_exp(th, E);
-            m3m(E, s->R0 + 9 * g, s->R + 9 * g);
+            rf_m3m(E, s->R0 + 9 * g, s->R + 9 * g);
         } else {
             for (int i = 0; i < 3; i++)
                 th[i] = h * s->Om0[3 * g + i] + 0.5 * h * h * s->Am0[3 * g + i];
             rf_rot_exp(th, E);
-            m3m(s->R0 + 9 * g, E, s->R + 9 * g);
+            rf_m3m(s->R0 + 9 * g, E, s->R + 9 * g);
         }
     }
 }
@@ -392,9 +361,9 @@ static void apply(nl *s, const double *d, double scale)
         if (gr->scalar || !s->lg) continue;
         double wc[3] = {scale * d[gr->dof + 3], scale * d[gr->dof + 4], scale * d[gr->dof + 5]};
         double w[3], E[9], Rn[9];
-        m3v(gr->T, wc, w);
+        rf_m3v(gr->T, wc, w);
         rf_rot_exp(w, E);
-        m3m(E, s->R + 9 * g, Rn);
+        rf_m3m(E, s->R + 9 * g, Rn);
         memcpy(s->R + 9 * g, Rn, sizeof Rn);
     }
 }
@@ -427,7 +396,7 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
             if (fo->two) {
                 for (int i = 0; i < 3; i++)
                     b[i] = x[3][i] - x[2][i];
-                crs(a, b, cv);
+                rf_cross(a, b, cv);
             } else {
                 memcpy(cv, a, sizeof cv);
             }
@@ -437,7 +406,7 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
             for (int i = 0; i < 3; i++)
                 vb[i] = F * n[i];
             int k0 = fo->moment ? 3 : 0;
-            m3tv(gr->T, vb, vc);
+            rf_m3tv(gr->T, vb, vc);
             for (int i = 0; i < 3; i++)
                 p[gr->dof + k0 + i] += vc[i];
             if (!tangent || !s->followk) continue;
@@ -452,10 +421,10 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
                 double Sb[9], Sa[9];
                 rf_skew(b, Sb);
                 rf_skew(a, Sa);
-                m3m(P, Sb, D[1]);
+                rf_m3m(P, Sb, D[1]);
                 for (int i = 0; i < 9; i++)
                     D[1][i] = -D[1][i]; /* dc/da = -S(b) */
-                m3m(P, Sa, D[3]);       /* dc/db = S(a) */
+                rf_m3m(P, Sa, D[3]);    /* dc/db = S(a) */
                 for (int i = 0; i < 9; i++)
                     D[2][i] = -D[3][i];
             }
@@ -572,7 +541,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         for (int end = 0; end < 2; end++)
             for (int k = 0; k < 2; k++) {
                 double vc[3];
-                m3tv(g2[end]->T, f + 6 * end + 3 * k, vc);
+                rf_m3tv(g2[end]->T, f + 6 * end + 3 * k, vc);
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
@@ -581,12 +550,12 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
-                    m3v(g2[end]->T, s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+                    rf_m3v(g2[end]->T, s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
             rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++) {
                     double vc[3];
-                    m3tv(g2[end]->T, fdv + 6 * end + 3 * k, vc);
+                    rf_m3tv(g2[end]->T, fdv + 6 * end + 3 * k, vc);
                     for (int i = 0; i < 3; i++)
                         s->fd[g2[end]->dof + 3 * k + i] += vc[i];
                 }
@@ -605,44 +574,44 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
         const double *R = s->R + 9 * g;
         double r[3], w[3], al[3], acc[3], Js[9], X[9], Jw[3], F[3], Mo[3], t1[3], t2[3];
-        m3v(R, b->c, r);
-        m3v(R, s->Om + 3 * g, w);
-        m3v(R, s->Am + 3 * g, al);
-        m3v(gr->T, s->a + gr->dof, acc);
-        m3m(R, b->J, X);
+        rf_m3v(R, b->c, r);
+        rf_m3v(R, s->Om + 3 * g, w);
+        rf_m3v(R, s->Am + 3 * g, al);
+        rf_m3v(gr->T, s->a + gr->dof, acc);
+        rf_m3m(R, b->J, X);
         for (int i = 0; i < 3; i++) /* Js = R J R^T */
             for (int j = 0; j < 3; j++)
                 Js[3 * i + j] =
                     X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
-        m3v(Js, w, Jw);
-        crs(al, r, t1);
-        crs(w, r, t2);
+        rf_m3v(Js, w, Jw);
+        rf_cross(al, r, t1);
+        rf_cross(w, r, t2);
         double wwr[3];
-        crs(w, t2, wwr);
+        rf_cross(w, t2, wwr);
         for (int i = 0; i < 3; i++)
             F[i] = b->m * (acc[i] + t1[i] + wwr[i]);
         double Ja[3], wJw[3], ra[3];
-        m3v(Js, al, Ja);
-        crs(w, Jw, wJw);
-        crs(r, acc, ra);
+        rf_m3v(Js, al, Ja);
+        rf_cross(w, Jw, wJw);
+        rf_cross(r, acc, ra);
         for (int i = 0; i < 3; i++)
             Mo[i] = Ja[i] + wJw[i] + b->m * ra[i];
         double Fc[3], Mc[3];
-        m3tv(gr->T, F, Fc);
-        m3tv(gr->T, Mo, Mc);
+        rf_m3tv(gr->T, F, Fc);
+        rf_m3tv(gr->T, Mo, Mc);
         for (int i = 0; i < 3; i++)
             s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
         double a1 = m->alpha1;
         if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
             double vb[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
-            m3v(gr->T, s->v + gr->dof, vb);
-            crs(w, r, wr);
-            crs(r, vb, rv);
-            m3v(Js, w, Jwv);
+            rf_m3v(gr->T, s->v + gr->dof, vb);
+            rf_cross(w, r, wr);
+            rf_cross(r, vb, rv);
+            rf_m3v(Js, w, Jwv);
             for (int i = 0; i < 3; i++)
                 Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
-            m3tv(gr->T, Fd, Fc);
-            m3tv(gr->T, Md, Mc);
+            rf_m3tv(gr->T, Fd, Fc);
+            rf_m3tv(gr->T, Md, Mc);
             for (int i = 0; i < 3; i++)
                 s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
         }
@@ -665,7 +634,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             double Sw[9], SJw[9], SwJ[9];
             rf_skew(w, Sw);
             rf_skew(Jw, SJw);
-            m3m(Sw, Js, SwJ);
+            rf_m3m(Sw, Js, SwJ);
             for (int i = 0; i < 9; i++)
                 Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
         }
@@ -745,19 +714,6 @@ static void body_add_conm(body *b, const double M[36])
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             b->J[3 * i + j] += M[6 * (3 + i) + 3 + j];
-}
-
-static int32_t grid_of(const rf_model *m, int32_t dof)
-{
-    long lo = 0, hi = (long)m->ngrids - 1;
-    while (lo < hi) {
-        long mid = (lo + hi + 1) / 2;
-        if (m->grids[mid].dof <= dof)
-            lo = mid;
-        else
-            hi = mid - 1;
-    }
-    return (int32_t)lo;
 }
 
 /* A NOLIN's DOF from its grid/point id and component, with NASTRAN's codes:
@@ -1050,12 +1006,16 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     size_t nfol = nx;
     for (size_t q = 0; q < s->nnol; q++) {
         const nolin *e = &s->nol[q];
-        extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->j), nx++;
-        if (e->k >= 0) extra[2 * nx] = grid_of(m, e->i), extra[2 * nx + 1] = grid_of(m, e->k), nx++;
+        extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
+                  extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, e->j), nx++;
+        if (e->k >= 0)
+            extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
+                      extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, e->k), nx++;
     }
     size_t ntfx = nx;
     for (size_t q = 0; q < s->ntf; q++)
-        extra[2 * nx] = grid_of(m, s->tf[q].d), extra[2 * nx + 1] = grid_of(m, s->tf[q].i), nx++;
+        extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].d),
+                  extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].i), nx++;
     int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
     s->pairs = extra; /* its TF pairs make the g-set pattern below */
     int32_t *tfx = extra + 2 * ntfx;
@@ -1258,30 +1218,15 @@ static void teardown(nl *s)
 
 /* ---- the state at the step start --------------------------------------------------- */
 
-static void save(nl *s)
+/* The state into its copy at the step start (to_start), or back from it. */
+static void keep_state(nl *s, int to_start)
 {
-    size_t n = s->n, ng = s->m->ngrids;
-    memcpy(s->u0, s->u, n * sizeof *s->u);
-    memcpy(s->v0, s->v, n * sizeof *s->v);
-    memcpy(s->a0, s->a, n * sizeof *s->a);
-    memcpy(s->gn0, s->gn, n * sizeof *s->gn);
-    memcpy(s->gI0, s->gI, n * sizeof *s->gI);
-    memcpy(s->R0, s->R, 9 * ng * sizeof *s->R);
-    memcpy(s->Om0, s->Om, 3 * ng * sizeof *s->Om);
-    memcpy(s->Am0, s->Am, 3 * ng * sizeof *s->Am);
-}
-
-static void restore(nl *s)
-{
-    size_t n = s->n, ng = s->m->ngrids;
-    memcpy(s->u, s->u0, n * sizeof *s->u);
-    memcpy(s->v, s->v0, n * sizeof *s->v);
-    memcpy(s->a, s->a0, n * sizeof *s->a);
-    memcpy(s->gn, s->gn0, n * sizeof *s->gn);
-    memcpy(s->gI, s->gI0, n * sizeof *s->gI);
-    memcpy(s->R, s->R0, 9 * ng * sizeof *s->R);
-    memcpy(s->Om, s->Om0, 3 * ng * sizeof *s->Om);
-    memcpy(s->Am, s->Am0, 3 * ng * sizeof *s->Am);
+    size_t n = s->n * sizeof(double), ng = s->m->ngrids * sizeof(double);
+    double *now[] = {s->u, s->v, s->a, s->gn, s->gI, s->R, s->Om, s->Am};
+    double *start[] = {s->u0, s->v0, s->a0, s->gn0, s->gI0, s->R0, s->Om0, s->Am0};
+    size_t len[] = {n, n, n, n, n, 9 * ng, 3 * ng, 3 * ng};
+    for (int k = 0; k < 8; k++)
+        memcpy(to_start ? start[k] : now[k], to_start ? now[k] : start[k], len[k]);
 }
 
 static double kinetic(const nl *s)
@@ -1299,13 +1244,13 @@ static double kinetic(const nl *s)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double vb[3], Om[3], JO[3];
-        m3v(gr->T, s->v + gr->dof, vb);
+        rf_m3v(gr->T, s->v + gr->dof, vb);
         memcpy(Om, s->Om + 3 * g, sizeof Om);
         /* material: v . (w x r) = (R^T v) . (Om x c) */
         double vm[3], oc[3];
-        m3tv(s->R + 9 * g, vb, vm);
-        crs(Om, b->c, oc);
-        m3v(b->J, Om, JO);
+        rf_m3tv(s->R + 9 * g, vb, vm);
+        rf_cross(Om, b->c, oc);
+        rf_m3v(b->J, Om, JO);
         T += 0.5 * b->m * dot(vb, vb, 3) + b->m * dot(vm, oc, 3) + 0.5 * dot(Om, JO, 3);
     }
     return T;
@@ -1328,7 +1273,7 @@ static void increment(const nl *s, double *du)
                 X[3 * i + j] = R[3 * i] * R0[3 * j] + R[3 * i + 1] * R0[3 * j + 1] +
                                R[3 * i + 2] * R0[3 * j + 2];
         rf_rot_log(X, th);
-        m3tv(gr->T, th, du + gr->dof + 3);
+        rf_m3tv(gr->T, th, du + gr->dof + 3);
     }
 }
 
@@ -1586,10 +1531,10 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;
             double th[3], w[3];
-            m3v(gr->T, s->u + gr->dof + 3, th);
+            rf_m3v(gr->T, s->u + gr->dof + 3, th);
             rf_rot_exp(th, s->R + 9 * g);
-            m3v(gr->T, s->v + gr->dof + 3, w);
-            m3tv(s->R + 9 * g, w, s->Om + 3 * g);
+            rf_m3v(gr->T, s->v + gr->dof + 3, w);
+            rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
         }
         /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
            DOFs with mass; zero on the massless ones */
@@ -1638,8 +1583,8 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;
             double al[3];
-            m3v(gr->T, s->a + gr->dof + 3, al);
-            m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+            rf_m3v(gr->T, s->a + gr->dof + 3, al);
+            rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
         }
     }
     /* the forces at the start, for HHT and the energy balance */
@@ -1681,7 +1626,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                remainder only to land on the step's end */
             s->h = c->dt / (double)(1 << level);
             if (tend - t < s->h * (1 - 1e-9)) s->h = tend - t;
-            save(s);
+            keep_state(s, 1);
             stepinfo si;
             /* a new tangent at the step start: for a new step length; every
                KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
@@ -1698,7 +1643,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                 break;
             }
             if (st > 0) {
-                restore(s);
+                keep_state(s, 0);
                 hprev = 0; /* the factor is that of a state abandoned */
                 if (level >= c->maxbis) {
                     uint32_t line;

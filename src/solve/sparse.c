@@ -17,20 +17,6 @@ static int gpair_cmp(const void *x, const void *y)
     return (p->b > q->b) - (p->b < q->b);
 }
 
-/* The grid (index) a global DOF belongs to. */
-static long grid_of_dof(const rf_model *m, int32_t dof)
-{
-    long lo = 0, hi = (long)m->ngrids - 1;
-    while (lo < hi) {
-        long mid = (lo + hi + 1) / 2;
-        if (m->grids[mid].dof <= dof)
-            lo = mid;
-        else
-            hi = mid - 1;
-    }
-    return lo;
-}
-
 static int ndof_of(const rf_model *m, size_t g)
 {
     return m->grids[g].scalar ? 1 : 6;
@@ -49,7 +35,7 @@ static int mpc_pairs(const rf_model *m, gpair **ppr, size_t *pn)
     for (size_t d = 0; d < m->ndof; d++) {
         int32_t e = m->mdep[d];
         if (e < 0) continue;
-        int32_t gd = (int32_t)grid_of_dof(m, (int32_t)d);
+        int32_t gd = (int32_t)rf_model_grid_of_dof(m, (int32_t)d);
         size_t lo = 0, hi = n; /* pairs (gd, x) of the element graph */
         while (lo < hi) {
             size_t mid = (lo + hi) / 2;
@@ -59,7 +45,7 @@ static int mpc_pairs(const rf_model *m, gpair **ppr, size_t *pn)
                 hi = mid;
         }
         for (size_t q = m->mstart[e]; q < m->mstart[e + 1]; q++) {
-            int32_t g = (int32_t)grid_of_dof(m, m->mdof[q]);
+            int32_t g = (int32_t)rf_model_grid_of_dof(m, m->mdof[q]);
             for (size_t j = lo; j < n && pr[j].a == gd; j++)
                 for (int w = 0; w < 2; w++) {
                     if (k + 2 > cap) {
@@ -85,7 +71,7 @@ static int mpc_pairs(const rf_model *m, gpair **ppr, size_t *pn)
                     }
                     out = t;
                 }
-                int32_t g2 = (int32_t)grid_of_dof(m, m->mdof[q2]);
+                int32_t g2 = (int32_t)rf_model_grid_of_dof(m, m->mdof[q2]);
                 out[k++] = (gpair){g, g2};
                 out[k++] = (gpair){g2, g};
             }
@@ -129,7 +115,7 @@ int rf_csc_pattern_x(const rf_model *m, const int32_t *map, size_t n, int upper,
     for (size_t j = 0; j < m->nscalars; j++) {
         const rf_scalar *e = &m->scalars[j];
         if (e->dof[1] < 0) continue;
-        long a = grid_of_dof(m, e->dof[0]), c = grid_of_dof(m, e->dof[1]);
+        long a = rf_model_grid_of_dof(m, e->dof[0]), c = rf_model_grid_of_dof(m, e->dof[1]);
         pr[k++] = (gpair){(int32_t)a, (int32_t)c};
         pr[k++] = (gpair){(int32_t)c, (int32_t)a};
     }

@@ -66,15 +66,7 @@ static void grav_add(void *vc, const int32_t *dof, int nd, const double *K, cons
     grav_ctx *c = vc;
     double r[12];
     for (int i = 0; i < nd; i++) {
-        long lo = 0, hi = (long)c->m->ngrids - 1;
-        while (lo < hi) {
-            long mid = (lo + hi + 1) / 2;
-            if (c->m->grids[mid].dof <= dof[i])
-                lo = mid;
-            else
-                hi = mid - 1;
-        }
-        const rf_grid *g = &c->m->grids[lo];
+        const rf_grid *g = &c->m->grids[rf_model_grid_of_dof(c->m, dof[i])];
         int k = dof[i] - g->dof;
         r[i] = (g->scalar || k > 2)
                    ? 0.0
