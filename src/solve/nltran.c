@@ -24,6 +24,24 @@ static const char *top(const rf_model *m)
     return m->deck->nfiles ? m->deck->files[0] : "deck";
 }
 
+/* A grid's vector from its CD components to basic (tob) and back (tocd); a
+ * grid in the basic system (CD 0) copies. */
+static inline void tob(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3v(gr->T, x, y);
+}
+
+static inline void tocd(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3tv(gr->T, x, y);
+}
+
 /* ---- TSTEPNL ---------------------------------------------------------------- */
 
 int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
@@ -178,7 +196,7 @@ static void gemv(const rf_csc *A, double c, const double *x, double *y)
 /* translation of grid g in basic */
 static void disp_b(const rf_grid *gr, const double *u, double d[3])
 {
-    rf_m3v(gr->T, u + gr->dof, d);
+    tob(gr, u + gr->dof, d);
 }
 
 /* 3x3 block (CD rows of grid a, CD columns of grid b) of a basic block B: Ta^T B Tb */
@@ -263,7 +281,7 @@ static void rotvec(nl *s)
         if (gr->scalar) continue;
         double tv[3];
         rf_rot_log(s->R + 9 * g, tv);
-        rf_m3tv(gr->T, tv, s->u + gr->dof + 3);
+        tocd(gr, tv, s->u + gr->dof + 3);
     }
 }
 
@@ -304,12 +322,12 @@ static void kinematics(nl *s)
         if (s->have_kl || s->nnol) {
             double tv[3];
             rf_rot_log(R, tv);
-            rf_m3tv(gr->T, tv, s->u + gr->dof + 3);
+            tocd(gr, tv, s->u + gr->dof + 3);
         }
         rf_m3v(R, Om, w);
         rf_m3v(R, Am, al);
-        rf_m3tv(gr->T, w, s->v + gr->dof + 3);
-        rf_m3tv(gr->T, al, s->a + gr->dof + 3);
+        tocd(gr, w, s->v + gr->dof + 3);
+        tocd(gr, al, s->a + gr->dof + 3);
     }
 }
 
@@ -335,7 +353,7 @@ static void predict(nl *s)
         if (s->hp > 0 || s->statics) {
             for (int i = 0; i < 3; i++)
                 w[i] = x * s->dup[gr->dof + 3 + i];
-            rf_m3v(gr->T, w, th);
+            tob(gr, w, th);
             rf_rot_exp(th, E);
             rf_m3m(E, s->R0 + 9 * g, s->R + 9 * g);
         } else {
@@ -361,7 +379,7 @@ static void apply(nl *s, const double *d, double scale)
         if (gr->scalar || !s->lg) continue;
         double wc[3] = {scale * d[gr->dof + 3], scale * d[gr->dof + 4], scale * d[gr->dof + 5]};
         double w[3], E[9], Rn[9];
-        rf_m3v(gr->T, wc, w);
+        tob(gr, wc, w);
         rf_rot_exp(w, E);
         rf_m3m(E, s->R + 9 * g, Rn);
         memcpy(s->R + 9 * g, Rn, sizeof Rn);
@@ -406,7 +424,7 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
             for (int i = 0; i < 3; i++)
                 vb[i] = F * n[i];
             int k0 = fo->moment ? 3 : 0;
-            rf_m3tv(gr->T, vb, vc);
+            tocd(gr, vb, vc);
             for (int i = 0; i < 3; i++)
                 p[gr->dof + k0 + i] += vc[i];
             if (!tangent || !s->followk) continue;
@@ -541,7 +559,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         for (int end = 0; end < 2; end++)
             for (int k = 0; k < 2; k++) {
                 double vc[3];
-                rf_m3tv(g2[end]->T, f + 6 * end + 3 * k, vc);
+                tocd(g2[end], f + 6 * end + 3 * k, vc);
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
@@ -550,12 +568,12 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
-                    rf_m3v(g2[end]->T, s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+                    tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
             rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++) {
                     double vc[3];
-                    rf_m3tv(g2[end]->T, fdv + 6 * end + 3 * k, vc);
+                    tocd(g2[end], fdv + 6 * end + 3 * k, vc);
                     for (int i = 0; i < 3; i++)
                         s->fd[g2[end]->dof + 3 * k + i] += vc[i];
                 }
@@ -577,7 +595,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         rf_m3v(R, b->c, r);
         rf_m3v(R, s->Om + 3 * g, w);
         rf_m3v(R, s->Am + 3 * g, al);
-        rf_m3v(gr->T, s->a + gr->dof, acc);
+        tob(gr, s->a + gr->dof, acc);
         rf_m3m(R, b->J, X);
         for (int i = 0; i < 3; i++) /* Js = R J R^T */
             for (int j = 0; j < 3; j++)
@@ -597,21 +615,21 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         for (int i = 0; i < 3; i++)
             Mo[i] = Ja[i] + wJw[i] + b->m * ra[i];
         double Fc[3], Mc[3];
-        rf_m3tv(gr->T, F, Fc);
-        rf_m3tv(gr->T, Mo, Mc);
+        tocd(gr, F, Fc);
+        tocd(gr, Mo, Mc);
         for (int i = 0; i < 3; i++)
             s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
         double a1 = m->alpha1;
         if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
             double vb[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
-            rf_m3v(gr->T, s->v + gr->dof, vb);
+            tob(gr, s->v + gr->dof, vb);
             rf_cross(w, r, wr);
             rf_cross(r, vb, rv);
             rf_m3v(Js, w, Jwv);
             for (int i = 0; i < 3; i++)
                 Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
-            rf_m3tv(gr->T, Fd, Fc);
-            rf_m3tv(gr->T, Md, Mc);
+            tocd(gr, Fd, Fc);
+            tocd(gr, Md, Mc);
             for (int i = 0; i < 3; i++)
                 s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
         }
@@ -1244,7 +1262,7 @@ static double kinetic(const nl *s)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double vb[3], Om[3], JO[3];
-        rf_m3v(gr->T, s->v + gr->dof, vb);
+        tob(gr, s->v + gr->dof, vb);
         memcpy(Om, s->Om + 3 * g, sizeof Om);
         /* material: v . (w x r) = (R^T v) . (Om x c) */
         double vm[3], oc[3];
@@ -1273,7 +1291,7 @@ static void increment(const nl *s, double *du)
                 X[3 * i + j] = R[3 * i] * R0[3 * j] + R[3 * i + 1] * R0[3 * j + 1] +
                                R[3 * i + 2] * R0[3 * j + 2];
         rf_rot_log(X, th);
-        rf_m3tv(gr->T, th, du + gr->dof + 3);
+        tocd(gr, th, du + gr->dof + 3);
     }
 }
 
@@ -1531,9 +1549,9 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;
             double th[3], w[3];
-            rf_m3v(gr->T, s->u + gr->dof + 3, th);
+            tob(gr, s->u + gr->dof + 3, th);
             rf_rot_exp(th, s->R + 9 * g);
-            rf_m3v(gr->T, s->v + gr->dof + 3, w);
+            tob(gr, s->v + gr->dof + 3, w);
             rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
         }
         /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
@@ -1583,7 +1601,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;
             double al[3];
-            rf_m3v(gr->T, s->a + gr->dof + 3, al);
+            tob(gr, s->a + gr->dof + 3, al);
             rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
         }
     }
