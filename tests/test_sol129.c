@@ -358,12 +358,79 @@ static void test_dummy_rod(void **state)
     rf_diags_free(&dg);
 }
 
+/* Without LGDISP, SOL 129 is the linear model through Newton: under each
+ * scheme (HHT, generalised-alpha) it must give SOL 109's numbers, whose
+ * scheme tests/test_transient.c checks against its amplification matrix. A
+ * 3-DOF spring-mass chain with a damper and a step load, 200 steps. */
+typedef struct pair {
+    double u[2][202];
+    size_t n[2];
+    int which;
+} pair;
+
+static int keep_pair(void *c, const rf_tstate *s)
+{
+    pair *p = c;
+    if (p->n[p->which] < 202) p->u[p->which][p->n[p->which]++] = s->u[12]; /* grid 3 T1 */
+    return 0;
+}
+
+static void test_linear_matches_sol109(void **state)
+{
+    (void)state;
+    const char *bulk = "BEGIN BULK\nGRID,1\nGRID,2\nGRID,3\nSPC1,1,23456,1,2,3\n"
+                       "CONM2,1,1,,1.\nCONM2,2,2,,2.\nCONM2,3,3,,0.5\n"
+                       "CELAS2,4,100.,1,1\nCELAS1,5,9,1,1,2,1\nCELAS1,6,9,2,1,3,1\nPELAS,9,50.\n"
+                       "CDAMP2,7,0.3,2,1\nDAREA,8,3,1,10.\nTLOAD1,1,8,,,1.\n";
+    char d129[2048], d109[2048];
+    snprintf(d129, sizeof d129,
+             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nSPC = 1\n%s"
+             "TSTEPNL,1,200,0.01,1,,,,,\n,1.-12,1.-12,1.-16\nENDDATA\n",
+             bulk);
+    snprintf(d109, sizeof d109,
+             "SOL 109\nCEND\nTSTEP = 1\nDLOAD = 1\nSPC = 1\n%sTSTEP,1,200,0.01\nENDDATA\n", bulk);
+    rf_hht sch[3];
+    rf_hht_of(0.0, &sch[0]);
+    rf_hht_of(-0.1, &sch[1]);
+    rf_genalpha_of(0.8, &sch[2]);
+    for (int q = 0; q < 3; q++) {
+        pair p;
+        memset(&p, 0, sizeof p);
+        for (int w = 0; w < 2; w++) {
+            rf_deck *d = whole(w ? d109 : d129);
+            assert_clean(d);
+            rf_diags dg;
+            rf_diags_init(&dg, 100);
+            rf_model *m = NULL;
+            assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+            p.which = w;
+            int rc = w ? rf_sol109(m, &d->cc.sub[0], &sch[q], &dg, keep_pair, &p)
+                       : rf_sol129(m, &d->cc.sub[0], &sch[q], NULL, &dg, keep_pair, &p, NULL, NULL);
+            if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+            assert_int_equal(rc, 0);
+            rf_model_destroy(&m);
+            rf_deck_destroy(&d);
+            rf_diags_free(&dg);
+        }
+        assert_int_equal(p.n[0], 201);
+        assert_int_equal(p.n[1], 201);
+        double e = 0, mx = 0;
+        for (size_t k = 0; k < 201; k++)
+            e = fmax(e, fabs(p.u[0][k] - p.u[1][k])), mx = fmax(mx, fabs(p.u[1][k]));
+        /* the same recurrence: Newton's one correction on a linear model is exact to
+           round-off of its residual (EPSP 1e-12) */
+        if (e > 1e-10 * mx)
+            fail_msg("scheme %d: SOL 129 differs from SOL 109 by %g of %g", q, e, mx);
+        assert_true(mx > 0.05); /* it moved: 10 N on springs of 100 and 50 */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_follower_thrust),     cmocka_unit_test(test_spin_energy),
         cmocka_unit_test(test_divergence_reported), cmocka_unit_test(test_sol106_rollup),
-        cmocka_unit_test(test_dummy_rod),
+        cmocka_unit_test(test_dummy_rod),           cmocka_unit_test(test_linear_matches_sol109),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
