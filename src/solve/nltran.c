@@ -1699,10 +1699,12 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                 s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
             t += s->h;
             r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
-            /* back towards DT after ADJUST good steps (ADAPT) */
-            if (level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++good >= c->adjust &&
-                fmod(t - (run ? run->t : 0.0), 2.0 * s->h) < 1e-9 * s->h)
-                level--, good = 0;
+            /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
+               of the doubled step (t carries round-off: either side of it) */
+            if (level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++good >= c->adjust) {
+                double rem = fmod(t - (run ? run->t : 0.0), 2.0 * s->h);
+                if (rem < 1e-9 * s->h || 2.0 * s->h - rem < 1e-9 * s->h) level--, good = 0;
+            }
         }
         if (rc) break;
         t = tend;
