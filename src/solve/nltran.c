@@ -1518,6 +1518,24 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
     o->adjust = 1;
     o->rtolb = rf_card_real(c, RF_NLPARM_RTOLB);
     o->miniter = 1;
+    /* the fields rflex reads but does not act on, said when they differ from
+       NASTRAN's defaults */
+    {
+        uint32_t line;
+        const char *file = rf_model_where(m, j, &line);
+        if (o->maxqn != abs((int)rf_card_int(c, RF_NLPARM_MAXITER)) || o->maxls != 4 ||
+            rf_card_real(c, RF_NLPARM_LSTOL) != 0.5)
+            rf_diag_add(dg, RF_WARNING, file, line,
+                        "NLPARM %d fields MAXQN, MAXLS, LSTOL are not used: rflex refreshes the "
+                        "tangent instead of quasi-Newton updates and has no line search",
+                        id);
+        if (rf_card_real(c, RF_NLPARM_FSTRESS) != 0.2 || rf_card_real(c, RF_NLPARM_MAXR) != 20.0 ||
+            rf_card_real(c, RF_NLPARM_DT) != 0.0)
+            rf_diag_add(dg, RF_WARNING, file, line,
+                        "NLPARM %d fields FSTRESS, MAXR, DT are not used: elastic materials, "
+                        "and increments of 1/NINC bisected when they fail",
+                        id);
+    }
     int rc = solve(s, m, sc, NULL, run, dg, out, octx, log, lctx);
     if (run && !rc) run->load = sc->sel[RF_SEL_LOAD];
     return rc;
