@@ -70,6 +70,8 @@ void rf_rot_exp(const double th[3], double R[9]);
 void rf_rot_log(const double R[9], double th[3]);
 /* d theta = T^-1(theta) dw for a spatial spin dw (exp(S(dw)) R). */
 void rf_rot_tinv(const double th[3], double T[9]);
+/* T^-T(theta) m = c1 m + c2 theta (theta . m) + theta x m / 2, without the matrix. */
+void rf_rot_tinvt_mul(const double th[3], const double m[3], double out[3]);
 /* d (T^-T(theta) m) / d theta at fixed m. */
 void rf_rot_tinv_dm(const double th[3], const double m[3], double H[9]);
 

@@ -175,8 +175,6 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
         rf_m3m(W, c->R0, X);
         rf_rot_log(X, th[s]);
     }
-    rf_rot_tinv(th[0], Ta);
-    rf_rot_tinv(th[1], Tb);
     double dl[7] = {ln - c->l0, th[0][0], th[0][1], th[0][2], th[1][0], th[1][1], th[1][2]};
     double fl[7];
     for (int i = 0; i < 7; i++) {
@@ -193,8 +191,8 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
         memcpy(loc->rb, rb, sizeof rb);
     }
     double N = fl[0], mb[6]; /* moments conjugate to the spins: T^-T m */
-    rf_m3tv(Ta, fl + 1, mb);
-    rf_m3tv(Tb, fl + 4, mb + 3);
+    rf_rot_tinvt_mul(th[0], fl + 1, mb);
+    rf_rot_tinvt_mul(th[1], fl + 4, mb + 3);
 
     /* the frame's spin G^T (3x12, local) and P = [I_a; I_b] - [G^T; G^T] */
     double qq[3], qla[3], qlb[3];
@@ -209,22 +207,14 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     GT[0][8] = -eta / ln, GT[0][9] = e22 / 2, GT[0][10] = -e21 / 2;
     GT[1][2] = 1 / ln, GT[1][8] = -1 / ln;
     GT[2][1] = -1 / ln, GT[2][7] = 1 / ln;
-    double B[7][12];
-    memset(B, 0, sizeof B);
-    B[0][0] = -1, B[0][6] = 1;
-    for (int s = 0; s < 2; s++)
-        for (int i = 0; i < 3; i++) {
-            for (int j = 0; j < 12; j++)
-                B[1 + 3 * s + i][j] = -GT[i][j];
-            B[1 + 3 * s + i][3 + 6 * s + i] += 1;
-        }
-    double fa[7] = {N, mb[0], mb[1], mb[2], mb[3], mb[4], mb[5]}, floc[12];
-    for (int j = 0; j < 12; j++) {
-        double s = 0;
-        for (int i = 0; i < 7; i++)
-            s += B[i][j] * fa[i];
-        floc[j] = s;
-    }
+    /* f_loc = B^T (N, m_a, m_b), B = [r; P]: the stretch's -N e1 and N e1 at the
+       ends, each end's moment, less G (m_a + m_b) */
+    double ms[3] = {mb[0] + mb[3], mb[1] + mb[4], mb[2] + mb[5]}, floc[12];
+    for (int j = 0; j < 12; j++)
+        floc[j] = -(GT[0][j] * ms[0] + GT[1][j] * ms[1] + GT[2][j] * ms[2]);
+    floc[0] -= N, floc[6] += N;
+    for (int i = 0; i < 3; i++)
+        floc[3 + i] += mb[i], floc[9 + i] += mb[3 + i];
     /* to basic, then from the offset ends to the grids */
     double fe[12];
     for (int k = 0; k < 4; k++)
@@ -238,6 +228,18 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     for (int i = 0; i < 3; i++)
         f[9 + i] += mo[i];
     if (!K) return 0;
+    rf_rot_tinv(th[0], Ta);
+    rf_rot_tinv(th[1], Tb);
+
+    double B[7][12]; /* d(u, theta_a, theta_b)-spins / dp, local */
+    memset(B, 0, sizeof B);
+    B[0][0] = -1, B[0][6] = 1;
+    for (int s = 0; s < 2; s++)
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 12; j++)
+                B[1 + 3 * s + i][j] = -GT[i][j];
+            B[1 + 3 * s + i][3 + 6 * s + i] += 1;
+        }
 
     /* Ka = Ba^T K7 Ba + diag(0, H_a T_a, H_b T_b), Ba = diag(1, T_a, T_b) */
     double Ba[49] = {0}, Ka[49], Ha[9], Hb[9], HT[9];
@@ -298,7 +300,7 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
                     S[3 * i] * GT[0][j] + S[3 * i + 1] * GT[1][j] + S[3 * i + 2] * GT[2][j];
     }
     /* -d(G msum) at fixed msum = m_a + m_b: through 1/l and through eta */
-    double ms[3] = {mb[0] + mb[3], mb[1] + mb[4], mb[2] + mb[5]}, gt[12] = {0};
+    double gt[12] = {0};
     for (int j = 0; j < 12; j++) {
         if (j % 6 >= 3) continue; /* translation entries carry 1/l */
         gt[j] = GT[0][j] * ms[0] + GT[1][j] * ms[1] + GT[2][j] * ms[2];

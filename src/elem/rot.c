@@ -107,6 +107,16 @@ void rf_rot_tinv(const double th[3], double T[9])
             T[3 * i + j] = c1 * (i == j) + c2 * th[i] * th[j] - 0.5 * S[3 * i + j];
 }
 
+void rf_rot_tinvt_mul(const double th[3], const double mv[3], double out[3])
+{
+    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
+    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double tm = th[0] * mv[0] + th[1] * mv[1] + th[2] * mv[2];
+    out[0] = c1 * mv[0] + c2 * tm * th[0] + 0.5 * (th[1] * mv[2] - th[2] * mv[1]);
+    out[1] = c1 * mv[1] + c2 * tm * th[1] + 0.5 * (th[2] * mv[0] - th[0] * mv[2]);
+    out[2] = c1 * mv[2] + c2 * tm * th[2] + 0.5 * (th[0] * mv[1] - th[1] * mv[0]);
+}
+
 /* H = d (T^-T(theta) m) / d theta, with T^-T m = c1 m + c2 theta (theta . m)
  * + theta x m / 2. */
 void rf_rot_tinv_dm(const double th[3], const double mv[3], double H[9])
