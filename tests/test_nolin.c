@@ -89,6 +89,37 @@ static void test_duffing(void **st)
     assert_true(e[0] / e[1] > 3.8 && e[0] / e[1] < 4.2);
 }
 
+/* PARAM,RFNOLIN,LAGGED: the loads from the step's start, as NASTRAN evaluates
+ * them: first order (the load lags by a step), errors halving with dt */
+static void test_lagged(void **st)
+{
+    (void)st;
+    const char *cubic =
+        "PARAM,RFNOLIN,LAGGED\nNOLIN3,9,1,1,-0.5,1,1,3.\nNOLIN4,9,1,1,-0.5,1,1,3.\n";
+    double ref = rk4(0.5, 0.0, 10.0), e[2];
+    for (int q = 0; q < 2; q++) {
+        last l;
+        rf_diags dg;
+        double dt = q ? 5e-4 : 1e-3;
+        assert_int_equal(run(cubic, dt, (int)(10.0 / dt + 0.5), &l, &dg), 0);
+        e[q] = fabs(l.u - ref);
+        rf_diags_free(&dg);
+    }
+    fprintf(stderr, "lagged Duffing u(10): errors %.3e, %.3e\n", e[0], e[1]);
+    assert_true(e[0] > 1e-5 && e[0] < 1e-2); /* well above the implicit 1e-6 */
+    assert_true(e[0] / e[1] > 1.8 && e[0] / e[1] < 2.2);
+    /* a value it does not know is an error, naming the PARAM */
+    rf_deck *d = whole("SOL 129\nCEND\nBEGIN BULK\nPARAM,RFNOLIN,SOMEDAY\nGRID,1\nENDDATA\n");
+    rf_diags dg;
+    rf_diags_init(&dg, 10);
+    rf_model *m = NULL;
+    assert_true(rf_model_build(d, 0, &dg, &m) != 0);
+    assert_non_null(rf_diags_find(&dg, "PARAM RFNOLIN: expected IMPLICIT or LAGGED"));
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+}
+
 static void test_linear_table(void **st)
 {
     (void)st;
@@ -152,9 +183,8 @@ static void test_errors(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_duffing),
-        cmocka_unit_test(test_linear_table),
-        cmocka_unit_test(test_velocity),
+        cmocka_unit_test(test_duffing),      cmocka_unit_test(test_lagged),
+        cmocka_unit_test(test_linear_table), cmocka_unit_test(test_velocity),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests_name("nolin", tests, NULL, NULL);

@@ -126,6 +126,8 @@ typedef struct rf_model {
     double ndamp;          /* PARAM,NDAMP (0.01): SOL 129's numerical damping, HHT alpha = -NDAMP */
     double w4;             /* PARAM,W4 (0): element damping (GE / W4) K_e when W4 > 0 */
     double alpha1, alpha2; /* PARAM,ALPHA1, ALPHA2 (0): Rayleigh damping ALPHA1 M + ALPHA2 K */
+    int nolin_lag;         /* PARAM,RFNOLIN,LAGGED: NOLIN loads from the step's start, as NASTRAN
+                              (IMPLICIT, the default: at the new state, in the tangent) */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

@@ -139,6 +139,13 @@ static void build_params(rf_build *b)
     if ((p = param(b->deck, "W4"))) m->w4 = rf_card_real(p, RF_PARAM_V1);
     if ((p = param(b->deck, "ALPHA1"))) m->alpha1 = rf_card_real(p, RF_PARAM_V1);
     if ((p = param(b->deck, "ALPHA2"))) m->alpha2 = rf_card_real(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "RFNOLIN"))) {
+        rf_card_str(p, RF_PARAM_V1, v);
+        m->nolin_lag = !strcmp(v, "LAGGED");
+        if (!m->nolin_lag && strcmp(v, "IMPLICIT"))
+            rf_build_err(b, (uint32_t)(p - b->deck->cards),
+                         "PARAM RFNOLIN: expected IMPLICIT or LAGGED, got \"%.8s\"", v);
+    }
     m->ndamp = 0.01;
     if ((p = param(b->deck, "NDAMP"))) m->ndamp = rf_card_real(p, RF_PARAM_V1);
     m->followk = 1;

@@ -457,6 +457,10 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
 /* x of a NOLIN DOF and dx/du */
 static double nolin_x(const nl *s, int32_t d, int vel, double *dx)
 {
+    if (s->m->nolin_lag) { /* NASTRAN's: the state at the step's start, no tangent */
+        *dx = 0.0;
+        return vel ? (s->hp > 0 ? s->dup[d] / s->hp : 0.0) : s->u0[d];
+    }
     if (!vel) {
         *dx = 1.0;
         return s->u[d];
