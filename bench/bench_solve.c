@@ -111,23 +111,33 @@ static int count_steps(void *ctx, size_t step, double t, const double *u, const 
 /* The linear integrator on the free-free 72-element beam of the SOL 129
  * benchmark goal (30,000 steps in 0.5 s), consistent mass: the floor the
  * nonlinear run will stand on. */
-static void transient_bench(rf_diags *dg)
+/* The free-free 72-CBEAM beam (3 m, aluminium tube) after the head (executive
+ * and case control, bulk cards of its own), read and built; its deck in *d. */
+static rf_model *beam72(const char *head, rf_deck **d, rf_diags *dg)
 {
-    char path[] = "/tmp/rflex-solve-XXXXXX";
+    char path[] = "/tmp/rflex-beam72-XXXXXX";
     int fd = mkstemp(path);
     FILE *fp = fdopen(fd, "w");
-    fprintf(fp, "SOL 109\nCEND\nBEGIN BULK\nPARAM,COUPMASS,1\nMAT1,1,7.E10,,0.3,2700.\n"
-                "PBEAM,1,1,4.E-4,1.3333333E-8,1.3333333E-8,,2.2E-8\n");
+    fprintf(fp, "%sMAT1,1,7.E10,,0.3,2700.\nPBEAM,1,1,4.E-4,1.3333333E-8,1.3333333E-8,,2.2E-8\n",
+            head);
     for (int i = 0; i <= 72; i++)
         fprintf(fp, "GRID,%d,,%#.15g,0.,0.\n", i + 1, 3.0 * i / 72);
     for (int i = 1; i <= 72; i++)
         fprintf(fp, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i, i, i + 1);
     fprintf(fp, "ENDDATA\n");
     fclose(fp);
-    rf_deck *d = NULL;
-    rf_deck_read(path, NULL, &d);
+    *d = NULL;
+    rf_deck_read(path, NULL, d);
+    unlink(path);
     rf_model *m = NULL;
-    rf_model_build(d, 0, dg, &m);
+    rf_model_build(*d, 0, dg, &m);
+    return m;
+}
+
+static void transient_bench(rf_diags *dg)
+{
+    rf_deck *d;
+    rf_model *m = beam72("SOL 109\nCEND\nBEGIN BULK\nPARAM,COUPMASS,1\n", &d, dg);
     size_t n = m->ndof;
     int32_t *map = malloc(n * sizeof *map);
     for (size_t k = 0; k < n; k++)
@@ -153,7 +163,6 @@ static void transient_bench(rf_diags *dg)
     rf_csc_free(&M);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
-    unlink(path);
 }
 
 typedef struct nl_count {
@@ -174,24 +183,11 @@ static void nl_count_step(void *vc, const rf_nlstep *st)
  * of 1e-4 s with TSTEPNL's defaults (ADAPT, KSTEP 2, CONV PW). */
 static void nl_bench(rf_diags *dg)
 {
-    char path[] = "/tmp/rflex-nl-XXXXXX";
-    int fd = mkstemp(path);
-    FILE *fp = fdopen(fd, "w");
-    fprintf(fp, "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
-                "TSTEPNL,1,30000,1.-4,30000\nMAT1,1,7.E10,,0.3,2700.\n"
-                "PBEAM,1,1,4.E-4,1.3333333E-8,1.3333333E-8,,2.2E-8\n"
-                "FORCE1,5,1,100.,1,2\nFORCE,5,1,,1.,0.,1.,0.\nTLOAD1,1,5,,,7\n"
-                "TABLED1,7\n,0.,1.,10.,1.,ENDT\n");
-    for (int i = 0; i <= 72; i++)
-        fprintf(fp, "GRID,%d,,%#.15g,0.,0.\n", i + 1, 3.0 * i / 72);
-    for (int i = 1; i <= 72; i++)
-        fprintf(fp, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i, i, i + 1);
-    fprintf(fp, "ENDDATA\n");
-    fclose(fp);
-    rf_deck *d = NULL;
-    rf_deck_read(path, NULL, &d);
-    rf_model *m = NULL;
-    rf_model_build(d, 0, dg, &m);
+    rf_deck *d;
+    rf_model *m = beam72("SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+                         "TSTEPNL,1,30000,1.-4,30000\nFORCE1,5,1,100.,1,2\n"
+                         "FORCE,5,1,,1.,0.,1.,0.\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
+                         &d, dg);
     nl_count c = {0};
     double t0 = now();
     int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, NULL, NULL, nl_count_step, &c);
@@ -204,7 +200,6 @@ static void nl_bench(rf_diags *dg)
            (double)c.factors / (double)ns, c.cuts, (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
-    unlink(path);
 }
 
 int main(void)

@@ -10,20 +10,6 @@
 #include "rflex/model.h"
 #include "testutil.h"
 
-static rf_model *model_of(const char *text, rf_deck **d)
-{
-    *d = bulk(text);
-    assert_clean(*d);
-    rf_diags dg;
-    rf_diags_init(&dg, 100);
-    rf_model *m = NULL;
-    int rc = rf_model_build(*d, 0, &dg, &m);
-    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
-    assert_int_equal(rc, 0);
-    rf_diags_free(&dg);
-    return m;
-}
-
 /* a skew beam, Timoshenko, with offsets on beam 2 and a rod */
 static const char *deck_text = "GRID,1,,0.1,-0.2,0.3\nGRID,2,,0.7,0.6,0.5\n"
                                "MAT1,1,2.E11,8.E10,,7800.\n"
@@ -114,7 +100,7 @@ static void test_rigid_and_linear(void **state)
 {
     (void)state;
     rf_deck *d;
-    rf_model *m = model_of(deck_text, &d);
+    rf_model *m = bulk_model(deck_text, &d);
     for (int el = 0; el < 3; el++) {
         rf_corot c;
         if (el < 2)
@@ -169,7 +155,7 @@ static void test_tangent(void **state)
 {
     (void)state;
     rf_deck *d;
-    rf_model *m = model_of(deck_text, &d);
+    rf_model *m = bulk_model(deck_text, &d);
     for (int el = 0; el < 3; el++) {
         rf_corot c;
         if (el < 2)

@@ -8,20 +8,6 @@
 #include "rflex/model.h"
 #include "testutil.h"
 
-static rf_model *model_of(const char *text, rf_deck **d)
-{
-    *d = bulk(text);
-    assert_clean(*d);
-    rf_diags dg;
-    rf_diags_init(&dg, 100);
-    rf_model *m = NULL;
-    int rc = rf_model_build(*d, 0, &dg, &m);
-    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
-    assert_int_equal(rc, 0);
-    rf_diags_free(&dg);
-    return m;
-}
-
 /* Rigid motion k about the origin at the two grids of an element, in CD. */
 static void rigid12(const rf_model *m, int32_t ga, int32_t gb, int k, double r[12])
 {
@@ -97,7 +83,7 @@ static void test_beam_rigid_body(void **st)
         "PBEAM,4,1,1.E-3,2.E-7,3.E-7,,4.E-7,0.5\n,YES,1.,3.E-3,6.E-7,9.E-7,,1.2E-6,0.5\n"
         ",,,,,,,,\n,0.7,0.6\nCBEAM,4,4,1,2,0.,0.,1.\n,,,0.01,0.02,-0.03,-0.02,0.01,0.04\n";
     rf_deck *d;
-    rf_model *m = model_of(text, &d);
+    rf_model *m = bulk_model(text, &d);
     double K[144], M[144];
     for (size_t j = 0; j < m->nbeams; j++) {
         const rf_beam *e = &m->beams[j];
@@ -126,7 +112,7 @@ static void test_conm2_matrix(void **st)
     const char *text = "CORD2R,5,,0.,0.,0.,0.3,0.4,1.,\n,1.,0.2,0.1\nGRID,1,,0.1,-0.2,0.3,5\n"
                        "CONM2,1,1,5,2.,0.1,0.2,0.3\n,0.5,0.01,0.6,0.02,0.03,0.7\n";
     rf_deck *d;
-    rf_model *m = model_of(text, &d);
+    rf_model *m = bulk_model(text, &d);
     double M[36];
     rf_conm_matrix(m, &m->conms[0], M);
     for (int i = 0; i < 6; i++)
@@ -164,7 +150,7 @@ static void test_beam_unsymmetric_section(void **st)
         "CBEAM,1,1,1,2,0.,1.,0.\nCBEAM,2,2,1,2,0.,0.6,0.8\n"
         "CBEAM,3,3,1,2,0.,1.,0.\nCBEAM,4,4,1,2,0.,0.6,0.8\n";
     rf_deck *d;
-    rf_model *m = model_of(text, &d);
+    rf_model *m = bulk_model(text, &d);
     assert_int_equal(m->nbeams, 4);
     for (int pair = 0; pair < 2; pair++) {
         double K1[144], K2[144], M1[144], M2[144], big = 0, diff = 0;

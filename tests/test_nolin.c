@@ -33,10 +33,8 @@ static int run(const char *bulk_lines, double dt, int n, last *l, rf_diags *dg)
              "CONM2,1,1,,1.\nCELAS2,2,1.,1,1\nTIC,1,1,1,1.\n%sENDDATA\n",
              n, dt, n, bulk_lines);
     rf_deck *d = whole(text);
-    assert_clean(d);
     rf_diags_init(dg, 100);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
+    rf_model *m = model_ok(d, dg);
     memset(l, 0, sizeof *l);
     rf_hht newmark;
     rf_hht_of(0.0, &newmark);

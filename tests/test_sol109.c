@@ -26,10 +26,8 @@ static int keep(void *c, const rf_tstate *s)
 static void solve(const char *text, hist *h, rf_diags *dg, int want)
 {
     rf_deck *d = whole(text);
-    assert_clean(d);
     rf_diags_init(dg, 100);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
+    rf_model *m = model_ok(d, dg);
     memset(h, 0, sizeof *h);
     h->dof = m->grids[rf_model_grid(m, 1)].dof; /* grid 1 T1 */
     int rc = rf_sol109(m, &d->cc.sub[0], NULL, dg, keep, h);

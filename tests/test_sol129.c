@@ -64,9 +64,7 @@ static void logstep(void *vc, const rf_nlstep *s)
 static int run(const char *text, hist *h, rf_diags *dg)
 {
     rf_deck *d = whole(text);
-    assert_clean(d);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
+    rf_model *m = model_ok(d, dg);
     memset(h, 0, sizeof *h);
     h->ndof = m->ndof;
     rf_hht newmark; /* the trapezoidal rule: the energy laws below are its own */
@@ -273,11 +271,9 @@ static void test_sol106_rollup(void **state)
                               i + 1, i + 2);
     strcat(deck, "ENDDATA\n");
     rf_deck *d = whole(deck);
-    assert_clean(d);
     rf_diags dg;
     rf_diags_init(&dg, 100);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    rf_model *m = model_ok(d, &dg);
     hist h;
     memset(&h, 0, sizeof h);
     h.ndof = m->ndof;
@@ -341,11 +337,9 @@ static void test_dummy_rod(void **state)
                        "DAREA,5,11,1,1.\nTLOAD1,1,5,,,7\n"
                        "TABLED1,7\n,0.,0.,1.,5000.,2.,2000.,ENDT\nENDDATA\n";
     rf_deck *d = whole(text);
-    assert_clean(d);
     rf_diags dg;
     rf_diags_init(&dg, 100);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+    rf_model *m = model_ok(d, &dg);
     sig g = {0, 0, m->grids[rf_model_grid(m, 11)].dof};
     int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_signal, &g, NULL, NULL);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
@@ -398,11 +392,9 @@ static void test_linear_matches_sol109(void **state)
         memset(&p, 0, sizeof p);
         for (int w = 0; w < 2; w++) {
             rf_deck *d = whole(w ? d109 : d129);
-            assert_clean(d);
             rf_diags dg;
             rf_diags_init(&dg, 100);
-            rf_model *m = NULL;
-            assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+            rf_model *m = model_ok(d, &dg);
             p.which = w;
             int rc = w ? rf_sol109(m, &d->cc.sub[0], &sch[q], &dg, keep_pair, &p)
                        : rf_sol129(m, &d->cc.sub[0], &sch[q], NULL, &dg, keep_pair, &p, NULL, NULL);

@@ -32,10 +32,8 @@ static int run(const char *tf, double dt, hist *h, rf_diags *dg)
              "%sENDDATA\n",
              (int)(10.0 / dt + 0.5), dt, tf);
     rf_deck *d = whole(text);
-    assert_clean(d);
     rf_diags_init(dg, 100);
-    rf_model *m = NULL;
-    assert_int_equal(rf_model_build(d, 0, dg, &m), 0);
+    rf_model *m = model_ok(d, dg);
     memset(h, 0, sizeof *h);
     h->d1 = m->grids[rf_model_grid(m, 1)].dof, h->d2 = m->grids[rf_model_grid(m, 2)].dof;
     int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep, h, NULL, NULL);

@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "rflex/deck.h"
+#include "rflex/model.h"
 
 /* Read bulk-data text (no executive or case control). */
 static inline rf_deck *bulk(const char *text)
@@ -39,6 +40,31 @@ static inline rf_deck *whole(const char *text)
     rf_deck_read_mem("t.bdf", text, strlen(text), NULL, &d);
     assert_non_null(d);
     return d;
+}
+
+/* The model of the deck's first subcase: the deck read without errors and the
+ * model built (its messages printed when it is not); dg initialised by the
+ * caller. */
+static inline rf_model *model_ok(const rf_deck *d, rf_diags *dg)
+{
+    if (d->diags.nerr) rf_diags_print(&d->diags, stderr, RF_NOTE);
+    assert_int_equal(d->diags.nerr, 0);
+    rf_model *m = NULL;
+    int rc = rf_model_build(d, 0, dg, &m);
+    if (rc) rf_diags_print(dg, stderr, RF_NOTE);
+    assert_int_equal(rc, 0);
+    return m;
+}
+
+/* The model of bulk-data text, with its deck in *d. */
+static inline rf_model *bulk_model(const char *text, rf_deck **d)
+{
+    *d = bulk(text);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = model_ok(*d, &dg);
+    rf_diags_free(&dg);
+    return m;
 }
 
 /* The n-th card of a type (0-based), or fail. */

@@ -174,7 +174,6 @@ typedef struct nl {
     double dmax;   /* the largest entry of the last correction */
     double xscale; /* the size of the coordinates (1 at least: rotations) */
     double estrain;
-    int factors;
 } nl;
 
 static double dot(const double *a, const double *b, size_t n)
@@ -706,10 +705,10 @@ static void expand(const nl *s, const double *df, double *dg)
     rf_model_mpc_fill(s->m, dg);
 }
 
-static int factor(nl *s, long *bad)
+/* Factor S on ls: as it is (UMFPACK), or its symmetric part (CHOLMOD) */
+static int factor(nl *s, rf_linsys *ls, long *bad)
 {
-    s->factors++;
-    if (!s->sym) return rf_linsys_factor(s->ls, &s->S, bad);
+    if (!s->sym) return rf_linsys_factor(ls, &s->S, bad);
     memset(s->Su.x, 0, s->Su.nnz * sizeof *s->Su.x);
     for (size_t q = 0; q < s->S.nnz; q++)
         if (s->up[q] >= 0) s->Su.x[s->up[q]] += 0.5 * s->S.x[q];
@@ -718,7 +717,7 @@ static int factor(nl *s, long *bad)
     for (size_t j = 0; j < s->Su.n; j++)
         for (int q = s->Su.p[j]; q < s->Su.p[j + 1]; q++)
             if ((size_t)s->Su.i[q] == j) s->Su.x[q] *= 2.0;
-    return rf_linsys_factor(s->ls, &s->Su, bad);
+    return rf_linsys_factor(ls, &s->Su, bad);
 }
 
 /* ---- set-up ---------------------------------------------------------------------- */
@@ -1302,7 +1301,7 @@ static void increment(const nl *s, double *du)
 /* ---- one step ---------------------------------------------------------------------- */
 
 typedef struct stepinfo {
-    int iters, refactors, ls;
+    int iters, refactors;
     double eu, ep, ew;
     char why[160];
 } stepinfo;
@@ -1384,7 +1383,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         fresh = want;
         if (want) {
             long bad;
-            int fr = factor(s, &bad);
+            int fr = factor(s, s->ls, &bad);
             if (fr < 0) return -1;
             if (fr > 0) {
                 int32_t id = 0;
@@ -1604,12 +1603,8 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         rf_linsys *l0 = NULL;
         long bad;
         if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
-        rf_linsys *keep_ls = s->ls;
-        s->ls = l0;
-        int fr = factor(s, &bad);
+        int fr = factor(s, l0, &bad);
         if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
-        s->ls = keep_ls;
-        s->factors--;
         rf_linsys_destroy(&l0);
         if (fr) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
