@@ -8,7 +8,7 @@
 # Missing Debian -dev packages are installed with apt-get (sudo when not root).
 
 CC      ?= cc
-CFLAGS  ?= -O2 -g
+CFLAGS  ?= -O3 -g
 WARN    := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror=implicit-function-declaration
 CPPFLAGS := -Iinclude -D_XOPEN_SOURCE=700
 LDLIBS  := -lnlopt -larpack -lcholmod -lumfpack -llapacke -llapack -lblas -lm
@@ -90,7 +90,7 @@ validate: build/rflex build/.plotdeps
 # ---- benchmarks ---------------------------------------------------------------
 build/bench/%: bench/%.c build/librflex.a
 	@mkdir -p build/bench
-	$(CC) $(CPPFLAGS) $(WARN) -O2 -g $< build/librflex.a $(LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) $< build/librflex.a $(LDLIBS) -o $@
 
 bench: build/bench/bench_deck build/bench/bench_solve
 	build/bench/bench_deck 1000000

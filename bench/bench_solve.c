@@ -236,7 +236,8 @@ static void gr1_bench(rf_diags *dg)
  * cut to 1 s (5,000 steps), the imbalance mass varied; goal >= 1.9 x. */
 static void sweep_bench(rf_diags *dg)
 {
-    FILE *in = fopen("decks/gr1/gr1_c2_rk.bdf", "r"), *out = fopen("build/bench/gr1_short.bdf", "w");
+    FILE *in = fopen("decks/gr1/gr1_c2_rk.bdf", "r"),
+         *out = fopen("build/bench/gr1_short.bdf", "w");
     FILE *ai = fopen("decks/gr1/gr1_aero.inc", "r"), *ao = fopen("build/bench/gr1_aero.inc", "w");
     if (!in || !out || !ai || !ao) {
         printf("sweep: the GR-1 deck is not readable, skipped\n");
@@ -281,10 +282,34 @@ static void sweep_bench(rf_diags *dg)
     rf_study_free(&st);
 }
 
-int main(void)
+static int wanted(int argc, char **argv, const char *name)
+{
+    if (argc < 2) return 1;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], name)) return 1;
+    return 0;
+}
+
+static void linear_bench(rf_diags *dg);
+
+/* bench_solve [sol103] [sol101] [transient] [sol129] [gr1] [sweep]: the named
+   benchmarks, or all of them (a profiler run takes one). */
+int main(int argc, char **argv)
 {
     rf_diags dg;
     rf_diags_init(&dg, 100);
+    if (wanted(argc, argv, "sol103") || wanted(argc, argv, "sol101")) linear_bench(&dg);
+    if (wanted(argc, argv, "transient")) transient_bench(&dg);
+    if (wanted(argc, argv, "sol129")) nl_bench(&dg);
+    if (wanted(argc, argv, "gr1")) gr1_bench(&dg);
+    if (wanted(argc, argv, "sweep")) sweep_bench(&dg);
+    rf_diags_print(&dg, stderr, RF_WARNING);
+    rf_diags_free(&dg);
+    return 0;
+}
+
+static void linear_bench(rf_diags *dg)
+{
     /* SOL 103: 5,050 grids */
     char *p = comb(50, 100);
     double t0 = now();
@@ -292,12 +317,12 @@ int main(void)
     rf_deck_read(p, NULL, &d);
     double t1 = now();
     rf_model *m = NULL;
-    rf_model_build(d, 0, &dg, &m);
+    rf_model_build(d, 0, dg, &m);
     double t2 = now();
     rf_eigopts eo;
-    rf_eigopts_of(d, 1, &dg, &eo);
+    rf_eigopts_of(d, 1, dg, &eo);
     rf_modes md;
-    int rc = rf_sol103(m, &eo, &dg, &md);
+    int rc = rf_sol103(m, &eo, dg, &md);
     double t3 = now();
     printf("SOL 103, %zu grids, %zu DOFs, 50 cantilevers, 20 roots (sparse Lanczos on CHOLMOD)\n",
            m->ngrids, m->ndof);
@@ -316,7 +341,7 @@ int main(void)
     t0 = now();
     rf_deck_read(p, NULL, &d);
     t1 = now();
-    rf_model_build(d, 0, &dg, &m);
+    rf_model_build(d, 0, dg, &m);
     t2 = now();
     size_t n = m->ndof, nf = 0;
     int32_t *map = malloc(n * sizeof *map);
@@ -326,7 +351,7 @@ int main(void)
     rf_csc_pattern(m, map, nf, 1, &K);
     double t3a = now();
     rf_statics st;
-    rc = rf_sol101(m, &d->cc.sub[0], &dg, &st);
+    rc = rf_sol101(m, &d->cc.sub[0], dg, &st);
     double t4 = now();
     printf("SOL 101, %zu grids, %zu DOFs, cantilever with a tip load (CHOLMOD)\n", m->ngrids, n);
     printf("  read %.3f s, model %.3f s; pattern %.3f s, assembly %.3f s, factorisation %.3f s, "
@@ -338,11 +363,4 @@ int main(void)
     rf_deck_destroy(&d);
     unlink(p);
     free(p);
-    transient_bench(&dg);
-    nl_bench(&dg);
-    gr1_bench(&dg);
-    sweep_bench(&dg);
-    rf_diags_print(&dg, stderr, RF_WARNING);
-    rf_diags_free(&dg);
-    return 0;
 }

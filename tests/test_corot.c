@@ -65,6 +65,32 @@ static void test_exp_log(void **state)
     }
 }
 
+/* Each side of the series' switch (|theta| = 0.03) the exponential equals
+ * Rodrigues' closed form and the logarithm returns the vector: to 4e-16, a
+ * few units of round-off on entries of size 1, which the logarithm carries as
+ * an absolute error (the series' own truncation is
+ * below 1e-16 there). */
+static void test_exp_log_series(void **state)
+{
+    (void)state;
+    const double e[3] = {0.48, -0.64, 0.6}; /* a unit axis */
+    const double ts[] = {1e-6, 1e-3, 0.0299, 0.03, 0.0301, 0.05, 0.2};
+    for (size_t c = 0; c < sizeof ts / sizeof *ts; c++) {
+        double t = ts[c], th[3] = {t * e[0], t * e[1], t * e[2]}, R[9], back[3];
+        rf_rot_exp(th, R);
+        double sn = sin(t), cs = 1.0 - cos(t);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double S = i == j ? 0.0 : (3 + j - i) % 3 == 1 ? -e[3 - i - j] : e[3 - i - j];
+                double ref = (i == j) + sn * S + cs * (e[i] * e[j] - (i == j));
+                assert_true(fabs(R[3 * i + j] - ref) < 4e-16);
+            }
+        rf_rot_log(R, back);
+        for (int k = 0; k < 3; k++)
+            assert_true(fabs(back[k] - th[k]) < 4e-16);
+    }
+}
+
 /* Rotation by exp(S(w)) of a rotation matrix */
 static void spin(const double w[3], const double R[9], double out[9])
 {
@@ -217,6 +243,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exp_log),
+        cmocka_unit_test(test_exp_log_series),
         cmocka_unit_test(test_rigid_and_linear),
         cmocka_unit_test(test_tangent),
     };

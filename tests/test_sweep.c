@@ -186,17 +186,21 @@ static void test_resume(void **state)
     rf_diags_free(&dg);
 }
 
-/* the test rocket with total-angle monitors and a 0.2 deg limit */
-static const char *rocket3(void)
+/* A copy of tests/rocket.bdf as dir/FILE: with limits, total-angle monitors
+ * with a 0.2 deg limit; with tight, its Newton tolerances at 1e-10 (CONV UPW). SOL 129's
+ * defaults leave a solution noise of a few 1e-2 in the peak angle of this
+ * coarse-stepped spinning rocket, which makes a search's objective rough. */
+static const char *variant(const char *file, int limits, int tight)
 {
     FILE *in = fopen("tests/rocket.bdf", "r");
     assert_non_null(in);
-    static char path[128];
-    snprintf(path, sizeof path, "%s/rocket3.bdf", dir);
-    FILE *out = fopen(path, "w");
+    static char path[4][128];
+    char *pa = path[2 * limits + tight];
+    snprintf(pa, sizeof path[0], "%s/%s", dir, file);
+    FILE *out = fopen(pa, "w");
     char line[256];
     while (fgets(line, sizeof line, in)) {
-        if (!strncmp(line, "RKMONIT", 7)) {
+        if (limits && !strncmp(line, "RKMONIT", 7)) {
             char *c = strstr(line, ",0.01,");
             assert_non_null(c);
             char name[8];
@@ -204,10 +208,14 @@ static const char *rocket3(void)
             fprintf(out, "RKMONIT,%c,%s,0.2,%s\n", line[8], line[8] == '1' ? "1" : "11", name);
             continue;
         }
+        if (tight && !strncmp(line, "TSTEPNL,1,200", 13)) {
+            fputs("TSTEPNL,1,200,1.e-3,10,,,,UPW\n,1.e-10,1.e-10,1.e-14\n", out);
+            continue;
+        }
         fputs(line, out);
     }
     fclose(in), fclose(out);
-    return path;
+    return pa;
 }
 
 /* optimize critical: the answer holds the limit, 1% beyond it does not */
@@ -217,7 +225,7 @@ static void test_critical(void **state)
     char text[512];
     snprintf(text, sizeof text,
              "deck %s\nparam imb RKIMBAL 2 MASS value 0.0 2.0\noptimize critical imb max\n",
-             rocket3());
+             variant("rocket3.bdf", 1, 0));
     const char *p = write_file("crit.study", text);
     rf_study st;
     rf_diags dg;
@@ -261,7 +269,7 @@ static void test_worst(void **state)
              "deck %s\nparam dib RKIMBAL 2 DIRDEG value 0. 360.\n"
              "param dml RKMISAL * DIRDEG value 0. 360.\nparam mib RKIMBAL 2 MASS value 0. 0.05\n"
              "optimize worst\n",
-             rocket3());
+             variant("rocket3t.bdf", 1, 1));
     const char *p = write_file("worst.study", text);
     rf_study st;
     rf_diags dg;
@@ -300,18 +308,9 @@ static void test_worst(void **state)
 static void test_calibrate(void **state)
 {
     (void)state;
-    FILE *in = fopen("tests/rocket.bdf", "r");
-    char deck[128], ref[128], line[256];
-    snprintf(deck, sizeof deck, "%s/tight.bdf", dir);
+    const char *deck = variant("tight.bdf", 0, 1);
+    char ref[128];
     snprintf(ref, sizeof ref, "%s/tight.ref.csv", dir);
-    FILE *out = fopen(deck, "w");
-    while (fgets(line, sizeof line, in)) {
-        if (!strncmp(line, "TSTEPNL,1,200", 13))
-            fputs("TSTEPNL,1,200,1.e-3,10,,,,UPW\n,1.e-10,1.e-10,1.e-14\n", out);
-        else
-            fputs(line, out);
-    }
-    fclose(in), fclose(out);
     char text[512];
     snprintf(text, sizeof text,
              "deck %s\nparam mib RKIMBAL 2 MASS value 0.0 0.1\noptimize calibrate %s NOSE TAIL\n",

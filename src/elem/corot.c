@@ -142,17 +142,19 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
 int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], const double xb[3],
                   const double Rb[9], double f[12], double *K, rf_corot_local *loc)
 {
-    double ra[3], rb[3], ea[3], eb[3], d[3];
-    rf_m3v(Ra, c->wa, ra);
-    rf_m3v(Rb, c->wb, rb);
-    for (int i = 0; i < 3; i++) {
-        ea[i] = xa[i] + ra[i];
-        eb[i] = xb[i] + rb[i];
-        d[i] = eb[i] - ea[i];
+    double ra[3] = {0, 0, 0}, rb[3] = {0, 0, 0}, d[3];
+    int has_off = c->wa[0] != 0 || c->wa[1] != 0 || c->wa[2] != 0 || c->wb[0] != 0 ||
+                  c->wb[1] != 0 || c->wb[2] != 0;
+    if (has_off) {
+        rf_m3v(Ra, c->wa, ra);
+        rf_m3v(Rb, c->wb, rb);
     }
+    for (int i = 0; i < 3; i++)
+        d[i] = (xb[i] + rb[i]) - (xa[i] + ra[i]);
     double ln = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (!(ln > 1e-9 * c->l0)) return -1;
-    double r1[3] = {d[0] / ln, d[1] / ln, d[2] / ln}, y0[3] = {c->R0[1], c->R0[4], c->R0[7]};
+    double il = 1.0 / ln, r1[3] = {d[0] * il, d[1] * il, d[2] * il};
+    double y0[3] = {c->R0[1], c->R0[4], c->R0[7]};
     double qa[3], qb[3], q[3], r2[3], r3[3];
     rf_m3v(Ra, y0, qa);
     rf_m3v(Rb, y0, qb);
@@ -178,10 +180,9 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     double dl[7] = {ln - c->l0, th[0][0], th[0][1], th[0][2], th[1][0], th[1][1], th[1][2]};
     double fl[7];
     for (int i = 0; i < 7; i++) {
-        double s = 0;
-        for (int j = 0; j < 7; j++)
-            s += c->K7[7 * i + j] * dl[j];
-        fl[i] = s;
+        const double *k = c->K7 + 7 * i;
+        fl[i] = (k[0] * dl[0] + k[1] * dl[1] + k[2] * dl[2] + k[3] * dl[3]) +
+                (k[4] * dl[4] + k[5] * dl[5] + k[6] * dl[6]);
     }
     if (loc) {
         memcpy(loc->f7, fl, sizeof fl);
@@ -194,40 +195,43 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     rf_rot_tinvt_mul(th[0], fl + 1, mb);
     rf_rot_tinvt_mul(th[1], fl + 4, mb + 3);
 
-    /* the frame's spin G^T (3x12, local) and P = [I_a; I_b] - [G^T; G^T] */
-    double qq[3], qla[3], qlb[3];
-    rf_m3tv(Rr, q, qq);
+    /* the frame's spin G^T (3x12, local): G^T dp = dwr, with
+       eta = q1 / q2, e_ij = q_i,j / q2 (q, q_a, q_b in the frame) */
+    double qla[3], qlb[3];
     rf_m3tv(Rr, qa, qla);
     rf_m3tv(Rr, qb, qlb);
-    double q2 = qq[1], eta = qq[0] / q2;
+    double q2 = 0.5 * (qla[1] + qlb[1]), eta = 0.5 * (qla[0] + qlb[0]) / q2;
     double e11 = qla[0] / q2, e12 = qla[1] / q2, e21 = qlb[0] / q2, e22 = qlb[1] / q2;
-    double GT[3][12];
-    memset(GT, 0, sizeof GT);
-    GT[0][2] = eta / ln, GT[0][3] = e12 / 2, GT[0][4] = -e11 / 2;
-    GT[0][8] = -eta / ln, GT[0][9] = e22 / 2, GT[0][10] = -e21 / 2;
-    GT[1][2] = 1 / ln, GT[1][8] = -1 / ln;
-    GT[2][1] = -1 / ln, GT[2][7] = 1 / ln;
-    /* f_loc = B^T (N, m_a, m_b), B = [r; P]: the stretch's -N e1 and N e1 at the
-       ends, each end's moment, less G (m_a + m_b) */
+    /* f_loc = B^T (N, m_a, m_b), B = [r; P], P = [I_a; I_b] - [G^T; G^T]: the
+       stretch's -N e1 and N e1 at the ends, each end's moment, less
+       G (m_a + m_b); G^T's nonzero entries written out */
     double ms[3] = {mb[0] + mb[3], mb[1] + mb[4], mb[2] + mb[5]}, floc[12];
-    for (int j = 0; j < 12; j++)
-        floc[j] = -(GT[0][j] * ms[0] + GT[1][j] * ms[1] + GT[2][j] * ms[2]);
-    floc[0] -= N, floc[6] += N;
-    for (int i = 0; i < 3; i++)
-        floc[3 + i] += mb[i], floc[9 + i] += mb[3 + i];
+    double g2 = (eta * ms[0] + ms[1]) * il;
+    floc[0] = -N, floc[1] = ms[2] * il, floc[2] = -g2;
+    floc[3] = mb[0] - 0.5 * e12 * ms[0], floc[4] = mb[1] + 0.5 * e11 * ms[0], floc[5] = mb[2];
+    floc[6] = N, floc[7] = -ms[2] * il, floc[8] = g2;
+    floc[9] = mb[3] - 0.5 * e22 * ms[0], floc[10] = mb[4] + 0.5 * e21 * ms[0], floc[11] = mb[5];
     /* to basic, then from the offset ends to the grids */
     double fe[12];
     for (int k = 0; k < 4; k++)
         rf_m3v(Rr, floc + 3 * k, fe + 3 * k);
     memcpy(f, fe, sizeof fe);
-    double mo[3];
-    rf_cross(ra, fe, mo);
-    for (int i = 0; i < 3; i++)
-        f[3 + i] += mo[i];
-    rf_cross(rb, fe + 6, mo);
-    for (int i = 0; i < 3; i++)
-        f[9 + i] += mo[i];
+    if (has_off) {
+        double mo[3];
+        rf_cross(ra, fe, mo);
+        for (int i = 0; i < 3; i++)
+            f[3 + i] += mo[i];
+        rf_cross(rb, fe + 6, mo);
+        for (int i = 0; i < 3; i++)
+            f[9 + i] += mo[i];
+    }
     if (!K) return 0;
+    double GT[3][12];
+    memset(GT, 0, sizeof GT);
+    GT[0][2] = eta * il, GT[0][3] = e12 / 2, GT[0][4] = -e11 / 2;
+    GT[0][8] = -eta * il, GT[0][9] = e22 / 2, GT[0][10] = -e21 / 2;
+    GT[1][2] = il, GT[1][8] = -il;
+    GT[2][1] = -il, GT[2][7] = il;
     rf_rot_tinv(th[0], Ta);
     rf_rot_tinv(th[1], Tb);
 
@@ -357,8 +361,6 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
                     Ke[12 * (3 * bi + i) + 3 * bj + j] = t2[3 * i + j];
         }
     /* offsets: de = dx - S(r) dw at each end, K = Tm^T Ke Tm + the turn of r */
-    int has_off = c->wa[0] != 0 || c->wa[1] != 0 || c->wa[2] != 0 || c->wb[0] != 0 ||
-                  c->wb[1] != 0 || c->wb[2] != 0;
     if (!has_off) {
         memcpy(K, Ke, sizeof Ke);
         return 0;

@@ -12,26 +12,24 @@ void rf_skew(const double a[3], double S[9])
     S[6] = -a[1], S[7] = a[0], S[8] = 0;
 }
 
-/* Rodrigues: R = I + sin t / t S + (1 - cos t) / t^2 S^2 */
+/* Rodrigues: R = I + sin t / t S + (1 - cos t) / t^2 S^2, S^2 = th th^T - t^2 I */
 void rf_rot_exp(const double th[3], double R[9])
 {
-    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], t = sqrt(t2), a, b;
-    if (t < 1e-4) { /* series to O(t^6): below round-off at this size */
-        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0;
-        b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
+    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], a, b;
+    if (t2 < 9e-4) { /* t < 0.03: the series' next terms, t^10/11! and t^10/12!,
+                        are below 1e-22 */
+        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
+        b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
     } else {
+        double t = sqrt(t2);
         a = sin(t) / t;
         b = (1.0 - cos(t)) / t2;
     }
-    double S[9];
-    rf_skew(th, S);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double s2 = 0;
-            for (int k = 0; k < 3; k++)
-                s2 += S[3 * i + k] * S[3 * k + j];
-            R[3 * i + j] = (i == j) + a * S[3 * i + j] + b * s2;
-        }
+    double x = th[0], y = th[1], z = th[2], d = 1.0 - b * t2;
+    R[0] = d + b * x * x, R[4] = d + b * y * y, R[8] = d + b * z * z;
+    R[1] = b * x * y - a * z, R[3] = b * x * y + a * z;
+    R[2] = b * x * z + a * y, R[6] = b * x * z - a * y;
+    R[5] = b * y * z - a * x, R[7] = b * y * z + a * x;
 }
 
 /* The rotation vector of R through its unit quaternion (Shepperd's choice of
@@ -67,9 +65,17 @@ void rf_rot_log(const double R[9], double th[3])
     if (q[0] < 0)
         for (int k = 0; k < 4; k++)
             q[k] = -q[k];
-    double sn = sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    double t = 2.0 * atan2(sn, q[0]);
-    double f = sn > 1e-300 ? t / sn : 2.0 / (q[0] > 0 ? q[0] : 1.0);
+    double s2 = q[1] * q[1] + q[2] * q[2] + q[3] * q[3], f;
+    if (s2 < 9e-4 * q[0] * q[0]) {
+        /* x = sn / q0 < 0.03: t / sn = (2 / q0) atan(x) / x by its series, whose
+           next term, x^10 / 11, is below 1e-16 (the elastic rotations and the
+           step's increments, without atan2) */
+        double x2 = s2 / (q[0] * q[0]);
+        f = 2.0 / q[0] * (1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 * (1.0 / 9)))));
+    } else {
+        double sn = sqrt(s2);
+        f = 2.0 * atan2(sn, q[0]) / sn;
+    }
     for (int k = 0; k < 3; k++)
         th[k] = f * q[k + 1];
 }
@@ -78,17 +84,17 @@ void rf_rot_log(const double R[9], double th[3])
  * spin, d theta = T^-1 dw with exp(S(dw)) exp(S(theta)) = exp(S(theta + d theta)):
  *   T^-1 = k I + (1 - k) e e^T - S(theta) / 2, k = (t/2) cot(t/2), e = theta / t;
  * written c1 I + c2 theta theta^T - S(theta) / 2 with c2 = (1 - k) / t^2. */
-static void tinv_coef(double t, double *c1, double *c2, double *d1, double *d2)
+static void tinv_coef(const double th[3], double *c1, double *c2, double *d1, double *d2)
 {
-    double t2 = t * t;
-    if (t < 0.05) { /* series: truncation below 1e-13 at this size */
+    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2];
+    if (t2 < 0.0025) { /* t < 0.05, series: truncation below 1e-13 at this size */
         *c1 = 1.0 - t2 / 12.0 - t2 * t2 / 720.0 - t2 * t2 * t2 / 30240.0;
         *c2 = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
         *d1 = -1.0 / 6.0 - t2 / 180.0 - t2 * t2 / 5040.0; /* c1' / t */
         *d2 = 1.0 / 360.0 + t2 / 7560.0;                  /* c2' / t */
         return;
     }
-    double h = 0.5 * t, s = sin(h), k = h * cos(h) / s;
+    double t = sqrt(t2), h = 0.5 * t, s = sin(h), k = h * cos(h) / s;
     double kp = 0.5 * cos(h) / s - h / (2.0 * s * s); /* dk/dt */
     *c1 = k;
     *c2 = (1.0 - k) / t2;
@@ -98,8 +104,8 @@ static void tinv_coef(double t, double *c1, double *c2, double *d1, double *d2)
 
 void rf_rot_tinv(const double th[3], double T[9])
 {
-    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
-    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double c1, c2, d1, d2;
+    tinv_coef(th, &c1, &c2, &d1, &d2);
     double S[9];
     rf_skew(th, S);
     for (int i = 0; i < 3; i++)
@@ -109,8 +115,8 @@ void rf_rot_tinv(const double th[3], double T[9])
 
 void rf_rot_tinvt_mul(const double th[3], const double mv[3], double out[3])
 {
-    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
-    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double c1, c2, d1, d2;
+    tinv_coef(th, &c1, &c2, &d1, &d2);
     double tm = th[0] * mv[0] + th[1] * mv[1] + th[2] * mv[2];
     out[0] = c1 * mv[0] + c2 * tm * th[0] + 0.5 * (th[1] * mv[2] - th[2] * mv[1]);
     out[1] = c1 * mv[1] + c2 * tm * th[1] + 0.5 * (th[2] * mv[0] - th[0] * mv[2]);
@@ -121,8 +127,8 @@ void rf_rot_tinvt_mul(const double th[3], const double mv[3], double out[3])
  * + theta x m / 2. */
 void rf_rot_tinv_dm(const double th[3], const double mv[3], double H[9])
 {
-    double t = sqrt(th[0] * th[0] + th[1] * th[1] + th[2] * th[2]), c1, c2, d1, d2;
-    tinv_coef(t, &c1, &c2, &d1, &d2);
+    double c1, c2, d1, d2;
+    tinv_coef(th, &c1, &c2, &d1, &d2);
     double tm = th[0] * mv[0] + th[1] * mv[1] + th[2] * mv[2], S[9];
     rf_skew(mv, S);
     for (int i = 0; i < 3; i++)

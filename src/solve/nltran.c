@@ -649,30 +649,35 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         const body *b = &s->bd[g];
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
-        const double *R = s->R + 9 * g;
-        double r[3], w[3], al[3], acc[3], Js[9], X[9], Jw[3], F[3], Mo[3], t1[3], t2[3];
-        rf_m3v(R, b->c, r);
-        rf_m3v(R, s->Om + 3 * g, w);
-        rf_m3v(R, s->Am + 3 * g, al);
+        /* in the body frame (Om, Am and the offset c are the body's), then turned
+           by R: F = m (acc + R (Am x c + Om x (Om x c))),
+           M = R (J Am + Om x J Om) + m r x acc, r = R c */
+        const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
+        double r[3], acc[3], JO[3], JA[3], OJO[3], Mb[3], F[3], Mo[3];
         tob(gr, s->a + gr->dof, acc);
-        rf_m3m(R, b->J, X);
-        for (int i = 0; i < 3; i++) /* Js = R J R^T */
-            for (int j = 0; j < 3; j++)
-                Js[3 * i + j] =
-                    X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
-        rf_m3v(Js, w, Jw);
-        rf_cross(al, r, t1);
-        rf_cross(w, r, t2);
-        double wwr[3];
-        rf_cross(w, t2, wwr);
+        rf_m3v(b->J, Om, JO);
+        rf_m3v(b->J, Am, JA);
+        rf_cross(Om, JO, OJO);
         for (int i = 0; i < 3; i++)
-            F[i] = b->m * (acc[i] + t1[i] + wwr[i]);
-        double Ja[3], wJw[3], ra[3];
-        rf_m3v(Js, al, Ja);
-        rf_cross(w, Jw, wJw);
-        rf_cross(r, acc, ra);
-        for (int i = 0; i < 3; i++)
-            Mo[i] = Ja[i] + wJw[i] + b->m * ra[i];
+            Mb[i] = JA[i] + OJO[i];
+        rf_m3v(R, Mb, Mo);
+        if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
+            double ac[3], oc[3], ooc[3], Fb[3], Fr[3], ra[3];
+            rf_cross(Am, b->c, ac);
+            rf_cross(Om, b->c, oc);
+            rf_cross(Om, oc, ooc);
+            for (int i = 0; i < 3; i++)
+                Fb[i] = ac[i] + ooc[i];
+            rf_m3v(R, Fb, Fr);
+            rf_m3v(R, b->c, r);
+            rf_cross(r, acc, ra);
+            for (int i = 0; i < 3; i++)
+                F[i] = b->m * (acc[i] + Fr[i]), Mo[i] += b->m * ra[i];
+        } else {
+            r[0] = r[1] = r[2] = 0;
+            for (int i = 0; i < 3; i++)
+                F[i] = b->m * acc[i];
+        }
         double Fc[3], Mc[3];
         tocd(gr, F, Fc);
         tocd(gr, Mo, Mc);
@@ -680,11 +685,12 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
         double a1 = m->alpha1;
         if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
-            double vb[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
+            double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
             tob(gr, s->v + gr->dof, vb);
+            rf_m3v(R, Om, w);
             rf_cross(w, r, wr);
             rf_cross(r, vb, rv);
-            rf_m3v(Js, w, Jwv);
+            rf_m3v(R, JO, Jwv); /* Js w = R J Om */
             for (int i = 0; i < 3; i++)
                 Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
             tocd(gr, Fd, Fc);
@@ -693,6 +699,14 @@ static int forces(nl *s, double t, int tangent, int mass_only)
                 s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
         }
         if (!tangent) continue;
+        double Js[9], X[9], w[3], Jw[3];
+        rf_m3m(R, b->J, X);
+        for (int i = 0; i < 3; i++) /* Js = R J R^T */
+            for (int j = 0; j < 3; j++)
+                Js[3 * i + j] =
+                    X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
+        rf_m3v(R, Om, w);
+        rf_m3v(R, JO, Jw);
         double Sr[9], Bk[9], cm = cI + (mass_only ? 0.0 : c1 * cC * a1);
         rf_skew(r, Sr);
         double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -1647,7 +1661,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         /* the rotation a correction makes (RTOLB, degrees) */
         double rmax = 0;
         for (size_t f = 0; f < s->nf && s->lg; f++)
-            if (s->isrot[f]) rmax = fmax(rmax, fabs(s->df[f]));
+            if (s->isrot[f] && fabs(s->df[f]) > rmax) rmax = fabs(s->df[f]);
         if (rmax * 180.0 / M_PI > c->rtolb) {
             snprintf(si->why, sizeof si->why,
                      "a correction turns a grid by %.3g degrees (RTOLB %.3g)", rmax * 180.0 / M_PI,
@@ -1658,7 +1672,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         expand(s, s->df, s->rg);
         s->dmax = 0;
         for (size_t f = 0; f < s->nf; f++)
-            s->dmax = fmax(s->dmax, fabs(s->df[f]));
+            if (fabs(s->df[f]) > s->dmax) s->dmax = fabs(s->df[f]);
         apply(s, s->rg, 1.0);
         for (size_t f = 0; f < s->nf; f++)
             s->Df[f] += s->df[f];
@@ -2050,7 +2064,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     }
     memcpy(pold, s->p, n * sizeof *pold);
     memcpy(fdold, s->fd, n * sizeof *fdold);
-    int level = 0, good = 0, steps_since = 1 << 20, slow = 0;
+    int level = 0, good = 0, steps_since = 1 << 20, slow = 0, fresh_iters = 1;
     double hprev = 0;
     rc = 0;
     for (size_t k = 1; k <= c->ndt && !rc; k++) {
@@ -2101,7 +2115,15 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                 continue;
             }
             steps_since = si.refactors ? 1 : steps_since + 1;
-            slow = si.iters > 2;
+            /* AUTO and ADAPT: a step that needed more than two iterations, or more
+               than the last step that started on a fresh tangent (or any step
+               since), gets one. A
+               tangent goes stale as the model moves; a refresh costs about as much
+               as three iterations and saves one in each of the hundreds of steps
+               after it, while a step that even a fresh tangent takes two
+               iterations to converge does not ask for one at every step. */
+            if (refresh || si.iters < fresh_iters) fresh_iters = si.iters;
+            slow = si.iters > 2 || si.iters > fresh_iters;
             /* energy: trapezoidal work of the applied and damping forces over the
                increment (rotations by their spatial increment, in CD) */
             increment(s, s->rg);

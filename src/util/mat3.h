@@ -11,34 +11,50 @@ static inline void rf_cross(const double a[3], const double b[3], double c[3])
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* y = A x */
+/* y = A x (y may be x) */
 static inline void rf_m3v(const double A[9], const double x[3], double y[3])
 {
-    for (int i = 0; i < 3; i++)
-        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+    double x0 = x[0], x1 = x[1], x2 = x[2];
+    y[0] = A[0] * x0 + A[1] * x1 + A[2] * x2;
+    y[1] = A[3] * x0 + A[4] * x1 + A[5] * x2;
+    y[2] = A[6] * x0 + A[7] * x1 + A[8] * x2;
 }
 
-/* y = A^T x */
+/* y = A^T x (y may be x) */
 static inline void rf_m3tv(const double A[9], const double x[3], double y[3])
 {
-    for (int i = 0; i < 3; i++)
-        y[i] = A[i] * x[0] + A[3 + i] * x[1] + A[6 + i] * x[2];
+    double x0 = x[0], x1 = x[1], x2 = x[2];
+    y[0] = A[0] * x0 + A[3] * x1 + A[6] * x2;
+    y[1] = A[1] * x0 + A[4] * x1 + A[7] * x2;
+    y[2] = A[2] * x0 + A[5] * x1 + A[8] * x2;
 }
 
-/* C = A B */
+/* C = A B (C distinct from A and B) */
 static inline void rf_m3m(const double A[9], const double B[9], double C[9])
 {
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+    double b[9];
+    for (int k = 0; k < 9; k++)
+        b[k] = B[k];
+    for (int i = 0; i < 3; i++) {
+        double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+        C[3 * i] = a0 * b[0] + a1 * b[3] + a2 * b[6];
+        C[3 * i + 1] = a0 * b[1] + a1 * b[4] + a2 * b[7];
+        C[3 * i + 2] = a0 * b[2] + a1 * b[5] + a2 * b[8];
+    }
 }
 
-/* C = A^T B */
+/* C = A^T B (C distinct from A and B) */
 static inline void rf_m3tm(const double A[9], const double B[9], double C[9])
 {
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[i] * B[j] + A[3 + i] * B[3 + j] + A[6 + i] * B[6 + j];
+    double b[9];
+    for (int k = 0; k < 9; k++)
+        b[k] = B[k];
+    for (int i = 0; i < 3; i++) {
+        double a0 = A[i], a1 = A[3 + i], a2 = A[6 + i];
+        C[3 * i] = a0 * b[0] + a1 * b[3] + a2 * b[6];
+        C[3 * i + 1] = a0 * b[1] + a1 * b[4] + a2 * b[7];
+        C[3 * i + 2] = a0 * b[2] + a1 * b[5] + a2 * b[8];
+    }
 }
 
 #endif
