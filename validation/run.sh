@@ -184,7 +184,7 @@ flag() {
     printf '| %s | %.4g | %s %s | | | %s |\n' "$1" "$2" "$4" "$3" "$st" >> "$report"
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
-for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi rollup_106 \
+for c in thrust spin_axial tumble_1 tumble_2 tumble_eq beck_lo beck_hi missile_lo missile_hi rollup_106 \
     rollup_129; do
     run validation/sol129/$c.bdf
 done
@@ -224,6 +224,18 @@ flag "SOL 129 tumbling at 1 rad/s, dt 1e-3: energy drift" "$e1" 2e-6 "<" \
 check "SOL 129 tumbling: energy drift ratio when dt halves" \
     "$(awk -v a="$e1" -v b="$e2" 'BEGIN { printf "%.10g", a / b }')" 4 0.05 \
     "second-order accuracy: the error falls by 2^2"
+flag "SOL 129 tumbling in its steady stretch, 10,000 steps (10 rad): energy drift" \
+    "$(edrift $out/tumble_eq.nlstep.csv)" 1e-8 "<" \
+    "a relative equilibrium: the corotational beam carries the rigid rotation exactly"
+# the steady stretch's strain energy, sum N_e^2 l0 / (2 EA), from the same lumped
+# equilibrium as the deck's initial state (masses 13.5 / 27 kg, EA 7e8 N, 1 rad/s)
+ueq=$(awk 'BEGIN { EA = 7e8; for (i = 0; i <= 10; i++) { m[i] = (i == 0 || i == 10) ? 13.5 : 27; r[i] = i - 5 }
+    for (it = 0; it < 50; it++) { acc = 0; for (i = 10; i > 5; i--) { acc += m[i] * r[i]; N[i - 1] = acc }
+        rr = 0; for (e = 5; e < 10; e++) { rr += 1 + N[e] / EA; r[e + 1] = rr } }
+    for (e = 5; e < 10; e++) u += 2 * N[e] * N[e] / (2 * EA); printf "%.17g", u }')
+check "SOL 129 tumbling in its steady stretch: strain energy at 10 s [J]" \
+    "$(awk -F, 'END { printf "%.12e", $11 }' $out/tumble_eq.nlstep.csv)" "$ueq" 1e-6 \
+    "sum N_e^2 l0 / (2 EA) of the lumped relative equilibrium: the stretch stays as it was"
 flag "SOL 129 Beck column at 0.99 p_cr: largest tip deflection [m]" \
     "$(colmax $out/beck_lo.disp.csv tip41)" 2e-5 "<" \
     "p_cr = 20.051 EI/L^2 (benchmarks.md 2): a 1e-6 perturbation stays bounded below it"
