@@ -302,6 +302,77 @@ static void test_sol106_rollup(void **state)
     rf_diags_free(&dg);
 }
 
+/* A string stiffening as it deflects: two rods of EA = 1e4 over 1 m between
+ * fixed ends, the middle grid on a lateral spring k = 10 and loaded by P =
+ * 100 across. At rest the rods add no lateral stiffness, so the first
+ * correction overshoots fifty times (w = 10 against 0.2163) and modified
+ * Newton on that tangent (NLPARM ITER, KSTEP 50) crawls back. The line search
+ * (MAXLS 4) cuts such corrections back and converges; without it the
+ * increments fail. The answer solves P = k w + 2 EA (sqrt(1 + w^2) - 1) w /
+ * sqrt(1 + w^2), bisected here. */
+typedef struct strhist {
+    int32_t dof;
+    double w;
+    size_t searches;
+} strhist;
+
+static int string_keep(void *vc, const rf_tstate *s)
+{
+    ((strhist *)vc)->w = s->u[((strhist *)vc)->dof];
+    return 0;
+}
+
+static void string_log(void *vc, const rf_nlstep *s)
+{
+    ((strhist *)vc)->searches += (size_t)s->searches;
+}
+
+static int string_run(int maxls, double *w, size_t *searches)
+{
+    char deck[1024];
+    snprintf(deck, sizeof deck,
+             "SOL 106\nCEND\nNLPARM = 1\nLOAD = 1\nSPC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+             "NLPARM,1,4,,ITER,50,25,PW,YES\n,1.-8,1.-8,1.-12,,,%d\nGRID,1,,0.,0.,0.\n"
+             "GRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\nSPC1,1,123456,1,3\nSPC1,1,13456,2\n"
+             "MAT1,1,1.+4,,0.3\nPROD,1,1,1.\nCROD,1,1,1,2\nCROD,2,1,2,3\nCELAS2,10,10.,2,2\n"
+             "FORCE,1,2,,100.,0.,1.,0.\nENDDATA\n",
+             maxls);
+    rf_deck *d = whole(deck);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = model_ok(d, &dg);
+    strhist h = {m->grids[1].dof + 1, 0.0, 0};
+    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, string_keep, &h, string_log, &h);
+    *w = h.w, *searches = h.searches;
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+    return rc;
+}
+
+static void test_line_search(void **state)
+{
+    (void)state;
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 200; i++) {
+        double w = 0.5 * (lo + hi), l = sqrt(1 + w * w);
+        if (10 * w + 2e4 * (l - 1) * w / l > 100)
+            hi = w;
+        else
+            lo = w;
+    }
+    double w;
+    size_t ns;
+    assert_int_equal(string_run(4, &w, &ns), 0);
+    fprintf(stderr, "string with line search: w = %.10f against %.10f, %zu line searches\n", w, lo,
+            ns);
+    assert_true(ns > 0);
+    /* EPSU 1e-8 on the increment: the answer to 1e-7 */
+    assert_true(fabs(w - lo) < 1e-7);
+    assert_int_not_equal(string_run(0, &w, &ns), 0);
+    assert_int_equal(ns, 0);
+}
+
 /* The seed's dummy ROD: a rod of unit stiffness (E A / L = 1) from a fixed
  * grid to a massless one loaded by a TLOAD1 table; the loaded grid's
  * displacement is the signal. Under LGDISP it stretches by thousands of
@@ -496,13 +567,10 @@ static void test_linear_matches_sol109(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_follower_thrust),
-        cmocka_unit_test(test_spin_energy),
-        cmocka_unit_test(test_divergence_reported),
-        cmocka_unit_test(test_sol106_rollup),
-        cmocka_unit_test(test_dummy_rod),
-        cmocka_unit_test(test_linear_matches_sol109),
-        cmocka_unit_test(test_mpc),
+        cmocka_unit_test(test_follower_thrust),       cmocka_unit_test(test_spin_energy),
+        cmocka_unit_test(test_divergence_reported),   cmocka_unit_test(test_sol106_rollup),
+        cmocka_unit_test(test_line_search),           cmocka_unit_test(test_dummy_rod),
+        cmocka_unit_test(test_linear_matches_sol109), cmocka_unit_test(test_mpc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -284,6 +284,7 @@ typedef struct rf_nlctl {
     int method; /* RF_NL_*: when the tangent is refreshed and whether DT comes back */
     int kstep, maxiter, conv, maxdiv, maxqn, maxls, maxbis, adjust, miniter;
     double epsu, epsp, epsw, rtolb;
+    double lstol; /* line search when |d . r(u + d)| > LSTOL |d . r(u)| (MAXLS > 0) */
 } rf_nlctl;
 
 /* The TSTEPNL of that id; 0, or -1 when there is none. */
@@ -305,6 +306,7 @@ typedef struct rf_nlstep {
     size_t step;
     double t, dt;               /* time reached; the last substep's length */
     int iters, factors, cuts;   /* Newton iterations, factorisations, bisections */
+    int searches;               /* line-search evaluations (MAXLS) */
     double eu, ep, ew;          /* the errors at convergence */
     double ekin, estrain;       /* kinetic and strain energy */
     double wext, wdamp;         /* work of the applied loads and of the damping, from t = 0 */

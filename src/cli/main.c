@@ -241,7 +241,7 @@ done:
 
 typedef struct nl_ctx {
     tr_ctx tr;
-    size_t nsteps, iters, factors, cuts;
+    size_t nsteps, iters, factors, cuts, searches;
 } nl_ctx;
 
 static void nl_log(void *vc, const rf_nlstep *s)
@@ -252,6 +252,7 @@ static void nl_log(void *vc, const rf_nlstep *s)
     c->iters += (size_t)s->iters;
     c->factors += (size_t)s->factors;
     c->cuts += (size_t)s->cuts;
+    c->searches += (size_t)s->searches;
 }
 
 /* One SOL 129 (or SOL 106) subcase, continuing from the state the previous one
@@ -269,9 +270,9 @@ static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags 
     rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr,
             "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
-            "%zu bisections, %zu output times, largest displacement %.6g\n",
-            sc->id, rc ? "stopped" : "done", c.tr.tlast, c.nsteps, c.iters, c.factors, c.cuts,
-            c.tr.nout, c.tr.umax);
+            "%zu line searches, %zu bisections, %zu output times, largest displacement %.6g\n",
+            sc->id, rc ? "stopped" : "done", c.tr.tlast, c.nsteps, c.iters, c.factors, c.searches,
+            c.cuts, c.tr.nout, c.tr.umax);
 done:
     rf_model_destroy(&m);
     return rc;

@@ -711,23 +711,23 @@ void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags)
 {
     if (!o->nl_head) {
         fprintf(o->f06, "\n   N O N L I N E A R   T R A N S I E N T   S T E P S\n"
-                        "\n      STEP      TIME          DT   ITER FACT CUTS     E-U       "
+                        "\n      STEP      TIME          DT   ITER FACT   LS CUTS     E-U       "
                         "E-P       E-W     KINETIC      STRAIN    EXT WORK   DAMP WORK\n");
         o->nl_head = 1;
     }
     fprintf(o->f06,
-            " %9zu %13.6E %10.3E %4d %4d %4d %9.2E %9.2E %9.2E %11.4E %11.4E %11.4E %11.4E\n",
-            s->step, s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin,
-            s->estrain, s->wext, s->wdamp);
+            " %9zu %13.6E %10.3E %4d %4d %4d %4d %9.2E %9.2E %9.2E %11.4E %11.4E %11.4E %11.4E\n",
+            s->step, s->t, s->dt, s->iters, s->factors, s->searches, s->cuts, s->eu, s->ep, s->ew,
+            s->ekin, s->estrain, s->wext, s->wdamp);
     if (!o->csv_nl) {
         o->csv_nl = csv_open(o, "nlstep", diags);
         if (!o->csv_nl) return;
         fprintf(o->csv_nl, "step,time,dt,iterations,factorizations,bisections,eu,ep,ew,kinetic,"
-                           "strain,external_work,damping_work\n");
+                           "strain,external_work,damping_work,line_searches\n");
     }
-    fprintf(o->csv_nl, "%zu,%.16e,%.16e,%d,%d,%d,%.6e,%.6e,%.6e,%.16e,%.16e,%.16e,%.16e\n", s->step,
-            s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin, s->estrain,
-            s->wext, s->wdamp);
+    fprintf(o->csv_nl, "%zu,%.16e,%.16e,%d,%d,%d,%.6e,%.6e,%.6e,%.16e,%.16e,%.16e,%.16e,%d\n",
+            s->step, s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin,
+            s->estrain, s->wext, s->wdamp, s->searches);
     fflush(o->csv_nl);
     if (s->rk && s->alpha) aoa_row(o, s, diags);
 }

@@ -76,6 +76,7 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
     o->maxdiv = (int)rf_card_int(c, RF_TSTEPNL_MAXDIV);
     o->maxqn = (int)rf_card_int(c, RF_TSTEPNL_MAXQN);
     o->maxls = (int)rf_card_int(c, RF_TSTEPNL_MAXLS);
+    o->lstol = 0.5; /* TSTEPNL has no LSTOL field: NLPARM's default */
     o->maxbis = abs((int)rf_card_int(c, RF_TSTEPNL_MAXBIS));
     o->adjust = (int)rf_card_int(c, RF_TSTEPNL_ADJUST);
     o->rtolb = rf_card_real(c, RF_TSTEPNL_RTOLB);
@@ -89,10 +90,6 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
                     "TSTEPNL %d field MAXQN = %d is not used: rflex refreshes the tangent "
                     "instead of quasi-Newton updates",
                     id, o->maxqn);
-    if (o->maxls != 2)
-        rf_diag_add(dg, RF_WARNING, file, line,
-                    "TSTEPNL %d field MAXLS = %d is not used: rflex has no line search", id,
-                    o->maxls);
     if (rf_card_real(c, RF_TSTEPNL_FSTRESS) != 0.2)
         rf_diag_add(dg, RF_WARNING, file, line,
                     "TSTEPNL %d field FSTRESS is not used: rflex's materials are elastic", id);
@@ -169,6 +166,7 @@ typedef struct nl {
     uint8_t *massive;     /* g-set: a translation or scalar DOF with mass */
     double *dup, hp;      /* the last step's increment (rf increment()) and length */
     double *du;           /* g-set: the increment of the step, u = u0 + du */
+    double *dc;           /* g-set: the last correction (df expanded) */
     int32_t prev_load;    /* SOL 106: the previous subcase's LOAD set (0: none) */
     double *ef;           /* LGDISP: element forces at an output time */
     double lam0;          /* SOL 106: the load step the subcase starts at */
@@ -1239,7 +1237,7 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         }
     s->map = malloc(nb * sizeof *s->map);
     double **vecs[] = {&s->u,   &s->v,  &s->a,  &s->u0, &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
-                       &s->gI0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref, &s->pnl};
+                       &s->gI0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref, &s->pnl, &s->dc};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         if (!(*vecs[q] = calloc(nb, sizeof(double)))) return -1;
     size_t ng = m->ngrids ? m->ngrids : 1;
@@ -1484,7 +1482,7 @@ static void teardown(nl *s)
         free(s->ct[q]);
     double **vecs[] = {&s->u,   &s->v,   &s->a,  &s->u0,  &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
                        &s->gI0, &s->fi,  &s->fd, &s->fI,  &s->p,  &s->rg, &s->ref, &s->R,   &s->R0,
-                       &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->pnl};
+                       &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->pnl, &s->dc};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
@@ -1562,10 +1560,57 @@ static void increment(const nl *s, double *du)
 /* ---- one step ---------------------------------------------------------------------- */
 
 typedef struct stepinfo {
-    int iters, refactors;
+    int iters, refactors, searches;
     double eu, ep, ew;
     char why[160];
 } stepinfo;
+
+/* The line search (MAXLS, LSTOL) along the correction just taken whole, d
+ * (df, dc): g(x) = d . r(u0 + x d), with g(0) = g0 and g(1) = g1 > LSTOL g0
+ * in size. Secant steps for a root of g, regula falsi with Illinois' halving
+ * once the root is bracketed, x within [0.1, 10] and the rotation it makes
+ * within RTOLB; it stops when |g| <= LSTOL |g0| or after MAXLS evaluations.
+ * The state, r, df (now x d), Df and dmax are left at the x it ends on; the
+ * number of evaluations, or -1 when an element collapsed. */
+static int line_search(nl *s, double t, double g0, double g1, double *rn, double *ref)
+{
+    const rf_nlctl *c = &s->ctl;
+    double xa = 0.0, ga = g0, xb = 1.0, gb = g1, x = 1.0, rmax = 0.0;
+    for (size_t f = 0; f < s->nf && s->lg; f++)
+        if (s->isrot[f] && fabs(s->df[f]) > rmax) rmax = fabs(s->df[f]);
+    double xmax = 10.0;
+    if (rmax > 0 && c->rtolb * M_PI / 180.0 / rmax < xmax) xmax = c->rtolb * M_PI / 180.0 / rmax;
+    int n = 0;
+    while (n < c->maxls && gb != ga) {
+        double xn = xb - gb * (xb - xa) / (gb - ga);
+        xn = xn < 0.1 ? 0.1 : xn > xmax ? xmax : xn;
+        if (fabs(xn - x) < 1e-3 * x) break;
+        apply(s, s->dc, xn - x);
+        kinematics(s);
+        x = xn, n++;
+        if (forces(s, t, 0, 0)) return -1;
+        *ref = residual(s, rn);
+        double g = 0.0; /* d . r, d the correction as solved (df / 1) */
+        for (size_t f = 0; f < s->nf; f++)
+            g += s->df[f] * s->rf[f];
+        if (ga * gb < 0) { /* bracketed */
+            if (g * gb > 0)
+                ga *= 0.5;
+            else
+                xa = xb, ga = gb;
+        } else {
+            xa = xb, ga = gb;
+        }
+        xb = x, gb = g;
+        if (fabs(g) <= c->lstol * fabs(g0)) break;
+    }
+    for (size_t f = 0; f < s->nf; f++) {
+        s->Df[f] += (x - 1.0) * s->df[f];
+        s->df[f] *= x;
+    }
+    s->dmax *= x;
+    return n;
+}
 
 /* Newton iterations of one step of h from the saved state at time t0; 0 when
  * converged, 1 when it did not (the caller bisects), -1 on failure. */
@@ -1583,6 +1628,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
     for (size_t k = 0; k < s->n; k++)
         if (s->map[k] >= 0) s->Df[s->map[k]] = s->du[k];
     int maxit = c->maxiter > 0 ? c->maxiter : 10, fresh = 0;
+    double g0 = 0.0; /* d . r for the last correction d and the residual it solved */
     for (int it = 0;; it++) {
         if (forces(s, t, 0, 0)) {
             snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
@@ -1590,6 +1636,20 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         }
         double rold = it ? rn : INFINITY;
         ref = residual(s, &rn);
+        /* a line search when a correction made the residual grow and left d . r
+           above LSTOL of what it was: it overshot or fell short (a correction below
+           1e-10 of the model's size only stirs the residual's round-off) */
+        if (it > 0 && c->maxls > 0 && g0 != 0.0 && rn > rold && s->dmax > 1e-10 * s->xscale) {
+            double g1 = dot(s->df, s->rf, s->nf);
+            if (fabs(g1) > c->lstol * fabs(g0)) {
+                int ns = line_search(s, t, g0, g1, &rn, &ref);
+                if (ns < 0) {
+                    snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
+                    return 1;
+                }
+                si->searches += ns;
+            }
+        }
         int want = it == 0 ? refresh : 0;
         if (it > 0) {
             double dn = sqrt(dot(s->df, s->df, s->nf)), Dn = sqrt(dot(s->Df, s->Df, s->nf));
@@ -1658,6 +1718,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
             si->refactors++;
         }
         if (rf_linsys_solve(s->ls, s->rf, s->df)) return -1;
+        g0 = dot(s->df, s->rf, s->nf);
         /* the rotation a correction makes (RTOLB, degrees) */
         double rmax = 0;
         for (size_t f = 0; f < s->nf && s->lg; f++)
@@ -1669,11 +1730,11 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
             si->iters = it + 1;
             return 1;
         }
-        expand(s, s->df, s->rg);
+        expand(s, s->df, s->dc);
         s->dmax = 0;
         for (size_t f = 0; f < s->nf; f++)
             if (fabs(s->df[f]) > s->dmax) s->dmax = fabs(s->df[f]);
-        apply(s, s->rg, 1.0);
+        apply(s, s->dc, 1.0);
         for (size_t f = 0; f < s->nf; f++)
             s->Df[f] += s->df[f];
         kinematics(s);
@@ -1930,6 +1991,7 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
     if (o->maxdiv < 1) o->maxdiv = 1;
     o->maxqn = (int)rf_card_int(c, RF_NLPARM_MAXQN);
     o->maxls = (int)rf_card_int(c, RF_NLPARM_MAXLS);
+    o->lstol = rf_card_real(c, RF_NLPARM_LSTOL);
     o->maxbis = abs((int)rf_card_int(c, RF_NLPARM_MAXBIS));
     o->adjust = 1;
     o->rtolb = rf_card_real(c, RF_NLPARM_RTOLB);
@@ -1939,11 +2001,10 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
     {
         uint32_t line;
         const char *file = rf_model_where(m, j, &line);
-        if (o->maxqn != abs((int)rf_card_int(c, RF_NLPARM_MAXITER)) || o->maxls != 4 ||
-            rf_card_real(c, RF_NLPARM_LSTOL) != 0.5)
+        if (o->maxqn != abs((int)rf_card_int(c, RF_NLPARM_MAXITER)))
             rf_diag_add(dg, RF_WARNING, file, line,
-                        "NLPARM %d fields MAXQN, MAXLS, LSTOL are not used: rflex refreshes the "
-                        "tangent instead of quasi-Newton updates and has no line search",
+                        "NLPARM %d field MAXQN is not used: rflex refreshes the tangent instead "
+                        "of quasi-Newton updates",
                         id);
         if (rf_card_real(c, RF_NLPARM_FSTRESS) != 0.2 || rf_card_real(c, RF_NLPARM_MAXR) != 20.0 ||
             rf_card_real(c, RF_NLPARM_DT) != 0.0)
@@ -2087,6 +2148,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             int st = step(s, t, refresh, &si, dg);
             r.iters += si.iters;
             r.factors += si.refactors;
+            r.searches += si.searches;
             if (si.refactors || refresh) hprev = s->h;
             if (st < 0) {
                 rc = -1;
