@@ -200,12 +200,36 @@ static void test_rocket_commands(void **st)
     assert_non_null(strstr(out, "TABLED1"));
 }
 
+/* --out names a directory that may not exist yet: rflex makes it (and its
+ * parents), as users' scripts expect of an output option; a path through a
+ * file is an error naming it, with status 1 */
+static void test_out_dir(void **st)
+{
+    (void)st;
+    static char out[1 << 16];
+    char cmd[512];
+    int rc = system("rm -rf build/tests/outdir && mkdir -p build/tests/outdir && "
+                    "touch build/tests/outdir/file");
+    assert_int_equal(rc, 0);
+    snprintf(cmd, sizeof cmd,
+             "%s run --out build/tests/outdir/a/b decks/gr1/gr1_c1.bdf >/dev/null 2>&1 && "
+             "test -s build/tests/outdir/a/b/gr1_c1.f06 && echo made",
+             rflex_bin());
+    assert_int_equal(run_cmd(cmd, out, sizeof out), 0);
+    assert_non_null(strstr(out, "made"));
+    snprintf(cmd, sizeof cmd, "%s run --out build/tests/outdir/file/x decks/gr1/gr1_c1.bdf 2>&1",
+             rflex_bin());
+    assert_int_equal(run_cmd(cmd, out, sizeof out), 1);
+    assert_non_null(strstr(
+        out, "build/tests/outdir/file/x: cannot make the output directory: Not a directory"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exit_status),     cmocka_unit_test(test_echo),
         cmocka_unit_test(test_punch),           cmocka_unit_test(test_punch_sort2),
-        cmocka_unit_test(test_rocket_commands),
+        cmocka_unit_test(test_rocket_commands), cmocka_unit_test(test_out_dir),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

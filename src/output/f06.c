@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../util/fs.h"
 #include "rflex/elem.h"
 #include "rflex/loads.h"
 #include "rflex/output.h"
@@ -53,6 +54,11 @@ static char *base_of(const char *deckpath, const char *outdir)
 
 int rf_out_divergence(const char *deckpath, const char *outdir, const rf_divres *d, rf_diags *diags)
 {
+    if (outdir && rf_mkdirs(outdir)) {
+        rf_diag_add(diags, RF_ERROR, outdir, 0, "cannot make the output directory: %s",
+                    strerror(errno));
+        return -1;
+    }
     rf_out o = {.base = base_of(deckpath, outdir)};
     if (!o.base) return -1;
     FILE *c = csv_open(&o, "divergence", diags);
@@ -74,6 +80,11 @@ int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char
 {
     memset(o, 0, sizeof *o);
     o->deck = deck;
+    if (outdir && rf_mkdirs(outdir)) {
+        rf_diag_add(diags, RF_ERROR, outdir, 0, "cannot make the output directory: %s",
+                    strerror(errno));
+        return -1;
+    }
     o->base = base_of(deckpath, outdir);
     if (!o->base) return -1;
     size_t n = strlen(o->base) + 5;
