@@ -373,6 +373,51 @@ static void test_tapered_beam(void **st)
     done(&r);
 }
 
+/* PBARL and PBEAML BAR: NASTRAN places the stress points C, D, E, F at the
+ * corners, (y, z) = (h/2, b/2), (-h/2, b/2), (-h/2, -b/2), (h/2, -b/2) with b =
+ * DIM1 along z and h = DIM2 along y. A cantilever of one element (static
+ * determinacy: the root moments are P L whatever the element) with a tip load
+ * (0, Py, Pz): bending shortens the fibres on the side the tip moves to, so at
+ * the root sigma(y, z) = -(Py L y / I1 + Pz L z / I2), I1 = b h^3 / 12, I2 = h b^3 / 12,
+ * and the tip is free of moment. Stresses come from the end forces, exact to
+ * round-off (ROUND). */
+static void test_pbarl_bar_stress_points(void **st)
+{
+    (void)st;
+    static const char *const props[2][2] = {{"CBAR", "PBARL,1,1,,BAR\n,0.02,0.05\n"},
+                                            {"CBEAM", "PBEAML,1,1,,BAR\n,0.02,0.05\n"}};
+    double b = 0.02, h = 0.05, L = 2.0, Py = 100.0, Pz = 50.0;
+    double I1 = b * h * h * h / 12, I2 = h * b * b * b / 12;
+    const double pt[4][2] = {{h / 2, b / 2}, {-h / 2, b / 2}, {-h / 2, -b / 2}, {h / 2, -b / 2}};
+    for (int k = 0; k < 2; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n%s"
+                 "GRID,1\nGRID,2,,2.\n%s,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                 "FORCE,2,2,,1.,0.,100.,50.\nENDDATA\n",
+                 props[k][1], props[k][0]);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        const rf_beam *e = &r.m->beams[0];
+        for (int q = 0; q < 4; q++) {
+            close_to(e->sp[2 * q], pt[q][0], ROUND, "stress point y");
+            close_to(e->sp[2 * q + 1], pt[q][1], ROUND, "stress point z");
+        }
+        double sv[RF_BEAM_NS];
+        rf_beam_stresses(r.m, e, r.st.u, sv);
+        for (int q = 0; q < 4; q++) {
+            double want = -(Py * L * pt[q][0] / I1 + Pz * L * pt[q][1] / I2);
+            close_to(sv[q], want, ROUND, "root stress at C, D, E, F");
+            assert_true(fabs(sv[4 + q]) < 1e-9 * fabs(want)); /* no moment at the tip */
+        }
+        /* the extremes: tension 6 (Py L / (b h^2) + Pz L / (h b^2)) at E, compression at C */
+        double smax = 6 * (Py * L / (b * h * h) + Pz * L / (h * b * b));
+        close_to(sv[9], smax, ROUND, "SAMAX");
+        close_to(sv[10], -smax, ROUND, "SAMIN");
+        done(&r);
+    }
+}
+
 /* PARAM,AUTOSPC,YES: a rod-only model leaves every rotation and the
  * transverse translations at the free end without stiffness; they are
  * constrained, each said, and the rod gives u = P L / (E A). Without the
@@ -427,6 +472,7 @@ int main(void)
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),
         cmocka_unit_test(test_tapered_beam),
+        cmocka_unit_test(test_pbarl_bar_stress_points),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

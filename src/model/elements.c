@@ -81,6 +81,11 @@ static void library_section(const rf_card *p, uint32_t s, double nu, sec *o)
         /* thin-rectangle series (Roark): J = a b^3 (1/3 - 0.21 (b/a)(1 - b^4/(12 a^4))) */
         o->J = hi * lo * lo * lo * (1.0 / 3.0 - 0.21 * (lo / hi) * (1.0 - pow(lo / hi, 4) / 12.0));
         o->K1 = o->K2 = cowper(type, nu, 0, 0);
+        /* the corners, as MSC's PBARL/PBEAML BAR figure places them (y up, z to the
+           right): C = (h/2, b/2), D = (-h/2, b/2), E = (-h/2, -b/2), F = (h/2, -b/2) */
+        const double pts[8] = {h / 2, b / 2, -h / 2, b / 2, -h / 2, -b / 2, h / 2, -b / 2};
+        memcpy(o->sp, pts, sizeof pts);
+        memcpy(o->sp_b, pts, sizeof pts);
         return;
     }
     double ro = d1, ri = 0.0;
