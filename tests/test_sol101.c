@@ -445,6 +445,97 @@ static void test_autospc(void **st)
     done(&r);
 }
 
+/* Singularities along skewed directions: a CONROD at 45 degrees in the x-y
+ * plane to a clamped grid leaves grid 2 with the translational block
+ * (E A / L) n n^T, n = (1, 1, 0)/sqrt 2: each component has stiffness, but
+ * (1, -1, 0)/sqrt 2 and (0, 0, 1) have none. The eigenvalue test finds both;
+ * AUTOSPC constrains T3 and one of T1, T2 (the direction moves both equally),
+ * and a load P along the rod then gives the rod force P (equilibrium) and, with
+ * T1 held, T2 = sqrt 2 P L / (E A) (the extension P L / (E A) is (T1 + T2)/sqrt 2).
+ * The component test alone found T3 only and left the model singular. */
+static void test_autospc_skewed(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nPARAM,AUTOSPC,YES\nMAT1,1,7.E10,2.6E10\n"
+        "GRID,1\nGRID,2,,1.,1.,0.,,456\nCONROD,1,1,2,1,2.E-4\nSPC1,1,123456,1\n"
+        "FORCE,2,2,,1000.,0.70710678118654752,0.70710678118654752,0.\nENDDATA\n";
+    run r;
+    memset(&r, 0, sizeof r);
+    r.d = whole(text);
+    assert_clean(r.d);
+    rf_diags_init(&r.dg, 100);
+    assert_int_equal(rf_model_build(r.d, 0, &r.dg, &r.m), 0);
+    rf_gpsp tab = {0};
+    assert_int_equal(rf_gpsp_run(r.m, r.m->epzero, 1, &r.dg, &tab), 2);
+    assert_int_equal(tab.n, 2);
+    int seen_t3 = 0, seen_skew = 0;
+    for (size_t j = 0; j < tab.n; j++) {
+        const rf_gpsp_row *w = &tab.v[j];
+        assert_int_equal(w->grid, 2);
+        assert_int_equal(w->block, 0);
+        /* an exact null direction: its Rayleigh quotient is round-off of E A / L */
+        assert_true(w->ratio < 1e-14);
+        if (w->comp == 3) {
+            seen_t3 = 1;
+            close_to(fabs(w->dir[2]), 1.0, 1e-12, "T3 direction");
+        } else {
+            seen_skew = 1;
+            assert_true(w->comp == 1 || w->comp == 2);
+            /* (1, -1, 0)/sqrt 2 up to sign */
+            close_to(fabs(w->dir[0]), sqrt(0.5), 1e-12, "skewed direction x");
+            close_to(w->dir[0] * w->dir[1], -0.5, 1e-12, "skewed direction y");
+            assert_true(fabs(w->dir[2]) < 1e-12);
+        }
+    }
+    assert_true(seen_t3 && seen_skew);
+    rf_gpsp_free(&tab);
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 3 has no stiffness"));
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 is singular along the "
+                                         "translational direction"));
+    assert_int_equal(rf_sol101(r.m, &r.d->cc.sub[0], &r.dg, &r.st), 0);
+    double EA = 7e10 * 2e-4, L = sqrt(2.0), P = 1000.0, f[2];
+    rf_rod_forces(r.m, &r.m->rods[0], r.st.u, f);
+    close_to(f[0], P, ROUND, "rod force");
+    int held = r.m->spc[r.m->grids[rf_model_grid(r.m, 2)].dof] ? 1 : 2;
+    close_to(at(&r, 2, 3 - held), sqrt(2.0) * P * L / EA, ROUND, "the free one of T1, T2");
+    assert_true(at(&r, 2, held) == 0.0);
+    done(&r);
+}
+
+/* PARAM,EPZERO sets the ratio: a second rod 1e-6 as stiff across the first
+ * makes the block regular at the default 1e-8 and singular at EPZERO 1e-5. */
+static void test_epzero(void **st)
+{
+    (void)st;
+    for (int k = 0; k < 2; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nBEGIN BULK\n%sMAT1,1,7.E10,2.6E10\n"
+                 "GRID,1\nGRID,3,,2.,0.,0.,,3456\nGRID,2,,1.,1.,0.,,3456\n"
+                 "CONROD,1,1,2,1,2.E-4\nCONROD,2,3,2,1,2.E-10\nSPC1,1,123456,1,3\nENDDATA\n",
+                 k ? "PARAM,EPZERO,1.E-5\n" : "");
+        rf_deck *d = whole(text);
+        assert_clean(d);
+        rf_diags dg;
+        rf_diags_init(&dg, 100);
+        rf_model *m = NULL;
+        assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+        close_to(m->epzero, k ? 1e-5 : 1e-8, 1e-15, "EPZERO");
+        rf_gpsp tab = {0};
+        assert_int_equal(rf_gpsp_run(m, m->epzero, 0, &dg, &tab), 0); /* listed, not held */
+        assert_int_equal(tab.n, (size_t)k);
+        if (k) {
+            assert_int_equal(tab.v[0].comp, -1);
+            close_to(tab.v[0].ratio, 1e-6, 1e-9, "the weak rod's stiffness ratio");
+        }
+        rf_gpsp_free(&tab);
+        rf_model_destroy(&m);
+        rf_diags_free(&dg);
+        rf_deck_destroy(&d);
+    }
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -468,6 +559,8 @@ int main(void)
         cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_autospc),
+        cmocka_unit_test(test_autospc_skewed),
+        cmocka_unit_test(test_epzero),
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),

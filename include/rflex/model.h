@@ -119,6 +119,7 @@ typedef struct rf_model {
     int coupmass;          /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
     int grdpnt;            /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
     int autospc;           /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
+    double epzero;         /* PARAM,EPZERO (1e-8): the singularity test's stiffness ratio */
     double g, w3;          /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
     int lgdisp;            /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
                               displacements with loads in their initial directions */

@@ -60,6 +60,10 @@ int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char
 /* Write the messages of the run into the .f06 (warnings and errors). */
 void rf_out_diags(rf_out *o, const rf_diags *d);
 void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
+/* The grid point singularity table of a subcase's model (rf_gpsp_run): per
+ * singular direction the point, the direction in its CD components (T or R
+ * block), its stiffness ratio and the component PARAM,AUTOSPC constrained. */
+void rf_out_gpsp(rf_out *o, const rf_subcase *sc, const rf_gpsp *t);
 void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
                   rf_diags *diags);
 /* SOL 101 results of one subcase: DISPLACEMENT, SPCFORCES and OLOAD tables

@@ -25,11 +25,31 @@ void rf_elem_emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *do
 /* On the grids' own DOFs (the g-set), for mass properties. */
 void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
 
-/* PARAM,AUTOSPC,YES: constrain every free DOF whose stiffness diagonal is
- * zero, or below 1e-8 of the largest in its grid's translation or rotation
- * triple (NASTRAN's EPZERO), each named in a warning. Singularities that
- * are not along a CD component are left to the solution, which reports
- * them. Returns the number of DOFs constrained, or -1 (memory). */
+/* Grid point singularity processing (NASTRAN's GPSP): each grid's 3x3
+ * translational and rotational diagonal blocks of the stiffness (MPCs
+ * eliminated, CD components) are decomposed (LAPACK dsyev); a direction whose
+ * stiffness ratio lambda / lambda_max of its block is at most epzero
+ * (PARAM,EPZERO, 1e-8) is singular. A scalar point is singular when its
+ * stiffness is zero. One row per singular direction: */
+typedef struct rf_gpsp_row {
+    int32_t grid;  /* grid or scalar point id */
+    int scalar;    /* 1 for a scalar point */
+    int block;     /* 0 translations, 1 rotations */
+    double dir[3]; /* the direction, a unit vector in the grid's CD components (T1-T3 or R1-R3) */
+    double ratio;  /* its stiffness over the block's largest eigenvalue */
+    int comp;      /* the component constrained for it (1-6, 0 a scalar point), -1 none */
+} rf_gpsp_row;
+typedef struct rf_gpsp {
+    size_t n, cap;
+    rf_gpsp_row *v; /* owned */
+} rf_gpsp;
+/* Find the singular directions of the free DOFs into tab (may be NULL); with
+ * constrain, remove each by constraining the free component it moves most
+ * (the direction itself when it lies along one), named in a warning. Returns
+ * the DOFs constrained, or -1 (memory, LAPACK). */
+long rf_gpsp_run(rf_model *m, double epzero, int constrain, rf_diags *dg, rf_gpsp *tab);
+void rf_gpsp_free(rf_gpsp *tab);
+/* PARAM,AUTOSPC,YES: rf_gpsp_run with m->epzero, constraining; 0 without the PARAM. */
 long rf_autospc(rf_model *m, rf_diags *dg);
 
 /* Global stiffness and mass, ndof x ndof, row-major (owned by the caller,

@@ -133,14 +133,20 @@ static int cmd_check(int argc, char **argv)
     return rc == 0 ? 0 : 1;
 }
 
-/* The model of subcase k, PARAM,AUTOSPC applied, and the GPWG table
+/* The model of subcase k, its grid point singularities listed (and constrained
+ * under PARAM,AUTOSPC,YES), and the GPWG table
  * (PARAM,GRDPNT) once per run; 0 or non-zero. */
 static int model_of(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
                     rf_model **m)
 {
     int rc = rf_model_build(deck, k, dg, m);
     if (rc) return rc;
-    if (rf_autospc(*m, dg) < 0) return -1;
+    /* grid point singularities: constrained under PARAM,AUTOSPC,YES, listed either way */
+    rf_gpsp tab = {0};
+    long nc = rf_gpsp_run(*m, (*m)->epzero, (*m)->autospc, dg, &tab);
+    if (nc >= 0) rf_out_gpsp(out, &deck->cc.sub[k], &tab);
+    rf_gpsp_free(&tab);
+    if (nc < 0) return -1;
     if ((*m)->grdpnt >= 0 && !*gpwg_done) {
         rf_gpwg g;
         rf_gpwg_compute(*m, &g);

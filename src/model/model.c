@@ -153,6 +153,8 @@ static void build_params(rf_build *b)
     m->followk = 1;
     if ((p = param(b->deck, "FOLLOWK")))
         m->followk = strcmp(rf_card_str(p, RF_PARAM_V1, v), "NO") != 0;
+    m->epzero = 1e-8;
+    if ((p = param(b->deck, "EPZERO"))) m->epzero = rf_card_real(p, RF_PARAM_V1);
     if ((p = param(b->deck, "AUTOSPC")))
         m->autospc = !strcmp(rf_card_str(p, RF_PARAM_V1, v), "YES");
 }

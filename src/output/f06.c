@@ -116,6 +116,34 @@ static void mat_row(FILE *fp, const double *v, int n)
     fprintf(fp, " *\n");
 }
 
+void rf_out_gpsp(rf_out *o, const rf_subcase *sc, const rf_gpsp *t)
+{
+    if (!t->n) return;
+    FILE *fp = o->f06;
+    page(o, sc ? sc->label : "");
+    fprintf(fp,
+            "                           G R I D   P O I N T   S I N G U L A R I T Y   T A B L E\n");
+    if (sc) fprintf(fp, "      SUBCASE %d\n", sc->id);
+    fprintf(fp, "     POINT    TYPE   FAILED DIRECTION (CD components)          STIFFNESS     "
+                "AUTOSPC\n"
+                "        ID                                                       RATIO\n");
+    for (size_t j = 0; j < t->n; j++) {
+        const rf_gpsp_row *r = &t->v[j];
+        fprintf(fp, "  %8d      %c    ", r->grid, r->scalar ? 'S' : 'G');
+        if (r->scalar)
+            fprintf(fp, "%-40s", "S");
+        else
+            fprintf(fp, "%c (%11.4E, %11.4E, %11.4E)   ", r->block ? 'R' : 'T', r->dir[0],
+                    r->dir[1], r->dir[2]);
+        fprintf(fp, "  %11.4E     ", r->ratio);
+        if (r->comp < 0)
+            fprintf(fp, "not constrained\n");
+        else
+            fprintf(fp, "component %d constrained\n", r->comp);
+    }
+    fflush(fp);
+}
+
 void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags)
 {
     FILE *fp = o->f06;
