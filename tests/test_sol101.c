@@ -8,6 +8,7 @@
 
 #include "rflex/elem.h"
 #include "rflex/model.h"
+#include "rflex/output.h"
 #include "rflex/solve.h"
 #include "testutil.h"
 
@@ -418,6 +419,116 @@ static void test_pbarl_bar_stress_points(void **st)
     }
 }
 
+/* The value of column name in the first data row of CSV file path; 0 when
+ * found, -1 when the file or the column is missing. */
+static int csv_value(const char *path, const char *name, double *v)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    static char head[1 << 16], row[1 << 16];
+    int rc = -1;
+    if (fgets(head, sizeof head, fp) && fgets(row, sizeof row, fp)) {
+        char *hs = NULL, *rs = NULL, *h = strtok_r(head, ",\n", &hs),
+             *r = strtok_r(row, ",\n", &rs);
+        for (; h && r; h = strtok_r(NULL, ",\n", &hs), r = strtok_r(NULL, ",\n", &rs))
+            if (!strcmp(h, name)) {
+                *v = strtod(r, NULL);
+                rc = 0;
+                break;
+            }
+    }
+    fclose(fp);
+    return rc;
+}
+
+/* CBEAM intermediate stations: a one-element tapered cantilever (PBEAM stations
+ * at X/XB 0.25 SO = YES with its own points, 0.5 SO = NO, 0.75 YESA, end B),
+ * tip loads Px = 1000 (axial), Py = 100. No load acts inside the element, so by
+ * statics at X/XB = xi: M1 = Py L (1 - xi) (NASTRAN's sign: M1A = Py L), M2 = 0,
+ * V1 = Py, F = Px, T = 0; the stresses at a station use its own section and
+ * points, S = -M1 y / I1(xi), S-MAX/MIN with Px / A(xi). Forces and stresses
+ * come from the end forces: round-off (ROUND). Checked in the .f06 table and the
+ * CSV columns <eid>.ST<k>.<name> that follow all the others. */
+static void test_beam_stations(void **st)
+{
+    (void)st;
+    const char *text = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nFORCE = ALL\nSTRESS = ALL\n"
+                       "BEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                       "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,0.01,0.02\n"
+                       ",YES,0.25,1.E-3,3.E-7,3.E-7,,4.E-7\n,0.03,0.01,-0.03,0.01\n"
+                       ",NO,0.5,1.E-3,4.E-7,3.E-7,,4.E-7\n"
+                       ",YESA,0.75,2.E-3,5.E-7,3.E-7,,4.E-7\n"
+                       ",YES,1.,1.E-3,6.E-7,3.E-7,,4.E-7\n,0.05,0.04\n,0.,0.\n"
+                       "GRID,1\nGRID,2,,2.\nCBEAM,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                       "FORCE,2,2,,1.,1000.,100.,0.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    const rf_beam *e = &r.m->beams[0];
+    assert_int_equal(rf_beam_nstations(e), 3);
+    double L = 2.0, Px = 1000.0, Py = 100.0, f[RF_BEAM_NF], v[RF_BEAM_NSTF];
+    rf_beam_forces(r.m, e, r.st.u, f);
+    close_to(f[0], Py * L, ROUND, "M1A = Py L");
+    const double xi[3] = {0.25, 0.5, 0.75}, I1[3] = {3e-7, 4e-7, 5e-7}, A[3] = {1e-3, 1e-3, 2e-3};
+    for (int k = 1; k <= 3; k++) {
+        rf_beam_station_forces(r.m, e, k, f, v);
+        close_to(v[0], xi[k - 1], 1e-15, "X/XB");
+        close_to(v[1], Py * L * (1 - xi[k - 1]), ROUND, "station M1");
+        assert_true(fabs(v[2]) < 1e-9 * Py * L);
+        close_to(v[3], Py, ROUND, "station V1");
+        close_to(v[5], Px, ROUND, "station axial force");
+    }
+    double sv[RF_BEAM_NSTS];
+    /* X/XB 0.25, SO = YES: C = (0.03, 0.01), D = (-0.03, 0.01), E = F = (0, 0) */
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 1, f, sv), 1);
+    double m1 = Py * L * 0.75, sc = -m1 * 0.03 / I1[0];
+    close_to(sv[1], sc, ROUND, "0.25: S at C");
+    close_to(sv[2], -sc, ROUND, "0.25: S at D");
+    assert_true(fabs(sv[3]) < 1e-12 * fabs(sc) && fabs(sv[4]) < 1e-12 * fabs(sc));
+    close_to(sv[5], -sc + Px / A[0], ROUND, "0.25: S-MAX");
+    close_to(sv[6], sc + Px / A[0], ROUND, "0.25: S-MIN");
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 2, f, sv), 0); /* SO = NO */
+    /* X/XB 0.75, YESA: end A's C = (0.01, 0.02), its own I1 and A */
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 3, f, sv), 1);
+    close_to(sv[1], -Py * L * 0.25 * 0.01 / I1[2], ROUND, "0.75: S at C (end A's point)");
+    close_to(sv[6], sv[1] + Px / A[2], ROUND, "0.75: S-MIN with its own F/A");
+
+    /* the same through the writers: the .f06 station table and the CSV columns */
+    char dir[] = "/tmp/rflex-stations-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    rf_out o;
+    assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
+    rf_out_statics(&o, r.m, &r.d->cc.sub[0], &r.st, &r.dg);
+    rf_out_close(&o, 0, "all subcases solved");
+    char path[256], buf[1 << 14];
+    double x;
+    snprintf(path, sizeof path, "%s/t.force.csv", dir);
+    assert_int_equal(csv_value(path, "1.M1A", &x), 0); /* the existing columns stay */
+    close_to(x, Py * L, ROUND, "CSV 1.M1A");
+    assert_int_equal(csv_value(path, "1.ST2.XB", &x), 0);
+    close_to(x, 0.5, 1e-15, "CSV 1.ST2.XB");
+    assert_int_equal(csv_value(path, "1.ST2.M1", &x), 0);
+    close_to(x, Py * L * 0.5, ROUND, "CSV 1.ST2.M1");
+    assert_int_equal(csv_value(path, "1.ST3.F", &x), 0);
+    close_to(x, Px, ROUND, "CSV 1.ST3.F");
+    snprintf(path, sizeof path, "%s/t.stress.csv", dir);
+    assert_int_equal(csv_value(path, "1.ST1.S1", &x), 0);
+    close_to(x, sc, ROUND, "CSV 1.ST1.S1");
+    assert_int_equal(csv_value(path, "1.ST2.S1", &x), -1); /* SO = NO: no columns */
+    assert_int_equal(csv_value(path, "1.ST3.SMIN", &x), 0);
+    snprintf(path, sizeof path, "%s/t.f06", dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = 0;
+    fclose(fp);
+    assert_non_null(strstr(buf, "F O R C E S   I N   B E A M   E L E M E N T S   A T   S T A T"));
+    assert_non_null(strstr(buf, "  0.500  ")); /* the station distance of the SO = NO station */
+    assert_non_null(strstr(buf, "(SO = NO: no stress output)"));
+    snprintf(buf, sizeof buf, "rm -rf %s", dir);
+    assert_int_equal(system(buf), 0);
+    done(&r);
+}
+
 /* PARAM,AUTOSPC,YES: a rod-only model leaves every rotation and the
  * transverse translations at the free end without stiffness; they are
  * constrained, each said, and the rod gives u = P L / (E A). Without the
@@ -566,6 +677,7 @@ int main(void)
         cmocka_unit_test(test_coordinate_systems),
         cmocka_unit_test(test_tapered_beam),
         cmocka_unit_test(test_pbarl_bar_stress_points),
+        cmocka_unit_test(test_beam_stations),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

@@ -39,6 +39,21 @@ void rf_beam_stresses(const rf_model *m, const rf_beam *e, const double *u, doub
 /* The same stresses from the element forces f (rf_beam_forces' order). */
 void rf_beam_stresses_of(const rf_model *m, const rf_beam *e, const double f[RF_BEAM_NF],
                          double out[RF_BEAM_NS]);
+/* A tapered CBEAM's intermediate stations (PBEAM or PBEAML stations with X/XB
+ * < 1): how many, 0 for other beams; they are stations 1..n of the beam. */
+int rf_beam_nstations(const rf_beam *e);
+/* Forces at station k (1..n) from the end forces f (rf_beam_forces' order):
+ * X/XB, M1, M2 (moments linear between the ends), V1, V2, axial force, torque,
+ * NASTRAN's CBEAM station output. */
+#define RF_BEAM_NSTF 7
+void rf_beam_station_forces(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
+                            double out[RF_BEAM_NSTF]);
+/* Stresses at station k: X/XB, S at its points C, D, E, F (its section, its SO
+ * points), SMAX and SMIN with its F/A. Returns 1, or 0 (out untouched) when
+ * the station has no stress output (SO = NO). */
+#define RF_BEAM_NSTS 7
+int rf_beam_station_stresses(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
+                             double out[RF_BEAM_NSTS]);
 /* The element forces (rf_beam_forces' order and signs) of the local
  * deformations d7 = (stretch, end rotations) of a corotational beam: its
  * linear element on them, in its current frame. */

@@ -50,6 +50,7 @@ typedef struct rf_beam {
 } rf_beam;
 
 #define RF_STATION_N 8
+#define RF_STSP_N 9
 
 /* CROD, CONROD: axial and torsion. */
 typedef struct rf_rod {
@@ -106,6 +107,9 @@ typedef struct rf_model {
                          x/L, A, I1, I2, J, mass per length (WTMASS applied), rho (I1 + I2),
                          I12 */
     size_t nstations;
+    double *stsp;       /* owned, RF_STSP_N per station, beside stations: 1 when the station has
+                           stress output (SO YES or YESA, end A always), else 0; then its stress
+                           points C1 C2 D1 D2 E1 E2 F1 F2 */
     rf_scalar *scalars; /* owned */
     size_t nscalars;
     uint8_t *spc;          /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */

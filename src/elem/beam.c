@@ -561,6 +561,30 @@ void rf_beam_local_forces(const rf_model *m, const rf_beam *e, const double d7[7
     out[4] = f[7] + 0.0, out[5] = f[8] + 0.0, out[6] = f[6] + 0.0, out[7] = f[9] + 0.0;
 }
 
+/* Bending stresses at the four points sp of a section (A, I1, I2, I12) under
+ * M1, M2: S = -(a y + b z), [a; b] = [I1 I12; I12 I2]^-1 [M1; M2] (with I12 = 0
+ * this is -M1 y / I1 - M2 z / I2; checked against MYSTRAN with and without
+ * I12), into s[4]; their largest and least into hi, lo. */
+static void section_stress(const double sec[4], const double *sp, double m1, double m2, double s[4],
+                           double *hi, double *lo)
+{
+    double I1 = sec[1], I2 = sec[2], I12 = sec[3];
+    double det = I1 * I2 - I12 * I12, a, b;
+    if (det > 0) {
+        a = (I2 * m1 - I12 * m2) / det;
+        b = (I1 * m2 - I12 * m1) / det;
+    } else {
+        a = I1 > 0 ? m1 / I1 : 0.0;
+        b = I2 > 0 ? m2 / I2 : 0.0;
+    }
+    *hi = -INFINITY, *lo = INFINITY;
+    for (int q = 0; q < 4; q++) {
+        s[q] = -(a * sp[2 * q] + b * sp[2 * q + 1]) + 0.0;
+        *hi = fmax(*hi, s[q]);
+        *lo = fmin(*lo, s[q]);
+    }
+}
+
 void rf_beam_stresses_of(const rf_model *m, const rf_beam *e, const double f[RF_BEAM_NF],
                          double out[RF_BEAM_NS])
 {
@@ -572,31 +596,48 @@ void rf_beam_stresses_of(const rf_model *m, const rf_beam *e, const double f[RF_
     }
     double ax = e->A > 0 ? f[6] / e->A : 0.0; /* AX at end A, as NASTRAN prints for a CBAR */
     for (int end = 0; end < 2; end++) {
-        double m1 = f[2 * end], m2 = f[2 * end + 1], hi = -INFINITY, lo = INFINITY;
-        double A = sec[end][0], I1 = sec[end][1], I2 = sec[end][2], I12 = sec[end][3];
-        double axe = A > 0 ? f[6] / A : 0.0;
-        const double *sp = end ? e->sp_b : e->sp;
-        /* [a; b] = [I1 I12; I12 I2]^-1 [M1; M2], S = -(a y + b z); with I12 = 0 this is
-           -M1 y / I1 - M2 z / I2 (checked against MYSTRAN with and without I12) */
-        double det = I1 * I2 - I12 * I12, a, b;
-        if (det > 0) {
-            a = (I2 * m1 - I12 * m2) / det;
-            b = (I1 * m2 - I12 * m1) / det;
-        } else {
-            a = I1 > 0 ? m1 / I1 : 0.0;
-            b = I2 > 0 ? m2 / I2 : 0.0;
-        }
-        for (int q = 0; q < 4; q++) {
-            double y = sp[2 * q], z = sp[2 * q + 1];
-            double s = -(a * y + b * z) + 0.0;
-            out[4 * end + q] = s;
-            hi = fmax(hi, s);
-            lo = fmin(lo, s);
-        }
+        double hi, lo, A = sec[end][0], axe = A > 0 ? f[6] / A : 0.0;
+        section_stress(sec[end], end ? e->sp_b : e->sp, f[2 * end], f[2 * end + 1], out + 4 * end,
+                       &hi, &lo);
         out[9 + 2 * end] = hi + axe;
         out[10 + 2 * end] = lo + axe;
     }
     out[8] = ax + 0.0;
+}
+
+int rf_beam_nstations(const rf_beam *e)
+{
+    return e->nst > 2 ? e->nst - 2 : 0;
+}
+
+/* No load acts inside the element (loads are on the grids), so by its
+ * equilibrium the shears, axial force and torque are those of the ends and the
+ * moments are linear between the ends' (M1A, M1B share one sign convention). */
+void rf_beam_station_forces(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
+                            double out[RF_BEAM_NSTF])
+{
+    double xi = m->stations[(e->st + (size_t)k) * RF_STATION_N];
+    out[0] = xi;
+    out[1] = f[0] + xi * (f[2] - f[0]) + 0.0;
+    out[2] = f[1] + xi * (f[3] - f[1]) + 0.0;
+    for (int q = 4; q < RF_BEAM_NF; q++)
+        out[q - 1] = f[q];
+}
+
+int rf_beam_station_stresses(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
+                             double out[RF_BEAM_NSTS])
+{
+    const double *v = m->stations + (e->st + (size_t)k) * RF_STATION_N;
+    const double *ss = m->stsp + (e->st + (size_t)k) * RF_STSP_N;
+    if (ss[0] == 0.0) return 0;
+    double sf[RF_BEAM_NSTF], sec[4] = {v[1], v[2], v[3], v[7]}, hi, lo;
+    rf_beam_station_forces(m, e, k, f, sf);
+    out[0] = v[0];
+    section_stress(sec, ss + 1, sf[1], sf[2], out + 1, &hi, &lo);
+    double ax = v[1] > 0 ? f[6] / v[1] : 0.0;
+    out[5] = hi + ax;
+    out[6] = lo + ax;
+    return 1;
 }
 
 /* A rod's frame (any v not along it), its local axial and torsion stiffness

@@ -49,6 +49,7 @@ typedef struct sec {
     double sp_b[8]; /* at end B */
     int nst;        /* stations (tapered), end A first: x/L, A, I1, I2, I12, J, NSM */
     double st[12][7];
+    double stsp[12][RF_STSP_N]; /* each station's stress output flag and points */
 } sec;
 
 static int library_ndims(const char *type)
@@ -141,6 +142,7 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    {0},
                    {0},
                    0,
+                   {{0}},
                    {{0}}};
         if (k) o->K1 = rf_card_real(p, k), o->K2 = rf_card_real(p, k + 1);
         if (rf_card_kind(p, 8) != RF_STR) /* line 2: the end-A stress points */
@@ -148,13 +150,25 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                 o->sp[q] = rf_card_real(p, 8 + (uint32_t)q);
         if (nst) { /* end A, then each station line: SO X/XB A I1 I2 I12 J NSM */
             double a0[7] = {0, o->A, o->I1, o->I2, o->I12, o->J, o->nsm};
+            o->stsp[0][0] = 1.0; /* end A: always, at its own points */
+            memcpy(o->stsp[0] + 1, o->sp, sizeof o->sp);
             memcpy(o->st[o->nst++], a0, sizeof a0);
             for (uint32_t L = 1; 8 * L < p->n && o->nst < 12; L++) {
                 if (rf_card_kind(p, 8 * L) != RF_STR) continue;
                 for (int q = 0; q < 7; q++)
                     o->st[o->nst][q] = rf_card_real(p, 8 * L + 1 + (uint32_t)q);
-                o->nst++;
                 char so[9];
+                double *ss = o->stsp[o->nst];
+                rf_card_str(p, 8 * L, so);
+                /* SO = YES: the points on the next line; YESA: those of end A; NO: none */
+                ss[0] = strcmp(so, "NO") != 0;
+                if (!strcmp(so, "YES") && 8 * (L + 1) < p->n &&
+                    rf_card_kind(p, 8 * (L + 1)) != RF_STR)
+                    for (int q = 0; q < 8; q++)
+                        ss[1 + q] = rf_card_real(p, 8 * (L + 1) + (uint32_t)q);
+                else if (!strcmp(so, "YESA"))
+                    memcpy(ss + 1, o->sp, sizeof o->sp);
+                o->nst++;
                 /* end B with SO = YES: its stress points are on the next line */
                 if (o->st[o->nst - 1][0] == 1.0 && !strcmp(rf_card_str(p, 8 * L, so), "YES") &&
                     8 * (L + 1) < p->n && rf_card_kind(p, 8 * (L + 1)) != RF_STR)
@@ -179,6 +193,7 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                    {0},
                    {0},
                    0,
+                   {{0}},
                    {{0}}};
         for (int q = 0; q < 8; q++)
             o->sp[q] = rf_card_real(p, RF_PBAR_C1 + (uint32_t)q);
@@ -192,6 +207,8 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
         if (p->type == RF_C_PBEAML && g + 1 < p->n && rf_card_kind(p, g + 1) == RF_REAL) {
             double a0[7] = {0, o->A, o->I1, o->I2, 0, o->J, o->nsm};
             o->nst = 0;
+            o->stsp[0][0] = 1.0;
+            memcpy(o->stsp[0] + 1, o->sp, sizeof o->sp);
             memcpy(o->st[o->nst++], a0, sizeof a0);
             for (; g + 2 + (uint32_t)nd < p->n + 1 && o->nst < 12; g += (uint32_t)nd + 3) {
                 if (rf_card_kind(p, g + 1) != RF_REAL) break;
@@ -199,6 +216,11 @@ static int section_of(rf_build *b, uint32_t ecard, const rf_card *p, double nu, 
                 memset(&t, 0, sizeof t);
                 library_section(p, g + 2, nu, &t);
                 double sv[7] = {rf_card_real(p, g + 1), t.A, t.I1, t.I2, 0, t.J, t.nsm};
+                char so[9];
+                /* SO (YES): stresses at the section's own points; NO: none */
+                o->stsp[o->nst][0] =
+                    rf_card_kind(p, g) != RF_STR || strcmp(rf_card_str(p, g, so), "NO") != 0;
+                memcpy(o->stsp[o->nst] + 1, t.sp, sizeof t.sp);
                 memcpy(o->st[o->nst++], sv, sizeof sv);
                 memcpy(o->sp_b, t.sp, sizeof t.sp); /* end B: the last station's */
             }
@@ -347,6 +369,11 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
             realloc(b->m->stations, (b->m->nstations + (size_t)s.nst) * RF_STATION_N * sizeof *st);
         if (!st) return -1;
         b->m->stations = st;
+        double *sp =
+            realloc(b->m->stsp, (b->m->nstations + (size_t)s.nst) * RF_STSP_N * sizeof *sp);
+        if (!sp) return -1;
+        b->m->stsp = sp;
+        memcpy(sp + b->m->nstations * RF_STSP_N, s.stsp, (size_t)s.nst * sizeof s.stsp[0]);
         e->st = b->m->nstations;
         e->nst = s.nst;
         for (int q = 0; q < s.nst; q++) {

@@ -461,6 +461,7 @@ void rf_model_destroy(rf_model **pm)
     free(m->conms);
     free(m->scalars);
     free(m->stations);
+    free(m->stsp);
     free(m->spc);
     free(m->spcval);
     free(m->mdep);

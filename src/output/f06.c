@@ -414,16 +414,23 @@ static const elem_kind kinds[2] = {
      "  ELEMENT    AXIAL STRESS   TORSIONAL STRESS", RF_BEAM_NS, stress_b, stress_r},
 };
 
-/* beam j's forces or stresses: from u, or from the solution's forces ef */
+/* beam j's end forces: from u, or from the solution's forces ef */
+static void beam_ends(const rf_model *m, size_t j, const double *u, const double *ef,
+                      double f[RF_BEAM_NF])
+{
+    if (ef)
+        memcpy(f, ef + RF_BEAM_NF * j, RF_BEAM_NF * sizeof *f);
+    else
+        rf_beam_forces(m, &m->beams[j], u, f);
+}
+
+/* beam j's forces or stresses */
 static void beam_values(const elem_kind *k, const rf_model *m, size_t j, const double *u,
                         const double *ef, double *v)
 {
     const rf_beam *e = &m->beams[j];
     double f[RF_BEAM_NF];
-    if (ef)
-        memcpy(f, ef + RF_BEAM_NF * j, sizeof f);
-    else
-        rf_beam_forces(m, e, u, f);
+    beam_ends(m, j, u, ef, f);
     if (k->req == RF_OUT_FORCE)
         memcpy(v, f, sizeof f);
     else
@@ -442,6 +449,85 @@ static void rod_values(const elem_kind *k, const rf_model *m, size_t j, const do
     if (k->req == RF_OUT_STRESS) {
         v[0] = e->A > 0 ? v[0] / e->A : 0.0;
         v[1] = e->J > 0 ? e->C * v[1] / e->J : 0.0;
+    }
+}
+
+/* Station k (0 end A, n + 1 end B, else intermediate) of a tapered CBEAM:
+ * forces X/XB M1 M2 V1 V2 F T, or stresses X/XB S(C..F) SMAX SMIN; 0 when the
+ * station has no stress output */
+static int station_values(const elem_kind *k, const rf_model *m, const rf_beam *e, int st,
+                          const double f[RF_BEAM_NF], double *v)
+{
+    int n = rf_beam_nstations(e);
+    if (st > 0 && st <= n)
+        return k->req == RF_OUT_FORCE ? (rf_beam_station_forces(m, e, st, f, v), 1)
+                                      : rf_beam_station_stresses(m, e, st, f, v);
+    int b = st > 0;
+    v[0] = b;
+    if (k->req == RF_OUT_FORCE) {
+        v[1] = f[2 * b], v[2] = f[2 * b + 1];
+        for (int q = 4; q < RF_BEAM_NF; q++)
+            v[q - 1] = f[q];
+        return 1;
+    }
+    double s[RF_BEAM_NS];
+    rf_beam_stresses_of(m, e, f, s);
+    for (int q = 0; q < 4; q++)
+        v[1 + q] = s[4 * b + q];
+    v[5] = s[9 + 2 * b], v[6] = s[10 + 2 * b];
+    return 1;
+}
+
+static const char *const stf_name[] = {"XB", "M1", "M2", "V1", "V2", "F", "T"};
+static const char *const sts_name[] = {"XB", "S1", "S2", "S3", "S4", "SMAX", "SMIN"};
+
+/* The CBEAM station table (tapered CBEAMs with intermediate stations), as
+ * NASTRAN's CBEAM output: a row per station, ends included, with its X/XB */
+static void station_table(FILE *fp, const elem_kind *k, const rf_model *m, const rf_outreq *r,
+                          const double *u, const double *ef)
+{
+    int any = 0;
+    for (size_t j = 0; j < m->nbeams; j++) {
+        const rf_beam *e = &m->beams[j];
+        int n = rf_beam_nstations(e);
+        if (!n || !selected(m->deck, r, e->id)) continue;
+        if (!any++)
+            fprintf(fp, "\n%s\n%s\n",
+                    k->req == RF_OUT_FORCE
+                        ? "                     F O R C E S   I N   B E A M   E L E M E N T S   "
+                          "A T   S T A T I O N S        ( C B E A M )"
+                        : "                   S T R E S S E S   I N   B E A M   E L E M E N T S   "
+                          "A T   S T A T I O N S      ( C B E A M )",
+                    k->req == RF_OUT_FORCE
+                        ? "  ELEMENT    GRID   STAT DIST/   - BENDING MOMENTS -          - WEB  "
+                          "SHEARS -           AXIAL          TOTAL\n"
+                          "                      LENGTH     PLANE 1        PLANE 2        PLANE 1 "
+                          "       PLANE 2        FORCE          TORQUE"
+                        : "  ELEMENT    GRID   STAT DIST/   SXC            SXD            SXE      "
+                          "      SXF            S-MAX          S-MIN\n"
+                          "                      LENGTH");
+        double f[RF_BEAM_NF], v[RF_BEAM_NSTF];
+        beam_ends(m, j, u, ef, f);
+        for (int st = 0; st <= n + 1; st++) {
+            int32_t g = st == 0 ? m->grids[e->ga].id : st == n + 1 ? m->grids[e->gb].id : 0;
+            if (st == 0)
+                fprintf(fp, "%10d", e->id);
+            else
+                fprintf(fp, "%10s", "");
+            if (g)
+                fprintf(fp, "%8d", g);
+            else
+                fprintf(fp, "%8s", "");
+            if (!station_values(k, m, e, st, f, v)) {
+                fprintf(fp, "     %7.3f   (SO = NO: no stress output)\n",
+                        m->stations[(e->st + (size_t)st) * RF_STATION_N]);
+                continue;
+            }
+            fprintf(fp, "     %7.3f", v[0]);
+            for (int q = 1; q < RF_BEAM_NSTF; q++)
+                fprintf(fp, " %14.6E", v[q]);
+            fputc('\n', fp);
+        }
     }
 }
 
@@ -466,6 +552,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
                 fprintf(fp, "%s %13.6E", q && q % 8 == 0 ? "\n          " : "", v[q]);
             fputc('\n', fp);
         }
+        station_table(fp, k, m, r, u, ef);
     }
     if (m->nrods) {
         fprintf(fp, "\n%s\n%s\n", k->rod_title, k->rod_head);
@@ -488,6 +575,18 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
             if (selected(m->deck, r, m->rods[j].id))
                 fprintf(*keep, ",%d.%s,%d.%s", m->rods[j].id, k->rname[0], m->rods[j].id,
                         k->rname[1]);
+        /* after every other column: the intermediate stations of tapered CBEAMs */
+        for (size_t j = 0; j < m->nbeams; j++) {
+            const rf_beam *e = &m->beams[j];
+            if (!selected(m->deck, r, e->id)) continue;
+            for (int st = 1; st <= rf_beam_nstations(e); st++) {
+                if (k->req == RF_OUT_STRESS && m->stsp[(e->st + (size_t)st) * RF_STSP_N] == 0.0)
+                    continue;
+                for (int q = 0; q < RF_BEAM_NSTF; q++)
+                    fprintf(*keep, ",%d.ST%d.%s", e->id, st,
+                            k->req == RF_OUT_FORCE ? stf_name[q] : sts_name[q]);
+            }
+        }
         fputc('\n', *keep);
     }
     FILE *c = *keep;
@@ -506,6 +605,16 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
             rod_values(k, m, j, u, ef, v);
             fprintf(c, ",%.16e,%.16e", v[0], v[1]);
         }
+    for (size_t j = 0; j < m->nbeams; j++) {
+        const rf_beam *e = &m->beams[j];
+        if (!rf_beam_nstations(e) || !selected(m->deck, cols, e->id)) continue;
+        double f[RF_BEAM_NF];
+        beam_ends(m, j, u, ef, f);
+        for (int st = 1; st <= rf_beam_nstations(e); st++)
+            if (station_values(k, m, e, st, f, v))
+                for (int q = 0; q < RF_BEAM_NSTF; q++)
+                    fprintf(c, ",%.16e", v[q]);
+    }
     fputc('\n', c);
     fflush(c);
 }
