@@ -132,6 +132,47 @@ static void test_sparse_matches_dense(void **st)
     done(&b);
 }
 
+/* Fine meshes on the sparse path. A clamped cantilever of 1,000 CBEAMs: a
+ * rigid rotation about the root strains only the first element (4 EI / h), a
+ * strain energy under the old test's threshold (1e-9 of the median K_ii/M_ii,
+ * which grows as 1/h^4), so it was taken out of the Krylov space as a
+ * rigid-body mode (512 Hz) and the modes were wrong (93.05 Hz for 103.09);
+ * now a motion that moves a constrained DOF is never rigid. And the single
+ * free-free chain of 5,000 elements, whose eigenvalues spread over 1e13: six
+ * rigid-body modes at zero (their Rayleigh quotients are within the round-off
+ * of K z) and the bending pair at beta L = 4.7300. Both are limited by double
+ * precision, not by the discretisation (lumped mass, h = L/1000: 1e-7):
+ * factoring K + sigma M perturbs lambda_1 by about eps lambda_max / lambda_1,
+ * ~1e-4 for the cantilever (measured 3e-5), ~2e-3 for the 5,000-element chain
+ * (measured 1.05e-3); the tolerances are 1e-3 and 5e-3. */
+static void test_sparse_fine_meshes(void **st)
+{
+    (void)st;
+    char *text = beam_deck(1000, 0, "SPC1,1,123456,1");
+    run r;
+    solve_path(&r, text, RF_EIG_SPARSE);
+    free(text);
+    const double bl[3] = {1.8750410, 4.6940911, 7.8547574};
+    for (int q = 0; q < 6; q++) {
+        double w = sqrt(r.md.lambda[q]), we = omega_exact(bl[q / 2]);
+        if (fabs(w - we) > 1e-3 * we)
+            fail_msg("cantilever mode %d: %.9g rad/s, expected %.9g", q + 1, w, we);
+    }
+    done(&r);
+    text = beam_deck(5000, 0, NULL);
+    solve_path(&r, text, RF_EIG_SPARSE);
+    free(text);
+    assert_true(r.md.n >= 8);
+    for (int q = 0; q < 6; q++)
+        assert_true(r.md.lambda[q] == 0.0);
+    for (int q = 6; q < 8; q++) {
+        double w = sqrt(r.md.lambda[q]), we = omega_exact(4.7300407);
+        if (fabs(w - we) > 5e-3 * we)
+            fail_msg("free-free mode %d: %.9g rad/s, expected %.9g", q + 1, w, we);
+    }
+    done(&r);
+}
+
 /* Cantilever: SPC1 123456 at the root; beta L = 1.8751, 4.6941, 7.8548. The
  * error converges at the fourth order: halving h cuts it about 16 times. */
 static void test_cantilever_convergence(void **st)
@@ -324,15 +365,11 @@ static void test_cross_reference(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_free_free_beam),
-        cmocka_unit_test(test_sparse_matches_dense),
-        cmocka_unit_test(test_cantilever_convergence),
-        cmocka_unit_test(test_lumped_lower),
-        cmocka_unit_test(test_gpwg),
-        cmocka_unit_test(test_singular),
-        cmocka_unit_test(test_spring_mass),
-        cmocka_unit_test(test_mpc_mass),
-        cmocka_unit_test(test_mpc_chain),
+        cmocka_unit_test(test_free_free_beam),     cmocka_unit_test(test_sparse_matches_dense),
+        cmocka_unit_test(test_sparse_fine_meshes), cmocka_unit_test(test_cantilever_convergence),
+        cmocka_unit_test(test_lumped_lower),       cmocka_unit_test(test_gpwg),
+        cmocka_unit_test(test_singular),           cmocka_unit_test(test_spring_mass),
+        cmocka_unit_test(test_mpc_mass),           cmocka_unit_test(test_mpc_chain),
         cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);

@@ -4,6 +4,8 @@
  * eigenvalues nearest sigma come first: the rigid-body modes at 0, then the
  * lowest elastic ones. OP = (K - sigma M)^-1 M, inner product of M. */
 #include <arpack/arpack.h>
+#include <float.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -122,35 +124,91 @@ done:
     return rc;
 }
 
-/* The geometric rigid-body motions (about the basic origin) that are free of
- * strain in this model (x^T K x ~ 0: not held by SPCs), M-orthonormalised;
- * returns how many (0-6) into R (6 x nf). */
-static size_t rigid_basis(const rf_model *m, const int32_t *map, size_t nf, const rf_csc *K,
-                          const rf_csc *M, double scale, double *R, double *t)
+/* y = |A| |x| for the upper triangle A of a symmetric CSC matrix: the scale
+ * of the round-off in A x */
+static void symv_abs(const rf_csc *A, const double *x, double *y)
 {
+    memset(y, 0, A->n * sizeof *y);
+    for (size_t j = 0; j < A->n; j++)
+        for (int q = A->p[j]; q < A->p[j + 1]; q++) {
+            size_t i = (size_t)A->i[q];
+            double a = fabs(A->x[q]);
+            y[i] += a * fabs(x[j]);
+            if (i != j) y[j] += a * fabs(x[i]);
+        }
+}
+
+/* Component i (0-5, in the grid's CD system) of rigid motion k (0-2 a unit
+ * translation along basic x, y, z; 3-5 a unit rotation about the basic axis
+ * through the origin) at grid gr. */
+static double rigid_at(const rf_grid *gr, int k, int i)
+{
+    double ub[6] = {0};
+    if (k < 3)
+        ub[k] = 1.0;
+    else {
+        double w[3] = {0};
+        const double *x = gr->x;
+        w[k - 3] = 1.0;
+        ub[0] = w[1] * x[2] - w[2] * x[1];
+        ub[1] = w[2] * x[0] - w[0] * x[2];
+        ub[2] = w[0] * x[1] - w[1] * x[0];
+        ub[k] = 1.0;
+    }
+    int b = i < 3 ? 0 : 3, c = i % 3;
+    return gr->T[c] * ub[b] + gr->T[3 + c] * ub[b + 1] + gr->T[6 + c] * ub[b + 2];
+}
+
+/* The rigid motions the constraints leave free: the null space of C^T C, C
+ * the six motions' values at the SPC-constrained DOFs (a motion that moves a
+ * constrained DOF is not free, however little strain energy it has next to
+ * a fine mesh's stiffness); its basis as combinations of the six into Q (6 x
+ * 6, column-major, the first nq columns); returns nq, or -1. */
+static int free_motions(const rf_model *m, const int32_t *map, double Q[36])
+{
+    double G[36] = {0}, lam[6];
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        for (int i = 0; i < 6; i++) {
+            size_t k = (size_t)gr->dof + (size_t)i;
+            if (map[k] >= 0 || !m->spc[k]) continue;
+            double c[6];
+            for (int a = 0; a < 6; a++)
+                c[a] = rigid_at(gr, a, i);
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b < 6; b++)
+                    G[6 * a + b] += c[a] * c[b];
+        }
+    }
+    if (LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'U', 6, G, 6, lam)) return -1;
+    int nq = 0;
+    for (int q = 0; q < 6; q++)
+        if (lam[q] <= 1e-10 * lam[5]) memcpy(Q + 6 * nq++, G + 6 * q, 6 * sizeof *Q);
+    return nq;
+}
+
+/* The geometric rigid-body motions that are free of strain in this model: the
+ * combinations the SPCs leave free (free_motions), kept when x^T K x ~ 0 (no
+ * spring or MPC holds them), M-orthonormalised; returns how many (0-6) into R
+ * (6 x nf), and each one's round-off scale of x^T K x, |x|^T |K| |x|, in kscale. */
+static size_t rigid_basis(const rf_model *m, const int32_t *map, size_t nf, const rf_csc *K,
+                          const rf_csc *M, double scale, double *R, double *kscale, double *t)
+{
+    double Q[36];
+    int nq = free_motions(m, map, Q);
     size_t nr = 0;
-    for (int k = 0; k < 6; k++) {
+    for (int k = 0; k < nq; k++) {
         double *r = R + nr * nf;
         memset(r, 0, nf * sizeof *r);
         for (size_t g = 0; g < m->ngrids; g++) {
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;
-            double ub[6] = {0};
-            if (k < 3)
-                ub[k] = 1.0;
-            else {
-                double w[3] = {0}, *x = (double *)gr->x;
-                w[k - 3] = 1.0;
-                ub[0] = w[1] * x[2] - w[2] * x[1];
-                ub[1] = w[2] * x[0] - w[0] * x[2];
-                ub[2] = w[0] * x[1] - w[1] * x[0];
-                ub[k] = 1.0;
-            }
             for (int i = 0; i < 6; i++) {
                 int32_t f = map[gr->dof + i];
-                int b = i < 3 ? 0 : 3, c = i % 3;
-                if (f >= 0)
-                    r[f] = gr->T[c] * ub[b] + gr->T[3 + c] * ub[b + 1] + gr->T[6 + c] * ub[b + 2];
+                if (f < 0) continue;
+                for (int a = 0; a < 6; a++)
+                    r[f] += Q[6 * k + a] * rigid_at(gr, a, i);
             }
         }
         /* Gram-Schmidt in M against the ones kept */
@@ -163,15 +221,19 @@ static size_t rigid_basis(const rf_model *m, const int32_t *map, size_t nf, cons
                 r[i] -= c * R[j * nf + i];
         }
         symv(M, r, t);
-        double mm = 0, kk = 0;
+        double mm = 0, kk = 0, ka = 0;
         for (size_t i = 0; i < nf; i++)
             mm += r[i] * t[i];
         symv(K, r, t);
         for (size_t i = 0; i < nf; i++)
             kk += r[i] * t[i];
         if (!(mm > 0) || kk > 1e-9 * scale * mm) continue; /* massless, or strained: not rigid */
+        symv_abs(K, r, t);
+        for (size_t i = 0; i < nf; i++)
+            ka += fabs(r[i]) * t[i];
         for (size_t i = 0; i < nf; i++)
             r[i] /= sqrt(mm);
+        kscale[nr] = ka / mm;
         nr++;
     }
     return nr;
@@ -210,7 +272,8 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     R = calloc(6 * nf, sizeof *R);
     tmp = calloc(nf, sizeof *tmp);
     if (!R || !tmp) goto done;
-    size_t nr = rigid_basis(m, map, nf, &K, &M, 1e6 * sigma, R, tmp);
+    double kscale[6] = {0};
+    size_t nr = rigid_basis(m, map, nf, &K, &M, 1e6 * sigma, R, kscale, tmp);
     a_int nev = (o->nd > 0 ? o->nd : 20) - (a_int)nr;
     if (nev < 1) nev = 1;
     if ((size_t)nev + nr >= nf) nev = (a_int)(nf - nr) - 1;
@@ -265,10 +328,13 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     for (long q = -(long)nr; q < nconv; q++) {
         double *zq = q < 0 ? R + (size_t)(q + (long)nr) * nf : z + (size_t)q * nf, mz = 0, kz = 0;
         double lambda = q < 0 ? 0.0 : d[q];
-        if (q < 0) { /* its Rayleigh quotient: zero to round-off */
+        if (q < 0) { /* its Rayleigh quotient; 0 when within the round-off of K z, whose
+                        scale is |z|^T |K| |z| (a 5,000-element chain's exact rigid
+                        rotation gets a quotient of (2 pi 2.3 Hz)^2 from round-off alone) */
             symv(&K, zq, tmp);
             for (size_t i = 0; i < nf; i++)
                 lambda += zq[i] * tmp[i];
+            if (fabs(lambda) <= 64 * DBL_EPSILON * kscale[q + (long)nr]) lambda = 0.0;
         }
         double fr = lambda > 0 ? sqrt(lambda) / (2.0 * M_PI) : 0.0;
         if (fr < o->f1 || (o->f2 > 0 && fr > o->f2)) continue;
