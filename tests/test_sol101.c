@@ -647,6 +647,46 @@ static void test_epzero(void **st)
     }
 }
 
+/* SPCD: enforced displacements of the subcase's LOAD set at DOFs its SPCs
+ * constrain. Two equal rods in series from clamped grid 1 through grid 3 to
+ * grid 2, whose T1 is held by SPC1 and moved by SPCD to d: grid 3 moves d/2
+ * (the rods share the extension), the rod forces are E A (d/2) / (L/2) = E A d / L,
+ * and the SPC forces are +-E A d / L at grids 2 and 1. With a FORCE in the same
+ * set the two act together (superposition). A DOF the SPCs leave free cannot
+ * take an SPCD: a located error. */
+static void test_spcd(void **st)
+{
+    (void)st;
+    const char *head = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\n"
+                       "GRID,1,,0.,0.,0.,,23456\nGRID,3,,1.,0.,0.,,23456\n"
+                       "GRID,2,,2.,0.,0.,,23456\nCONROD,1,1,3,1,2.E-4\nCONROD,2,3,2,1,2.E-4\n"
+                       "SPC1,1,1,1,2\n";
+    double EA = 7e10 * 2e-4, L = 2.0, dd = 1e-3, P = 500.0;
+    char text[2048];
+    snprintf(text, sizeof text, "%sSPCD,2,2,1,1.E-3\nENDDATA\n", head);
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 2, 1), dd, ROUND, "enforced T1");
+    close_to(at(&r, 3, 1), dd / 2, ROUND, "the middle grid");
+    long g2 = rf_model_grid(r.m, 2), g1 = rf_model_grid(r.m, 1);
+    close_to(r.st.spcf[r.m->grids[g2].dof], EA * dd / L, ROUND, "SPC force at grid 2");
+    close_to(r.st.spcf[r.m->grids[g1].dof], -EA * dd / L, ROUND, "SPC force at grid 1");
+    double f[2];
+    rf_rod_forces(r.m, &r.m->rods[0], r.st.u, f);
+    close_to(f[0], EA * dd / L, ROUND, "rod force");
+    done(&r);
+    /* with a FORCE P at grid 3 in the same set: u3 = d/2 + P (L/2) / (2 E A) */
+    snprintf(text, sizeof text, "%sSPCD,2,2,1,1.E-3\nFORCE,2,3,,500.,1.,0.,0.\nENDDATA\n", head);
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 3, 1), dd / 2 + P * (L / 2) / (2 * EA), ROUND, "SPCD and FORCE together");
+    done(&r);
+    snprintf(text, sizeof text, "%sSPCD,2,3,1,1.E-3\nENDDATA\n", head);
+    assert_int_equal(solve(&r, text), -2);
+    assert_non_null(rf_diags_find(&r.dg, "t.bdf:13: SPCD 2 field 4 (C1): grid 3 component 1 is "
+                                         "not constrained by the subcase's SPC set"));
+    done(&r);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -672,6 +712,7 @@ int main(void)
         cmocka_unit_test(test_autospc),
         cmocka_unit_test(test_autospc_skewed),
         cmocka_unit_test(test_epzero),
+        cmocka_unit_test(test_spcd),
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),

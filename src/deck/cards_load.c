@@ -34,7 +34,8 @@ const rf_cardspec rf_spec_SPCD = {
     .nf = NF_N(spc_f),
     .f = spc_f,
     .check = triples_check,
-    .doc = "enforced motion values, referenced as a TLOADi EXCITEID",
+    .doc = "enforced displacements: in SOL 101 selected by LOAD = SID, at DOFs the SPC set "
+           "constrains; in the transients referenced as a TLOADi EXCITEID",
 };
 const rf_cardspec rf_spec_DAREA = {
     .name = "DAREA",

@@ -281,6 +281,64 @@ void rf_statics_free(rf_statics *s)
     memset(s, 0, sizeof *s);
 }
 
+/* 1 when a LOAD combination or any load card has SID sid */
+static int has_loads(const rf_model *m, int32_t sid)
+{
+    static const int types[] = {RF_C_LOAD,   RF_C_FORCE,   RF_C_MOMENT,  RF_C_FORCE1,
+                                RF_C_FORCE2, RF_C_MOMENT1, RF_C_MOMENT2, RF_C_GRAV};
+    for (size_t j = 0; j < m->deck->ncards; j++)
+        for (size_t t = 0; t < sizeof types / sizeof types[0]; t++)
+            if (m->deck->cards[j].type == types[t] && rf_card_int(&m->deck->cards[j], 0) == sid)
+                return 1;
+    return 0;
+}
+
+/* SPCD cards of load set sid: their enforced displacements into us (the
+ * SPC values elsewhere) at DOFs the subcase's SPCs constrain, as NASTRAN's
+ * statics take them; returns how many cards, or -1 (a DOF not constrained). */
+static int spcd_values(const rf_model *m, int32_t sid, rf_diags *dg, double *us)
+{
+    const rf_deck *d = m->deck;
+    int found = 0;
+    for (size_t j = 0; j < d->ncards; j++) {
+        const rf_card *c = &d->cards[j];
+        if (c->type != RF_C_SPCD || rf_card_int(c, RF_SPC_SID) != sid) continue;
+        found++;
+        for (int t = 0; t < 2; t++) {
+            uint32_t sg = t ? RF_SPC_G2 : RF_SPC_G1;
+            if (rf_card_kind(c, sg) != RF_INT) continue;
+            int32_t id = (int32_t)rf_card_int(c, sg);
+            long g = rf_model_grid(m, id);
+            uint32_t line;
+            const char *file = rf_model_where(m, (uint32_t)j, &line);
+            if (g < 0) {
+                rf_diag_add(dg, RF_ERROR, file, line,
+                            "SPCD %d field %d (G%d): grid %d is not defined", sid, (int)sg + 2,
+                            t + 1, id);
+                return -1;
+            }
+            const rf_grid *gr = &m->grids[g];
+            double v = rf_card_real(c, sg + 2);
+            int64_t comp = rf_card_int(c, sg + 1);
+            for (int64_t x = gr->scalar ? 1 : comp; x > 0; x /= 10) {
+                int cc = gr->scalar ? 1 : (int)(x % 10);
+                size_t k = (size_t)gr->dof + (size_t)(cc - 1);
+                if (!m->spc[k]) {
+                    rf_diag_add(dg, RF_ERROR, file, line,
+                                "SPCD %d field %d (C%d): grid %d component %d is not constrained "
+                                "by the subcase's SPC set: an enforced displacement needs an SPC "
+                                "or SPC1 on that DOF",
+                                sid, (int)sg + 3, t + 1, id, gr->scalar ? 0 : cc);
+                    return -1;
+                }
+                us[k] = v;
+                if (gr->scalar) break;
+            }
+        }
+    }
+    return found;
+}
+
 int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics *out)
 {
     memset(out, 0, sizeof *out);
@@ -290,15 +348,25 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     out->p = calloc(n ? n : 1, sizeof *out->p);
     out->spcf = calloc(n ? n : 1, sizeof *out->spcf);
     int32_t *map = malloc((n ? n : 1) * sizeof *map);
-    double *rhs = NULL, *uf = NULL, *pn = NULL;
+    double *rhs = NULL, *uf = NULL, *pn = NULL, *us = NULL;
     rf_csc K = {0};
     rf_linsys *ls = NULL;
     int rc = -1;
     if (!out->u || !out->p || !out->spcf || !map) goto done;
     for (size_t k = 0; k < n; k++)
         map[k] = rf_model_free_dof(m, k) ? (int32_t)nf++ : -1;
+    us = malloc((n ? n : 1) * sizeof *us);
+    if (!us) goto done;
+    memcpy(us, m->spcval, n * sizeof *us);
     if (sc->sel[RF_SEL_LOAD]) {
-        if (rf_load_vector(m, sc->sel[RF_SEL_LOAD], dg, out->p)) {
+        int nd = spcd_values(m, sc->sel[RF_SEL_LOAD], dg, us);
+        if (nd < 0) {
+            rc = -2;
+            goto done;
+        }
+        /* a LOAD that selects only SPCD cards has no load vector */
+        if ((!nd || has_loads(m, sc->sel[RF_SEL_LOAD])) &&
+            rf_load_vector(m, sc->sel[RF_SEL_LOAD], dg, out->p)) {
             rc = -2;
             goto done;
         }
@@ -317,7 +385,7 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     rf_model_mpc_spread(m, pn);
     for (size_t k = 0; k < n; k++)
         if (map[k] >= 0) rhs[map[k]] = pn[k];
-    stat_ctx c = {.map = map, .K = &K, .us = m->spcval, .rhs = rhs};
+    stat_ctx c = {.map = map, .K = &K, .us = us, .rhs = rhs};
     rf_elem_each(m, stat_add, &c);
     double t2 = wall();
     if (rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
@@ -342,7 +410,7 @@ int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *dg, rf_statics 
     out->t_factor = t3 - t2;
     out->t_solve = wall() - t3;
     for (size_t k = 0; k < n; k++)
-        out->u[k] = map[k] >= 0 ? uf[map[k]] : m->spcval[k];
+        out->u[k] = map[k] >= 0 ? uf[map[k]] : us[k];
     rf_model_mpc_fill(m, out->u);
     /* SPC forces: the residual K u - P at the constrained DOFs */
     double *r = calloc(n ? n : 1, sizeof *r);
@@ -362,5 +430,6 @@ done:
     free(rhs);
     free(uf);
     free(pn);
+    free(us);
     return rc;
 }
