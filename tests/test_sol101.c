@@ -529,6 +529,52 @@ static void test_beam_stations(void **st)
     done(&r);
 }
 
+/* The tubes' points (NASTRAN's equivalent PBAR of a ROD or TUBE): C = (r, 0),
+ * D = (0, r), E = (-r, 0), F = (0, -r), r the outer radius, and a PBEAML BAR
+ * station: its own dimensions' corners and section. Cantilever with tip loads
+ * (0, Py, Pz) as above: sigma = -(M1 y / I1 + M2 z / I2), round-off. */
+static void test_library_stress_points(void **st)
+{
+    (void)st;
+    static const char *const props[3] = {
+        "PBARL,1,1,,TUBE\n,0.05,0.04\n", "PBEAML,1,1,,TUBE2\n,0.05,0.01\n",
+        "PBEAML,1,1,,BAR\n,0.02,0.05,,YES,0.5,0.03,0.06,\n,YES,1.,0.02,0.05\n"};
+    static const char *const elem[3] = {"CBAR", "CBEAM", "CBEAM"};
+    double L = 2.0, Py = 100.0, Pz = 50.0, ro = 0.05, ri = 0.04;
+    for (int k = 0; k < 3; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n%s"
+                 "GRID,1\nGRID,2,,2.\n%s,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                 "FORCE,2,2,,1.,0.,100.,50.\nENDDATA\n",
+                 props[k], elem[k]);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        const rf_beam *e = &r.m->beams[0];
+        double f[RF_BEAM_NF], sv[RF_BEAM_NS];
+        rf_beam_forces(r.m, e, r.st.u, f);
+        if (k < 2) {
+            double I = M_PI * (pow(ro, 4) - pow(ri, 4)) / 4;
+            const double pt[4][2] = {{ro, 0}, {0, ro}, {-ro, 0}, {0, -ro}};
+            rf_beam_stresses(r.m, e, r.st.u, sv);
+            for (int q = 0; q < 4; q++)
+                close_to(sv[q], -(Py * L * pt[q][0] + Pz * L * pt[q][1]) / I, ROUND,
+                         "tube root stress at C, D, E, F");
+        } else {
+            /* the station at X/XB 0.5: b = 0.03, h = 0.06; moments P (L/2) */
+            double b = 0.03, h = 0.06, I1 = b * h * h * h / 12, I2 = h * b * b * b / 12;
+            assert_int_equal(rf_beam_nstations(e), 1);
+            double ss[RF_BEAM_NSTS];
+            assert_int_equal(rf_beam_station_stresses(r.m, e, 1, f, ss), 1);
+            close_to(ss[1], -(Py * L / 2 * h / 2 / I1 + Pz * L / 2 * b / 2 / I2), ROUND,
+                     "PBEAML BAR station: S at C");
+            close_to(ss[3], (Py * L / 2 * h / 2 / I1 + Pz * L / 2 * b / 2 / I2), ROUND,
+                     "PBEAML BAR station: S at E");
+        }
+        done(&r);
+    }
+}
+
 /* PARAM,AUTOSPC,YES: a rod-only model leaves every rotation and the
  * transverse translations at the free end without stiffness; they are
  * constrained, each said, and the rod gives u = P L / (E A). Without the
@@ -719,6 +765,7 @@ int main(void)
         cmocka_unit_test(test_tapered_beam),
         cmocka_unit_test(test_pbarl_bar_stress_points),
         cmocka_unit_test(test_beam_stations),
+        cmocka_unit_test(test_library_stress_points),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }
