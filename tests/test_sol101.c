@@ -646,6 +646,24 @@ static void test_autospc_skewed(void **st)
         }
     }
     assert_true(seen_t3 && seen_skew);
+    /* the .f06 table: a row per direction, the skewed one as its unit vector */
+    char dir[] = "/tmp/rflex-gpsp-XXXXXX", path[256], buf[8192];
+    assert_non_null(mkdtemp(dir));
+    rf_out o;
+    assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
+    rf_out_gpsp(&o, &r.d->cc.sub[0], &tab);
+    rf_out_close(&o, 0, "table written");
+    snprintf(path, sizeof path, "%s/t.f06", dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t nb = fread(buf, 1, sizeof buf - 1, fp);
+    buf[nb] = 0;
+    fclose(fp);
+    assert_non_null(strstr(buf, "G R I D   P O I N T   S I N G U L A R I T Y   T A B L E"));
+    assert_non_null(strstr(buf, "7.0711E-01"));
+    assert_non_null(strstr(buf, "component 3 constrained"));
+    snprintf(buf, sizeof buf, "rm -rf %s", dir);
+    assert_int_equal(system(buf), 0);
     rf_gpsp_free(&tab);
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 3 has no stiffness"));
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 is singular along the "
