@@ -38,23 +38,29 @@ typedef struct run {
     int path; /* RF_EIG_DENSE or RF_EIG_SPARSE */
 } run;
 
-static void solve_path(run *r, const char *text, int path)
+/* The modes of a deck on a path, its messages in dg (initialised here) */
+static void solve_path_dg(run *r, const char *text, int path, rf_diags *dg)
 {
     memset(r, 0, sizeof *r);
     r->path = path;
     r->d = whole(text);
     assert_clean(r->d);
-    rf_diags dg;
-    rf_diags_init(&dg, 100);
-    int rc = rf_model_build(r->d, 0, &dg, &r->m);
-    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    rf_diags_init(dg, 100);
+    int rc = rf_model_build(r->d, 0, dg, &r->m);
+    if (rc) rf_diags_print(dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     rf_eigopts eo;
-    assert_int_equal(rf_eigopts_of(r->d, 1, &dg, &eo), 0);
+    assert_int_equal(rf_eigopts_of(r->d, 1, dg, &eo), 0);
     eo.path = r->path;
-    rc = rf_sol103(r->m, &eo, &dg, &r->md);
-    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
+    rc = rf_sol103(r->m, &eo, dg, &r->md);
+    if (rc) rf_diags_print(dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
+}
+
+static void solve_path(run *r, const char *text, int path)
+{
+    rf_diags dg;
+    solve_path_dg(r, text, path, &dg);
     rf_diags_free(&dg);
 }
 
@@ -115,9 +121,12 @@ static void test_sparse_matches_dense(void **st)
     (void)st;
     char *text = beam_deck(20, 1, NULL);
     run a, b;
+    rf_diags dg;
     solve_path(&a, text, RF_EIG_DENSE);
-    solve_path(&b, text, RF_EIG_SPARSE);
+    solve_path_dg(&b, text, RF_EIG_SPARSE, &dg);
     free(text);
+    assert_null(rf_diags_find(&dg, "may be in error")); /* 20 elements: well resolved */
+    rf_diags_free(&dg);
     assert_int_equal(b.md.n, 12);
     double w1 = sqrt(a.md.lambda[6]);
     for (int q = 0; q < 6; q++)
@@ -144,14 +153,20 @@ static void test_sparse_matches_dense(void **st)
  * precision, not by the discretisation (lumped mass, h = L/1000: 1e-7):
  * factoring K + sigma M perturbs lambda_1 by about eps lambda_max / lambda_1,
  * ~1e-4 for the cantilever (measured 3e-5), ~2e-3 for the 5,000-element chain
- * (measured 1.05e-3); the tolerances are 1e-3 and 5e-3. */
+ * (measured 1.05e-3); the tolerances are 1e-3 and 5e-3. The run says so with
+ * its bound on the eigenvalue, eps max(K_ii / M_ii) / lambda_1. */
 static void test_sparse_fine_meshes(void **st)
 {
     (void)st;
     char *text = beam_deck(1000, 0, "SPC1,1,123456,1");
     run r;
-    solve_path(&r, text, RF_EIG_SPARSE);
+    rf_diags dg;
+    solve_path_dg(&r, text, RF_EIG_SPARSE, &dg);
     free(text);
+    /* the bound eps max(K_ii/M_ii) / lambda_1 = 4.3e-4 is said (the error is 6e-5) */
+    assert_non_null(rf_diags_find(&dg, "the lowest elastic eigenvalue may be in error by up to "
+                                       "4.3e-04 of itself"));
+    rf_diags_free(&dg);
     const double bl[3] = {1.8750410, 4.6940911, 7.8547574};
     for (int q = 0; q < 6; q++) {
         double w = sqrt(r.md.lambda[q]), we = omega_exact(bl[q / 2]);
@@ -160,8 +175,10 @@ static void test_sparse_fine_meshes(void **st)
     }
     done(&r);
     text = beam_deck(5000, 0, NULL);
-    solve_path(&r, text, RF_EIG_SPARSE);
+    solve_path_dg(&r, text, RF_EIG_SPARSE, &dg);
     free(text);
+    assert_non_null(rf_diags_find(&dg, "may be in error by up to 6.6e-03"));
+    rf_diags_free(&dg);
     assert_true(r.md.n >= 8);
     for (int q = 0; q < 6; q++)
         assert_true(r.md.lambda[q] == 0.0);

@@ -239,6 +239,25 @@ static size_t rigid_basis(const rf_model *m, const int32_t *map, size_t nf, cons
     return nr;
 }
 
+/* The relative error a factorisation of K + sigma M can leave in the lowest
+ * elastic eigenvalue d[0]: about eps lambda_max / d[0] (its backward error is
+ * eps |K|), lambda_max estimated by the largest K_ii / M_ii of the DOFs with
+ * mass; 0 when there is no elastic root. */
+static double accuracy_bound(const rf_csc *K, const rf_csc *M, const double *d, long nconv)
+{
+    if (nconv < 1 || !(d[0] > 0)) return 0.0;
+    double lmax = 0;
+    for (size_t j = 0; j < K->n; j++) {
+        double kd = 0, md = 0;
+        for (int q = K->p[j]; q < K->p[j + 1]; q++)
+            if ((size_t)K->i[q] == j) kd = K->x[q];
+        for (int q = M->p[j]; q < M->p[j + 1]; q++)
+            if ((size_t)M->i[q] == j) md = M->x[q];
+        if (md > 0) lmax = fmax(lmax, kd / md);
+    }
+    return DBL_EPSILON * lmax / d[0];
+}
+
 int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_modes *out);
 
 /* Rigid-body modes are taken out of the Krylov space (Lanczos works on the
@@ -317,6 +336,14 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     if (nconv < nev)
         rf_diag_add(dg, RF_WARNING, top, 0, "Lanczos converged %ld of the %d roots asked for",
                     nconv, (int)nev);
+    double acc = accuracy_bound(&K, &M, d, nconv);
+    if (acc > 1e-6)
+        rf_diag_add(dg, RF_WARNING, top, 0,
+                    "SOL 103: the lowest elastic eigenvalue may be in error by up to %.1e of "
+                    "itself (eps lambda_max / lambda_1, lambda_max ~ max K_ii / M_ii = %.3e): "
+                    "double precision does not resolve the spread of this model's eigenvalues "
+                    "(elements much shorter than the structure)",
+                    acc, acc / DBL_EPSILON * (nconv > 0 ? d[0] : 0.0));
     out->ndof = n;
     size_t nc = (nconv > 0 ? (size_t)nconv : 0) + nr + 1;
     out->lambda = malloc(nc * sizeof *out->lambda);
