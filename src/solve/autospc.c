@@ -74,7 +74,7 @@ static int block_singular(const double *B, int w, const int *fc, int f, double e
             S[f * i + j] = B[w * fc[i] + fc[j]];
     if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'U', f, S, f, lam)) return -1;
     /* the null basis N (f x r): eigenvectors with lambda <= EPZERO lambda_max */
-    double N[3][3]; /* N[k] = k-th null vector on the free components */
+    double N[3][3] = {{0}}; /* N[k] = k-th null vector on the free components */
     int r = 0;
     for (int k = 0; k < f; k++)
         if (lam[k] <= epzero * ref) {
