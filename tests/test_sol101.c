@@ -8,6 +8,7 @@
 
 #include "rflex/elem.h"
 #include "rflex/model.h"
+#include "rflex/output.h"
 #include "rflex/solve.h"
 #include "testutil.h"
 
@@ -373,6 +374,207 @@ static void test_tapered_beam(void **st)
     done(&r);
 }
 
+/* PBARL and PBEAML BAR: NASTRAN places the stress points C, D, E, F at the
+ * corners, (y, z) = (h/2, b/2), (-h/2, b/2), (-h/2, -b/2), (h/2, -b/2) with b =
+ * DIM1 along z and h = DIM2 along y. A cantilever of one element (static
+ * determinacy: the root moments are P L whatever the element) with a tip load
+ * (0, Py, Pz): bending shortens the fibres on the side the tip moves to, so at
+ * the root sigma(y, z) = -(Py L y / I1 + Pz L z / I2), I1 = b h^3 / 12, I2 = h b^3 / 12,
+ * and the tip is free of moment. Stresses come from the end forces, exact to
+ * round-off (ROUND). */
+static void test_pbarl_bar_stress_points(void **st)
+{
+    (void)st;
+    static const char *const props[2][2] = {{"CBAR", "PBARL,1,1,,BAR\n,0.02,0.05\n"},
+                                            {"CBEAM", "PBEAML,1,1,,BAR\n,0.02,0.05\n"}};
+    double b = 0.02, h = 0.05, L = 2.0, Py = 100.0, Pz = 50.0;
+    double I1 = b * h * h * h / 12, I2 = h * b * b * b / 12;
+    const double pt[4][2] = {{h / 2, b / 2}, {-h / 2, b / 2}, {-h / 2, -b / 2}, {h / 2, -b / 2}};
+    for (int k = 0; k < 2; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n%s"
+                 "GRID,1\nGRID,2,,2.\n%s,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                 "FORCE,2,2,,1.,0.,100.,50.\nENDDATA\n",
+                 props[k][1], props[k][0]);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        const rf_beam *e = &r.m->beams[0];
+        for (int q = 0; q < 4; q++) {
+            close_to(e->sp[2 * q], pt[q][0], ROUND, "stress point y");
+            close_to(e->sp[2 * q + 1], pt[q][1], ROUND, "stress point z");
+        }
+        double sv[RF_BEAM_NS];
+        rf_beam_stresses(r.m, e, r.st.u, sv);
+        for (int q = 0; q < 4; q++) {
+            double want = -(Py * L * pt[q][0] / I1 + Pz * L * pt[q][1] / I2);
+            close_to(sv[q], want, ROUND, "root stress at C, D, E, F");
+            assert_true(fabs(sv[4 + q]) < 1e-9 * fabs(want)); /* no moment at the tip */
+        }
+        /* the extremes: tension 6 (Py L / (b h^2) + Pz L / (h b^2)) at E, compression at C */
+        double smax = 6 * (Py * L / (b * h * h) + Pz * L / (h * b * b));
+        close_to(sv[9], smax, ROUND, "SAMAX");
+        close_to(sv[10], -smax, ROUND, "SAMIN");
+        done(&r);
+    }
+}
+
+/* The value of column name in the first data row of CSV file path; 0 when
+ * found, -1 when the file or the column is missing. */
+static int csv_value(const char *path, const char *name, double *v)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    static char head[1 << 16], row[1 << 16];
+    int rc = -1;
+    if (fgets(head, sizeof head, fp) && fgets(row, sizeof row, fp)) {
+        char *hs = NULL, *rs = NULL, *h = strtok_r(head, ",\n", &hs),
+             *r = strtok_r(row, ",\n", &rs);
+        for (; h && r; h = strtok_r(NULL, ",\n", &hs), r = strtok_r(NULL, ",\n", &rs))
+            if (!strcmp(h, name)) {
+                *v = strtod(r, NULL);
+                rc = 0;
+                break;
+            }
+    }
+    fclose(fp);
+    return rc;
+}
+
+/* CBEAM intermediate stations: a one-element tapered cantilever (PBEAM stations
+ * at X/XB 0.25 SO = YES with its own points, 0.5 SO = NO, 0.75 YESA, end B),
+ * tip loads Px = 1000 (axial), Py = 100. No load acts inside the element, so by
+ * statics at X/XB = xi: M1 = Py L (1 - xi) (NASTRAN's sign: M1A = Py L), M2 = 0,
+ * V1 = Py, F = Px, T = 0; the stresses at a station use its own section and
+ * points, S = -M1 y / I1(xi), S-MAX/MIN with Px / A(xi). Forces and stresses
+ * come from the end forces: round-off (ROUND). Checked in the .f06 table and the
+ * CSV columns <eid>.ST<k>.<name> that follow all the others. */
+static void test_beam_stations(void **st)
+{
+    (void)st;
+    const char *text = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nFORCE = ALL\nSTRESS = ALL\n"
+                       "BEGIN BULK\nMAT1,1,2.E11,8.E10\n"
+                       "PBEAM,1,1,1.E-3,2.E-7,3.E-7,,4.E-7\n,0.01,0.02\n"
+                       ",YES,0.25,1.E-3,3.E-7,3.E-7,,4.E-7\n,0.03,0.01,-0.03,0.01\n"
+                       ",NO,0.5,1.E-3,4.E-7,3.E-7,,4.E-7\n"
+                       ",YESA,0.75,2.E-3,5.E-7,3.E-7,,4.E-7\n"
+                       ",YES,1.,1.E-3,6.E-7,3.E-7,,4.E-7\n,0.05,0.04\n,0.,0.\n"
+                       "GRID,1\nGRID,2,,2.\nCBEAM,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                       "FORCE,2,2,,1.,1000.,100.,0.\nENDDATA\n";
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    const rf_beam *e = &r.m->beams[0];
+    assert_int_equal(rf_beam_nstations(e), 3);
+    double L = 2.0, Px = 1000.0, Py = 100.0, f[RF_BEAM_NF], v[RF_BEAM_NSTF];
+    rf_beam_forces(r.m, e, r.st.u, f);
+    close_to(f[0], Py * L, ROUND, "M1A = Py L");
+    const double xi[3] = {0.25, 0.5, 0.75}, I1[3] = {3e-7, 4e-7, 5e-7}, A[3] = {1e-3, 1e-3, 2e-3};
+    for (int k = 1; k <= 3; k++) {
+        rf_beam_station_forces(r.m, e, k, f, v);
+        close_to(v[0], xi[k - 1], 1e-15, "X/XB");
+        close_to(v[1], Py * L * (1 - xi[k - 1]), ROUND, "station M1");
+        assert_true(fabs(v[2]) < 1e-9 * Py * L);
+        close_to(v[3], Py, ROUND, "station V1");
+        close_to(v[5], Px, ROUND, "station axial force");
+    }
+    double sv[RF_BEAM_NSTS];
+    /* X/XB 0.25, SO = YES: C = (0.03, 0.01), D = (-0.03, 0.01), E = F = (0, 0) */
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 1, f, sv), 1);
+    double m1 = Py * L * 0.75, sc = -m1 * 0.03 / I1[0];
+    close_to(sv[1], sc, ROUND, "0.25: S at C");
+    close_to(sv[2], -sc, ROUND, "0.25: S at D");
+    assert_true(fabs(sv[3]) < 1e-12 * fabs(sc) && fabs(sv[4]) < 1e-12 * fabs(sc));
+    close_to(sv[5], -sc + Px / A[0], ROUND, "0.25: S-MAX");
+    close_to(sv[6], sc + Px / A[0], ROUND, "0.25: S-MIN");
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 2, f, sv), 0); /* SO = NO */
+    /* X/XB 0.75, YESA: end A's C = (0.01, 0.02), its own I1 and A */
+    assert_int_equal(rf_beam_station_stresses(r.m, e, 3, f, sv), 1);
+    close_to(sv[1], -Py * L * 0.25 * 0.01 / I1[2], ROUND, "0.75: S at C (end A's point)");
+    close_to(sv[6], sv[1] + Px / A[2], ROUND, "0.75: S-MIN with its own F/A");
+
+    /* the same through the writers: the .f06 station table and the CSV columns */
+    char dir[] = "/tmp/rflex-stations-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    rf_out o;
+    assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
+    rf_out_statics(&o, r.m, &r.d->cc.sub[0], &r.st, &r.dg);
+    rf_out_close(&o, 0, "all subcases solved");
+    char path[256], buf[1 << 14];
+    double x;
+    snprintf(path, sizeof path, "%s/t.force.csv", dir);
+    assert_int_equal(csv_value(path, "1.M1A", &x), 0); /* the existing columns stay */
+    close_to(x, Py * L, ROUND, "CSV 1.M1A");
+    assert_int_equal(csv_value(path, "1.ST2.XB", &x), 0);
+    close_to(x, 0.5, 1e-15, "CSV 1.ST2.XB");
+    assert_int_equal(csv_value(path, "1.ST2.M1", &x), 0);
+    close_to(x, Py * L * 0.5, ROUND, "CSV 1.ST2.M1");
+    assert_int_equal(csv_value(path, "1.ST3.F", &x), 0);
+    close_to(x, Px, ROUND, "CSV 1.ST3.F");
+    snprintf(path, sizeof path, "%s/t.stress.csv", dir);
+    assert_int_equal(csv_value(path, "1.ST1.S1", &x), 0);
+    close_to(x, sc, ROUND, "CSV 1.ST1.S1");
+    assert_int_equal(csv_value(path, "1.ST2.S1", &x), -1); /* SO = NO: no columns */
+    assert_int_equal(csv_value(path, "1.ST3.SMIN", &x), 0);
+    snprintf(path, sizeof path, "%s/t.f06", dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = 0;
+    fclose(fp);
+    assert_non_null(strstr(buf, "F O R C E S   I N   B E A M   E L E M E N T S   A T   S T A T"));
+    assert_non_null(strstr(buf, "  0.500  ")); /* the station distance of the SO = NO station */
+    assert_non_null(strstr(buf, "(SO = NO: no stress output)"));
+    snprintf(buf, sizeof buf, "rm -rf %s", dir);
+    assert_int_equal(system(buf), 0);
+    done(&r);
+}
+
+/* The tubes' points (NASTRAN's equivalent PBAR of a ROD or TUBE): C = (r, 0),
+ * D = (0, r), E = (-r, 0), F = (0, -r), r the outer radius, and a PBEAML BAR
+ * station: its own dimensions' corners and section. Cantilever with tip loads
+ * (0, Py, Pz) as above: sigma = -(M1 y / I1 + M2 z / I2), round-off. */
+static void test_library_stress_points(void **st)
+{
+    (void)st;
+    static const char *const props[3] = {
+        "PBARL,1,1,,TUBE\n,0.05,0.04\n", "PBEAML,1,1,,TUBE2\n,0.05,0.01\n",
+        "PBEAML,1,1,,BAR\n,0.02,0.05,,YES,0.5,0.03,0.06,\n,YES,1.,0.02,0.05\n"};
+    static const char *const elem[3] = {"CBAR", "CBEAM", "CBEAM"};
+    double L = 2.0, Py = 100.0, Pz = 50.0, ro = 0.05, ri = 0.04;
+    for (int k = 0; k < 3; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,2.E11,8.E10\n%s"
+                 "GRID,1\nGRID,2,,2.\n%s,1,1,1,2,0.,1.,0.\nSPC1,1,123456,1\n"
+                 "FORCE,2,2,,1.,0.,100.,50.\nENDDATA\n",
+                 props[k], elem[k]);
+        run r;
+        assert_int_equal(solve(&r, text), 0);
+        const rf_beam *e = &r.m->beams[0];
+        double f[RF_BEAM_NF], sv[RF_BEAM_NS];
+        rf_beam_forces(r.m, e, r.st.u, f);
+        if (k < 2) {
+            double I = M_PI * (pow(ro, 4) - pow(ri, 4)) / 4;
+            const double pt[4][2] = {{ro, 0}, {0, ro}, {-ro, 0}, {0, -ro}};
+            rf_beam_stresses(r.m, e, r.st.u, sv);
+            for (int q = 0; q < 4; q++)
+                close_to(sv[q], -(Py * L * pt[q][0] + Pz * L * pt[q][1]) / I, ROUND,
+                         "tube root stress at C, D, E, F");
+        } else {
+            /* the station at X/XB 0.5: b = 0.03, h = 0.06; moments P (L/2) */
+            double b = 0.03, h = 0.06, I1 = b * h * h * h / 12, I2 = h * b * b * b / 12;
+            assert_int_equal(rf_beam_nstations(e), 1);
+            double ss[RF_BEAM_NSTS];
+            assert_int_equal(rf_beam_station_stresses(r.m, e, 1, f, ss), 1);
+            close_to(ss[1], -(Py * L / 2 * h / 2 / I1 + Pz * L / 2 * b / 2 / I2), ROUND,
+                     "PBEAML BAR station: S at C");
+            close_to(ss[3], (Py * L / 2 * h / 2 / I1 + Pz * L / 2 * b / 2 / I2), ROUND,
+                     "PBEAML BAR station: S at E");
+        }
+        done(&r);
+    }
+}
+
 /* PARAM,AUTOSPC,YES: a rod-only model leaves every rotation and the
  * transverse translations at the free end without stiffness; they are
  * constrained, each said, and the rod gives u = P L / (E A). Without the
@@ -400,6 +602,155 @@ static void test_autospc(void **st)
     done(&r);
 }
 
+/* Singularities along skewed directions: a CONROD at 45 degrees in the x-y
+ * plane to a clamped grid leaves grid 2 with the translational block
+ * (E A / L) n n^T, n = (1, 1, 0)/sqrt 2: each component has stiffness, but
+ * (1, -1, 0)/sqrt 2 and (0, 0, 1) have none. The eigenvalue test finds both;
+ * AUTOSPC constrains T3 and one of T1, T2 (the direction moves both equally),
+ * and a load P along the rod then gives the rod force P (equilibrium) and, with
+ * T1 held, T2 = sqrt 2 P L / (E A) (the extension P L / (E A) is (T1 + T2)/sqrt 2).
+ * The component test alone found T3 only and left the model singular. */
+static void test_autospc_skewed(void **st)
+{
+    (void)st;
+    const char *text =
+        "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nPARAM,AUTOSPC,YES\nMAT1,1,7.E10,2.6E10\n"
+        "GRID,1\nGRID,2,,1.,1.,0.,,456\nCONROD,1,1,2,1,2.E-4\nSPC1,1,123456,1\n"
+        "FORCE,2,2,,1000.,0.70710678118654752,0.70710678118654752,0.\nENDDATA\n";
+    run r;
+    memset(&r, 0, sizeof r);
+    r.d = whole(text);
+    assert_clean(r.d);
+    rf_diags_init(&r.dg, 100);
+    assert_int_equal(rf_model_build(r.d, 0, &r.dg, &r.m), 0);
+    rf_gpsp tab = {0};
+    assert_int_equal(rf_gpsp_run(r.m, r.m->epzero, 1, &r.dg, &tab), 2);
+    assert_int_equal(tab.n, 2);
+    int seen_t3 = 0, seen_skew = 0;
+    for (size_t j = 0; j < tab.n; j++) {
+        const rf_gpsp_row *w = &tab.v[j];
+        assert_int_equal(w->grid, 2);
+        assert_int_equal(w->block, 0);
+        /* an exact null direction: its Rayleigh quotient is round-off of E A / L */
+        assert_true(w->ratio < 1e-14);
+        if (w->comp == 3) {
+            seen_t3 = 1;
+            close_to(fabs(w->dir[2]), 1.0, 1e-12, "T3 direction");
+        } else {
+            seen_skew = 1;
+            assert_true(w->comp == 1 || w->comp == 2);
+            /* (1, -1, 0)/sqrt 2 up to sign */
+            close_to(fabs(w->dir[0]), sqrt(0.5), 1e-12, "skewed direction x");
+            close_to(w->dir[0] * w->dir[1], -0.5, 1e-12, "skewed direction y");
+            assert_true(fabs(w->dir[2]) < 1e-12);
+        }
+    }
+    assert_true(seen_t3 && seen_skew);
+    /* the .f06 table: a row per direction, the skewed one as its unit vector */
+    char dir[] = "/tmp/rflex-gpsp-XXXXXX", path[256], buf[8192];
+    assert_non_null(mkdtemp(dir));
+    rf_out o;
+    assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
+    rf_out_gpsp(&o, &r.d->cc.sub[0], &tab);
+    rf_out_close(&o, 0, "table written");
+    snprintf(path, sizeof path, "%s/t.f06", dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t nb = fread(buf, 1, sizeof buf - 1, fp);
+    buf[nb] = 0;
+    fclose(fp);
+    assert_non_null(strstr(buf, "G R I D   P O I N T   S I N G U L A R I T Y   T A B L E"));
+    assert_non_null(strstr(buf, "7.0711E-01"));
+    assert_non_null(strstr(buf, "component 3 constrained"));
+    snprintf(buf, sizeof buf, "rm -rf %s", dir);
+    assert_int_equal(system(buf), 0);
+    rf_gpsp_free(&tab);
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 3 has no stiffness"));
+    assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 is singular along the "
+                                         "translational direction"));
+    assert_int_equal(rf_sol101(r.m, &r.d->cc.sub[0], &r.dg, &r.st), 0);
+    double EA = 7e10 * 2e-4, L = sqrt(2.0), P = 1000.0, f[2];
+    rf_rod_forces(r.m, &r.m->rods[0], r.st.u, f);
+    close_to(f[0], P, ROUND, "rod force");
+    int held = r.m->spc[r.m->grids[rf_model_grid(r.m, 2)].dof] ? 1 : 2;
+    close_to(at(&r, 2, 3 - held), sqrt(2.0) * P * L / EA, ROUND, "the free one of T1, T2");
+    assert_true(at(&r, 2, held) == 0.0);
+    done(&r);
+}
+
+/* PARAM,EPZERO sets the ratio: a second rod 1e-6 as stiff across the first
+ * makes the block regular at the default 1e-8 and singular at EPZERO 1e-5. */
+static void test_epzero(void **st)
+{
+    (void)st;
+    for (int k = 0; k < 2; k++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 101\nCEND\nSPC = 1\nBEGIN BULK\n%sMAT1,1,7.E10,2.6E10\n"
+                 "GRID,1\nGRID,3,,2.,0.,0.,,3456\nGRID,2,,1.,1.,0.,,3456\n"
+                 "CONROD,1,1,2,1,2.E-4\nCONROD,2,3,2,1,2.E-10\nSPC1,1,123456,1,3\nENDDATA\n",
+                 k ? "PARAM,EPZERO,1.E-5\n" : "");
+        rf_deck *d = whole(text);
+        assert_clean(d);
+        rf_diags dg;
+        rf_diags_init(&dg, 100);
+        rf_model *m = NULL;
+        assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
+        close_to(m->epzero, k ? 1e-5 : 1e-8, 1e-15, "EPZERO");
+        rf_gpsp tab = {0};
+        assert_int_equal(rf_gpsp_run(m, m->epzero, 0, &dg, &tab), 0); /* listed, not held */
+        assert_int_equal(tab.n, (size_t)k);
+        if (k) {
+            assert_int_equal(tab.v[0].comp, -1);
+            close_to(tab.v[0].ratio, 1e-6, 1e-9, "the weak rod's stiffness ratio");
+        }
+        rf_gpsp_free(&tab);
+        rf_model_destroy(&m);
+        rf_diags_free(&dg);
+        rf_deck_destroy(&d);
+    }
+}
+
+/* SPCD: enforced displacements of the subcase's LOAD set at DOFs its SPCs
+ * constrain. Two equal rods in series from clamped grid 1 through grid 3 to
+ * grid 2, whose T1 is held by SPC1 and moved by SPCD to d: grid 3 moves d/2
+ * (the rods share the extension), the rod forces are E A (d/2) / (L/2) = E A d / L,
+ * and the SPC forces are +-E A d / L at grids 2 and 1. With a FORCE in the same
+ * set the two act together (superposition). A DOF the SPCs leave free cannot
+ * take an SPCD: a located error. */
+static void test_spcd(void **st)
+{
+    (void)st;
+    const char *head = "SOL 101\nCEND\nSPC = 1\nLOAD = 2\nBEGIN BULK\nMAT1,1,7.E10,2.6E10\n"
+                       "GRID,1,,0.,0.,0.,,23456\nGRID,3,,1.,0.,0.,,23456\n"
+                       "GRID,2,,2.,0.,0.,,23456\nCONROD,1,1,3,1,2.E-4\nCONROD,2,3,2,1,2.E-4\n"
+                       "SPC1,1,1,1,2\n";
+    double EA = 7e10 * 2e-4, L = 2.0, dd = 1e-3, P = 500.0;
+    char text[2048];
+    snprintf(text, sizeof text, "%sSPCD,2,2,1,1.E-3\nENDDATA\n", head);
+    run r;
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 2, 1), dd, ROUND, "enforced T1");
+    close_to(at(&r, 3, 1), dd / 2, ROUND, "the middle grid");
+    long g2 = rf_model_grid(r.m, 2), g1 = rf_model_grid(r.m, 1);
+    close_to(r.st.spcf[r.m->grids[g2].dof], EA * dd / L, ROUND, "SPC force at grid 2");
+    close_to(r.st.spcf[r.m->grids[g1].dof], -EA * dd / L, ROUND, "SPC force at grid 1");
+    double f[2];
+    rf_rod_forces(r.m, &r.m->rods[0], r.st.u, f);
+    close_to(f[0], EA * dd / L, ROUND, "rod force");
+    done(&r);
+    /* with a FORCE P at grid 3 in the same set: u3 = d/2 + P (L/2) / (2 E A) */
+    snprintf(text, sizeof text, "%sSPCD,2,2,1,1.E-3\nFORCE,2,3,,500.,1.,0.,0.\nENDDATA\n", head);
+    assert_int_equal(solve(&r, text), 0);
+    close_to(at(&r, 3, 1), dd / 2 + P * (L / 2) / (2 * EA), ROUND, "SPCD and FORCE together");
+    done(&r);
+    snprintf(text, sizeof text, "%sSPCD,2,3,1,1.E-3\nENDDATA\n", head);
+    assert_int_equal(solve(&r, text), -2);
+    assert_non_null(rf_diags_find(&r.dg, "t.bdf:13: SPCD 2 field 4 (C1): grid 3 component 1 is "
+                                         "not constrained by the subcase's SPC set"));
+    done(&r);
+}
+
 /* Without constraints the stiffness is singular; the message names a DOF. */
 static void test_singular(void **st)
 {
@@ -423,10 +774,16 @@ int main(void)
         cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_singular),
         cmocka_unit_test(test_autospc),
+        cmocka_unit_test(test_autospc_skewed),
+        cmocka_unit_test(test_epzero),
+        cmocka_unit_test(test_spcd),
         cmocka_unit_test(test_pin_flags),
         cmocka_unit_test(test_mpc),
         cmocka_unit_test(test_coordinate_systems),
         cmocka_unit_test(test_tapered_beam),
+        cmocka_unit_test(test_pbarl_bar_stress_points),
+        cmocka_unit_test(test_beam_stations),
+        cmocka_unit_test(test_library_stress_points),
     };
     return cmocka_run_group_tests_name("sol101", tests, NULL, NULL);
 }

@@ -50,6 +50,7 @@ typedef struct rf_beam {
 } rf_beam;
 
 #define RF_STATION_N 8
+#define RF_STSP_N 9
 
 /* CROD, CONROD: axial and torsion. */
 typedef struct rf_rod {
@@ -106,6 +107,9 @@ typedef struct rf_model {
                          x/L, A, I1, I2, J, mass per length (WTMASS applied), rho (I1 + I2),
                          I12 */
     size_t nstations;
+    double *stsp;       /* owned, RF_STSP_N per station, beside stations: 1 when the station has
+                           stress output (SO YES or YESA, end A always), else 0; then its stress
+                           points C1 C2 D1 D2 E1 E2 F1 F2 */
     rf_scalar *scalars; /* owned */
     size_t nscalars;
     uint8_t *spc;          /* owned, ndof: 1 where the DOF is constrained (SPC, SPC1, PS) */
@@ -119,6 +123,7 @@ typedef struct rf_model {
     int coupmass;          /* PARAM,COUPMASS > 0: coupled (consistent) beam and rod mass */
     int grdpnt;            /* PARAM,GRDPNT: -1 none, 0 basic origin, else a grid id */
     int autospc;           /* PARAM,AUTOSPC,YES: constrain DOFs without stiffness (rf_autospc) */
+    double epzero;         /* PARAM,EPZERO (1e-8): the singularity test's stiffness ratio */
     double g, w3;          /* PARAM,G and PARAM,W3: transient damping (G / W3) K when W3 > 0 */
     int lgdisp;            /* PARAM,LGDISP (-1): 1 large displacements and follower loads, 2 large
                               displacements with loads in their initial directions */
