@@ -239,13 +239,75 @@ static void test_tangent(void **state)
     rf_deck_destroy(&d);
 }
 
+/* The damping force c T^T E K12 E^T T v (rf_corot_damp), which works through
+ * the seven deformation rates, equals its own matrix Cd, built from the
+ * 12x12 K12, times v (to round-off: 1e-12 of the largest term), in a turned
+ * and strained configuration; unstrained, a rigid motion of the element (v =
+ * translation + w x r) is not damped. Beams with and without offsets, and the
+ * rod. */
+static void test_damping(void **state)
+{
+    (void)state;
+    rf_deck *d;
+    rf_model *m = bulk_model(deck_text, &d);
+    for (int el = 0; el < 3; el++) {
+        rf_corot c;
+        if (el < 2)
+            rf_corot_beam(m, &m->beams[el], &c);
+        else
+            rf_corot_rod(m, &m->rods[0], &c);
+        const double ax[3] = {0.4, 1.5, -1.1}, s[3] = {3., 2., 1.};
+        const double dx[2][3] = {{0.01, -0.02, 0.015}, {-0.01, 0.03, 0.02}},
+                     dth[2][3] = {{0.2, -0.1, 0.15}, {-0.1, 0.2, 0.05}};
+        double Q[9], f[12];
+        rf_rot_exp(ax, Q);
+        cfg g;
+        place(m, &c, Q, s, dx, dth, &g);
+        rf_corot_local loc;
+        assert_int_equal(rf_corot_eval(&c, g.x[0], g.R[0], g.x[1], g.R[1], f, NULL, &loc), 0);
+        const double v[12] = {0.3, -1.2, 0.7, 2.0, -0.5, 1.1, -0.4, 0.9, 1.3, -1.7, 0.6, 0.2};
+        double fd[12], Cd[144], big = 0, err = 0;
+        rf_corot_damp(&c, &loc, v, 1e-3, fd, Cd);
+        for (int i = 0; i < 12; i++) {
+            double cv = 0;
+            for (int j = 0; j < 12; j++) {
+                cv += Cd[12 * i + j] * v[j];
+                big = fmax(big, fabs(Cd[12 * i + j] * v[j]));
+            }
+            err = fmax(err, fabs(cv - fd[i]));
+        }
+        if (err > 1e-12 * big) fail_msg("element %d: C v - fd = %g against %g", el, err, big);
+        /* unstrained (turned and shifted only), a rigid motion, translation t and
+           spin w, grid velocities t + w x (x - x_a), is not damped; strained, it
+           is, by a fraction of the order of the strain (K12 is the element at l0) */
+        const double zero[2][3] = {{0}};
+        place(m, &c, Q, s, zero, zero, &g);
+        assert_int_equal(rf_corot_eval(&c, g.x[0], g.R[0], g.x[1], g.R[1], f, NULL, &loc), 0);
+        const double t[3] = {1.0, -2.0, 0.5}, w[3] = {0.3, 0.8, -0.6};
+        double vr[12];
+        for (int e = 0; e < 2; e++) {
+            double r[3], wr[3];
+            for (int i = 0; i < 3; i++)
+                r[i] = g.x[e][i] - g.x[0][i];
+            wr[0] = w[1] * r[2] - w[2] * r[1], wr[1] = w[2] * r[0] - w[0] * r[2],
+            wr[2] = w[0] * r[1] - w[1] * r[0];
+            for (int i = 0; i < 3; i++)
+                vr[6 * e + i] = t[i] + wr[i], vr[6 * e + 3 + i] = w[i];
+        }
+        rf_corot_damp(&c, &loc, vr, 1e-3, fd, NULL);
+        for (int i = 0; i < 12; i++)
+            if (fabs(fd[i]) > 1e-12 * big) fail_msg("element %d: rigid motion damped", el);
+    }
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_exp_log),
-        cmocka_unit_test(test_exp_log_series),
-        cmocka_unit_test(test_rigid_and_linear),
-        cmocka_unit_test(test_tangent),
+        cmocka_unit_test(test_exp_log),          cmocka_unit_test(test_exp_log_series),
+        cmocka_unit_test(test_rigid_and_linear), cmocka_unit_test(test_tangent),
+        cmocka_unit_test(test_damping),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

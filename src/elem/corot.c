@@ -84,12 +84,22 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
         rf_m3tv(Rr, ve, vl + 6 * s);
         rf_m3tv(Rr, v + 6 * s + 3, vl + 6 * s + 3);
     }
-    for (int i = 0; i < 12; i++) {
-        double sum = 0;
-        for (int j = 0; j < 12; j++)
-            sum += c->K12[12 * i + j] * vl[j];
-        fl[i] = coef * sum;
+    /* K12 vl = B^T K7 B vl: K12 is the linear element, whose six rigid motions
+       it annihilates, and B takes the local velocities to the seven deformation
+       rates (stretch; each end's spin less the chord's, (0, -(w_b - w_a),
+       v_b - v_a) / l0; a common twist K7 annihilates itself) */
+    double il = 1.0 / c->l0, wcy = -(vl[8] - vl[2]) * il, wcz = (vl[7] - vl[1]) * il;
+    double d7[7] = {vl[6] - vl[0], vl[3],        vl[4] - wcy, vl[5] - wcz,
+                    vl[9],         vl[10] - wcy, vl[11] - wcz};
+    double g[7];
+    for (int i = 0; i < 7; i++) {
+        const double *k = c->K7 + 7 * i;
+        g[i] = coef * ((k[0] * d7[0] + k[1] * d7[1] + k[2] * d7[2] + k[3] * d7[3]) +
+                       (k[4] * d7[4] + k[5] * d7[5] + k[6] * d7[6]));
     }
+    double gy = (g[2] + g[5]) * il, gz = (g[3] + g[6]) * il;
+    fl[0] = -g[0], fl[1] = gz, fl[2] = -gy, fl[3] = g[1], fl[4] = g[2], fl[5] = g[3];
+    fl[6] = g[0], fl[7] = -gz, fl[8] = gy, fl[9] = g[4], fl[10] = g[5], fl[11] = g[6];
     for (int s = 0; s < 2; s++) {
         double fe[3], me[3], rf[3];
         rf_m3v(Rr, fl + 6 * s, fe);
