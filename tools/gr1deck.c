@@ -1084,6 +1084,7 @@ static void flight_free(flight *f)
 #define NL_DRAG 4003   /* q A CD */
 #define NL_ANCHOR 100  /* anchor grid = signal grid + 100 */
 #define NL_ZCG 5000    /* SPOINT z_cg; SPOINT dr of the mass at grid i: 5000 + i */
+#define NL_PITCH 5100  /* SPOINT theta_b, the rigid pitch angle of the masses' fitted line */
 #define NL_MAXG 99     /* rocket grids 1..99 keep these ranges apart */
 #define NL_SET 1       /* the SPC, MPC, NONLINEAR, TFL and DLOAD set */
 #define NL_IDENT 9     /* TABLED1 y = x, for the NOLIN1s of a signal */
@@ -1097,7 +1098,7 @@ static void flight_free(flight *f)
  * grid i at each time k, index [k * ng + i]. */
 typedef struct nlflight {
     size_t nt, ng;
-    const double *t; /* flight.csv times [s] */
+    double *t; /* the sample times [s]: flight.csv's and those nl_times adds */
     double *V, *q, *mach, *w2, *qcd;
     double *lift;     /* q A CNa_i(M) [N/rad] */
     double *damp;     /* q A CNa_i(M) xbar_i / V [N s/rad] */
@@ -1147,17 +1148,60 @@ static int cfd_map(const char *dir, const table *t, rf_cfdmap *map)
 
 static void nlflight_free(nlflight *a)
 {
-    free(a->V), free(a->q), free(a->mach), free(a->w2), free(a->qcd);
+    free(a->t), free(a->V), free(a->q), free(a->mach), free(a->w2), free(a->qcd);
     free(a->lift), free(a->damp);
+}
+
+/* How finely the signals are sampled: a TABLED1 interpolates linearly in time,
+ * while q ~ V^2 and omega^2 are quadratic in it where V and the spin are linear
+ * (between the rows of flight.csv). On an interval where y = x^2 and x goes
+ * from x0 to x0 + dx, the chord lies above y, by at most dx^2/4 (halfway), so
+ * by at most (dx / x_min)^2 / 4 relative to y. Splitting each interval of
+ * flight.csv into ceil(|dx| / (x_min 2 sqrt(NL_TOL))) equal parts, for x = V
+ * and the spin, keeps that error below NL_TOL: at launch (V from 30 to 46.7
+ * m/s in 0.05 s) the chord of the rows alone is 4.7 % high in q halfway,
+ * where rflex's RK loads compute q exactly at every step. */
+#define NL_TOL 1e-4
+
+/* The number of equal parts of interval k of flight.csv (above). */
+static int nl_parts(const series *s, size_t k)
+{
+    double p = 1;
+    for (int c = 1; c <= 3; c += 2) { /* speed_m_s, spin_hz */
+        double x0 = fabs(s->v[c][k]), x1 = fabs(s->v[c][k + 1]), lo = fmin(x0, x1);
+        if (lo > 0) p = fmax(p, ceil(fabs(x1 - x0) / (lo * 2 * sqrt(NL_TOL))));
+    }
+    return (int)fmin(p, 100.0); /* a speed or spin from zero: 100 parts */
+}
+
+/* The sample times: those of flight.csv and, between them, the equal parts
+ * above. *out is malloc'ed. */
+static int nl_times(const series *s, double **out, size_t *nout)
+{
+    size_t n = 1;
+    for (size_t k = 0; k + 1 < s->n; k++)
+        n += (size_t)nl_parts(s, k);
+    double *t = malloc(n * sizeof *t);
+    if (!t) return report("gr1deck", 0, "out of memory");
+    size_t j = 0;
+    t[j++] = s->v[0][0];
+    for (size_t k = 0; k + 1 < s->n; k++) {
+        int np = nl_parts(s, k);
+        for (int q = 1; q <= np; q++) /* the rows' own times exactly */
+            t[j++] = q == np ? s->v[0][k + 1] : s->v[0][k] + (s->v[0][k + 1] - s->v[0][k]) * q / np;
+    }
+    *out = t, *nout = n;
+    return 0;
 }
 
 static int nlflight_make(const flight *f, const table *t, const rf_cfdmap *map, double xcg,
                          nlflight *a)
 {
     const series *s = &f->fl;
-    size_t nt = s->n, ng = map->ng;
-    *a = (nlflight){
-        .nt = nt, .ng = ng, .t = s->v[0], .aref = PI * DIAMETER * DIAMETER / 4, .xcg = xcg};
+    size_t ng = map->ng;
+    *a = (nlflight){.ng = ng, .aref = PI * DIAMETER * DIAMETER / 4, .xcg = xcg};
+    if (nl_times(s, &a->t, &a->nt)) return -1;
+    size_t nt = a->nt;
     a->V = malloc(nt * sizeof *a->V), a->q = malloc(nt * sizeof *a->q);
     a->mach = malloc(nt * sizeof *a->mach), a->w2 = malloc(nt * sizeof *a->w2);
     a->qcd = malloc(nt * sizeof *a->qcd);
@@ -1166,12 +1210,13 @@ static int nlflight_make(const flight *f, const table *t, const rf_cfdmap *map, 
         return report("gr1deck", 0, "out of memory");
     for (size_t k = 0; k < nt; k++) {
         rf_atmos at;
-        double w = 2 * PI * s->v[3][k];
-        rf_us76(fmin(fmax(s->v[2][k], 0.0), 86000.0), &at);
-        a->V[k] = s->v[1][k];
+        /* V, h and the spin linear between the rows, as the RK deck's TABLED1s */
+        double tk = a->t[k], w = 2 * PI * interp(s->v[0], s->v[3], 1, s->n, tk);
+        rf_us76(fmin(fmax(interp(s->v[0], s->v[2], 1, s->n, tk), 0.0), 86000.0), &at);
+        a->V[k] = interp(s->v[0], s->v[1], 1, s->n, tk);
         if (!(a->V[k] > 0)) /* the pitch damping divides by V */
-            return report(f->fflight, (long)k + 2, "speed_m_s = %g: the flight speed must be > 0",
-                          a->V[k]);
+            return report(f->fflight, 0, "speed_m_s = %g at t = %g s: the flight speed must be > 0",
+                          a->V[k], tk);
         a->mach[k] = a->V[k] / at.a;                /* M = V / a(h) */
         a->q[k] = 0.5 * at.rho * a->V[k] * a->V[k]; /* q = rho V^2 / 2 */
         a->w2[k] = w * w;
@@ -1351,7 +1396,7 @@ static void nl_header(FILE *fp, const nljob *n)
             "$   x = %.2f m; the free stream flows along +X (the rocket flies nose first\n"
             "$   along -X). R2 = theta (rotation about Y) > 0 turns the nose up, towards\n"
             "$   +Z, and the tail down. The angle of attack of grid i is\n"
-            "$     alpha_i = theta_i + theta_dot_cg xbar_i / V,  xbar_i = x_i - x_cg (aft > 0)\n"
+            "$     alpha_i = theta_i + theta_b_dot xbar_i / V,  xbar_i = x_i - x_cg (aft > 0)\n"
             "$   and its lift q A CNa_i(M) alpha_i acts along +Z (eqs. 2 and 4).\n"
             "$ - Every known function of time is a signal: a dummy CONROD of EA/L = 1 from\n"
             "$   an SPC'd anchor grid to a signal grid free in T1 only, loaded by a TLOAD1\n"
@@ -1360,20 +1405,22 @@ static void nl_header(FILE *fp, const nljob *n)
             "$   a power of ten, so that no rod stretches by more than 0.1 of its 1 m\n"
             "$   length; the NOLIN's S carries the unit back.\n"
             "$ - NOLIN2 (S x_j x_k) multiplies a signal by a state: lift (x theta_i), pitch\n"
-            "$   damping (x theta_dot of the CG grid, velocity code 15), centrifugal force\n"
-            "$   (omega^2 x dr_i). NOLIN1 (S T(x_j), T(x) = x) scales a signal: thrust\n"
-            "$   misalignment, imbalance, drag.\n"
-            "$ - gr1deck evaluates q(t), M(t), omega(t)^2 and CNa_i(M(t)) at the %zu times\n"
-            "$   of flight.csv; TABLED1 interpolates linearly between them.\n"
+            "$   damping (x theta_b_dot, the rigid pitch rate), centrifugal force\n"
+            "$   (omega^2 x dr_i), the drag's lateral part (x theta_i). NOLIN1 (S T(x_j),\n"
+            "$   T(x) = x) scales a signal: thrust misalignment, imbalance, axial drag.\n"
+            "$ - gr1deck evaluates q(t), M(t), omega(t)^2 and CNa_i(M(t)) at %zu times:\n"
+            "$   the %zu of flight.csv and, between them, enough that TABLED1's linear\n"
+            "$   interpolation of q ~ V^2 and of omega^2 errs by less than %.0e.\n"
             "$ - The grid nearest the centre of mass (x_cg = %.6f m) is GRID %ld\n"
-            "$   (x = %.2f m): its theta and theta_dot stand for the rocket's (eq. 8).\n"
+            "$   (x = %.2f m): its theta is the spin axis' slope (eq. 8).\n"
             "$\n",
-            grid_x(j->t, n->tail), n->a->nt, n->a->xcg, n->g_cg, grid_x(j->t, n->g_cg));
+            grid_x(j->t, n->tail), n->a->nt, n->f->fl.n, NL_TOL, n->a->xcg, n->g_cg,
+            grid_x(j->t, n->g_cg));
 }
 
 static void nl_control(FILE *fp, const nljob *n)
 {
-    long set[4] = {n->nose, n->g_ib, n->g_cg, n->tail};
+    long set[4] = {n->nose, n->g_ib, n->g_cg, n->tail}; /* and SPOINT NL_PITCH */
     for (int a = 0; a < 4; a++) /* ascending: the CG grid could lie either side of 16 */
         for (int b = a + 1; b < 4; b++)
             if (set[b] < set[a]) {
@@ -1392,23 +1439,25 @@ static void nl_control(FILE *fp, const nljob *n)
     if (n->spin)
         fprintf(fp,
                 "$ z_cg, the centre of mass (eq. 7)\n"
-                "MPC = %d\n"
-                "$ dr_i, the distances from the spin axis (eq. 8)\n"
-                "TFL = %d\n",
-                NL_SET, NL_SET);
+                "MPC = %d\n",
+                NL_SET);
+    fprintf(fp,
+            "$ theta_b, the rigid pitch angle (eq. 4)%s\n"
+            "TFL = %d\n",
+            n->spin ? "; dr_i, the distances from the spin axis (eq. 8)" : "", NL_SET);
     fprintf(fp,
             "$ the thrust and the signals\n"
             "DLOAD = %d\n"
             "$ lift, pitch damping, %smisalignment and drag\n"
             "NONLINEAR = %d\n"
-            "$ the nose, the imbalance station, the grid nearest the CG and the tail:\n"
-            "$ alpha = R2 + R2_dot(CG grid) xbar / V at the nose and the tail\n"
-            "SET 1 = %ld, %ld, %ld, %ld\n"
+            "$ the nose, the imbalance station, the grid nearest the CG, the tail and\n"
+            "$ theta_b: alpha = R2 + theta_b_dot xbar / V at the nose and the tail\n"
+            "SET 1 = %ld, %ld, %ld, %ld, %d\n"
             "DISPLACEMENT = 1\n"
             "VELOCITY = 1\n"
             "BEGIN BULK\n",
             NL_SET, n->spin ? "centrifugal forces, imbalance, " : "", NL_SET, set[0], set[1],
-            set[2], set[3]);
+            set[2], set[3], NL_PITCH);
 }
 
 static void nl_params(FILE *fp)
@@ -1569,15 +1618,60 @@ static void nl_write_aero(FILE *fp, const nljob *n)
             "$ nose up (theta_i > 0) gives lift +Z; on the tail (aft of the CG) that turns\n"
             "$ the nose back down, the restoring moment. Pitch damping (eq. 4):\n"
             "$ F_z,i = q A CNa_i xbar_i theta_dot / V, NOLIN2 with x_j = T1 of the damping\n"
-            "$ signal %d+i and x_k = the velocity of R2 (code 15) of GRID %ld, the grid\n"
-            "$ nearest the CG: a nose-up rate drops the tail (xbar > 0), which then sees\n"
-            "$ more angle of attack and lift +Z against its motion ----\n",
-            NL_LIFT, NL_DAMP, n->g_cg);
+            "$ signal %d+i and x_k = the velocity (code 10) of SPOINT %d, theta_b, the\n"
+            "$ pitch angle of the rocket as a rigid body (below): a nose-up rate drops the\n"
+            "$ tail (xbar > 0), which then sees more angle of attack and lift +Z against\n"
+            "$ its motion ----\n",
+            NL_LIFT, NL_DAMP, NL_PITCH);
     for (size_t i = 0; i < n->a->ng; i++) {
         long g = (long)i + 1;
         nl_nolin2(fp, g, 3, n->u_lift, NL_LIFT + g, g, 5);
-        nl_nolin2(fp, g, 3, n->u_damp, NL_DAMP + g, n->g_cg, 15);
+        nl_nolin2(fp, g, 3, n->u_damp, NL_DAMP + g, NL_PITCH, 10);
     }
+}
+
+/* The rigid pitch angle theta_b of eq. 4's "pitch velocity of the rocket": the
+ * slope of the mass-weighted least-squares line through the grids' lateral
+ * displacements, over the stations s_i = x_c,i - x_cg of their masses. Since
+ * sum m_i s_i = 0, the line's offset drops out:
+ *   theta_b = -sum m_i s_i z_i / sum m_i s_i^2
+ * (z = -theta s on a body pitched nose up by theta). A TF makes it a solved-for
+ * DOF, SPOINT NL_PITCH, whose velocity a NOLIN2 may use. Its rate is that of
+ * the RK decks' rigid line (docs/theory.md), which for a rigid rotation is the
+ * body's and for an elastic mode, orthogonal to the rigid motions, is zero:
+ * the CG grid's own R2 rate would count the bending at that grid as pitching. */
+static void nl_write_pitch(FILE *fp, const nljob *n)
+{
+    const table *t = n->j->t;
+    double xcg = n->a->xcg, ss = 0;
+    for (size_t i = 0; i < t->n; i++) {
+        lumped l = lumped_of(&t->s[i]);
+        ss += l.m * (l.xc - xcg) * (l.xc - xcg);
+    }
+    fprintf(fp,
+            "$ ---- the rigid pitch angle theta_b (eq. 4's pitch velocity is its rate) ----\n"
+            "$ SPOINT %d = theta_b, the slope of the mass-weighted least-squares line\n"
+            "$ through the grids' Z displacements, s_i = x_c,i - x_cg the station of mass\n"
+            "$ i, sum m_i s_i^2 = %.10g kg m^2. A TF (B0 = 1):\n"
+            "$   theta_b + sum (m_i s_i / sum m s^2) z_i = 0\n",
+            NL_PITCH, ss);
+    card sp = card_new("SPOINT", 0);
+    put_int(&sp, NL_PITCH);
+    card_emit(fp, &sp);
+    card tf = card_new("TF", 0);
+    put_int(&tf, NL_SET);
+    put_int(&tf, NL_PITCH);
+    put_int(&tf, 0);
+    put_real(&tf, 1.0);
+    pad_line(&tf);
+    for (size_t i = 0; i < t->n; i++) {
+        lumped l = lumped_of(&t->s[i]);
+        put_int(&tf, (long)i + 1);
+        put_int(&tf, 3);
+        put_real(&tf, l.m * (l.xc - xcg) / ss);
+        pad_line(&tf);
+    }
+    card_emit(fp, &tf);
 }
 
 /* The centrifugal forces (eqs. 6-8) and the imbalance (eq. 12). */
@@ -1659,7 +1753,8 @@ static void nl_write_spin(FILE *fp, const nljob *n)
     nl_nolin1(fp, n->g_ib, 3, GR1_M_IB * DIAMETER / 2 * n->u_w2, NL_W2);
 }
 
-/* Thrust misalignment (eq. 9) and drag (eq. 5), NOLIN1s of their signals. */
+/* Thrust misalignment (eq. 9), a NOLIN1 of T, and drag (eq. 5), a NOLIN1 and
+ * a NOLIN2 of q A CD. */
 static void nl_write_misal_drag(FILE *fp, const nljob *n)
 {
     const table *t = n->j->t;
@@ -1671,13 +1766,20 @@ static void nl_write_misal_drag(FILE *fp, const nljob *n)
     nl_nolin1(fp, n->tail, 3, GR1_ALPHA_ML * n->u_T, NL_THRUST);
     double l = t->s[ns - 1].x1 - t->s[0].x0;
     fprintf(fp,
-            "$ ---- drag (eq. 5): D_i = q A CD(M) l_i / l along +X (aft) at each grid, l_i\n"
-            "$ half of each adjacent beam, l = %.2f m: NOLIN1 of the drag signal ----\n",
+            "$ ---- drag (eq. 5): D_i = q A CD(M) l_i / l at each grid, l_i half of each\n"
+            "$ adjacent beam, l = %.2f m. CD is the axial coefficient of drag.csv: the\n"
+            "$ force acts along the grid's body axis, towards the tail. That axis is\n"
+            "$ (cos theta_i, 0, -sin theta_i), so to first order D_i along +X, NOLIN1 of\n"
+            "$ the drag signal at (i, 1), and -D_i theta_i along Z, NOLIN2 of the drag\n"
+            "$ signal and R2 of grid i at (i, 3): the seed's \"combination of NOLIN1 and\n"
+            "$ NOLIN2 entries\", and what RKDRAG applies ----\n",
             l);
     for (size_t i = 0; i <= ns; i++) {
         double li = 0.5 * ((i > 0 ? t->s[i - 1].x1 - t->s[i - 1].x0 : 0.0) +
                            (i < ns ? t->s[i].x1 - t->s[i].x0 : 0.0));
-        nl_nolin1(fp, (long)i + 1, 1, li / l * n->u_D, NL_DRAG);
+        long g = (long)i + 1;
+        nl_nolin1(fp, g, 1, li / l * n->u_D, NL_DRAG);
+        nl_nolin2(fp, g, 3, -li / l * n->u_D, NL_DRAG, g, 5);
     }
 }
 
@@ -1733,6 +1835,7 @@ static int write_deck_nolin(FILE *fp, const job *j, const flight *f, const nlfli
     nl_write_rods(fp, n);
     nl_write_loads(fp, n);
     nl_write_aero(fp, n);
+    nl_write_pitch(fp, n);
     if (n->spin)
         nl_write_spin(fp, n);
     else
