@@ -7,6 +7,8 @@
  *   theta + theta' s / V;
  * - the initial accelerations of a free rocket under misaligned thrust,
  *   imbalance and drag: Newton's laws for the whole body;
+ * - RKSPIN AXISG: the centrifugal forces of the seed's eq. 8 on states set by
+ *   hand;
  * - located errors for cards that cannot be used. */
 #include <math.h>
 
@@ -435,6 +437,67 @@ static void test_divergence_rigid_pitch(void **state)
 
 /* ---- errors ----------------------------------------------------------------- */
 
+/* RKSPIN AXISG: the seed's eq. 8, dr = dz - theta_G xbar, measured normal to
+ * the reference axis at each mass's reference station. Checked on a state
+ * taken by hand (5 grids, masses 1 2 3 2 1 kg at x = 0..4, axis grid 3):
+ * - a rigid motion (shift and a 0.3 rad pitch about the centre) makes no force;
+ * - a bent state gives m w^2 (z_i - z_cg + sin(theta_3) s_i), to first order
+ *   m w^2 (z_i - z_cg + theta_3 s_i), the force of the seed's TFs;
+ * - stretching the rocket along its axis by 1e-3 (the thrust's shortening,
+ *   reversed) leaves these forces as they are: the stations are the reference
+ *   ones. The exact offset of the default axis (the fitted line) would move
+ *   by theta_3 times the stretch. */
+static void test_spin_axisg(void **state)
+{
+    (void)state;
+    buf b = {0};
+    put(&b, "SOL 129\nCEND\nTSTEPNL = 1\nBEGIN BULK\nPARAM,LGDISP,1\n");
+    beam(&b, 4, 4.0, 1e6, 0.0);
+    put(&b, "TABLED1,1\n,0.,10.,10.,10.,ENDT\nRKSPIN,1,1.,3\nENDDATA\n");
+    rf_deck *d = whole(b.s);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = model_ok(d, &dg);
+    double gm[5] = {1, 2, 3, 2, 1}, gc[15] = {0}, M = 9, w2 = 100;
+    rf_rocket *r = NULL;
+    assert_int_equal(rf_rocket_build(m, gm, gc, &dg, &r), 0);
+    assert_non_null(r);
+    double x[15], R[45], v[30] = {0}, f[30];
+    /* z_i and theta_i of a bent state; th3 the axis grid's */
+    double z[5] = {1e-3, -2e-3, 5e-4, 3e-3, -1e-3}, th[5] = {0.01, 0.02, 0.015, -0.01, 0.0};
+    for (int pass = 0; pass < 3; pass++) {
+        double stretch = pass == 2 ? 1e-3 : 0.0, zcg = 0;
+        for (int g = 0; g < 5; g++) {
+            double xg = g, s0 = xg - 2.0, c = cos(0.3), sn = sin(0.3);
+            if (pass == 0) { /* rigid: shifted by (5, 1, 2), pitched 0.3 rad nose up */
+                x[3 * g] = 5 + 2 + c * s0, x[3 * g + 1] = 1, x[3 * g + 2] = 2 - sn * s0;
+                double Ry[9] = {c, 0, sn, 0, 1, 0, -sn, 0, c};
+                memcpy(R + 9 * g, Ry, sizeof Ry);
+            } else {
+                x[3 * g] = 2 + s0 * (1 + stretch), x[3 * g + 1] = 0, x[3 * g + 2] = z[g];
+                double cg = cos(th[g]), sg = sin(th[g]), Ry[9] = {cg, 0, sg, 0, 1, 0, -sg, 0, cg};
+                memcpy(R + 9 * g, Ry, sizeof Ry);
+                zcg += gm[g] * z[g] / M;
+            }
+        }
+        memset(f, 0, sizeof f);
+        rf_rocket_loads(r, 0.0, x, R, v, f, NULL, NULL);
+        for (int g = 0; g < 5; g++) {
+            double ref = pass == 0 ? 0.0 : gm[g] * w2 * (z[g] - zcg + sin(th[2]) * (g - 2.0));
+            fprintf(stderr, "AXISG pass %d grid %d: F_z %.12e, reference %.12e\n", pass, g + 1,
+                    f[6 * g + 2], ref);
+            /* exact: the axis' point at station s is c + s e, e = (cos, 0, -sin) */
+            assert_true(fabs(f[6 * g + 2] - ref) < 1e-12 * gm[g] * w2);
+            assert_true(fabs(f[6 * g]) < 1e-12 * gm[g] * w2); /* normal to t0 */
+        }
+    }
+    rf_rocket_free(&r);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+    free(b.s);
+}
+
 static void expect_error(const char *text, const char *needle)
 {
     rf_deck *d = whole(text);
@@ -479,13 +542,10 @@ static void test_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_spin_critical),
-        cmocka_unit_test(test_short_period),
-        cmocka_unit_test(test_initial_acceleration),
-        cmocka_unit_test(test_quasi_steady),
-        cmocka_unit_test(test_divergence_spin),
-        cmocka_unit_test(test_divergence_rigid_pitch),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_spin_critical),        cmocka_unit_test(test_short_period),
+        cmocka_unit_test(test_initial_acceleration), cmocka_unit_test(test_quasi_steady),
+        cmocka_unit_test(test_divergence_spin),      cmocka_unit_test(test_divergence_rigid_pitch),
+        cmocka_unit_test(test_spin_axisg),           cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -517,6 +517,27 @@ static double wind(const rf_rocket *r, const rf_flight *f, const line *L, double
     return l;
 }
 
+/* The offset from the spin axis as the seed's eq. 8 has it, for RKSPIN AXISG:
+ * dr = dz - theta_G xbar, the mass's offset d from the centre of mass less
+ * that of the axis' point at the mass's reference station s, both normal to
+ * the reference axis t0:
+ *   dr = P0 (d - s e),  P0 = I - t0 t0^T.
+ * To first order it is linear in the displacements, as the seed's TFs compute
+ * it, and it vanishes for any rigid motion. The exact offset, P_e d, measures
+ * the station along the deformed rocket instead: under thrust the rocket
+ * shortens (by some 1e-3 for GR-1 C3), and that change of station times the
+ * axis' tilt changes dr near the critical spin by as much as 1.5 % in the
+ * response (validation/gr1_routes/reading.md). */
+static void seed_dr(const rf_rocket *r, const line *L, double s, const double d[3], double dr[3])
+{
+    double a[3];
+    for (int i = 0; i < 3; i++)
+        a[i] = d[i] - s * L->e[i];
+    double at = dot3(a, r->t0);
+    for (int i = 0; i < 3; i++)
+        dr[i] = a[i] - at * r->t0[i];
+}
+
 static void add6(double *f, int32_t g, int k, const double v[3])
 {
     for (int i = 0; i < 3; i++)
@@ -590,17 +611,23 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
        axis (the fitted line); imbalance m_IB w^2 r along N turning with G */
     double w2 = fl.omega * fl.omega;
     if (w2 > 0) {
+        /* the projection normal to the axis e; with AXISG normal to t0, as
+           the seed's eq. 8 (seed_dr) */
+        const double *pn = r->axis_g >= 0 ? r->t0 : L.e;
         double P[9];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
-                P[3 * i + j] = (i == j) - L.e[i] * L.e[j];
+                P[3 * i + j] = (i == j) - pn[i] * pn[j];
         for (size_t k = 0; k < r->nmp; k++) {
             const mpoint *p = &r->mp[k];
             double rc[3], d[3], dr[3], F[3], Mo[3];
             rf_m3v(R + 9 * p->g, p->c, rc);
             for (int i = 0; i < 3; i++)
                 d[i] = x[3 * p->g + i] + rc[i] - L.c[i];
-            rf_m3v(P, d, dr);
+            if (r->axis_g >= 0)
+                seed_dr(r, &L, p->s, d, dr);
+            else
+                rf_m3v(P, d, dr);
             for (int i = 0; i < 3; i++)
                 F[i] = p->m * w2 * dr[i];
             rf_cross(rc, F, Mo);
