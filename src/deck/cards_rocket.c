@@ -75,7 +75,8 @@ const rf_cardspec rf_spec_RKSPIN = {
     .f = rkspin_f,
     .doc = "spin rate SCALE*W(t) [rad/s] (TID: TABLEDi of time): centrifugal forces about the "
            "axis through the centre of mass, along the masses' fitted line, or with AXISG along "
-           "that grid's turned reference axis (the SOL 129 seed's eq. 8)",
+           "that grid's turned reference axis, the offsets then taken normal to the reference "
+           "axis at the masses' reference stations (the SOL 129 seed's eq. 8)",
 };
 
 static const rf_fspec rkimbal_f[] = {
