@@ -185,7 +185,7 @@ flag() {
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
 for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi rollup_106 \
-    rollup_129; do
+    rollup_129 conm2_offset; do
     run validation/sol129/$c.bdf
 done
 # free-free beam, 10 m, 270 kg, follower thrust 1000 N: the centre of mass at
@@ -214,6 +214,16 @@ check "SOL 106 roll-up, M = 2 pi EI/L: tip u" "$(csv $out/rollup_106.disp.csv 21
 check "SOL 129 roll-up, 2 pi EI/L applied over 25 s: tip u at 30 s" \
     "$(csv $out/rollup_129.disp.csv 31 21.T1)" -1 1e-3 \
     "as SOL 106, the load applied slowly and the motion damped (G/W3)"
+# a free rigid body: a 1 kg CONM2 whose CG lies 1 m along +X from its grid
+# (I = 1 kg m^2), 1 N along +Z at the grid: the torque F x 1 m about the CG
+# turns it about +Y, theta = t^2 / 2 (the arm shortens by cos theta: 4e-6 of
+# it at 0.1 s), and the grid moves back by 1 - cos theta
+check "SOL 129 offset CONM2, force at its grid: rotation at 0.1 s" \
+    "$(csv $out/conm2_offset.disp.csv 11 1.R2)" 0.005 2e-5 \
+    "rigid body: I theta'' = F * (arm 1 m), theta = t^2 / 2 (SOL 109 gives it on the same body)"
+check "SOL 129 offset CONM2, force at its grid: axial motion of the grid at 0.1 s" \
+    "$(csv $out/conm2_offset.disp.csv 11 1.T1)" 1.25e-5 1e-3 \
+    "the grid turns about the CG at 1 m: 1 - cos theta = theta^2 / 2"
 flag "SOL 129 spin about the axis, 20 rad/s, 10,000 steps: energy drift" \
     "$(edrift $out/spin_axial.nlstep.csv)" 1e-8 "<" \
     "a rigid rotation keeps zero strain and its kinetic energy (corotational beam, Newmark on SO(3))"
@@ -279,6 +289,37 @@ done
     echo
     for c in 1 2 3 4; do echo "![GR-1 C$c](plots/gr1_c$c.png)"; done
 } >> "$report"
+
+# ---- GR-1 by two routes (issue 7): the seed's NOLIN technique against the rocket cards ----
+# validation/gr1_routes/run.sh runs both routes for C1-C4 and writes its own
+# report (validation/gr1_routes/REPORT.md); here one row a configuration
+t0=$(date +%s)
+sh validation/gr1_routes/run.sh > "$out/gr1_routes.log" 2>&1
+rst=$?
+{
+    echo
+    echo "## GR-1 by two routes: the seed's NOLIN technique against the rocket cards"
+    echo
+    echo "\`validation/gr1_routes/run.sh\` ($(($(date +%s) - t0)) s): each configuration flown by"
+    echo "\`decks/gr1/gr1_cN_nolin.bdf\` (dummy RODs, NOLIN1/2, MPC, TF: standard cards only) and by"
+    echo "\`gr1_cN_rk.bdf\` with RKSPIN AXISG, the seed's spin axis. Criterion (issue 7): peak angle"
+    echo "of attack of the nose and the tail within 1 % and its time within 1 ms; a flight that"
+    echo "reaches the 0.5 deg limit, by its cut-off time (1 ms) and its peak up to it (1 %). The"
+    echo "tables, the cut-offs and the reading are in [gr1_routes/REPORT.md](gr1_routes/REPORT.md)."
+    echo
+    echo "| config | flight (NOLIN route, rocket cards) | status |"
+    echo "|---|---|---|"
+} >> "$report"
+if [ -f build/gr1_routes/summary.csv ] && [ "$rst" -le 1 ]; then
+    while IFS=, read -r cfg res what; do
+        [ "$cfg" = config ] && continue
+        [ "$res" = pass ] || fails=$((fails + 1))
+        echo "| $cfg | $(echo "$what" | tr -d '"') | $res |" >> "$report"
+    done < build/gr1_routes/summary.csv
+else
+    fails=$((fails + 1))
+    echo "| all | validation/gr1_routes/run.sh failed (status $rst): $(tail -1 "$out/gr1_routes.log") | FAIL |" >> "$report"
+fi
 
 {
     echo
