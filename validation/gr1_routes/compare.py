@@ -145,7 +145,10 @@ def compare(c, hn, hr, rows, cuts):
                 pr, ar = peak(hr, k, tend)
                 rel = (pn - pr) / pr if pr > 0 else float("inf")
                 ok = abs(rel) <= PEAK_TOL and abs(an - ar) <= TIME_TOL + 1e-9
-                rows.append((c, mon, f"0-{tend:.0f} s", pn, an, pr, ar, rel, an - ar, ok))
+                # a run that stopped early has no peak over the whole window
+                short = min(hn[-1][0], hr[-1][0]) < tend - 1e-9
+                win = f"0-{tend:.0f} s" + (" (a run ends before it)" if short else "")
+                rows.append((c, mon, win, pn, an, pr, ar, rel, an - ar, ok and not short))
             continue
         both = tn is not None and tr is not None
         cuts.append((c, mon, tn, tr, both and abs(tn - tr) <= TIME_TOL + 1e-9))
@@ -227,7 +230,7 @@ def main():
         cc = [r for r in cuts if r[0] == c]
         if cc:
             what = "reaches the limit: " + "; ".join(
-                f"{mon} at {fmt_t(tn)} s and {fmt_t(tr)} s" for _, mon, tn, tr, _ in cc)
+                f"{mon} at {fmt_t(tn)} s (NOLIN) and {fmt_t(tr)} s (RK)" for _, mon, tn, tr, _ in cc)
         else:
             big = max((r for r in rows if r[0] == c), key=lambda r: r[3])
             what = f"bounded: largest {big[3]:.4f} and {big[5]:.4f} deg ({big[1]})"
