@@ -160,8 +160,8 @@ def compare(c, hn, hr, rows, cuts):
         rows.append((c, mon, f"0-{tend:.4f} s (cut-off)", pn, an, pr, ar, rel, an - ar, ok))
 
 
-def fmt_t(t):
-    return f"{t:.4f}" if t is not None else "not reached"
+def fmt_t(t, unit=""):
+    return f"{t:.4f}{unit}" if t is not None else "not reached"
 
 
 def main():
@@ -230,7 +230,7 @@ def main():
         cc = [r for r in cuts if r[0] == c]
         if cc:
             what = "reaches the limit: " + "; ".join(
-                f"{mon} at {fmt_t(tn)} s (NOLIN) and {fmt_t(tr)} s (RK)" for _, mon, tn, tr, _ in cc)
+                f"{mon} at {fmt_t(tn, ' s')} (NOLIN) and {fmt_t(tr, ' s')} (RK)" for _, mon, tn, tr, _ in cc)
         else:
             big = max((r for r in rows if r[0] == c), key=lambda r: r[3])
             what = f"bounded: largest {big[3]:.4f} and {big[5]:.4f} deg ({big[1]})"
