@@ -185,7 +185,7 @@ flag() {
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
 for c in thrust spin_axial tumble_1 tumble_2 beck_lo beck_hi missile_lo missile_hi rollup_106 \
-    rollup_129 conm2_offset; do
+    rollup_129; do
     run validation/sol129/$c.bdf
 done
 # free-free beam, 10 m, 270 kg, follower thrust 1000 N: the centre of mass at
@@ -218,6 +218,7 @@ check "SOL 129 roll-up, 2 pi EI/L applied over 25 s: tip u at 30 s" \
 # (I = 1 kg m^2), 1 N along +Z at the grid: the torque F x 1 m about the CG
 # turns it about +Y, theta = t^2 / 2 (the arm shortens by cos theta: 4e-6 of
 # it at 0.1 s), and the grid moves back by 1 - cos theta
+run validation/sol129/conm2_offset.bdf
 check "SOL 129 offset CONM2, force at its grid: rotation at 0.1 s" \
     "$(csv $out/conm2_offset.disp.csv 11 1.R2)" 0.005 2e-5 \
     "rigid body: I theta'' = F * (arm 1 m), theta = t^2 / 2 (SOL 109 gives it on the same body)"
