@@ -373,6 +373,45 @@ static void test_line_search(void **state)
     assert_int_equal(ns, 0);
 }
 
+/* A free rigid body on one grid: a CONM2 of 1 kg whose centre of mass lies
+ * 1 m along +X from the grid, 1 kg m^2 about it on each axis, pushed by 1 N
+ * along +Z at the grid. About the centre of mass the force has the arm
+ * (-1, 0, 0), so the body turns about +Y by theta = F t^2 / (2 I22) = 0.005
+ * rad at 0.1 s, and the grid rises by z_cm + sin(theta) = 0.01 m. The arm's
+ * turn shortens the moment by cos(theta), 1.25e-5 relative: the tolerance is
+ * 2e-5. A mass put on the far side of the grid turns it the other way. */
+typedef struct last6 {
+    double u[6];
+} last6;
+
+static int keep_last6(void *vc, const rf_tstate *s)
+{
+    memcpy(((last6 *)vc)->u, s->u, sizeof((last6 *)vc)->u);
+    return 0;
+}
+
+static void test_conm2_offset(void **state)
+{
+    (void)state;
+    const char *deck = "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+                       "PARAM,NDAMP,0.\nTSTEPNL,1,100,1.-3,10,,,,,\n,1.-8,1.-8,1.-12\n"
+                       "GRID,1,,0.,0.,0.\nCONM2,1,1,,1.,1.,0.,0.\n,1.,0.,1.,0.,0.,1.\n"
+                       "FORCE,7,1,,1.,0.,0.,1.\nTLOAD1,1,7,,,8\nTABLED1,8\n,0.,1.,10.,1.,ENDT\n"
+                       "ENDDATA\n";
+    rf_deck *d = whole(deck);
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    rf_model *m = model_ok(d, &dg);
+    last6 h = {{0}};
+    assert_int_equal(rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_last6, &h, NULL, NULL), 0);
+    fprintf(stderr, "offset CONM2 at 0.1 s: R2 %.8f (0.005), T3 %.8f (0.01)\n", h.u[4], h.u[2]);
+    assert_true(fabs(h.u[4] - 0.005) < 2e-5 * 0.005 + 1e-9);
+    assert_true(fabs(h.u[2] - 0.01) < 2e-5 * 0.01 + 1e-9);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    rf_diags_free(&dg);
+}
+
 /* The seed's dummy ROD: a rod of unit stiffness (E A / L = 1) from a fixed
  * grid to a massless one loaded by a TLOAD1 table; the loaded grid's
  * displacement is the signal. Under LGDISP it stretches by thousands of
@@ -567,10 +606,15 @@ static void test_linear_matches_sol109(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_follower_thrust),       cmocka_unit_test(test_spin_energy),
-        cmocka_unit_test(test_divergence_reported),   cmocka_unit_test(test_sol106_rollup),
-        cmocka_unit_test(test_line_search),           cmocka_unit_test(test_dummy_rod),
-        cmocka_unit_test(test_linear_matches_sol109), cmocka_unit_test(test_mpc),
+        cmocka_unit_test(test_follower_thrust),
+        cmocka_unit_test(test_spin_energy),
+        cmocka_unit_test(test_divergence_reported),
+        cmocka_unit_test(test_sol106_rollup),
+        cmocka_unit_test(test_line_search),
+        cmocka_unit_test(test_conm2_offset),
+        cmocka_unit_test(test_dummy_rod),
+        cmocka_unit_test(test_linear_matches_sol109),
+        cmocka_unit_test(test_mpc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -801,9 +801,10 @@ static void body_add_conm(body *b, const double M[36])
 {
     double m = M[0];
     b->m += m;
-    /* M12 = -m S(r) for the CG offset r: r = (M[6*2+4], M[6*0+5], M[6*1+3]) / m */
+    /* M12 = -m S(r) for the CG offset r, S(r)_21 = r0, S(r)_02 = r1, S(r)_10 = r2:
+       r = -(M[6*2+4], M[6*0+5], M[6*1+3]) / m */
     if (m != 0) {
-        double r[3] = {M[6 * 2 + 4] / m, M[6 * 0 + 5] / m, M[6 * 1 + 3] / m};
+        double r[3] = {-M[6 * 2 + 4] / m, -M[6 * 0 + 5] / m, -M[6 * 1 + 3] / m};
         for (int i = 0; i < 3; i++)
             b->c[i] += m * r[i]; /* first moment, divided by the total mass below */
     }
