@@ -2180,11 +2180,11 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             steps_since = si.refactors ? 1 : steps_since + 1;
             /* AUTO and ADAPT: a step that needed more than two iterations, or more
                than the last step that started on a fresh tangent (or any step
-               since), gets one. A
-               tangent goes stale as the model moves; a refresh costs about as much
-               as three iterations and saves one in each of the hundreds of steps
-               after it, while a step that even a fresh tangent takes two
-               iterations to converge does not ask for one at every step. */
+               since), gets one. A tangent goes stale as the model moves. On the
+               72-beam benchmark a refresh (tangent and factorization) costs about
+               twenty iterations and keeps the next 200 steps or so at one
+               iteration each instead of two; a step that even a fresh tangent
+               takes two iterations to converge does not ask for one every step. */
             if (refresh || si.iters < fresh_iters) fresh_iters = si.iters;
             slow = si.iters > 2 || si.iters > fresh_iters;
             /* energy: trapezoidal work of the applied and damping forces over the
