@@ -143,7 +143,9 @@ static int read_table(const char *file, table *t)
     FILE *fp = fopen(file, "r");
     if (!fp) return fail(file, 0, "cannot open: %s", strerror(errno));
     if (!fgets(line, sizeof line, fp)) rc = fail(file, 1, "no header");
-    int nh = rc ? 0 : split(strtok(line, "\r\n"), f, 64);
+    char *head = rc ? NULL : strtok(line, "\r\n");
+    if (!rc && !head) rc = fail(file, 1, "empty header");
+    int nh = rc ? 0 : split(head, f, 64);
     for (int c = 0; c < NCOL && !rc; c++) {
         pos[c] = -1;
         for (int k = 0; k < nh; k++)
