@@ -1,7 +1,7 @@
 /* gr1_beam: an independent reference for the GR-1 free-free bending
  * frequencies (SOL 103 of decks/gr1/gr1_c1.bdf .. gr1_c3.bdf).
  *
- *   gr1_beam STRUCTURE_CSV [ELEMENTS_PER_STRIP]      (default 10)
+ *   gr1_beam STRUCTURE_CSV [ELEMENTS_PER_STRIP]      (of fem: 2 .. 12, default 10)
  *
  * Reads the customer's structure table (decks/gr1/data/structure.csv, columns
  * found by name in the header) and solves the bending of the free-free beam
@@ -238,11 +238,12 @@ static void m_elem(double l, double rr, double e[4][4])
 /* The lowest NFREQ elastic frequencies [Hz] of K x = omega^2 M x (banded, n,
  * KD; M positive semi-definite, K + s M positive definite) into f: the pencil
  * M x = mu (K + s M) x, omega^2 = 1/mu - s, by LAPACK dsbgv (split Cholesky of
- * K + s M, Crawford's reduction, tridiagonal QR). Its largest mu are the lowest
- * omega^2, to eps (omega^2 + s)^2 / s absolute (shift-invert, as Lanczos), where
- * the plain pencil (K, M) loses eps |K| / |M|, 1e-5 of f1 on the fine mesh; a
- * massless DOF gives mu = 0. The NRIGID largest are the rigid-body modes,
- * omega^2 = 0 to round-off. K and M are overwritten. 0 ok, -1 failed. */
+ * K + s M, Crawford's reduction, tridiagonal QR); its largest mu are the lowest
+ * omega^2, and a massless DOF gives mu = 0. The NRIGID largest are the
+ * rigid-body modes, omega^2 = 0 but for round-off, which grows with the
+ * condition of K, as (elements)^4: 3e-7 of f1 at 10 elements a strip (dfem),
+ * 1e-6 of the first elastic root in the rigid ones at 16, where this stops.
+ * K and M are overwritten. 0 ok, -1 failed. */
 static int pencil_freqs(int n, double *k, double *m, double hs, double *f)
 {
     double z, *w = malloc((size_t)n * sizeof *w);
@@ -279,7 +280,7 @@ done:
     return rc;
 }
 
-/* The converged continuum: sub elements a strip, consistent mass; rotary
+/* The continuum by Hermite elements, sub a strip, consistent mass; rotary
  * inertia mu r^2/4 when rot. The first NFREQ elastic frequencies into f. */
 static int solve_continuum(const beam *bm, int sub, int rot, double *f)
 {
@@ -297,6 +298,8 @@ static int solve_continuum(const beam *bm, int sub, int rot, double *f)
             }
         }
         rc = pencil_freqs(n, k, m, HS / sub, f);
+    } else {
+        fprintf(stderr, "gr1_beam: out of memory\n");
     }
     free(k), free(m);
     return rc;
@@ -320,6 +323,8 @@ static int solve_deck(const beam *bm, double *f)
             band_elem(m, i, me, 1.0);
         }
         rc = pencil_freqs(n, k, m, HS, f);
+    } else {
+        fprintf(stderr, "gr1_beam: out of memory\n");
     }
     free(k), free(m);
     return rc;
@@ -446,7 +451,8 @@ int main(int argc, char **argv)
         return 1;
     }
     int sub = argc == 3 ? atoi(argv[2]) : 10;
-    if (sub < 2 || sub > 64) return fprintf(stderr, "gr1_beam: elements a strip: 2 .. 64\n"), 1;
+    if (sub < 2 || sub > 12) /* above 12, round-off (pencil_freqs) */
+        return fprintf(stderr, "gr1_beam: elements a strip: 2 .. 12\n"), 1;
     static table t;
     static beam b;
     if (read_table(argv[1], &t)) return 1;
