@@ -58,8 +58,9 @@
  * own eigensolution and the deck's 11-digit fields): a check of the CBEAM
  * stiffness and the CONM2 offset and inertia themselves.
  * The deck is three-dimensional, I1 = I2: each bending mode comes twice (X-Y
- * and X-Z), and its axial and torsion modes lie above f3 (400 Hz and up for
- * C1): its modes 7, 9 and 11 are f1, f2 and f3 (8, 10, 12 their twins).
+ * and X-Z), and its first axial or torsion mode lies above f3 (mode 13, a
+ * single one: 400, 240, 184 Hz for C1, C2, C3): its modes 7, 9 and 11 are f1,
+ * f2 and f3 (8, 10, 12 their twins, equal to 1e-12).
  *
  * C11, LAPACKE only, no rflex code: cc -std=c11 -O2 gr1_beam.c -llapacke
  * -llapack -lblas -lm. Errors are "file:line: message" on stderr, exit 1.
