@@ -24,6 +24,15 @@ check() {
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
 
+# a flag check: 1 when the condition holds
+flag() {
+    st=$(awk -v r="$2" -v lim="$3" -v op="$4" 'BEGIN { ok = op == "<" ? r < lim : r > lim;
+        printf "%s", ok ? "pass" : "FAIL" }')
+    [ "$st" = FAIL ] && fails=$((fails + 1))
+    printf '| %s | %.4g | %s %s | | | %s |\n' "$1" "$2" "$4" "$3" "$st" >> "$report"
+    printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
+}
+
 run() {
     build/rflex run --out "$out" "$1" > /dev/null 2> "$out/$(basename "$1" .bdf).log" || {
         echo "rflex run $1 failed:"; cat "$out/$(basename "$1" .bdf).log"; fails=$((fails + 1)); }
@@ -108,6 +117,43 @@ for cfg in c1 c2 c3; do
     check "GR-1 $cfg GPWG CG x" "$(csv $out/gr1_$cfg.gpwg.csv 1 cg_x)" "$x" 1e-8 \
         "mass-weighted strip centres (tools/gr1deck.c header)"
 done
+# free-free bending frequencies against validation/gr1_beam.c, which reads
+# structure.csv itself (see its header for the model differences and the
+# tolerances): the deck's SOL 103 modes 7, 9, 11 (6 rigid-body modes, then each
+# bending mode twice, X-Y and X-Z)
+cc -std=c11 -O2 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes validation/gr1_beam.c \
+    -llapacke -llapack -lblas -lm -o "$out/gr1_beam" && "$out/gr1_beam" decks/gr1/data/structure.csv > "$out/gr1_beam.txt" || {
+    echo "validation/gr1_beam.c failed"; fails=$((fails + 1)); }
+# gr1ref CONFIG MODEL N: frequency N (1-3) of a model of gr1_beam's output; N = 0: the mass
+gr1ref() {
+    awk -v c="$1" -v m="$2" -v n="$3" '$1 == c && $3 == m { print n ? $(3 + n) : $2 }' "$out/gr1_beam.txt"
+}
+for cfg in c1 c2 c3; do
+    C=$(echo $cfg | tr c C)
+    e=$out/gr1_$cfg.eig.csv
+    check "GR-1 $cfg mass of the reference beam (gr1_beam)" "$(csv $out/gr1_$cfg.gpwg.csv 1 mass)" \
+        "$(gr1ref $C ref 0)" 1e-12 "structure.csv strip masses, structural + propellant, read by validation/gr1_beam.c"
+    n=1
+    for tol in 1e-3 3e-3 6e-3; do
+        check "GR-1 $cfg free-free bending f$n [Hz]" "$(csv $e $((5 + 2 * n)) cycles)" "$(gr1ref $C ref $n)" $tol \
+            "the continuous Rayleigh beam of structure.csv (EI, mass, rotary inertia m r^2/4 per strip) by transfer matrices (validation/gr1_beam.c; Hermite FEM within 3e-7); tolerance 2 (beta_n 0.05 m)^2 / 8, twice the estimated error of the deck's lumped strip masses (the measured one is 0.47-0.58 of the tolerance)"
+        n=$((n + 1))
+    done
+    d=$(n=1; for r in 7 9 11; do echo "$(csv $e $r cycles) $(gr1ref $C deck $n)"; n=$((n + 1)); done |
+        awk '{ d = ($1 - $2) / $2; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3e", m }')
+    flag "GR-1 $cfg f1-f3 against the deck's own discrete model: largest relative difference" "$d" 1e-8 "<" \
+        "72 Hermite elements and lumped offset CONM2s, the deck's model assembled independently (validation/gr1_beam.c): round-off"
+done
+for n in 1 2 3; do
+    r=$((5 + 2 * n))
+    check "GR-1 f$n(c3) sqrt(1.7) against f$n(c2), rflex" \
+        "$(awk -v a="$(csv $out/gr1_c3.eig.csv $r cycles)" 'BEGIN { printf "%.17g", a * sqrt(1.7) }')" \
+        "$(csv $out/gr1_c2.eig.csv $r cycles)" 1e-9 \
+        "C3 = C2 with EI / 1.7 and the same mass: f scales by 1/sqrt(1.7) exactly (the decks' 11-digit fields: round-off)"
+done
+flag "GR-1 f(C3) sqrt(1.7) / f(C2) - 1, reference: largest" \
+    "$(awk '$1 == "C3/C2" { for (i = 4; i <= 6; i++) { v = $i < 0 ? -$i : $i; if (v > m) m = v } } END { printf "%.3e", m }' "$out/gr1_beam.txt")" \
+    1e-12 "<" "the transfer matrices' own scaling: round-off"
 
 # ---- SOL 109: the integrator on a spring-mass (omega = 1 rad/s) ------------------
 # period: mean spacing of the zero crossings of u (in time units), over the run
@@ -175,14 +221,6 @@ colmax() {
 edrift() {
     awk -F, 'NR == 2 { e0 = $10 + $11 } NR > 1 { d = ($10 + $11 - e0) / e0; if (d < 0) d = -d;
         if (d > m) m = d } END { printf "%.10e", m }' "$1"
-}
-# a flag check: 1 when the condition holds
-flag() {
-    st=$(awk -v r="$2" -v lim="$3" -v op="$4" 'BEGIN { ok = op == "<" ? r < lim : r > lim;
-        printf "%s", ok ? "pass" : "FAIL" }')
-    [ "$st" = FAIL ] && fails=$((fails + 1))
-    printf '| %s | %.4g | %s %s | | | %s |\n' "$1" "$2" "$4" "$3" "$st" >> "$report"
-    printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
 for c in thrust spin_axial tumble_1 tumble_2 tumble_eq beck_lo beck_hi missile_lo missile_hi rollup_106 \
     rollup_129; do
@@ -294,13 +332,23 @@ done
 
 {
     echo
-    echo "GR-1 free-free bending frequencies (SOL 103, no independent reference yet; reported):"
+    echo "## GR-1 free-free bending frequencies (SOL 103)"
     echo
-    echo "| config | f1 [Hz] | f2 [Hz] | f3 [Hz] |"
-    echo "|---|---|---|---|"
+    echo "rflex's SOL 103 of \`decks/gr1/gr1_c1.bdf\` .. \`c3\` (modes 7, 9, 11) against"
+    echo "\`validation/gr1_beam.c\` (checked above): the continuous beam of structure.csv by transfer"
+    echo "matrices (ref), without rotary inertia (Euler-Bernoulli), and the deck's own discrete model"
+    echo "(72 elements, lumped offset CONM2s). rflex - ref is that model's lumping error."
+    echo
+    echo "| config | mode | rflex [Hz] | ref [Hz] | rflex - ref | Euler-Bernoulli - ref | deck model - ref |"
+    echo "|---|---|---|---|---|---|---|"
     for cfg in c1 c2 c3; do
-        e=$out/gr1_$cfg.eig.csv
-        echo "| $cfg | $(csv $e 7 cycles) | $(csv $e 9 cycles) | $(csv $e 11 cycles) |"
+        C=$(echo $cfg | tr c C)
+        for n in 1 2 3; do
+            awk -v x="$(csv $out/gr1_$cfg.eig.csv $((5 + 2 * n)) cycles)" -v r="$(gr1ref $C ref $n)" \
+                -v e="$(gr1ref $C eb $n)" -v d="$(gr1ref $C deck $n)" -v c=$cfg -v n=$n \
+                'BEGIN { printf "| %s | f%d | %.6f | %.6f | %+.3f %% | %+.3f %% | %+.3f %% |\n", c, n, x, r,
+                    100 * (x - r) / r, 100 * (e - r) / r, 100 * (d - r) / r }'
+        done
     done
     echo
     echo "References:"
