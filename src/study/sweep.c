@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,8 @@
 #include "rflex/output.h"
 #include "rflex/solve.h"
 #include "rflex/study.h"
+
+#include "sweep_impl.h"
 
 /* ---- the study file ----------------------------------------------------------- */
 
@@ -654,13 +657,61 @@ static int done_cases(const char *csv, const char *want, unsigned char *done, si
     return rc;
 }
 
-int rf_sweep_run(const rf_study *st, const char *csv, int jobs, size_t *ndone, size_t *nskip,
-                 rf_diags *dg)
+/* ---- one case in a child process ------------------------------------------------ */
+
+int rf_caseproc_start(const rf_study *st, size_t k, rf_caseproc *cp)
 {
-    *ndone = *nskip = 0;
-    char names[RF_STUDY_MAXMON][16];
-    int nm = monitors(st, names, dg);
+    int p[2];
+    if (pipe(p)) return -1;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(p[0]), close(p[1]);
+        return -1;
+    }
+    if (pid == 0) { /* the case */
+        close(p[0]);
+        rf_diags cd;
+        rf_diags_init(&cd, 20);
+        rf_caseres r;
+        if (rf_case_run(st, k, &r, &cd)) {
+            r.ok = 0;
+            snprintf(r.why, sizeof r.why, "%s", cd.n ? cd.v[0].text : "set-up failed");
+        }
+        ssize_t w = write(p[1], &r, sizeof r);
+        _exit(w == (ssize_t)sizeof r ? 0 : 1);
+    }
+    close(p[1]);
+    *cp = (rf_caseproc){pid, p[0], k};
+    return 0;
+}
+
+void rf_caseproc_result(rf_caseproc *cp, int status, rf_caseres *r)
+{
+    ssize_t got = read(cp->fd, r, sizeof *r);
+    close(cp->fd);
+    if (got != (ssize_t)sizeof *r) { /* the process died before it answered */
+        memset(r, 0, sizeof *r);
+        r->index = cp->k;
+        snprintf(r->why, sizeof r->why, "the case's process ended abnormally (%s %d)",
+                 WIFSIGNALED(status) ? "signal" : "status",
+                 WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+        r->t_cut = r->v_cut = r->mach_cut = r->v_div = r->div_factor = NAN;
+    }
+    cp->pid = 0;
+}
+
+/* ---- the results file ------------------------------------------------------------ */
+
+int rf_sweepout_open(rf_sweepout *o, const rf_study *st, const char *csv, size_t *nskip,
+                     rf_diags *dg)
+{
+    memset(o, 0, sizeof *o);
+    o->st = st;
+    *nskip = 0;
+    int nm = monitors(st, o->names, dg);
     if (nm < 0) return -1;
+    o->nm = nm;
     if (nm == 0)
         rf_diag_add(dg, RF_WARNING, st->deck, 0,
                     "the deck has no RKMONIT monitors: the results hold no angles of attack");
@@ -668,79 +719,87 @@ int rf_sweep_run(const rf_study *st, const char *csv, int jobs, size_t *ndone, s
     size_t wl = 0;
     FILE *hm = open_memstream(&want, &wl);
     if (!hm) return -1;
-    header(hm, st, names, nm);
+    header(hm, st, o->names, nm);
     fclose(hm);
-    unsigned char *done = calloc(st->ncases ? st->ncases : 1, 1);
-    if (!done) {
+    o->done = calloc(st->ncases ? st->ncases : 1, 1);
+    if (!o->done) {
         free(want);
         return -1;
     }
     long good = 0;
-    int rc = done_cases(csv, want, done, st->ncases, nskip, &good, dg);
-    FILE *out = NULL;
+    int rc = done_cases(csv, want, o->done, st->ncases, nskip, &good, dg);
     /* resume after the last complete row: a row the interruption cut is dropped */
     if (!rc && good > 0 && truncate(csv, good)) {
         rf_diag_add(dg, RF_ERROR, csv, 0, "cannot resume the results: %s", strerror(errno));
         rc = -1;
     }
     if (!rc) {
-        out = fopen(csv, good > 0 ? "a" : "w");
-        if (!out) {
+        o->fp = fopen(csv, good > 0 ? "a" : "w");
+        if (!o->fp) {
             rf_diag_add(dg, RF_ERROR, csv, 0, "cannot write the results: %s", strerror(errno));
             rc = -1;
         } else if (good <= 0) {
-            fputs(want, out);
-            fflush(out);
+            fputs(want, o->fp);
+            fflush(o->fp);
         }
     }
     free(want);
-    /* the pool: a process per case, at most jobs at once; each writes its
-       result to a pipe and exits */
-    typedef struct slot {
-        pid_t pid;
-        int fd;
-        size_t k;
-    } slot;
+    if (rc) {
+        free(o->done);
+        o->done = NULL;
+    }
+    return rc;
+}
+
+size_t rf_sweepout_next(rf_sweepout *o)
+{
+    while (o->next < o->st->ncases && o->done[o->next])
+        o->next++;
+    return o->next < o->st->ncases ? o->next++ : SIZE_MAX;
+}
+
+void rf_sweepout_row(rf_sweepout *o, const rf_caseres *r, int rank)
+{
+    if (o->fp) row(o->fp, o->st, r, o->nm);
+    char on[32] = "";
+    if (rank >= 0) snprintf(on, sizeof on, " (rank %d)", rank);
+    fprintf(stderr, "case %zu of %zu: %s in %.2f s%s%s%s\n", r->index + 1, o->st->ncases,
+            r->ok ? (r->exceeded ? "limit reached" : "below the limit") : "did not finish", r->wall,
+            on, r->ok ? "" : ": ", r->ok ? "" : r->why);
+}
+
+int rf_sweepout_close(rf_sweepout *o)
+{
+    int rc = o->fp && fclose(o->fp) ? -1 : 0;
+    free(o->done);
+    memset(o, 0, sizeof *o);
+    return rc;
+}
+
+/* ---- the forked pool ------------------------------------------------------------- */
+
+int rf_sweep_run(const rf_study *st, const char *csv, int jobs, size_t *ndone, size_t *nskip,
+                 rf_diags *dg)
+{
+    *ndone = 0;
+    rf_sweepout o;
+    if (rf_sweepout_open(&o, st, csv, nskip, dg)) return -1;
+    /* the pool: a process per case, at most jobs at once */
     if (jobs < 1) jobs = 1;
-    slot *sl = calloc((size_t)jobs, sizeof *sl);
-    if (!sl) rc = -1;
-    size_t next = 0;
-    int running = 0;
+    rf_caseproc *sl = calloc((size_t)jobs, sizeof *sl);
+    int rc = sl ? 0 : -1, running = 0;
     while (!rc || running) {
         while (!rc && running < jobs) {
-            while (next < st->ncases && done[next])
-                next++;
-            if (next >= st->ncases) break;
-            int p[2];
-            if (pipe(p)) {
-                rc = -1;
-                break;
-            }
-            fflush(NULL);
-            pid_t pid = fork();
-            if (pid < 0) {
-                close(p[0]), close(p[1]);
-                rc = -1;
-                break;
-            }
-            if (pid == 0) { /* the case */
-                close(p[0]);
-                rf_diags cd;
-                rf_diags_init(&cd, 20);
-                rf_caseres r;
-                if (rf_case_run(st, next, &r, &cd)) {
-                    r.ok = 0;
-                    snprintf(r.why, sizeof r.why, "%s", cd.n ? cd.v[0].text : "set-up failed");
-                }
-                ssize_t w = write(p[1], &r, sizeof r);
-                _exit(w == (ssize_t)sizeof r ? 0 : 1);
-            }
-            close(p[1]);
+            size_t k = rf_sweepout_next(&o);
+            if (k == SIZE_MAX) break;
             int s = 0;
             while (sl[s].pid)
                 s++;
-            sl[s] = (slot){pid, p[0], next};
-            running++, next++;
+            if (rf_caseproc_start(st, k, &sl[s])) {
+                rc = -1;
+                break;
+            }
+            running++;
         }
         if (!running) break;
         int status;
@@ -749,27 +808,13 @@ int rf_sweep_run(const rf_study *st, const char *csv, int jobs, size_t *ndone, s
         for (int s = 0; s < jobs; s++) {
             if (sl[s].pid != pid) continue;
             rf_caseres r;
-            ssize_t got = read(sl[s].fd, &r, sizeof r);
-            close(sl[s].fd);
-            if (got != (ssize_t)sizeof r) { /* the process died before it answered */
-                memset(&r, 0, sizeof r);
-                r.index = sl[s].k;
-                snprintf(r.why, sizeof r.why, "the case's process ended abnormally (%s %d)",
-                         WIFSIGNALED(status) ? "signal" : "status",
-                         WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
-                r.t_cut = r.v_cut = r.mach_cut = r.v_div = r.div_factor = NAN;
-            }
-            if (out) row(out, st, &r, nm);
-            fprintf(stderr, "case %zu of %zu: %s in %.2f s%s%s\n", r.index + 1, st->ncases,
-                    r.ok ? (r.exceeded ? "limit reached" : "below the limit") : "did not finish",
-                    r.wall, r.ok ? "" : ": ", r.ok ? "" : r.why);
+            rf_caseproc_result(&sl[s], status, &r);
+            rf_sweepout_row(&o, &r, -1);
             (*ndone)++;
-            sl[s].pid = 0;
             running--;
         }
     }
     free(sl);
-    free(done);
-    if (out && fclose(out)) rc = -1;
+    if (rf_sweepout_close(&o)) rc = -1;
     return rc;
 }
