@@ -16,19 +16,20 @@ LDLIBS  := -lnlopt -larpack -lcholmod -lumfpack -llapacke -llapack -lblas -lm
 DEB_PKGS := libcmocka-dev libsuitesparse-dev libarpack2-dev libopenblas-dev liblapacke-dev libnlopt-dev
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-LIB_SRC := $(wildcard src/util/*.c src/deck/*.c src/model/*.c src/elem/*.c src/loads/*.c src/solve/*.c src/output/*.c src/study/*.c)
+MPI_SRC := src/study/sweep_mpi.c
+LIB_SRC := $(filter-out $(MPI_SRC),$(wildcard src/util/*.c src/deck/*.c src/model/*.c src/elem/*.c src/loads/*.c src/solve/*.c src/output/*.c src/study/*.c))
 CLI_SRC := $(wildcard src/cli/*.c)
 TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
 OBJ      := $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 SAN_OBJ  := $(patsubst src/%.c,build/san/%.o,$(LIB_SRC))
 
-.PHONY: all check demo validate bench fuzz deps clean decks
+.PHONY: all check demo validate bench fuzz deps clean decks mpi check-mpi
 all: build/rflex
 
 # ---- dependencies ---------------------------------------------------------
-build/.deps:
-	@missing=""; for p in $(DEB_PKGS); do \
+# apt_install PKGS: install the Debian packages of the list that are missing
+apt_install = missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -36,6 +37,8 @@ build/.deps:
 	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+build/.deps:
+	@$(call apt_install,$(DEB_PKGS))
 	@mkdir -p build && touch $@
 deps: build/.deps
 
@@ -67,6 +70,24 @@ build/rflex: $(CLI_SRC) build/librflex.a
 
 build/rflex-san: $(CLI_SRC) build/librflex-san.a
 	$(CC) $(CPPFLAGS) $(WARN) -O1 -g $(SAN) $(CLI_SRC) build/librflex-san.a $(LDLIBS) -o $@
+
+# ---- the optional MPI build: rflex sweep over mpirun's ranks (docs/study.md) --
+# build/rflex-mpi is build/rflex with the sweep distributed over MPI ranks;
+# OpenMPI from Debian. The default build and make check do not need it.
+MPI_PKGS := libopenmpi-dev openmpi-bin
+MPICC    ?= mpicc
+build/.mpideps:
+	@$(call apt_install,$(MPI_PKGS))
+	@mkdir -p build && touch $@
+
+build/rflex-mpi: $(CLI_SRC) $(MPI_SRC) src/study/sweep_impl.h build/librflex.a | build/.mpideps
+	$(MPICC) -DRF_MPI $(CPPFLAGS) $(WARN) $(CFLAGS) $(CLI_SRC) $(MPI_SRC) build/librflex.a $(LDLIBS) -o $@
+
+mpi: build/rflex-mpi
+
+# the MPI sweep on 2 ranks against the forked sweep, row by row
+check-mpi: build/rflex build/rflex-mpi
+	sh tests/mpi.sh
 
 # ---- tests ------------------------------------------------------------------
 build/tests/%: tests/%.c tests/testutil.h build/librflex-san.a

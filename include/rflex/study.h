@@ -115,6 +115,18 @@ int rf_case_run_rec(const rf_study *st, size_t k, rf_caseres *out, struct rf_his
 int rf_sweep_run(const rf_study *st, const char *csv, int jobs, size_t *done, size_t *skipped,
                  rf_diags *dg);
 
+#ifdef RF_MPI
+/* The sweep under MPI (src/study/sweep_mpi.c, only in the MPI build), called
+ * by every rank of MPI_COMM_WORLD after MPI_Init. Rank 0 writes csv as
+ * rf_sweep_run does and hands the cases out one at a time to the ranks that
+ * ask, running cases itself in between; the other ranks run what they are
+ * given. Each case runs in a child process of its rank. done and skipped as
+ * for rf_sweep_run, on rank 0 (0 on the others). 0, or -1 on errors (rank
+ * 0's: the other ranks return 0). */
+int rf_sweep_run_mpi(const rf_study *st, const char *csv, size_t *done, size_t *skipped,
+                     rf_diags *dg);
+#endif
+
 /* ---- compare: responses against references (src/study/compare.c) ---------- */
 
 /* One channel: a named time history. */

@@ -17,6 +17,10 @@
 #include "rflex/solve.h"
 #include "rflex/study.h"
 
+#ifdef RF_MPI
+#include <mpi.h>
+#endif
+
 #include "cli.h"
 
 #define RFLEX_VERSION "0.1.0"
@@ -620,7 +624,8 @@ static char *study_file(const char *path, const char *outdir, const char *kind)
     return f;
 }
 
-/* rflex sweep: the cases of a study file, in parallel, into STUDY.sweep.csv */
+/* rflex sweep: the cases of a study file, in parallel, into STUDY.sweep.csv;
+ * in the MPI build (build/rflex-mpi) over the ranks of mpirun */
 static int cmd_sweep(int argc, char **argv)
 {
     const char *path = NULL, *outdir = NULL;
@@ -628,6 +633,12 @@ static int cmd_sweep(int argc, char **argv)
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && i + 1 < argc) {
+#ifdef RF_MPI
+            fprintf(stderr, "rflex sweep: %s is the forked sweep's (build/rflex); under MPI each "
+                            "rank runs one case at a time: mpirun -np N rflex-mpi sweep STUDY\n",
+                    a);
+            return 2;
+#endif
             char *end;
             jobs = strtol(argv[++i], &end, 10);
             if (*end || jobs < 1 || jobs > 256) {
@@ -652,25 +663,45 @@ static int cmd_sweep(int argc, char **argv)
         return 2;
     }
     if (jobs < 1) jobs = 1;
+    int rank = 0;
+#ifdef RF_MPI
+    int nranks = 1;
+    MPI_Init(&argc, &argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &nranks);
+#endif
     rf_diags dg;
     rf_diags_init(&dg, RF_DIAG_MAX_ERRORS);
     rf_study st;
     int rc = rf_study_read(path, &st, &dg);
-    char *csv = NULL;
+    char *csv = rc ? NULL : study_file(path, outdir, "sweep");
+    if (!rc && !csv) rc = -1;
+#ifdef RF_MPI
+    MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD); /* any rank's -1 */
+#endif
     if (!rc) {
-        csv = study_file(path, outdir, "sweep");
-        if (!csv) return 1;
+        size_t done, skipped;
+#ifdef RF_MPI
+        if (!rank)
+            fprintf(stderr, "%zu case(s) of %d parameter(s) (%s) on %d MPI rank(s), into %s\n",
+                    st.ncases, st.np, st.lhs ? "Latin hypercube" : "grid", nranks, csv);
+        rc = rf_sweep_run_mpi(&st, csv, &done, &skipped, &dg);
+#else
         fprintf(stderr, "%zu case(s) of %d parameter(s) (%s), %ld at a time, into %s\n", st.ncases,
                 st.np, st.lhs ? "Latin hypercube" : "grid", jobs, csv);
-        size_t done, skipped;
         rc = rf_sweep_run(&st, csv, (int)jobs, &done, &skipped, &dg);
-        if (skipped) fprintf(stderr, "%zu case(s) were in %s already\n", skipped, csv);
-        if (!rc) printf("%zu case(s) run, %zu already done: %s\n", done, skipped, csv);
+#endif
+        if (!rank && skipped) fprintf(stderr, "%zu case(s) were in %s already\n", skipped, csv);
+        if (!rank && !rc) printf("%zu case(s) run, %zu already done: %s\n", done, skipped, csv);
     }
-    rf_diags_print(&dg, stderr, RF_WARNING);
+    if (!rank) rf_diags_print(&dg, stderr, RF_WARNING);
     free(csv);
     rf_study_free(&st);
     rf_diags_free(&dg);
+#ifdef RF_MPI
+    MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD); /* every rank exits as rank 0 does */
+    MPI_Finalize();
+#endif
     return rc ? 1 : 0;
 }
 
