@@ -6,8 +6,9 @@
 # same numbers to the last digit. With 2 ranks (both must have run cases:
 # the distribution is dynamic) and with 1 (the master runs them all); a
 # resumed MPI sweep (file cut after two rows and half a third); the cases
-# that did not finish reported with the same reasons; another study's
-# results file refused; -j refused under MPI.
+# that did not finish reported with the same reasons; a case whose process
+# is killed reported as a row while the others run; another study's results
+# file refused; -j refused under MPI.
 set -u
 if ! command -v mpirun >/dev/null || [ ! -x build/rflex-mpi ]; then
     echo "check-mpi: skipped: OpenMPI or build/rflex-mpi missing (make mpi builds it)"
@@ -87,6 +88,37 @@ st=$?
     [ "$(cat "$dir/other/study.sweep.csv")" = "case,other" ] &&
     ok "another study's results file: refused, exit 1, left as it was" ||
     bad "another study's results file: exit $st, $(cat "$dir/other.err")"
+
+# a case whose process crashes is a row and the sweep goes on: the test
+# rocket flown in 40,000 steps (about a second a case), the first case
+# process seen (a child of a rank, itself a child of mpirun) killed by SIGSEGV
+mkdir -p "$dir/crash"
+sed 's/^TSTEPNL,1,200,1.e-3,10/TSTEPNL,1,40000,5.e-6,10/' tests/rocket.bdf > "$dir/crash/long.bdf"
+printf 'deck long.bdf\nparam m RKIMBAL 2 MASS value 0.01 0.02 0.03\n' > "$dir/crash/crash.txt"
+mpirun -np 2 --oversubscribe build/rflex-mpi sweep --out "$dir/crash" "$dir/crash/crash.txt" \
+    > "$dir/crash.out" 2> "$dir/crash.err" &
+mp=$!
+killed=
+i=0
+while [ -z "$killed" ] && [ $i -lt 400 ] && kill -0 $mp 2> /dev/null; do
+    for r in $(pgrep -P $mp); do
+        c=$(pgrep -P "$r" | head -1)
+        if [ -n "$c" ] && [ -z "$killed" ]; then kill -SEGV "$c" && killed=$c; fi
+    done
+    sleep 0.05
+    i=$((i + 1))
+done
+wait $mp
+st=$?
+if [ -z "$killed" ]; then
+    bad "crash: no case process was seen to kill"
+elif [ $st -eq 0 ] && grep -q "ended abnormally (signal 11)" "$dir/crash.err" &&
+    [ "$(grep -c ',no,' "$dir/crash/crash.sweep.csv")" -eq 1 ] &&
+    [ "$(grep -c ',yes,' "$dir/crash/crash.sweep.csv")" -eq 2 ]; then
+    ok "crash: the killed case is a row (converged no, signal 11), the other 2 ran"
+else
+    bad "crash: exit $st, $(grep 'case ' "$dir/crash.err")"
+fi
 
 build/rflex-mpi sweep -j 2 "$dir/study.txt" > /dev/null 2>&1
 st=$?
