@@ -5,6 +5,8 @@
 #   make validate   validation cases -> validation/REPORT.md
 #   make bench      benchmarks (times, rates, memory)
 #   make fuzz       the deck-reader fuzzer (clang libFuzzer), FUZZ_SECONDS long
+#   make mpi        optional: build/rflex-mpi, rflex sweep over MPI ranks (OpenMPI)
+#   make check-mpi  the MPI sweep on 2 ranks against the forked sweep
 # Missing Debian -dev packages are installed with apt-get (sudo when not root).
 
 CC      ?= cc
@@ -107,6 +109,8 @@ demo: build/rflex build/.plotdeps
 
 validate: build/rflex build/.plotdeps
 	sh validation/run.sh
+	@if command -v mpicc >/dev/null && command -v mpirun >/dev/null; then $(MAKE) --no-print-directory check-mpi; \
+	else echo "check-mpi: skipped: OpenMPI is not installed (make mpi installs it and builds build/rflex-mpi)"; fi
 
 # ---- benchmarks ---------------------------------------------------------------
 build/bench/%: bench/%.c build/librflex.a
@@ -116,6 +120,8 @@ build/bench/%: bench/%.c build/librflex.a
 bench: build/bench/bench_deck build/bench/bench_solve
 	build/bench/bench_deck 1000000
 	build/bench/bench_solve
+	@if command -v mpicc >/dev/null; then $(MAKE) --no-print-directory build/rflex-mpi >/dev/null; fi
+	@bash bench/mpi.sh
 
 # ---- fuzzing ------------------------------------------------------------------
 FUZZ_SECONDS ?= 600
