@@ -35,6 +35,7 @@ static void usage(FILE *fp)
             "       rflex divergence [--time T] [--modes N] [--max-scale K] [--out DIR] DECK\n"
             "       rflex map-cfd [--points --aref A] [--out FILE] [--tid0 N] CFD.csv GRIDS\n"
             "       rflex sweep [-j N] [--out DIR] STUDY     (docs/study.md)\n"
+            "       mpirun -np N rflex-mpi sweep [--out DIR] STUDY   (the MPI build: make mpi)\n"
             "       rflex optimize [--out DIR] STUDY         (docs/study.md)\n"
             "       rflex compare [options] RUN REF   (docs/compare.md)\n"
             "       rflex cards     (the card reference, Markdown)\n"
@@ -634,8 +635,9 @@ static int cmd_sweep(int argc, char **argv)
         const char *a = argv[i];
         if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && i + 1 < argc) {
 #ifdef RF_MPI
-            fprintf(stderr, "rflex sweep: %s is the forked sweep's (build/rflex); under MPI each "
-                            "rank runs one case at a time: mpirun -np N rflex-mpi sweep STUDY\n",
+            fprintf(stderr,
+                    "rflex sweep: %s is the forked sweep's (build/rflex); under MPI each "
+                    "rank runs one case at a time: mpirun -np N rflex-mpi sweep STUDY\n",
                     a);
             return 2;
 #endif
