@@ -62,7 +62,7 @@ static int master(const rf_study *st, const char *csv, int size, size_t *ndone, 
                   rf_diags *dg)
 {
     rf_sweepout o;
-    int rc = rf_sweepout_open(&o, st, csv, nskip, dg) ? -1 : 0, open = !rc;
+    int rc = rf_sweepout_open(&o, st, csv, nskip, dg) ? -1 : 0, have_out = !rc;
     int asking = size - 1; /* the workers not yet told to stop */
     rf_caseproc here = {0};
     for (;;) {
@@ -109,7 +109,7 @@ static int master(const rf_study *st, const char *csv, int size, size_t *ndone, 
             nanosleep(&(struct timespec){0, 2000000}, NULL);
         }
     }
-    if (open && rf_sweepout_close(&o)) rc = -1;
+    if (have_out && rf_sweepout_close(&o)) rc = -1;
     return rc;
 }
 
