@@ -163,8 +163,9 @@ typedef struct nl {
     double *pnl;          /* the nonlinear loads (NOLIN, rocket cards), also in p */
     double *rf, *df, *Df; /* f-set residual, correction, increment */
     uint8_t *isrot;       /* f-set: a rotation DOF */
-    uint8_t *massive;     /* g-set: a translation or scalar DOF with mass */
+    uint8_t *pred;        /* g-set: how the predictor moves the DOF (PRED_*) */
     double *dup, hp;      /* the last step's increment (rf increment()) and length */
+    double *dupp, hpp;    /* the increment and length of the step before it */
     double *du;           /* g-set: the increment of the step, u = u0 + du */
     double *dc;           /* g-set: the last correction (df expanded) */
     int32_t prev_load;    /* SOL 106: the previous subcase's LOAD set (0: none) */
@@ -337,16 +338,35 @@ static void kinematics(nl *s)
 
 /* The predictor. A DOF with mass: a(n+1) = a(n), so a body under constant
  * thrust is predicted exactly. A massless DOF (a lumped beam's bending
- * rotations, a dummy grid) has no meaningful v and a under the trapezoidal
- * rule (they may alternate from step to step), so it, and every rotation,
- * repeats the last step's increment (spatial, on the rotation group). */
+ * rotations, a dummy grid, a beam end without mass such as a nozzle grid) has
+ * no meaningful v and a under the trapezoidal rule (they may alternate from
+ * step to step). A massless translation or scalar DOF is extrapolated from its
+ * last two increments at constant acceleration when they are smooth (they
+ * differ by less than half the last one), else it repeats the last
+ * increment: a massless grid carried by a decelerating rocket would
+ * otherwise lag by a h^2 and load its stiff elements with it. Rotations, and
+ * in SOL 106 every DOF, repeat the last increment (rotations spatially, on
+ * the rotation group). */
+enum { PRED_REPEAT, PRED_NEWMARK, PRED_EXTRAP };
+
+static double predict_massless(const nl *s, size_t k, double x)
+{
+    double d1 = s->dup[k], d0 = s->dupp[k];
+    if (s->pred[k] != PRED_EXTRAP || s->statics || s->hpp != s->hp ||
+        !(fabs(d1 - d0) < 0.5 * fabs(d1)))
+        return x * d1;
+    /* d1 = v hp - a hp^2 / 2 and d1 - d0 = a hp^2: the next h = x hp moves by
+       v h + a h^2 / 2 */
+    return x * d1 + 0.5 * (x + x * x) * (d1 - d0);
+}
+
 static void predict(nl *s)
 {
     const rf_model *m = s->m;
     double h = s->h, x = s->hp > 0 ? h / s->hp : 0.0;
     for (size_t k = 0; k < s->n; k++)
-        s->du[k] =
-            s->massive[k] && !s->statics ? h * s->v0[k] + 0.5 * h * h * s->a0[k] : x * s->dup[k];
+        s->du[k] = s->pred[k] == PRED_NEWMARK && !s->statics ? h * s->v0[k] + 0.5 * h * h * s->a0[k]
+                                                             : predict_massless(s, k, x);
     /* an MPC-dependent DOF moves with its independent ones (its mass is theirs
        in the matrices, so it is not "massive" itself) */
     if (s->m->nmpc) rf_model_mpc_fill(s->m, s->du);
@@ -1455,23 +1475,24 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     for (size_t g = 0; g < m->ngrids; g++)
         for (int i = 0; i < 3; i++)
             s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
-    /* the DOFs with mass, for the predictor */
-    s->massive = calloc(nb, 1);
-    s->dup = calloc(nb, sizeof *s->dup);
+    /* the predictor of each DOF: Newmark's with mass, else extrapolated */
+    s->pred = malloc(nb);
+    s->dup = calloc(nb, sizeof *s->dup), s->dupp = calloc(nb, sizeof *s->dupp);
     s->du = calloc(nb, sizeof *s->du);
-    if (!s->massive || !s->dup || !s->du) return -1;
+    if (!s->pred || !s->dup || !s->dupp || !s->du) return -1;
+    memset(s->pred, PRED_EXTRAP, nb);
     if (s->have_ml)
         for (size_t j = 0; j < n; j++)
             for (int q = s->Ml.p[j]; q < s->Ml.p[j + 1]; q++)
-                if ((size_t)s->Ml.i[q] == j && s->Ml.x[q] > 0) s->massive[j] = 1;
+                if ((size_t)s->Ml.i[q] == j && s->Ml.x[q] > 0) s->pred[j] = PRED_NEWMARK;
     for (size_t g = 0; g < m->ngrids && s->lg; g++)
         if (!m->grids[g].scalar && s->bd[g].m > 0)
             for (int i = 0; i < 3; i++)
-                s->massive[m->grids[g].dof + i] = 1;
+                s->pred[m->grids[g].dof + i] = PRED_NEWMARK;
     for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
         if (!m->grids[g].scalar && s->lg)
             for (int i = 3; i < 6; i++)
-                s->massive[m->grids[g].dof + i] = 0;
+                s->pred[m->grids[g].dof + i] = PRED_REPEAT;
     return 0;
 }
 
@@ -1486,8 +1507,8 @@ static void teardown(nl *s)
                        &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->pnl, &s->dc};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
-    free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->massive);
-    free(s->dup), free(s->du), free(s->ef), free(s->ec);
+    free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred);
+    free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
     for (size_t q = 0; q < s->nnol; q++)
         rf_table_free(&s->nol[q].tab);
     free(s->nol), free(s->tf), free(s->pairs);
@@ -2190,8 +2211,9 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             /* energy: trapezoidal work of the applied and damping forces over the
                increment (rotations by their spatial increment, in CD) */
             increment(s, s->rg);
+            memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
             memcpy(s->dup, s->rg, n * sizeof *s->dup);
-            s->hp = s->h;
+            s->hpp = s->hp, s->hp = s->h;
             for (size_t q = 0; q < n; q++) {
                 wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
                 wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
