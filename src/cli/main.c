@@ -5,6 +5,7 @@
  *
  * Exit status: 0 the deck reads cleanly (warnings allowed), 1 it has errors,
  * 2 the command line is wrong. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +22,7 @@
 #include <mpi.h>
 #endif
 
+#include "../util/fs.h"
 #include "cli.h"
 
 #define RFLEX_VERSION "0.1.0"
@@ -616,9 +618,14 @@ static int cmd_divergence(int argc, char **argv)
 }
 
 /* STUDY.<kind>.csv: the study file's name up to its first dot, beside it or
- * in outdir (malloc'd) */
-static char *study_file(const char *path, const char *outdir, const char *kind)
+ * in outdir, which is made when missing (malloc'd; NULL with an error) */
+static char *study_file(const char *path, const char *outdir, const char *kind, rf_diags *dg)
 {
+    if (outdir && rf_mkdirs(outdir)) {
+        rf_diag_add(dg, RF_ERROR, outdir, 0, "cannot make the output directory: %s",
+                    strerror(errno));
+        return NULL;
+    }
     const char *name = strrchr(path, '/');
     name = name ? name + 1 : path;
     size_t stem = strcspn(name, ".");
@@ -683,7 +690,7 @@ static int cmd_sweep(int argc, char **argv)
     rf_diags_init(&dg, RF_DIAG_MAX_ERRORS);
     rf_study st;
     int rc = rf_study_read(path, &st, &dg);
-    char *csv = rc ? NULL : study_file(path, outdir, "sweep");
+    char *csv = rc ? NULL : study_file(path, outdir, "sweep", &dg);
     if (!rc && !csv) rc = -1;
 #ifdef RF_MPI
     MPI_Allreduce(MPI_IN_PLACE, &rc, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD); /* any rank's -1 */
@@ -742,11 +749,10 @@ static int cmd_optimize(int argc, char **argv)
     int rc = rf_study_read(path, &st, &dg);
     char *log = NULL;
     if (!rc) {
-        log = study_file(path, outdir, "optimize");
-        if (!log) return 1;
+        log = study_file(path, outdir, "optimize", &dg);
         double best[RF_STUDY_MAXPARAM], f = 0;
         int n = 0;
-        rc = rf_optimize_run(&st, log, best, &f, &n, &dg);
+        rc = log ? rf_optimize_run(&st, log, best, &f, &n, &dg) : -1;
         if (!rc) {
             if (st.opt == 3) {
                 printf("calibrated:");
