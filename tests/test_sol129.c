@@ -306,14 +306,16 @@ static void test_sol106_rollup(void **state)
  * fixed ends, the middle grid on a lateral spring k = 10 and loaded by P =
  * 100 across. At rest the rods add no lateral stiffness, so the first
  * correction overshoots fifty times (w = 10 against 0.2163) and modified
- * Newton on that tangent (NLPARM ITER, KSTEP 50) crawls back. The line search
- * (MAXLS 4) cuts such corrections back and converges; without it the
- * increments fail. The answer solves P = k w + 2 EA (sqrt(1 + w^2) - 1) w /
+ * Newton on that tangent (NLPARM ITER, KSTEP 50) crawls back: with neither
+ * a line search nor quasi-Newton updates the increments fail. The line search
+ * (MAXLS 4) cuts such corrections back, the BFGS updates (MAXQN 25) learn the
+ * stiffening: each converges alone, and both together in the fewest
+ * iterations. The answer solves P = k w + 2 EA (sqrt(1 + w^2) - 1) w /
  * sqrt(1 + w^2), bisected here. */
 typedef struct strhist {
     int32_t dof;
     double w;
-    size_t searches;
+    size_t searches, iters;
 } strhist;
 
 static int string_keep(void *vc, const rf_tstate *s)
@@ -325,32 +327,33 @@ static int string_keep(void *vc, const rf_tstate *s)
 static void string_log(void *vc, const rf_nlstep *s)
 {
     ((strhist *)vc)->searches += (size_t)s->searches;
+    ((strhist *)vc)->iters += (size_t)s->iters;
 }
 
-static int string_run(int maxls, double *w, size_t *searches)
+static int string_run(int maxls, int maxqn, double *w, strhist *h)
 {
     char deck[1024];
     snprintf(deck, sizeof deck,
              "SOL 106\nCEND\nNLPARM = 1\nLOAD = 1\nSPC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
-             "NLPARM,1,4,,ITER,50,25,PW,YES\n,1.-8,1.-8,1.-12,,,%d\nGRID,1,,0.,0.,0.\n"
+             "NLPARM,1,4,,ITER,50,25,PW,YES\n,1.-8,1.-8,1.-12,,%d,%d\nGRID,1,,0.,0.,0.\n"
              "GRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\nSPC1,1,123456,1,3\nSPC1,1,13456,2\n"
              "MAT1,1,1.+4,,0.3\nPROD,1,1,1.\nCROD,1,1,1,2\nCROD,2,1,2,3\nCELAS2,10,10.,2,2\n"
              "FORCE,1,2,,100.,0.,1.,0.\nENDDATA\n",
-             maxls);
+             maxqn, maxls);
     rf_deck *d = whole(deck);
     rf_diags dg;
     rf_diags_init(&dg, 100);
     rf_model *m = model_ok(d, &dg);
-    strhist h = {m->grids[1].dof + 1, 0.0, 0};
-    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, string_keep, &h, string_log, &h);
-    *w = h.w, *searches = h.searches;
+    *h = (strhist){m->grids[1].dof + 1, 0.0, 0, 0};
+    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, string_keep, h, string_log, h);
+    *w = h->w;
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     rf_diags_free(&dg);
     return rc;
 }
 
-static void test_line_search(void **state)
+static void test_line_search_bfgs(void **state)
 {
     (void)state;
     double lo = 0, hi = 1;
@@ -361,16 +364,20 @@ static void test_line_search(void **state)
         else
             lo = w;
     }
-    double w;
-    size_t ns;
-    assert_int_equal(string_run(4, &w, &ns), 0);
-    fprintf(stderr, "string with line search: w = %.10f against %.10f, %zu line searches\n", w, lo,
-            ns);
-    assert_true(ns > 0);
     /* EPSU 1e-8 on the increment: the answer to 1e-7 */
+    double w;
+    strhist ls, qn, both, none;
+    assert_int_equal(string_run(4, 0, &w, &ls), 0);
+    assert_true(ls.searches > 0 && fabs(w - lo) < 1e-7);
+    assert_int_equal(string_run(0, 25, &w, &qn), 0);
+    assert_true(qn.searches == 0 && fabs(w - lo) < 1e-7);
+    assert_int_equal(string_run(4, 25, &w, &both), 0);
     assert_true(fabs(w - lo) < 1e-7);
-    assert_int_not_equal(string_run(0, &w, &ns), 0);
-    assert_int_equal(ns, 0);
+    fprintf(stderr,
+            "string: w = %.10f against %.10f; iterations: line search %zu, BFGS %zu, both %zu\n", w,
+            lo, ls.iters, qn.iters, both.iters);
+    assert_true(both.iters < ls.iters && both.iters <= qn.iters);
+    assert_int_not_equal(string_run(0, 0, &w, &none), 0);
 }
 
 /* A free rigid body on one grid: a CONM2 of 1 kg whose centre of mass lies
@@ -610,7 +617,7 @@ int main(void)
         cmocka_unit_test(test_spin_energy),
         cmocka_unit_test(test_divergence_reported),
         cmocka_unit_test(test_sol106_rollup),
-        cmocka_unit_test(test_line_search),
+        cmocka_unit_test(test_line_search_bfgs),
         cmocka_unit_test(test_conm2_offset),
         cmocka_unit_test(test_dummy_rod),
         cmocka_unit_test(test_linear_matches_sol109),

@@ -85,11 +85,6 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
        NASTRAN's defaults */
     uint32_t line;
     const char *file = rf_model_where(m, j, &line);
-    if (o->maxqn != 10)
-        rf_diag_add(dg, RF_WARNING, file, line,
-                    "TSTEPNL %d field MAXQN = %d is not used: rflex refreshes the tangent "
-                    "instead of quasi-Newton updates",
-                    id, o->maxqn);
     if (rf_card_real(c, RF_TSTEPNL_FSTRESS) != 0.2)
         rf_diag_add(dg, RF_WARNING, file, line,
                     "TSTEPNL %d field FSTRESS is not used: rflex's materials are elastic", id);
@@ -162,15 +157,19 @@ typedef struct nl {
     double *fi, *fd, *fI, *p, *rg, *ref;
     double *pnl;          /* the nonlinear loads (NOLIN, rocket cards), also in p */
     double *rf, *df, *Df; /* f-set residual, correction, increment */
-    uint8_t *isrot;       /* f-set: a rotation DOF */
-    uint8_t *pred;        /* g-set: how the predictor moves the DOF (PRED_*) */
-    double *dup, hp;      /* the last step's increment (rf increment()) and length */
-    double *dupp, hpp;    /* the increment and length of the step before it */
-    double *du;           /* g-set: the increment of the step, u = u0 + du */
-    double *dc;           /* g-set: the last correction (df expanded) */
-    int32_t prev_load;    /* SOL 106: the previous subcase's LOAD set (0: none) */
-    double *ef;           /* LGDISP: element forces at an output time */
-    double lam0;          /* SOL 106: the load step the subcase starts at */
+    /* quasi-Newton (MAXQN): BFGS pairs v, w (nq of them, f-set) on the factored
+       tangent, the residual the last correction solved, a work vector */
+    double *qv, *qw, *rprev, *qt;
+    int nq;
+    uint8_t *isrot;    /* f-set: a rotation DOF */
+    uint8_t *pred;     /* g-set: how the predictor moves the DOF (PRED_*) */
+    double *dup, hp;   /* the last step's increment (rf increment()) and length */
+    double *dupp, hpp; /* the increment and length of the step before it */
+    double *du;        /* g-set: the increment of the step, u = u0 + du */
+    double *dc;        /* g-set: the last correction (df expanded) */
+    int32_t prev_load; /* SOL 106: the previous subcase's LOAD set (0: none) */
+    double *ef;        /* LGDISP: element forces at an output time */
+    double lam0;       /* SOL 106: the load step the subcase starts at */
     double h;
     double dmax;   /* the largest entry of the last correction */
     double xscale; /* the size of the coordinates (1 at least: rotations) */
@@ -1275,6 +1274,12 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     size_t nfb = s->nf ? s->nf : 1;
     s->rf = calloc(nfb, sizeof *s->rf), s->df = calloc(nfb, sizeof *s->df);
     s->Df = calloc(nfb, sizeof *s->Df);
+    if (s->ctl.maxqn > 0) {
+        size_t nqv = (size_t)s->ctl.maxqn * nfb;
+        s->qv = malloc(nqv * sizeof *s->qv), s->qw = malloc(nqv * sizeof *s->qw);
+        s->rprev = calloc(nfb, sizeof *s->rprev), s->qt = calloc(nfb, sizeof *s->qt);
+        if (!s->qv || !s->qw || !s->rprev || !s->qt) return -1;
+    }
     s->isrot = calloc(nfb, 1);
     if (!s->rf || !s->df || !s->Df || !s->isrot) return -1;
     for (size_t k = 0; k < n; k++) {
@@ -1509,6 +1514,7 @@ static void teardown(nl *s)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred);
     free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
+    free(s->qv), free(s->qw), free(s->rprev), free(s->qt);
     for (size_t q = 0; q < s->nnol; q++)
         rf_table_free(&s->nol[q].tab);
     free(s->nol), free(s->tf), free(s->pairs);
@@ -1634,6 +1640,55 @@ static int line_search(nl *s, double t, double g0, double g1, double *rn, double
     return n;
 }
 
+/* Quasi-Newton on the factored tangent K0 (MAXQN), Matthies and Strang's BFGS:
+ * each pair turns the inverse into (I + w v^T) K^-1 (I + v w^T), so a
+ * correction is d = (I + w_n v_n^T) ... K0^-1 ... (I + v_n w_n^T) r. */
+static int qn_solve(nl *s, const double *r, double *d)
+{
+    size_t nf = s->nf;
+    double *y = s->nq ? s->qt : (double *)r;
+    if (s->nq) {
+        memcpy(y, r, nf * sizeof *y);
+        for (int k = s->nq - 1; k >= 0; k--) {
+            const double *v = s->qv + (size_t)k * nf, *w = s->qw + (size_t)k * nf;
+            double c = dot(w, y, nf);
+            for (size_t f = 0; f < nf; f++)
+                y[f] += c * v[f];
+        }
+    }
+    if (rf_linsys_solve(s->ls, y, d)) return -1;
+    for (int k = 0; k < s->nq; k++) {
+        const double *v = s->qv + (size_t)k * nf, *w = s->qw + (size_t)k * nf;
+        double c = dot(v, d, nf);
+        for (size_t f = 0; f < nf; f++)
+            d[f] += c * w[f];
+    }
+    return 0;
+}
+
+/* A BFGS pair from the correction just taken, delta = df (line search
+ * included), and the residual's change over it, gamma = r_prev - r: with the
+ * approximation K of the last solve, K delta = x r_prev (x = delta . r_prev /
+ * g0, the line search's factor), v = -sqrt(delta.gamma / delta.K delta) K delta
+ * - gamma, w = delta / delta.gamma. Kept when delta.gamma > 0 and that ratio
+ * within [1e-5, 1e5] (Matthies and Strang's guard on the update's condition),
+ * up to MAXQN pairs. */
+static void qn_update(nl *s, double g0)
+{
+    size_t nf = s->nf;
+    if (s->nq >= s->ctl.maxqn || !(g0 > 0)) return;
+    double dr = dot(s->df, s->rprev, nf), dg = dr - dot(s->df, s->rf, nf);
+    double x = dr / g0, dkd = x * dr;
+    if (!(dg > 0) || !(dkd > 0) || !(dg / dkd > 1e-5 && dg / dkd < 1e5)) return;
+    double c = sqrt(dg / dkd);
+    double *v = s->qv + (size_t)s->nq * nf, *w = s->qw + (size_t)s->nq * nf;
+    for (size_t f = 0; f < nf; f++) {
+        v[f] = -c * x * s->rprev[f] - (s->rprev[f] - s->rf[f]);
+        w[f] = s->df[f] / dg;
+    }
+    s->nq++;
+}
+
 /* Newton iterations of one step of h from the saved state at time t0; 0 when
  * converged, 1 when it did not (the caller bisects), -1 on failure. */
 static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
@@ -1651,6 +1706,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         if (s->map[k] >= 0) s->Df[s->map[k]] = s->du[k];
     int maxit = c->maxiter > 0 ? c->maxiter : 10, fresh = 0;
     double g0 = 0.0; /* d . r for the last correction d and the residual it solved */
+    s->nq = 0;       /* quasi-Newton pairs live within a step, on one factorization */
     for (int it = 0;; it++) {
         if (forces(s, t, 0, 0)) {
             snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
@@ -1658,6 +1714,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         }
         double rold = it ? rn : INFINITY;
         ref = residual(s, &rn);
+        int searched = 0;
         /* a line search when a correction made the residual grow and left d . r
            above LSTOL of what it was: it overshot or fell short (a correction below
            1e-10 of the model's size only stirs the residual's round-off) */
@@ -1670,6 +1727,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
                     return 1;
                 }
                 si->searches += ns;
+                searched = ns > 0;
             }
         }
         int want = it == 0 ? refresh : 0;
@@ -1738,9 +1796,13 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
                 return 1;
             }
             si->refactors++;
+            s->nq = 0;
+        } else if (it > 0 && c->maxqn > 0 && rn < rold && !searched) {
+            qn_update(s, g0); /* from a whole correction that reduced the residual */
         }
-        if (rf_linsys_solve(s->ls, s->rf, s->df)) return -1;
+        if (qn_solve(s, s->rf, s->df)) return -1;
         g0 = dot(s->df, s->rf, s->nf);
+        if (c->maxqn > 0) memcpy(s->rprev, s->rf, s->nf * sizeof *s->rprev);
         /* the rotation a correction makes (RTOLB, degrees) */
         double rmax = 0;
         for (size_t f = 0; f < s->nf && s->lg; f++)
@@ -2023,11 +2085,6 @@ int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *
     {
         uint32_t line;
         const char *file = rf_model_where(m, j, &line);
-        if (o->maxqn != abs((int)rf_card_int(c, RF_NLPARM_MAXITER)))
-            rf_diag_add(dg, RF_WARNING, file, line,
-                        "NLPARM %d field MAXQN is not used: rflex refreshes the tangent instead "
-                        "of quasi-Newton updates",
-                        id);
         if (rf_card_real(c, RF_NLPARM_FSTRESS) != 0.2 || rf_card_real(c, RF_NLPARM_MAXR) != 20.0 ||
             rf_card_real(c, RF_NLPARM_DT) != 0.0)
             rf_diag_add(dg, RF_WARNING, file, line,
