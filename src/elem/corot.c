@@ -164,10 +164,13 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     double ln = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (!(ln > 1e-9 * c->l0)) return -1;
     double il = 1.0 / ln, r1[3] = {d[0] * il, d[1] * il, d[2] * il};
-    double y0[3] = {c->R0[1], c->R0[4], c->R0[7]};
-    double qa[3], qb[3], q[3], r2[3], r3[3];
-    rf_m3v(Ra, y0, qa);
-    rf_m3v(Rb, y0, qb);
+    /* P_i = R_i R0, the reference element axes carried by each end: its second
+       column is q_i = R_i y0 */
+    double Pa[9], Pb[9], qa[3], qb[3], q[3], r2[3], r3[3];
+    rf_m3m(Ra, c->R0, Pa);
+    rf_m3m(Rb, c->R0, Pb);
+    for (int i = 0; i < 3; i++)
+        qa[i] = Pa[3 * i + 1], qb[i] = Pb[3 * i + 1];
     for (int i = 0; i < 3; i++)
         q[i] = 0.5 * (qa[i] + qb[i]);
     rf_cross(r1, q, r3);
@@ -180,13 +183,13 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     for (int i = 0; i < 3; i++)
         Rr[3 * i] = r1[i], Rr[3 * i + 1] = r2[i], Rr[3 * i + 2] = r3[i];
 
-    /* local deformations and forces */
-    double Ta[9], Tb[9], th[2][3], W[9], X[9];
-    for (int s = 0; s < 2; s++) {
-        rf_m3tm(Rr, s ? Rb : Ra, W);
-        rf_m3m(W, c->R0, X);
-        rf_rot_log(X, th[s]);
-    }
+    /* local deformations and forces: theta_i = log(X_i), X_i = Rr^T P_i, whose
+       second column is q_i in the frame */
+    double Ta[9], Tb[9], th[2][3], Xa[9], Xb[9];
+    rf_m3tm(Rr, Pa, Xa);
+    rf_m3tm(Rr, Pb, Xb);
+    rf_rot_log(Xa, th[0]);
+    rf_rot_log(Xb, th[1]);
     double dl[7] = {ln - c->l0, th[0][0], th[0][1], th[0][2], th[1][0], th[1][1], th[1][2]};
     double fl[7];
     for (int i = 0; i < 7; i++) {
@@ -207,9 +210,7 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
 
     /* the frame's spin G^T (3x12, local): G^T dp = dwr, with
        eta = q1 / q2, e_ij = q_i,j / q2 (q, q_a, q_b in the frame) */
-    double qla[3], qlb[3];
-    rf_m3tv(Rr, qa, qla);
-    rf_m3tv(Rr, qb, qlb);
+    double qla[3] = {Xa[1], Xa[4], Xa[7]}, qlb[3] = {Xb[1], Xb[4], Xb[7]};
     double q2 = 0.5 * (qla[1] + qlb[1]), eta = 0.5 * (qla[0] + qlb[0]) / q2;
     double e11 = qla[0] / q2, e12 = qla[1] / q2, e21 = qlb[0] / q2, e22 = qlb[1] / q2;
     /* f_loc = B^T (N, m_a, m_b), B = [r; P], P = [I_a; I_b] - [G^T; G^T]: the
