@@ -372,6 +372,10 @@ else
     echo "| all | validation/gr1_routes/run.sh failed (status $rst): $(tail -1 "$out/gr1_routes.log") | FAIL |" >> "$report"
 fi
 
+# ---- GR-1 C2 studies (issue 6): sweeps, the critical stiffness, rflex compare ----
+# after the two routes: it compares with their C2 outputs in build/gr1_routes/
+. validation/studies/section.sh
+
 {
     echo
     echo "## GR-1 free-free bending frequencies (SOL 103)"
