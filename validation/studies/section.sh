@@ -7,9 +7,9 @@
 #   tools/sweepplot into validation/plots/;
 # - rflex optimize of gr1_c2_critical.txt: the smallest stiffness factor that
 #   holds the 0.5 deg limit, against the stiffness sweep's bracket;
-# - rflex compare of the C2 flight against itself (every difference exactly
-#   zero) and of the C2 rocket-card flight with RKSPIN AXISG against the NOLIN
-#   route (build/gr1_routes/seedaxis/gr1_c2_rk.aoa.csv against
+# - rflex compare of the C2 flight against itself and against a second run
+#   of the deck (every difference exactly zero), and of the C2 rocket-card
+#   flight with RKSPIN AXISG against the NOLIN route (build/gr1_routes/seedaxis/gr1_c2_rk.aoa.csv against
 #   build/gr1_routes/gr1_c2_nolin.aoa.csv; peak 1 %, its time 1 ms).
 #
 # A check's row: | check | what comes out | status |. Nothing here is tuned:
@@ -128,10 +128,29 @@ self=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
         x = $c["xcorr"] - 1; if (x < 0) x = -x; if (x > xm) xm = x }
     END { printf "%d %d %.1e", n, bad, xm }' "$st/self.csv")
 set -- ${self:-0 0 nan}
-verdict "rflex compare, the C2 flight against itself: every difference exactly 0" \
+verdict "rflex compare, the C2 flight against itself (one file as RUN and REF): every difference exactly 0" \
     "$([ $self_rc -eq 0 ] && [ "${1:-0}" -gt 0 ] && [ "$2" -eq 0 ] && echo 1)" \
     "exit $self_rc; $1 channels, $2 with a nonzero peak_rel, peak_time, rms, rms_rel, freq_rel or shift; xcorr within $3 of 1" \
     "the same samples: only the correlation's round-off may differ from its exact value"
+# and against a second run of the same deck: validation/gr1_routes's rflex run
+# of the generator's C2 deck (when it is the tracked one, byte for byte)
+rk2=build/gr1_routes/gr1_c2_rk.aoa.csv
+if cmp -s decks/gr1/gr1_c2_rk.bdf build/gr1_routes/decks/gr1_c2_rk.bdf && [ -f "$rk2" ]; then
+    build/rflex compare --csv "$st/rerun.csv" --tol '*:peak_rel=0,peak_time=0,rms_rel=0,freq_rel=0,shift=0' \
+        "$rk" "$rk2" > "$st/rerun.txt" 2>&1
+    re_rc=$?
+    re=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { n++; if ($c["peak_rel"] != 0 || $c["peak_time"] != 0 || $c["rms"] != 0 || $c["freq_rel"] != 0) bad++ }
+        END { printf "%d %d", n, bad }' "$st/rerun.csv")
+    set -- ${re:-0 0}
+    verdict "rflex compare, the C2 flight against a second run of the deck (rflex cutoff, rflex run)" \
+        "$([ $re_rc -eq 0 ] && [ "$1" -gt 0 ] && [ "$2" -eq 0 ] && echo 1)" \
+        "exit $re_rc; $1 channels, $2 with a nonzero difference; the files are $(cmp -s "$rk" "$rk2" && echo identical || echo different)" \
+        "the solver is deterministic: the same deck gives the same history"
+else
+    printf '| %s | %s | skipped |\n' "rflex compare, the C2 flight against a second run of the deck" \
+        "build/gr1_routes has no run of the tracked deck (stale deck: make decks)" >> "$st/checks.md"
+fi
 # the NOLIN route: compare.py's gr1_c2_nolin.aoa.csv has blank mach and q
 # columns, which rflex compare refuses (docs/compare.md): the time and the
 # two monitors are taken from it
