@@ -403,7 +403,7 @@ void rf_linear_free(rf_linear *l);
 
 typedef struct rf_divopts {
     double t;    /* the flight condition's time; < 0: that of the largest speed */
-    int nmodes;  /* free-free modes of the reduced model (0: 20) */
+    int nmodes;  /* free-free modes of the reduced model (0: 20, 30, ... until it settles) */
     double kmax; /* the largest speed scale tried (0: 5) */
     double dk;   /* the scale's step before the bisection (0: 0.05) */
 } rf_divopts;

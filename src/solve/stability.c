@@ -276,11 +276,12 @@ static int kind_of(const rf_stabpoint *p)
     return !p->static_ok || p->freq < 1e-6 ? 1 : 2;
 }
 
-int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, rf_divres *out,
-                  rf_diags *dg)
+/* The analysis on nm free-free modes */
+static int divergence_on(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, int nm,
+                         rf_divres *out, rf_diags *dg)
 {
     memset(out, 0, sizeof *out);
-    stab st = {.nm = o->nmodes > 0 ? (size_t)o->nmodes : 20};
+    stab st = {.nm = (size_t)nm};
     /* the flight condition: the given time, or that of the largest speed */
     double t = o->t;
     if (t < 0) {
@@ -360,6 +361,49 @@ int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, 
     rc = 0;
 done:
     stab_free(&st);
+    return rc;
+}
+
+/* Given modes, the analysis on them. Else on 20, then 10 more at a time (up
+ * to 60) until two in a row agree: the same kind of loss, at factors within
+ * 1e-3 (a basis too small for the loads can put a spurious root anywhere;
+ * GR-1 C3 with 10 or 14 modes is "unstable at every speed", with 20 and 30
+ * it diverges at 0.8044 of its burnout speed); a warning when they never do. */
+int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, rf_divres *out,
+                  rf_diags *dg)
+{
+    if (o->nmodes > 0) return divergence_on(m, sc, o, o->nmodes, out, dg);
+    rf_divres prev = {0};
+    int rc = -1;
+    double fac[6];
+    int nfac = 0;
+    for (int nm = 20; nm <= 60; nm += 10) {
+        rc = divergence_on(m, sc, o, nm, out, dg);
+        if (rc) break;
+        fac[nfac++] = out->found ? out->factor : -1.0;
+        if (prev.nmodes && prev.found == out->found &&
+            (!out->found || fabs(out->factor - prev.factor) <= 1e-3 * fmax(out->factor, 1e-3)))
+            break;
+        /* fewer modes than asked: the model has no more, the result is that */
+        if (out->nmodes < nm) break;
+        rf_divres_free(&prev);
+        prev = *out;
+        memset(out, 0, sizeof *out);
+        if (nm == 60) {
+            *out = prev;
+            memset(&prev, 0, sizeof prev);
+            char list[128] = "";
+            for (int k = 0; k < nfac; k++)
+                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%.4g", k ? ", " : "",
+                         fac[k]);
+            rf_diag_add(dg, RF_WARNING, m->deck->files[0], sc->line,
+                        "SUBCASE %d: the divergence safety factor has not settled in the number "
+                        "of free-free modes (20 to 60 by 10: %s; -1 stable); give --modes to "
+                        "choose",
+                        sc->id, list);
+        }
+    }
+    rf_divres_free(&prev);
     return rc;
 }
 
