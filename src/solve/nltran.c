@@ -163,6 +163,7 @@ typedef struct nl {
     int nq;
     uint8_t *isrot;    /* f-set: a rotation DOF */
     uint8_t *pred;     /* g-set: how the predictor moves the DOF (PRED_*) */
+    uint8_t *rfix;     /* per grid: its three rotations held by SPCs (R does not change) */
     double *dup, hp;   /* the last step's increment (rf increment()) and length */
     double *dupp, hpp; /* the increment and length of the step before it */
     double *du;        /* g-set: the increment of the step, u = u0 + du */
@@ -282,7 +283,7 @@ static void rotvec(nl *s)
     const rf_model *m = s->m;
     for (size_t g = 0; g < m->ngrids && s->lg; g++) {
         const rf_grid *gr = &m->grids[g];
-        if (gr->scalar) continue;
+        if (gr->scalar || s->rfix[g]) continue;
         double tv[3];
         rf_rot_log(s->R + 9 * g, tv);
         tocd(gr, tv, s->u + gr->dof + 3);
@@ -308,6 +309,12 @@ static void kinematics(nl *s)
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
+        if (s->rfix[g]) { /* rotations held by SPCs: R as it is, no spin */
+            for (int i = 0; i < 3; i++)
+                s->Om[3 * g + i] = s->Am[3 * g + i] = 0.0, s->v[gr->dof + 3 + i] = 0.0,
+                              s->a[gr->dof + 3 + i] = 0.0;
+            continue;
+        }
         double X[9], th[3], w[3], al[3];
         const double *R0 = s->R0 + 9 * g, *R = s->R + 9 * g;
         for (int i = 0; i < 3; i++) /* R0^T R */
@@ -374,7 +381,7 @@ static void predict(nl *s)
     if (!s->lg) return;
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
-        if (gr->scalar) continue;
+        if (gr->scalar || s->rfix[g]) continue;
         double th[3], E[9], w[3];
         if (s->hp > 0 || s->statics) {
             for (int i = 0; i < 3; i++)
@@ -402,7 +409,7 @@ static void apply(nl *s, const double *d, double scale)
             s->du[gr->dof + i] += scale * d[gr->dof + i];
             s->u[gr->dof + i] = s->u0[gr->dof + i] + s->du[gr->dof + i];
         }
-        if (gr->scalar || !s->lg) continue;
+        if (gr->scalar || !s->lg || s->rfix[g]) continue;
         double wc[3] = {scale * d[gr->dof + 3], scale * d[gr->dof + 4], scale * d[gr->dof + 5]};
         double w[3], E[9], Rn[9];
         tob(gr, wc, w);
@@ -1494,6 +1501,15 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         if (!m->grids[g].scalar && s->bd[g].m > 0)
             for (int i = 0; i < 3; i++)
                 s->pred[m->grids[g].dof + i] = PRED_NEWMARK;
+    /* grids whose rotations SPCs hold (the dummy rods' grids of a NOLIN deck):
+       their rotation stays as it is, without spin, and its updates are skipped */
+    s->rfix = calloc(m->ngrids ? m->ngrids : 1, 1);
+    if (!s->rfix) return -1;
+    for (size_t g = 0; g < m->ngrids; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (!gr->scalar)
+            s->rfix[g] = m->spc[gr->dof + 3] && m->spc[gr->dof + 4] && m->spc[gr->dof + 5];
+    }
     for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
         if (!m->grids[g].scalar && s->lg)
             for (int i = 3; i < 6; i++)
@@ -1512,7 +1528,8 @@ static void teardown(nl *s)
                        &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->pnl, &s->dc};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
-    free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred);
+    free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred),
+        free(s->rfix);
     free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
     free(s->qv), free(s->qw), free(s->rprev), free(s->qt);
     for (size_t q = 0; q < s->nnol; q++)
@@ -1573,7 +1590,7 @@ static void increment(const nl *s, double *du)
         du[q] = s->du[q];
     for (size_t g = 0; g < m->ngrids && s->lg; g++) {
         const rf_grid *gr = &m->grids[g];
-        if (gr->scalar) continue;
+        if (gr->scalar || s->rfix[g]) continue; /* its increment's rotations stay 0 */
         const double *R = s->R + 9 * g, *R0 = s->R0 + 9 * g;
         double X[9], th[3];
         for (int i = 0; i < 3; i++) /* R R0^T */
