@@ -164,6 +164,7 @@ typedef struct nl {
     uint8_t *isrot;    /* f-set: a rotation DOF */
     uint8_t *pred;     /* g-set: how the predictor moves the DOF (PRED_*) */
     uint8_t *rfix;     /* per grid: its three rotations held by SPCs (R does not change) */
+    double *axk;       /* per corotational element: E A / l0 of a rod bound to its axis, or 0 */
     double *dup, hp;   /* the last step's increment (rf increment()) and length */
     double *dupp, hpp; /* the increment and length of the step before it */
     double *du;        /* g-set: the increment of the step, u = u0 + du */
@@ -591,6 +592,55 @@ static int ctrips(nl *s)
  * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
  * with mass_only, the mass alone. Returns 0, or -1 when an element has
  * collapsed. */
+/* A rod bound to its axis e0 (axk): the axial force N = k (u_b - u_a) . e0,
+ * k = E A / l0, and its damping c k (v_b - v_a) . e0, at the grids along e0;
+ * the tangent (1 + cC c) k on the axial motion. These are what the
+ * corotational rod gives when the grids move along e0 only. */
+static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], double ce, int needK,
+                      double cC, double cK)
+{
+    const rf_corot *c = &s->el[e];
+    const rf_grid *A = &s->m->grids[c->ga], *B = &s->m->grids[c->gb];
+    const double e0[3] = {c->R0[0], c->R0[3], c->R0[6]}, k = s->axk[e];
+    double del = 0.0;
+    for (int i = 0; i < 3; i++)
+        del += (db[i] - da[i]) * e0[i];
+    double N = k * del, F[3], Fc[3];
+    s->estrain += 0.5 * N * del;
+    for (int i = 0; i < 3; i++)
+        F[i] = N * e0[i];
+    tocd(B, F, Fc);
+    for (int i = 0; i < 3; i++)
+        s->fi[B->dof + i] += Fc[i];
+    tocd(A, F, Fc);
+    for (int i = 0; i < 3; i++)
+        s->fi[A->dof + i] -= Fc[i];
+    if (ce != 0.0) {
+        double va[3], vb[3], vd = 0.0;
+        tob(A, s->v + A->dof, va);
+        tob(B, s->v + B->dof, vb);
+        for (int i = 0; i < 3; i++)
+            vd += (vb[i] - va[i]) * e0[i];
+        for (int i = 0; i < 3; i++)
+            F[i] = ce * k * vd * e0[i];
+        tocd(B, F, Fc);
+        for (int i = 0; i < 3; i++)
+            s->fd[B->dof + i] += Fc[i];
+        tocd(A, F, Fc);
+        for (int i = 0; i < 3; i++)
+            s->fd[A->dof + i] -= Fc[i];
+    }
+    if (!needK) return;
+    double K[144] = {0}, kk = (1.0 + cC * ce) * k;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double v = kk * e0[i] * e0[j];
+            K[12 * i + j] = K[12 * (6 + i) + 6 + j] = v;
+            K[12 * i + 6 + j] = K[12 * (6 + i) + j] = -v;
+        }
+    scatter12(s, c->ga, c->gb, K, cK);
+}
+
 static int forces(nl *s, double t, int tangent, int mass_only)
 {
     const rf_model *m = s->m;
@@ -635,6 +685,10 @@ static int forces(nl *s, double t, int tangent, int mass_only)
             xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
         double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
         int needK = tangent && !mass_only;
+        if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
+            axial_rod(s, e, da, db, ce, needK, cC, cK);
+            continue;
+        }
         if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
             return -1;
         s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
@@ -1510,6 +1564,27 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         if (!gr->scalar)
             s->rfix[g] = m->spc[gr->dof + 3] && m->spc[gr->dof + 4] && m->spc[gr->dof + 5];
     }
+    /* rods whose grids can only move along the rod (every translation the SPCs
+       leave lies along it, the rotations held): the seed's dummy rods. Their
+       length is l0 + (u_b - u_a) . e0 exactly, so E A (l - l0) / l0 is linear:
+       they are evaluated as the linear rod they are */
+    s->axk = calloc(s->nel + 1, sizeof *s->axk);
+    if (!s->axk) return -1;
+    for (size_t e = m->nbeams; e < s->nel && s->lg; e++) {
+        const rf_corot *c = &s->el[e];
+        const double e0[3] = {c->R0[0], c->R0[3], c->R0[6]};
+        int bound = s->rfix[c->ga] && s->rfix[c->gb];
+        for (int end = 0; end < 2 && bound; end++) {
+            const rf_grid *gr = &m->grids[end ? c->gb : c->ga];
+            for (int k = 0; k < 3 && bound; k++) {
+                if (m->spc[gr->dof + k]) continue;
+                double uk[3] = {k == 0, k == 1, k == 2}, ax[3];
+                tob(gr, uk, ax);
+                bound = fabs(ax[0] * e0[0] + ax[1] * e0[1] + ax[2] * e0[2]) >= 1.0 - 1e-12;
+            }
+        }
+        if (bound) s->axk[e] = c->K7[0];
+    }
     for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
         if (!m->grids[g].scalar && s->lg)
             for (int i = 3; i < 6; i++)
@@ -1529,7 +1604,7 @@ static void teardown(nl *s)
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
         free(*vecs[q]);
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred),
-        free(s->rfix);
+        free(s->rfix), free(s->axk);
     free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
     free(s->qv), free(s->qw), free(s->rprev), free(s->qt);
     for (size_t q = 0; q < s->nnol; q++)
