@@ -37,6 +37,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../src/util/text.h"
 #include "rflex/loads.h"
 
 #define DIAMETER 0.150 /* outer diameter d [m], README of the data set */
@@ -133,46 +134,10 @@ static unsigned long crc32_update(unsigned long crc, const char *p, size_t n)
     return ~crc & 0xFFFFFFFFul;
 }
 
-static char *trim(char *s)
-{
-    while (*s == ' ' || *s == '\t')
-        s++;
-    size_t n = strlen(s);
-    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
-        s[--n] = 0;
-    return s;
-}
-
-/* Split line at commas in place; returns the number of fields, or -1 when
- * there are more than max. */
-static int csv_split(char *line, char **f, int max)
-{
-    int n = 0;
-    for (char *p = line;;) {
-        char *c = strchr(p, ',');
-        if (n == max) return -1;
-        if (c) *c = 0;
-        f[n++] = trim(p);
-        if (!c) return n;
-        p = c + 1;
-    }
-}
-
-/* A finite decimal real, the whole field (no hex, no inf or nan). */
-static int parse_real(const char *s, double *v)
-{
-    char *end;
-    if (!*s || s[strspn(s, "0123456789+-.eE")]) return -1;
-    errno = 0;
-    *v = strtod(s, &end);
-    if (*end || errno == ERANGE || !isfinite(*v)) return -1;
-    return 0;
-}
-
 static int header_parse(char *line, columns *c, const char *file)
 {
     char *f[MAX_COLS];
-    int n = csv_split(line, f, MAX_COLS);
+    int n = rf_split_commas(line, f, MAX_COLS);
     if (n < 0) return report(file, 1, "header has more than %d columns", MAX_COLS);
     c->ncols = n;
     for (int k = 0; k < NCOL; k++) {
@@ -208,12 +173,12 @@ static int row_parse(char *line, const columns *c, const config *cfg, strip *s, 
 {
     char *f[MAX_COLS];
     double v[NCOL];
-    int n = csv_split(line, f, MAX_COLS);
+    int n = rf_split_commas(line, f, MAX_COLS);
     if (n < 0)
         return report(file, ln, "more than %d columns, the header has %d", MAX_COLS, c->ncols);
     if (n != c->ncols) return report(file, ln, "%d columns, the header has %d", n, c->ncols);
     for (int k = 0; k < NCOL; k++)
-        if (parse_real(f[c->pos[k]], &v[k]))
+        if (rf_parse_real(f[c->pos[k]], &v[k]))
             return report(file, ln, "column \"%s\": \"%s\" is not a number", c->name[k],
                           f[c->pos[k]]);
     *s = (strip){.x0 = v[COL_X0],
@@ -282,7 +247,7 @@ static int read_rows(FILE *fp, const columns *c, const config *cfg, table *t, co
     char buf[MAX_LINE];
     int rc;
     for (long ln = 2; (rc = read_line(fp, buf, t, file, ln)) == 1; ln++) {
-        char *line = trim(buf);
+        char *line = rf_trim(buf);
         if (!*line) continue; /* blank lines carry nothing */
         strip s;
         if (row_parse(line, c, cfg, &s, file, ln) || strip_check(&s, c, file)) return -1;
@@ -299,7 +264,7 @@ static int read_structure(const char *file, const config *cfg, table *t)
     if (!fp) return report(file, 0, "cannot open: %s", strerror(errno));
     int rc = read_line(fp, buf, t, file, 1);
     if (rc == 0) rc = report(file, 1, "empty file: no header row");
-    if (rc == 1) rc = header_parse(trim(buf), &c, file);
+    if (rc == 1) rc = header_parse(rf_trim(buf), &c, file);
     if (rc == 0) rc = read_rows(fp, &c, cfg, t, file);
     if (rc == 0) rc = strips_abut(t, &c, file);
     fclose(fp);
@@ -796,7 +761,7 @@ static int read_series(const char *file, int ncol, const char *const *names, ser
     if (rc == 0) rc = report(file, 1, "empty file: no header row");
     if (rc == 1) {
         char *f[MAX_COLS];
-        nh = csv_split(trim(buf), f, MAX_COLS);
+        nh = rf_split_commas(rf_trim(buf), f, MAX_COLS);
         rc = nh < 0 ? report(file, 1, "header has more than %d columns", MAX_COLS) : 0;
         for (int k = 0; k < ncol && !rc; k++) {
             pos[k] = -1;
@@ -811,9 +776,9 @@ static int read_series(const char *file, int ncol, const char *const *names, ser
             rc = got;
             break;
         }
-        char *line = trim(buf), *f[MAX_COLS];
+        char *line = rf_trim(buf), *f[MAX_COLS];
         if (!*line) continue;
-        int n = csv_split(line, f, MAX_COLS);
+        int n = rf_split_commas(line, f, MAX_COLS);
         if (n != nh) {
             rc = report(file, ln, "%d columns, the header has %d", n, nh);
             break;
@@ -830,7 +795,7 @@ static int read_series(const char *file, int ncol, const char *const *names, ser
             }
         }
         for (int k = 0; k < ncol && !rc; k++)
-            if (parse_real(f[pos[k]], &s->v[k][s->n]))
+            if (rf_parse_real(f[pos[k]], &s->v[k][s->n]))
                 rc = report(file, ln, "column \"%s\": \"%s\" is not a number", names[k], f[pos[k]]);
         if (!rc && s->n && !(s->v[0][s->n] > s->v[0][s->n - 1]))
             rc = report(file, ln, "column \"%s\" is not increasing", names[0]);
