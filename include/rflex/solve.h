@@ -78,6 +78,8 @@ int rf_csc_pattern_x(const rf_model *m, const int32_t *map, size_t n, int upper,
 void rf_assemble_fset(const rf_model *m, const int32_t *map, rf_csc *K, rf_csc *M);
 /* y += c A x for the upper triangle A of a symmetric matrix */
 void rf_csc_symv(const rf_csc *A, double c, const double *x, double *y);
+/* The index in A->x of entry (i, j) of the pattern, or -1 when it is not in it. */
+int rf_csc_slot(const rf_csc *A, int i, int j);
 /* Add v at (i, j); entries below the diagonal of an upper matrix are skipped. */
 void rf_csc_add(rf_csc *A, int i, int j, double v);
 void rf_csc_free(rf_csc *A);

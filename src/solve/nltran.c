@@ -549,20 +549,6 @@ static void ctrip_gemv(const nl *s, int q, const double *x, double *y)
         y[t[r].i] += t[r].x * x[t[r].j];
 }
 
-/* the slot of entry (i, j) of S, or -1 */
-static int32_t s_slot(const rf_csc *A, int i, int j)
-{
-    int lo = A->p[j], hi = A->p[j + 1];
-    while (lo < hi) {
-        int mid = lo + (hi - lo) / 2;
-        if (A->i[mid] < i)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo < A->p[j + 1] && A->i[lo] == i ? lo : -1;
-}
-
 /* the nonzero entries of the constant matrices, once they are assembled */
 static int ctrips(nl *s)
 {
@@ -581,7 +567,7 @@ static int ctrips(nl *s)
                 int32_t fi = s->map[A->i[r]], fj = s->map[j];
                 struct ctrip *t = &s->ct[q][s->nct[q]++];
                 t->i = A->i[r], t->j = (int32_t)j, t->x = A->x[r];
-                t->slot = fi >= 0 && fj >= 0 ? s_slot(&s->S, fi, fj) : -1;
+                t->slot = fi >= 0 && fj >= 0 ? rf_csc_slot(&s->S, fi, fj) : -1;
             }
     }
     return 0;
@@ -592,6 +578,18 @@ static int ctrips(nl *s)
  * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
  * with mass_only, the mass alone. Returns 0, or -1 when an element has
  * collapsed. */
+/* out += F at grid B's translations and -F at A's (F basic, out in CD) */
+static void add_pair(const rf_grid *A, const rf_grid *B, const double F[3], double *out)
+{
+    double Fc[3];
+    tocd(B, F, Fc);
+    for (int i = 0; i < 3; i++)
+        out[B->dof + i] += Fc[i];
+    tocd(A, F, Fc);
+    for (int i = 0; i < 3; i++)
+        out[A->dof + i] -= Fc[i];
+}
+
 /* A rod bound to its axis e0 (axk): the axial force N = k (u_b - u_a) . e0,
  * k = E A / l0, and its damping c k (v_b - v_a) . e0, at the grids along e0;
  * the tangent (1 + cC c) k on the axial motion. These are what the
@@ -605,16 +603,11 @@ static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], d
     double del = 0.0;
     for (int i = 0; i < 3; i++)
         del += (db[i] - da[i]) * e0[i];
-    double N = k * del, F[3], Fc[3];
+    double N = k * del, F[3];
     s->estrain += 0.5 * N * del;
     for (int i = 0; i < 3; i++)
         F[i] = N * e0[i];
-    tocd(B, F, Fc);
-    for (int i = 0; i < 3; i++)
-        s->fi[B->dof + i] += Fc[i];
-    tocd(A, F, Fc);
-    for (int i = 0; i < 3; i++)
-        s->fi[A->dof + i] -= Fc[i];
+    add_pair(A, B, F, s->fi);
     if (ce != 0.0) {
         double va[3], vb[3], vd = 0.0;
         tob(A, s->v + A->dof, va);
@@ -623,12 +616,7 @@ static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], d
             vd += (vb[i] - va[i]) * e0[i];
         for (int i = 0; i < 3; i++)
             F[i] = ce * k * vd * e0[i];
-        tocd(B, F, Fc);
-        for (int i = 0; i < 3; i++)
-            s->fd[B->dof + i] += Fc[i];
-        tocd(A, F, Fc);
-        for (int i = 0; i < 3; i++)
-            s->fd[A->dof + i] -= Fc[i];
+        add_pair(A, B, F, s->fd);
     }
     if (!needK) return;
     double K[144] = {0}, kk = (1.0 + cC * ce) * k;
@@ -1409,16 +1397,7 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         for (size_t j = 0; j < s->S.n; j++)
             for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++) {
                 int i = s->S.i[q], lo = i < (int)j ? i : (int)j, hi = i < (int)j ? (int)j : i;
-                /* entry (lo, hi) of the upper pattern */
-                int a = s->Su.p[hi], b = s->Su.p[hi + 1];
-                while (a < b) {
-                    int mid = a + (b - a) / 2;
-                    if (s->Su.i[mid] < lo)
-                        a = mid + 1;
-                    else
-                        b = mid;
-                }
-                s->up[q] = s->Su.i[a] == lo ? a : -1;
+                s->up[q] = rf_csc_slot(&s->Su, lo, hi); /* entry (lo, hi) of the upper pattern */
             }
     }
     /* constant matrices over the g-set: with linear elements everything; under
@@ -1710,10 +1689,8 @@ static int line_search(nl *s, double t, double g0, double g1, double *rn, double
         x = xn, n++;
         if (forces(s, t, 0, 0)) return -1;
         *ref = residual(s, rn);
-        double g = 0.0; /* d . r, d the correction as solved (df / 1) */
-        for (size_t f = 0; f < s->nf; f++)
-            g += s->df[f] * s->rf[f];
-        if (ga * gb < 0) { /* bracketed */
+        double g = dot(s->df, s->rf, s->nf); /* d . r, d the correction as solved */
+        if (ga * gb < 0) {                   /* bracketed */
             if (g * gb > 0)
                 ga *= 0.5;
             else

@@ -171,9 +171,8 @@ fail:
     return -1;
 }
 
-void rf_csc_add(rf_csc *A, int i, int j, double v)
+int rf_csc_slot(const rf_csc *A, int i, int j)
 {
-    if (A->upper && i > j) return;
     int lo = A->p[j], hi = A->p[j + 1];
     while (lo < hi) {
         int mid = lo + (hi - lo) / 2;
@@ -182,7 +181,14 @@ void rf_csc_add(rf_csc *A, int i, int j, double v)
         else
             hi = mid;
     }
-    if (lo < A->p[j + 1] && A->i[lo] == i) A->x[lo] += v;
+    return lo < A->p[j + 1] && A->i[lo] == i ? lo : -1;
+}
+
+void rf_csc_add(rf_csc *A, int i, int j, double v)
+{
+    if (A->upper && i > j) return;
+    int q = rf_csc_slot(A, i, j);
+    if (q >= 0) A->x[q] += v;
 }
 
 void rf_csc_free(rf_csc *A)

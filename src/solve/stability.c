@@ -373,38 +373,30 @@ int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, 
                   rf_diags *dg)
 {
     if (o->nmodes > 0) return divergence_on(m, sc, o, o->nmodes, out, dg);
-    rf_divres prev = {0};
-    int rc = -1;
-    double fac[6];
-    int nfac = 0;
-    for (int nm = 20; nm <= 60; nm += 10) {
-        rc = divergence_on(m, sc, o, nm, out, dg);
-        if (rc) break;
-        fac[nfac++] = out->found ? out->factor : -1.0;
-        if (prev.nmodes && prev.found == out->found &&
-            (!out->found || fabs(out->factor - prev.factor) <= 1e-3 * fmax(out->factor, 1e-3)))
-            break;
-        /* fewer modes than asked: the model has no more, the result is that */
-        if (out->nmodes < nm) break;
-        rf_divres_free(&prev);
-        prev = *out;
-        memset(out, 0, sizeof *out);
-        if (nm == 60) {
-            *out = prev;
-            memset(&prev, 0, sizeof prev);
-            char list[128] = "";
-            for (int k = 0; k < nfac; k++)
-                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%.4g", k ? ", " : "",
-                         fac[k]);
-            rf_diag_add(dg, RF_WARNING, m->deck->files[0], sc->line,
-                        "SUBCASE %d: the divergence safety factor has not settled in the number "
-                        "of free-free modes (20 to 60 by 10: %s; -1 stable); give --modes to "
-                        "choose",
-                        sc->id, list);
+    char list[128] = ""; /* the factors found, for the warning (-1: stable) */
+    int settled = 0;
+    memset(out, 0, sizeof *out);
+    for (int nm = 20; nm <= 60 && !settled; nm += 10) {
+        rf_divres cur;
+        if (divergence_on(m, sc, o, nm, &cur, dg)) {
+            rf_divres_free(out);
+            return -1;
         }
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%.4g", nm > 20 ? ", " : "",
+                 cur.found ? cur.factor : -1.0);
+        settled = out->nmodes && out->found == cur.found &&
+                  (!cur.found || fabs(cur.factor - out->factor) <= 1e-3 * fmax(cur.factor, 1e-3));
+        /* fewer modes than asked: the model has no more, and the result is that */
+        if (cur.nmodes < nm) settled = 1;
+        rf_divres_free(out);
+        *out = cur;
     }
-    rf_divres_free(&prev);
-    return rc;
+    if (!settled)
+        rf_diag_add(dg, RF_WARNING, m->deck->files[0], sc->line,
+                    "SUBCASE %d: the divergence safety factor has not settled in the number of "
+                    "free-free modes (20 to 60 by 10: %s; -1 stable); give --modes to choose",
+                    sc->id, list);
+    return 0;
 }
 
 void rf_divres_free(rf_divres *d)
