@@ -125,6 +125,11 @@ typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, c
 void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double *R,
                      const double *v, double *f, rf_rkadd_fn add, void *ctx);
 
+/* The shapes of the axial loads in the reference configuration, a unit
+ * thrust at G1 along G1 -> G2 and the drag's shares along the axis, into f
+ * (6 per grid each, basic; f may be NULL to count); returns their number. */
+size_t rf_rocket_axial_loads(const rf_rocket *r, double *f);
+
 /* The grid pairs the loads couple (beyond each grid with itself), as
  * (gi, gj) index pairs; returns their number, pairs may be NULL to count. */
 size_t rf_rocket_pairs(const rf_rocket *r, int32_t *pairs);

@@ -135,6 +135,8 @@ typedef struct rf_model {
                               (IMPLICIT, the default: at the new state, in the tangent) */
     double rkvscale;       /* PARAM,RKVSCALE (1): the rocket cards' flight speed and spin scaled
                               by it (rflex cutoff --search, studies) */
+    int rfmodal;           /* PARAM,RFMODAL (0): SOL 129 in a floating frame with this many
+                              free-free elastic modes (docs/transient.md, Floating frame) */
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is

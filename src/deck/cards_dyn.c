@@ -549,7 +549,7 @@ static const struct {
     {"G", FT_REAL, FF_NNEG},       {"WTMASS", FT_REAL, FF_POS},  {"COUPMASS", FT_INT, 0},
     {"GRDPNT", FT_INT, 0},         {"POST", FT_INT, 0},          {"NDAMP", FT_REAL, FF_NNEG},
     {"TSTATIC", FT_INT, 0},        {"AUTOSPC", FT_STR, 0},       {"FOLLOWK", FT_STR, 0},
-    {"RKVSCALE", FT_REAL, FF_POS}, {"EPZERO", FT_REAL, FF_NNEG},
+    {"RKVSCALE", FT_REAL, FF_POS}, {"EPZERO", FT_REAL, FF_NNEG},   {"RFMODAL", FT_INT, FF_NNEG},
 };
 
 static int param_parse(rf_cardin *c)
@@ -593,12 +593,14 @@ const rf_cardspec rf_spec_PARAM = {
     .idspace = ID_NONE,
     .parse = param_parse,
     .doc = "parameter N = V1 (V2); LGDISP, W3, W4, G, WTMASS, COUPMASS, GRDPNT, POST, NDAMP, "
-           "TSTATIC, AUTOSPC, EPZERO, FOLLOWK, RKVSCALE are checked",
+           "TSTATIC, AUTOSPC, EPZERO, FOLLOWK, RKVSCALE, RFMODAL are checked",
     .layout =
         "`N V1 V2`. LGDISP (I: -1, 0, 1, 2, 11, 12), W3, W4, G, NDAMP (R >= 0), WTMASS (R > 0), "
         "COUPMASS, GRDPNT, POST, TSTATIC (I), AUTOSPC, FOLLOWK (YES|NO), EPZERO (R >= 0: the grid "
         "point singularity ratio, 1e-8), RKVSCALE (R > 0: rflex's "
-        "scale on the rocket cards' flight speed and spin) are typed and checked; any "
+        "scale on the rocket cards' flight speed and spin), RFMODAL (I >= 0: rflex's SOL 129 "
+        "in a floating frame with that many free-free elastic modes, 0 off) are typed and "
+        "checked; any "
         "other name is kept with its values as written. A PARAM given twice: the first is used "
         "(warning). PARAM in case control (`PARAM,name,value`) is read the same way",
 };

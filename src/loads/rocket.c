@@ -393,6 +393,30 @@ fail:
     return -1;
 }
 
+size_t rf_rocket_axial_loads(const rf_rocket *r, double *f)
+{
+    size_t ng = r->m->ngrids, k = 0;
+    if (r->have_thrust) { /* along G1 -> G2 (t0 points from G2 to G1) */
+        if (f) {
+            memset(f, 0, 6 * ng * sizeof *f);
+            for (int i = 0; i < 3; i++)
+                f[6 * r->g1 + i] = -r->t0[i];
+        }
+        k++;
+    }
+    if (r->have_drag) {
+        if (f) {
+            double *d = f + 6 * ng * k;
+            memset(d, 0, 6 * ng * sizeof *d);
+            for (size_t g = 0; g < ng; g++)
+                for (int i = 0; i < 3; i++)
+                    d[6 * g + i] = r->dl[g] * r->t0[i];
+        }
+        k++;
+    }
+    return k;
+}
+
 void rf_rocket_free(rf_rocket **rp)
 {
     rf_rocket *r = *rp;

@@ -150,6 +150,7 @@ static void build_params(rf_build *b)
     if ((p = param(b->deck, "NDAMP"))) m->ndamp = rf_card_real(p, RF_PARAM_V1);
     m->rkvscale = 1.0;
     if ((p = param(b->deck, "RKVSCALE"))) m->rkvscale = rf_card_real(p, RF_PARAM_V1);
+    if ((p = param(b->deck, "RFMODAL"))) m->rfmodal = (int)rf_card_int(p, RF_PARAM_V1);
     m->followk = 1;
     if ((p = param(b->deck, "FOLLOWK")))
         m->followk = strcmp(rf_card_str(p, RF_PARAM_V1, v), "NO") != 0;

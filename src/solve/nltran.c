@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "../util/mat3.h"
+#include "nl_impl.h"
 #include "rflex/elem.h"
 #include "rflex/loads.h"
 #include "rflex/solve.h"
@@ -98,98 +99,6 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
 }
 
 /* ---- the model in motion ------------------------------------------------------ */
-
-/* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
- * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
- * backward-difference velocity (u - u(n)) / dt, as NASTRAN defines it. */
-typedef struct nolin {
-    int kind; /* 1..4 */
-    uint32_t card;
-    int32_t i, j, k; /* g-set DOFs (k: NOLIN2 only, else -1) */
-    int vj, vk;      /* 1: the velocity of j (k) */
-    double S, A;
-    rf_table tab; /* NOLIN1 */
-} nolin;
-
-/* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
- * about the grid, in the reference configuration (basic). */
-typedef struct body {
-    double m, c[3], J[9];
-} body;
-
-typedef struct nl {
-    const rf_model *m;
-    rf_nlctl ctl;
-    rf_hht s;
-    int statics; /* SOL 106: no inertia, no damping; "time" is the load factor */
-    int lg, follow, followk;
-    size_t n, nf;
-    int32_t *map;
-    rf_corot *el;
-    size_t nel;
-    body *bd;
-    int has_body;
-    rf_csc Kl, Ml, Cl; /* constant matrices (full pattern): linear elements or scalars */
-    int have_kl, have_ml, have_cl;
-    double gk;  /* 1 when some element is damped (ec) */
-    double *ec; /* per corotational element: its damping coefficient (times its stiffness) */
-    rf_csc S;   /* effective tangent, full pattern */
-    rf_csc Su;  /* its symmetric part, upper (CHOLMOD) */
-    int *up;    /* for each entry of S, its slot in Su, or -1 below the diagonal */
-    int sym;
-    rf_linsys *ls;
-    rf_dload dl;
-    int have_dl;
-    nolin *nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
-    size_t nnol;
-    /* TFL: transfer-function terms, row d, column i: (K, C, M) += (a0, a1, a2) */
-    struct tfterm {
-        int32_t d, i;
-        double a[3];
-    } * tf;
-    size_t ntf;
-    int32_t *pairs; /* the extra grid pairs of the patterns */
-    /* state: g-set, CD; per grid R (9), material Om, Am (3) */
-    double *u, *v, *a, *R, *Om, *Am;
-    double *u0, *v0, *a0, *R0, *Om0, *Am0;
-    double *gn, *gn0; /* (f_int + f_damp - p) at the step start (HHT) */
-    double *gI, *gI0; /* the inertia force at the step start (generalised-alpha) */
-    double *fi, *fd, *fI, *p, *rg, *ref;
-    double *pnl;          /* the nonlinear loads (NOLIN, rocket cards), also in p */
-    double *rf, *df, *Df; /* f-set residual, correction, increment */
-    /* quasi-Newton (MAXQN): BFGS pairs v, w (nq of them, f-set) on the factored
-       tangent, the residual the last correction solved, a work vector */
-    double *qv, *qw, *rprev, *qt;
-    int nq;
-    uint8_t *isrot;    /* f-set: a rotation DOF */
-    uint8_t *pred;     /* g-set: how the predictor moves the DOF (PRED_*) */
-    uint8_t *rfix;     /* per grid: its three rotations held by SPCs (R does not change) */
-    double *axk;       /* per corotational element: E A / l0 of a rod bound to its axis, or 0 */
-    double *dup, hp;   /* the last step's increment (rf increment()) and length */
-    double *dupp, hpp; /* the increment and length of the step before it */
-    double *du;        /* g-set: the increment of the step, u = u0 + du */
-    double *dc;        /* g-set: the last correction (df expanded) */
-    int32_t prev_load; /* SOL 106: the previous subcase's LOAD set (0: none) */
-    double *ef;        /* LGDISP: element forces at an output time */
-    double lam0;       /* SOL 106: the load step the subcase starts at */
-    double h;
-    double dmax;   /* the largest entry of the last correction */
-    double xscale; /* the size of the coordinates (1 at least: rotations) */
-    double estrain;
-    rf_rocket *rk;           /* the RK cards' loads, or NULL */
-    double *rkx, *rkv, *rkf; /* per grid, basic: position (3), velocity (6), load (6) */
-    double *alpha;           /* the monitors' angles of attack [deg] */
-    /* the nonzero entries of Kl, Cl, Ml (their patterns are those of the
-       whole model): row, column, value, and the slot of (map row, map column)
-       in S, or -1 */
-    struct ctrip {
-        int32_t i, j, slot;
-        double x;
-    } * ct[3];
-    size_t nct[3];
-    int lin; /* rf_sol129_linearize: S = lin_k (K + lin_c C), no inertia */
-    double lin_k, lin_c;
-} nl;
 
 static double dot(const double *a, const double *b, size_t n)
 {
@@ -645,16 +554,18 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     memset(s->fI, 0, n * sizeof *s->fI);
     if (tangent) memset(s->S.x, 0, s->S.nnz * sizeof *s->S.x);
     s->estrain = 0;
-    /* constant matrices, by their nonzero entries */
-    if (s->have_kl) {
+    /* constant matrices, by their nonzero entries (under PARAM,RFMODAL their
+       stiffness and damping are in the modes, with the elements') */
+    int elastic = !s->md;
+    if (s->have_kl && elastic) {
         ctrip_gemv(s, 0, s->u, s->fi);
         s->estrain += 0.5 * dot(s->u, s->fi, n);
     }
-    if (s->have_cl && !s->statics) ctrip_gemv(s, 1, s->v, s->fd);
+    if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
     if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
     if (tangent) {
         double cf[3] = {cK, c1 * cC, cI};
-        int have[3] = {s->have_kl, s->have_cl, s->have_ml};
+        int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
         for (int q = 0; q < 3; q++) {
             if (!have[q] || cf[q] == 0.0) continue;
             for (size_t r = 0; r < s->nct[q]; r++)
@@ -662,7 +573,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         }
     }
     /* corotational elements */
-    for (size_t e = 0; e < s->nel && s->lg; e++) {
+    for (size_t e = 0; e < s->nel && s->lg && elastic; e++) {
         const rf_corot *c = &s->el[e];
         const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
         double xa[3], xb[3], da[3], db[3], f[12], K[144];
@@ -1573,6 +1484,7 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
 
 static void teardown(nl *s)
 {
+    rf_nlm_free(s);
     rf_rocket_free(&s->rk);
     free(s->rkx), free(s->rkv), free(s->rkf), free(s->alpha);
     for (int q = 0; q < 3; q++)
@@ -1606,6 +1518,7 @@ static void keep_state(nl *s, int to_start)
     size_t len[] = {n, n, n, n, n, 9 * ng, 3 * ng, 3 * ng};
     for (int k = 0; k < 8; k++)
         memcpy(to_start ? start[k] : now[k], to_start ? now[k] : start[k], len[k]);
+    if (s->md) rf_nlm_keep(s, to_start);
 }
 
 static double kinetic(const nl *s)
@@ -1658,11 +1571,7 @@ static void increment(const nl *s, double *du)
 
 /* ---- one step ---------------------------------------------------------------------- */
 
-typedef struct stepinfo {
-    int iters, refactors, searches;
-    double eu, ep, ew;
-    char why[160];
-} stepinfo;
+typedef nl_stepinfo stepinfo;
 
 /* The line search (MAXLS, LSTOL) along the correction just taken whole, d
  * (df, dc): g(x) = d . r(u0 + x d), with g(0) = g0 and g(1) = g1 > LSTOL g0
@@ -1762,6 +1671,7 @@ static void qn_update(nl *s, double g0)
  * converged, 1 when it did not (the caller bisects), -1 on failure. */
 static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 {
+    if (s->md) return rf_nlm_step(s, t0, refresh, si);
     const rf_nlctl *c = &s->ctl;
     double t = t0 + s->h, rn = 0, ref;
     int ndiv = 0;
@@ -2172,6 +2082,20 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
 {
     int rc = -1;
     if (setup(s, m, sc, scheme, dg)) goto done;
+    if (m->rfmodal > 0 && !s->statics) {
+        if (run && run->u) {
+            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                        "SUBCASE %d: PARAM,RFMODAL runs one subcase; this one would continue "
+                        "the last",
+                        sc->id);
+            goto done;
+        }
+        if (rf_nlm_setup(s, sc, dg)) goto done;
+    } else if (m->rfmodal > 0) {
+        rf_diag_add(dg, RF_WARNING, top(m), sc->line,
+                    "SUBCASE %d: PARAM,RFMODAL is not used in SOL 106 (statics take every DOF)",
+                    sc->id);
+    }
     const rf_nlctl *c = &s->ctl;
     size_t n = s->n;
     double t = run ? run->t : 0.0;
@@ -2197,51 +2121,55 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             tob(gr, s->v + gr->dof + 3, w);
             rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
         }
-        /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
-           DOFs with mass; zero on the massless ones */
         s->h = c->dt;
-        memset(s->a, 0, n * sizeof *s->a);
-        memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
-        if (forces(s, t, 1, 1)) goto done;
-        double rn;
-        memset(s->gn0, 0, n * sizeof *s->gn0);
-        /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
-        rf_hht keep = s->s;
-        s->s.alpha = 0, s->s.alpha_m = 0;
-        residual(s, &rn);
-        s->s = keep;
-        for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
-            int dq = -1;
-            for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                if ((size_t)s->S.i[q] == j) dq = q;
-            if (dq < 0 || s->S.x[dq] == 0.0) {
+        if (s->md) {
+            if (rf_nlm_start(s, t, dg)) goto done;
+        } else {
+            /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
+               DOFs with mass; zero on the massless ones */
+            memset(s->a, 0, n * sizeof *s->a);
+            memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
+            if (forces(s, t, 1, 1)) goto done;
+            double rn;
+            memset(s->gn0, 0, n * sizeof *s->gn0);
+            /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
+            rf_hht keep = s->s;
+            s->s.alpha = 0, s->s.alpha_m = 0;
+            residual(s, &rn);
+            s->s = keep;
+            for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
+                int dq = -1;
                 for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                    s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
-                s->rf[j] = 0;
+                    if ((size_t)s->S.i[q] == j) dq = q;
+                if (dq < 0 || s->S.x[dq] == 0.0) {
+                    for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+                        s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
+                    s->rf[j] = 0;
+                }
             }
-        }
-        /* rows cleared above may leave entries in other rows of column j: the
-           massless DOF has a = 0, so its column does not matter there */
-        rf_linsys *l0 = NULL;
-        long bad;
-        if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
-        int fr = factor(s, l0, &bad);
-        if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
-        rf_linsys_destroy(&l0);
-        if (fr) {
-            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                        "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
-                        "initial acceleration is undefined",
-                        sc->id);
-            goto done;
-        }
-        expand(s, s->df, s->a);
-        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-            const rf_grid *gr = &m->grids[g];
-            if (gr->scalar) continue;
-            double al[3];
-            tob(gr, s->a + gr->dof + 3, al);
-            rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+            /* rows cleared above may leave entries in other rows of column j: the
+               massless DOF has a = 0, so its column does not matter there */
+            rf_linsys *l0 = NULL;
+            long bad;
+            if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
+            int fr = factor(s, l0, &bad);
+            if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
+            rf_linsys_destroy(&l0);
+            if (fr) {
+                rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                            "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
+                            "initial acceleration is undefined",
+                            sc->id);
+                goto done;
+            }
+            expand(s, s->df, s->a);
+            for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+                const rf_grid *gr = &m->grids[g];
+                if (gr->scalar) continue;
+                double al[3];
+                tob(gr, s->a + gr->dof + 3, al);
+                rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+            }
         }
     }
     /* the forces at the start, for HHT and the energy balance */
@@ -2344,6 +2272,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                 wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
                 wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
             }
+            if (s->md) wdamp += rf_nlm_damping_work(s);
             memcpy(pold, s->p, n * sizeof *pold);
             memcpy(fdold, s->fd, n * sizeof *fdold);
             for (size_t q = 0; q < n; q++)
@@ -2409,4 +2338,26 @@ void rf_nlrun_free(rf_nlrun *r)
 {
     free(r->u), free(r->v), free(r->a), free(r->R), free(r->Om), free(r->Am);
     memset(r, 0, sizeof *r);
+}
+
+/* ---- for the floating-frame modal path (nlmodal.c) ------------------------------- */
+
+const char *rf_nl_top(const rf_model *m)
+{
+    return top(m);
+}
+
+int rf_nl_forces(nl *s, double t, int tangent, int mass_only)
+{
+    return forces(s, t, tangent, mass_only);
+}
+
+double rf_nl_kinetic(const nl *s)
+{
+    return kinetic(s);
+}
+
+void rf_nl_densify(const nl *s, double *A)
+{
+    densify(s, A);
 }

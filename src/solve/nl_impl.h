@@ -1,0 +1,131 @@
+/* SOL 129's state and the internals its floating-frame modal path (nlmodal.c)
+ * shares with the direct one (nltran.c). Not a public interface. */
+#ifndef RFLEX_NL_IMPL_H
+#define RFLEX_NL_IMPL_H
+
+#include <stdint.h>
+
+#include "rflex/elem.h"
+#include "rflex/loads.h"
+#include "rflex/solve.h"
+
+struct nlmodal;
+
+/* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
+ * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
+ * backward-difference velocity (u - u(n)) / dt, as NASTRAN defines it. */
+typedef struct nolin {
+    int kind; /* 1..4 */
+    uint32_t card;
+    int32_t i, j, k; /* g-set DOFs (k: NOLIN2 only, else -1) */
+    int vj, vk;      /* 1: the velocity of j (k) */
+    double S, A;
+    rf_table tab; /* NOLIN1 */
+} nolin;
+
+/* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
+ * about the grid, in the reference configuration (basic). */
+typedef struct body {
+    double m, c[3], J[9];
+} body;
+
+typedef struct nl {
+    const rf_model *m;
+    rf_nlctl ctl;
+    rf_hht s;
+    int statics; /* SOL 106: no inertia, no damping; "time" is the load factor */
+    int lg, follow, followk;
+    size_t n, nf;
+    int32_t *map;
+    rf_corot *el;
+    size_t nel;
+    body *bd;
+    int has_body;
+    rf_csc Kl, Ml, Cl; /* constant matrices (full pattern): linear elements or scalars */
+    int have_kl, have_ml, have_cl;
+    double gk;  /* 1 when some element is damped (ec) */
+    double *ec; /* per corotational element: its damping coefficient (times its stiffness) */
+    rf_csc S;   /* effective tangent, full pattern */
+    rf_csc Su;  /* its symmetric part, upper (CHOLMOD) */
+    int *up;    /* for each entry of S, its slot in Su, or -1 below the diagonal */
+    int sym;
+    rf_linsys *ls;
+    rf_dload dl;
+    int have_dl;
+    nolin *nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
+    size_t nnol;
+    /* TFL: transfer-function terms, row d, column i: (K, C, M) += (a0, a1, a2) */
+    struct tfterm {
+        int32_t d, i;
+        double a[3];
+    } * tf;
+    size_t ntf;
+    int32_t *pairs; /* the extra grid pairs of the patterns */
+    /* state: g-set, CD; per grid R (9), material Om, Am (3) */
+    double *u, *v, *a, *R, *Om, *Am;
+    double *u0, *v0, *a0, *R0, *Om0, *Am0;
+    double *gn, *gn0; /* (f_int + f_damp - p) at the step start (HHT) */
+    double *gI, *gI0; /* the inertia force at the step start (generalised-alpha) */
+    double *fi, *fd, *fI, *p, *rg, *ref;
+    double *pnl;          /* the nonlinear loads (NOLIN, rocket cards), also in p */
+    double *rf, *df, *Df; /* f-set residual, correction, increment */
+    /* quasi-Newton (MAXQN): BFGS pairs v, w (nq of them, f-set) on the factored
+       tangent, the residual the last correction solved, a work vector */
+    double *qv, *qw, *rprev, *qt;
+    int nq;
+    uint8_t *isrot;    /* f-set: a rotation DOF */
+    uint8_t *pred;     /* g-set: how the predictor moves the DOF (PRED_*) */
+    uint8_t *rfix;     /* per grid: its three rotations held by SPCs (R does not change) */
+    double *axk;       /* per corotational element: E A / l0 of a rod bound to its axis, or 0 */
+    double *dup, hp;   /* the last step's increment (rf increment()) and length */
+    double *dupp, hpp; /* the increment and length of the step before it */
+    double *du;        /* g-set: the increment of the step, u = u0 + du */
+    double *dc;        /* g-set: the last correction (df expanded) */
+    int32_t prev_load; /* SOL 106: the previous subcase's LOAD set (0: none) */
+    double *ef;        /* LGDISP: element forces at an output time */
+    double lam0;       /* SOL 106: the load step the subcase starts at */
+    double h;
+    double dmax;   /* the largest entry of the last correction */
+    double xscale; /* the size of the coordinates (1 at least: rotations) */
+    double estrain;
+    rf_rocket *rk;           /* the RK cards' loads, or NULL */
+    double *rkx, *rkv, *rkf; /* per grid, basic: position (3), velocity (6), load (6) */
+    double *alpha;           /* the monitors' angles of attack [deg] */
+    /* the nonzero entries of Kl, Cl, Ml (their patterns are those of the
+       whole model): row, column, value, and the slot of (map row, map column)
+       in S, or -1 */
+    struct ctrip {
+        int32_t i, j, slot;
+        double x;
+    } * ct[3];
+    size_t nct[3];
+    int lin; /* rf_sol129_linearize: S = lin_k (K + lin_c C), no inertia */
+    double lin_k, lin_c;
+    /* PARAM,RFMODAL: the elastic forces are the modal ones of md, so forces()
+       leaves out the elements and the constant stiffness and damping */
+    struct nlmodal *md;
+} nl;
+
+/* The pieces of nltran.c the modal path calls (see there). */
+const char *rf_nl_top(const rf_model *m);
+int rf_nl_forces(nl *s, double t, int tangent, int mass_only);
+double rf_nl_kinetic(const nl *s);
+void rf_nl_densify(const nl *s, double *A);
+
+/* nlmodal.c: set-up after nltran's (0, or -1 with a located error), one
+ * step (as nltran's step(): 0 converged, 1 failed, -1 out of memory), the
+ * state kept at the step start or restored from it, the initial
+ * acceleration, and the release. */
+typedef struct nl_stepinfo {
+    int iters, refactors, searches;
+    double eu, ep, ew;
+    char why[160];
+} nl_stepinfo;
+int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg);
+int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
+void rf_nlm_keep(nl *s, int to_start);
+double rf_nlm_damping_work(const nl *s); /* the step's, of the modal damping */
+int rf_nlm_start(nl *s, double t, rf_diags *dg);
+void rf_nlm_free(nl *s);
+
+#endif

@@ -1,0 +1,1093 @@
+/* SOL 129 in a floating frame with free-free elastic shapes (PARAM,RFMODAL,N).
+ *
+ * A free-free structure's motion is a frame's, the mean axes through its
+ * centre of mass (position x, rotation R), plus small elastic displacements
+ * in that frame, u_e = Phi q. Phi holds the N lowest free-free elastic modes
+ * of the linear structure, mass-orthogonal to the rigid ones (so the frame
+ * follows the mean axes), and the static shapes of the axial loads (a unit
+ * follower force, thrust or drag, relieved by the rigid inertia it gives):
+ * the modal truncation augmentation that carries the axial force
+ * distribution exactly, from which the geometric stiffness is computed.
+ *
+ * The unknowns z = (x, the frame's spatial rotation, q) are integrated by
+ * the direct path's scheme (Newmark or HHT on x and q, on the material
+ * angular velocity for R). Each evaluation maps z to every grid's position,
+ * rotation, velocity and acceleration, evaluates the direct path's inertia
+ * of the grid bodies and its loads (follower forces, rocket cards) from
+ * them, and projects the residual on the motions of z (Galerkin). The
+ * elastic forces are the reduced stiffness K_q q, the reduced damping, and
+ * each element's axial force N = EA (e . du) / l0 acting on its chord's
+ * rotation, (N / l0) (I - e e^T) du: the geometric stiffness the
+ * corotational elements carry. The tangent is the residual's derivative by
+ * forward differences in z (6 + nq columns), refreshed when Newton asks for
+ * it as in the direct path.
+ *
+ * Elastic rotations are small (the grids' rotations are R exp(theta) with
+ * theta = Phi_r q, first order in theta in the angular velocities); rigid
+ * motion is exact. See docs/transient.md, Floating frame. */
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../util/mat3.h"
+#include "nl_impl.h"
+
+typedef struct gel { /* an element's geometric stiffness */
+    int32_t a, b;
+    double e[3], k, l, wa[3], wb[3];
+} gel;
+
+typedef struct nlmodal {
+    size_t ng, nq, nz, nmodes, nload;
+    int allow[6];    /* the frame's axes the SPCs leave free: x, y, z, then turns about them */
+    double *phi;     /* nq shapes x 6 per grid: translation, rotation, basic */
+    double *pn;      /* nq x 2 per grid: the sizes of a shape's translation, rotation */
+    double *Kq, *Cq; /* nq x nq: reduced stiffness, damping */
+    double *mq;      /* nq: generalised masses */
+    double *lam;     /* nmodes: omega^2 */
+    double xc[3];    /* the reference centre of mass */
+    double lref, mtot;
+    gel *ge;
+    size_t nge;
+    /* the state and its copy at the step start */
+    double x[3], v[3], a[3], R[9], Om[3], Am[3];
+    double x0[3], v0[3], a0[3], R0[9], Om0[3], Am0[3];
+    double *q, *qd, *qdd, *q0, *qd0, *qdd0;
+    double *fe, *fe0; /* nq: elastic forces (HHT's start value) */
+    double *fc, *fc0; /* nq: their damping part, for the damping work */
+    /* per grid, body frame: elastic displacement, velocity, acceleration (6) */
+    double *ue, *ve, *ae, *fb, *fg, *rs;
+    double *ue0, *ve0, *ae0; /* their values at the step start */
+    double *fp;              /* 2 x nq: the shapes' projections of fb and fg */
+    int direct;              /* map v and a by the shapes, not by Newmark's rule */
+    double *r, *ref, *dz, *Dz, *J, *r1;
+    lapack_int *ipiv;
+    int factored;
+    double pref; /* the size of the applied loads at the last tangent */
+    double *Md;  /* the dense mass until the start (TIC projection) */
+    size_t nf;
+} nlmodal;
+
+static inline void tob(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3v(gr->T, x, y);
+}
+
+static inline void tocd(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3tv(gr->T, x, y);
+}
+
+static double dotn(const double *a, const double *b, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* y = A x for a dense nf x nf matrix (column-major, as rf_nl_densify) */
+static void gemv(const double *A, size_t n, const double *x, double *y)
+{
+    memset(y, 0, n * sizeof *y);
+    for (size_t j = 0; j < n; j++) {
+        double xj = x[j];
+        if (xj == 0.0) continue;
+        const double *c = A + j * n;
+        for (size_t i = 0; i < n; i++)
+            y[i] += c[i] * xj;
+    }
+}
+
+/* ---- the state ----------------------------------------------------------------- */
+
+/* Newmark's v, a of the frame and of q from the displacements since the start */
+static void kin(nl *s)
+{
+    nlmodal *md = s->md;
+    double h = s->h, be = s->s.beta, ga = s->s.gamma;
+    for (int i = 0; i < 3; i++) {
+        double d = md->x[i] - md->x0[i];
+        md->a[i] = (d - h * md->v0[i] - h * h * (0.5 - be) * md->a0[i]) / (be * h * h);
+        md->v[i] = md->v0[i] + h * ((1 - ga) * md->a0[i] + ga * md->a[i]);
+    }
+    for (size_t k = 0; k < md->nq; k++) {
+        double d = md->q[k] - md->q0[k];
+        md->qdd[k] = (d - h * md->qd0[k] - h * h * (0.5 - be) * md->qdd0[k]) / (be * h * h);
+        md->qd[k] = md->qd0[k] + h * ((1 - ga) * md->qdd0[k] + ga * md->qdd[k]);
+    }
+    double X[9], th[3];
+    rf_m3tm(md->R0, md->R, X);
+    rf_rot_log(X, th);
+    for (int i = 0; i < 3; i++) {
+        md->Am[i] = (th[i] - h * md->Om0[i] - h * h * (0.5 - be) * md->Am0[i]) / (be * h * h);
+        md->Om[i] = md->Om0[i] + h * ((1 - ga) * md->Am0[i] + ga * md->Am[i]);
+    }
+}
+
+/* z += dz: the frame moved by dz[0..2] and turned by dz[3..5], both in its
+ * own axes (x += R dz, R <- R exp(S(dz))); q += dz[6..]. In the frame's axes
+ * the tangent of a body under loads that turn with it (thrust, follower
+ * forces) does not change as it turns. */
+static void apply(nl *s, const double *dz, double c)
+{
+    nlmodal *md = s->md;
+    double w[3] = {c * dz[3], c * dz[4], c * dz[5]}, d[3] = {c * dz[0], c * dz[1], c * dz[2]};
+    double E[9], Rn[9], dx[3];
+    rf_m3v(md->R, d, dx);
+    for (int i = 0; i < 3; i++)
+        md->x[i] += dx[i];
+    rf_rot_exp(w, E);
+    rf_m3m(md->R, E, Rn);
+    memcpy(md->R, Rn, sizeof Rn);
+    for (size_t k = 0; k < md->nq; k++)
+        md->q[k] += c * dz[6 + k];
+}
+
+/* Every grid's state from z: positions, rotations, velocities and
+ * accelerations into the g-set arrays the direct path's forces read. */
+static void map(nl *s)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t ng = md->ng, nq = md->nq;
+    int n6 = (int)(6 * ng);
+    /* u_e = Phi q; in a step v_e and a_e by Newmark's rule from the start's,
+       as kin() has q' and q'' (one product instead of three) */
+    cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->q, 1, 0.0, md->ue, 1);
+    if (md->direct) {
+        cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->qd, 1, 0.0,
+                    md->ve, 1);
+        cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->qdd, 1, 0.0,
+                    md->ae, 1);
+    } else {
+        double h = s->h, be = s->s.beta, ga = s->s.gamma, cb = 1.0 / (be * h * h);
+        for (int i = 0; i < n6; i++) {
+            double a =
+                (md->ue[i] - md->ue0[i] - h * md->ve0[i] - h * h * (0.5 - be) * md->ae0[i]) * cb;
+            md->ae[i] = a;
+            md->ve[i] = md->ve0[i] + h * ((1 - ga) * md->ae0[i] + ga * a);
+        }
+    }
+    const double *R = md->R, *Om = md->Om, *Am = md->Am;
+    for (size_t g = 0; g < ng; g++) {
+        const rf_grid *gr = &m->grids[g];
+        const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
+        double r[3], xw[3], vb[3], ab[3], t1[3], t2[3], t3[3], w[3];
+        for (int i = 0; i < 3; i++)
+            r[i] = gr->x[i] - md->xc[i] + ue[i];
+        rf_m3v(R, r, xw);
+        rf_cross(Om, r, t1);
+        for (int i = 0; i < 3; i++)
+            t1[i] += ve[i];
+        rf_m3v(R, t1, vb);
+        rf_cross(Am, r, t1);
+        rf_cross(Om, r, t2);
+        rf_cross(Om, t2, t3);
+        rf_cross(Om, ve, t2);
+        for (int i = 0; i < 3; i++)
+            t1[i] += t3[i] + 2.0 * t2[i] + ae[i];
+        rf_m3v(R, t1, ab);
+        double d[3], vv[3], aa[3];
+        for (int i = 0; i < 3; i++) {
+            d[i] = md->x[i] + xw[i] - gr->x[i];
+            vv[i] = md->v[i] + vb[i];
+            aa[i] = md->a[i] + ab[i];
+        }
+        tocd(gr, d, s->u + gr->dof);
+        tocd(gr, vv, s->v + gr->dof);
+        tocd(gr, aa, s->a + gr->dof);
+        for (int i = 0; i < 3; i++)
+            s->du[gr->dof + i] = s->u[gr->dof + i] - s->u0[gr->dof + i];
+        /* the grid's rotation R exp(theta); its material angular velocity
+           E^T Om + theta' and acceleration E^T Am + (E^T Om) x theta' + theta'' */
+        double E[9], Ri[9], eo[3], ea[3], *Omi = s->Om + 3 * g, *Ami = s->Am + 3 * g;
+        rf_rot_exp(ue + 3, E);
+        rf_m3m(R, E, Ri);
+        memcpy(s->R + 9 * g, Ri, sizeof Ri);
+        rf_m3tv(E, Om, eo);
+        rf_m3tv(E, Am, ea);
+        rf_cross(eo, ve + 3, t1);
+        for (int i = 0; i < 3; i++) {
+            Omi[i] = eo[i] + ve[3 + i];
+            Ami[i] = ea[i] + t1[i] + ae[3 + i];
+        }
+        rf_m3v(Ri, Omi, w);
+        tocd(gr, w, s->v + gr->dof + 3);
+        rf_m3v(Ri, Ami, w);
+        tocd(gr, w, s->a + gr->dof + 3);
+    }
+}
+
+/* The reduced residual of the current z into r (6 + nq) and its reference
+ * force sizes into ref (may be NULL); 0, or -1 when the loads failed. */
+static int eval(nl *s, double t, double *r, double *ref)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t ng = md->ng, nq = md->nq;
+    map(s);
+    if (rf_nl_forces(s, t, 0, 0)) return -1;
+    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m;
+    memset(r, 0, md->nz * sizeof *r);
+    if (ref) memset(ref, 0, md->nz * sizeof *ref);
+    const double *R = md->R;
+    for (size_t g = 0; g < ng; g++) {
+        const rf_grid *gr = &m->grids[g];
+        double rg[6], rs[6], F[3], M[3], xr[3], c[3];
+        for (int i = 0; i < 6; i++) {
+            size_t k = (size_t)gr->dof + (size_t)i;
+            rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * (s->fd[k] - s->p[k]) -
+                      al * s->gn0[k]);
+            rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+        }
+        tob(gr, rg, F);
+        tob(gr, rg + 3, M);
+        double d[3];
+        tob(gr, s->u + gr->dof, d);
+        for (int i = 0; i < 3; i++)
+            xr[i] = gr->x[i] + d[i] - md->x[i];
+        rf_cross(xr, F, c);
+        for (int i = 0; i < 3; i++)
+            r[i] += F[i], r[3 + i] += c[i] + M[i];
+        rf_m3tv(R, F, md->fb + 6 * g);
+        rf_m3tv(R, M, md->fb + 6 * g + 3);
+        if (ref) {
+            double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
+            double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
+            double lx = sqrt(dotn(xr, xr, 3));
+            for (int i = 0; i < 3; i++)
+                ref[i] += fr, ref[3 + i] += lx * fr + mr;
+            md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
+        }
+    }
+    /* the elastic forces: K_q q + C_q q' + the elements' geometric stiffness */
+    double *fe = md->fe, ek = 0;
+    for (size_t k = 0; k < nq; k++) {
+        double sk = 0, sc = 0;
+        for (size_t j = 0; j < nq; j++)
+            sk += md->Kq[nq * k + j] * md->q[j], sc += md->Cq[nq * k + j] * md->qd[j];
+        fe[k] = sk + sc;
+        md->fc[k] = sc;
+        ek += md->q[k] * sk;
+    }
+    s->estrain = 0.5 * ek;
+    double *fgb = md->fg; /* per grid, body frame: the geometric stiffness's forces */
+    memset(fgb, 0, 6 * ng * sizeof *fgb);
+    for (size_t e = 0; e < md->nge; e++) {
+        const gel *G = &md->ge[e];
+        const double *ua = md->ue + 6 * G->a, *ub = md->ue + 6 * G->b;
+        double wa[3], wb[3], du[3];
+        rf_cross(ua + 3, G->wa, wa);
+        rf_cross(ub + 3, G->wb, wb);
+        for (int i = 0; i < 3; i++)
+            du[i] = (ub[i] + wb[i]) - (ua[i] + wa[i]);
+        double ed = dotn(G->e, du, 3), N = G->k * ed, c = N / G->l;
+        for (int i = 0; i < 3; i++) {
+            double f = c * (du[i] - G->e[i] * ed);
+            fgb[6 * G->b + i] += f, fgb[6 * G->a + i] -= f;
+        }
+        s->estrain += 0.5 * c * (dotn(du, du, 3) - ed * ed);
+    }
+    int n6 = (int)(6 * ng);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0, md->fp,
+                1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, fgb, 1, 0.0,
+                md->fp + nq, 1);
+    for (size_t k = 0; k < nq; k++) {
+        double sf = md->fp[k], sg = md->fp[nq + k], sr = 0;
+        fe[k] += sg;
+        r[6 + k] = sf - (c1 * fe[k] - al * md->fe0[k]);
+        if (ref) {
+            const double *pn = md->pn + 2 * ng * k;
+            for (size_t i = 0; i < 2 * ng; i++)
+                sr += pn[i] * md->rs[i];
+            ref[6 + k] = sr + c1 * fabs(fe[k]);
+        }
+    }
+    double rb[6];
+    rf_m3tv(R, r, rb);
+    rf_m3tv(R, r + 3, rb + 3);
+    for (int i = 0; i < 6; i++) {
+        r[i] = md->allow[i] ? rb[i] : 0.0;
+        if (ref && !md->allow[i]) ref[i] = 0.0;
+    }
+    return 0;
+}
+
+/* The Newton matrix J = -dr/dz by forward differences at the current z (r
+ * its residual), LU-factored; 0, 1 singular, -1 the loads failed. */
+static int jacobian(nl *s, double t, const double *r)
+{
+    nlmodal *md = s->md;
+    size_t nz = md->nz, nq = md->nq;
+    double keep[12], *fe = malloc((nq + 1) * sizeof *fe), *dz = calloc(nz, sizeof *dz);
+    double *qk = malloc((nq + 1) * sizeof *qk);
+    if (!fe || !dz || !qk) {
+        free(fe), free(dz), free(qk);
+        return -1;
+    }
+    memcpy(fe, md->fe, nq * sizeof *fe);
+    memcpy(keep, md->x, 3 * sizeof *keep);
+    memcpy(keep + 3, md->R, 9 * sizeof *keep);
+    memcpy(qk, md->q, nq * sizeof *qk);
+    int rc = 0;
+    for (size_t j = 0; j < nz && !rc; j++) {
+        if (j < 6 && !md->allow[j]) { /* held by the SPCs: dz_j = 0 */
+            for (size_t i = 0; i < nz; i++)
+                md->J[j * nz + i] = i == j;
+            continue;
+        }
+        double eps = j < 3 ? 1e-7 * md->lref : j < 6 ? 1e-7 : 1e-7 * md->lref * 1e-2;
+        dz[j] = eps;
+        apply(s, dz, 1.0);
+        dz[j] = 0.0;
+        kin(s);
+        if (eval(s, t, md->r1, NULL)) rc = -1;
+        for (size_t i = 0; i < nz && !rc; i++)
+            md->J[j * nz + i] = -(md->r1[i] - r[i]) / eps;
+        memcpy(md->x, keep, 3 * sizeof *keep);
+        memcpy(md->R, keep + 3, 9 * sizeof *keep);
+        memcpy(md->q, qk, nq * sizeof *qk);
+    }
+    kin(s);
+    memcpy(md->fe, fe, nq * sizeof *fe);
+    free(fe), free(dz), free(qk);
+    if (rc) return rc;
+    /* the g-set arrays stay at the last column's state: the step evaluates
+       again after its correction */
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)nz, (lapack_int)nz, md->J,
+                                     (lapack_int)nz, md->ipiv);
+    md->factored = info == 0;
+    return info == 0 ? 0 : 1;
+}
+
+static int lu_solve(nlmodal *md, const double *r, double *dz)
+{
+    memcpy(dz, r, md->nz * sizeof *dz);
+    return LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)md->nz, 1, md->J, (lapack_int)md->nz,
+                          md->ipiv, dz, (lapack_int)md->nz) != 0;
+}
+
+/* ---- one step -------------------------------------------------------------------- */
+
+static void predict(nl *s)
+{
+    nlmodal *md = s->md;
+    double h = s->h;
+    for (int i = 0; i < 3; i++)
+        md->x[i] = md->x0[i] + h * md->v0[i] + 0.5 * h * h * md->a0[i];
+    for (size_t k = 0; k < md->nq; k++)
+        md->q[k] = md->q0[k] + h * md->qd0[k] + 0.5 * h * h * md->qdd0[k];
+    double th[3], E[9];
+    for (int i = 0; i < 3; i++)
+        th[i] = h * md->Om0[i] + 0.5 * h * h * md->Am0[i];
+    rf_rot_exp(th, E);
+    rf_m3m(md->R0, E, md->R);
+}
+
+int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
+{
+    nlmodal *md = s->md;
+    const rf_nlctl *c = &s->ctl;
+    size_t nz = md->nz;
+    double t = t0 + s->h, rn = 0, refn = 0;
+    int ndiv = 0, fresh = 0;
+    memset(si, 0, sizeof *si);
+    predict(s);
+    kin(s);
+    /* the predicted increment, for E_U */
+    {
+        double d[3] = {md->x[0] - md->x0[0], md->x[1] - md->x0[1], md->x[2] - md->x0[2]};
+        rf_m3tv(md->R, d, md->Dz);
+    }
+    {
+        double X[9], th[3];
+        rf_m3tm(md->R0, md->R, X); /* the frame's own turn, R0^T R */
+        rf_rot_log(X, th);
+        memcpy(md->Dz + 3, th, sizeof th);
+    }
+    for (size_t k = 0; k < md->nq; k++)
+        md->Dz[6 + k] = md->q[k] - md->q0[k];
+    int maxit = c->maxiter > 0 ? c->maxiter : 10;
+    for (int it = 0;; it++) {
+        if (eval(s, t, md->r, md->ref)) {
+            snprintf(si->why, sizeof si->why, "the loads could not be evaluated");
+            return 1;
+        }
+        double rold = it ? rn : INFINITY;
+        rn = sqrt(dotn(md->r, md->r, nz));
+        refn = sqrt(dotn(md->ref, md->ref, nz));
+
+        /* a fresh tangent also when the applied loads changed by a tenth since
+           the last one: its follower, aerodynamic and geometric stiffness grow
+           with them, and a step on a stale one converges in one iteration to
+           within the tolerances but no nearer (a thrust's ramp) */
+        double pn = sqrt(dotn(s->p, s->p, s->n));
+        int stale = !(fabs(pn - md->pref) <= 0.1 * fmax(pn, md->pref));
+        int want = it == 0 ? refresh || !md->factored || stale : 0;
+        if (it > 0) {
+            double dn = sqrt(dotn(md->dz, md->dz, nz)), Dn = sqrt(dotn(md->Dz, md->Dz, nz));
+            si->eu = Dn > 0 ? dn / Dn : 0.0;
+            si->ep = refn > 0 ? rn / refn : 0.0;
+            double wd = fabs(dotn(md->dz, md->r, nz)), wD = 0;
+            for (size_t k = 0; k < nz; k++)
+                wD += fabs(md->Dz[k] * md->ref[k]);
+            si->ew = wD > 0 ? wd / wD : 0.0;
+            int ok = (!(c->conv & RF_CONV_U) || si->eu <= c->epsu) &&
+                     (!(c->conv & RF_CONV_P) || si->ep <= c->epsp) &&
+                     (!(c->conv & RF_CONV_W) || si->ew <= c->epsw);
+            if (rn == 0.0 || rn <= 1e-13 * refn) ok = 1;
+            /* at the floor of double precision: a correction at the round-off of
+               the coordinates that no longer reduces the residual */
+            double dmax = 0;
+            for (size_t k = 0; k < nz; k++)
+                dmax = fmax(dmax, fabs(md->dz[k]));
+            if (rn > 0.5 * rold && dmax <= 1e-13 * md->lref) ok = 1;
+            if (ok && it >= c->miniter) {
+                si->iters = it;
+                return 0;
+            }
+            if (rn > rold) {
+                if (fresh) {
+                    if (++ndiv >= c->maxdiv) {
+                        snprintf(si->why, sizeof si->why, "the residual grew in %d iterations",
+                                 ndiv);
+                        si->iters = it;
+                        return 1;
+                    }
+                } else {
+                    want = 1;
+                }
+            }
+            if (it >= maxit) {
+                snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
+                si->iters = it;
+                return 1;
+            }
+            double rate = rn / rold;
+            if (c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1))) want = 1;
+        }
+        fresh = want;
+        if (want) {
+            int jr = jacobian(s, t, md->r);
+            if (jr < 0) {
+                snprintf(si->why, sizeof si->why, "the loads could not be evaluated");
+                return 1;
+            }
+            if (jr > 0) {
+                snprintf(si->why, sizeof si->why, "the reduced tangent is singular");
+                return 1;
+            }
+            si->refactors++;
+            md->pref = pn;
+        }
+        if (lu_solve(md, md->r, md->dz)) return -1;
+        double rmax = 0;
+        for (int i = 3; i < 6; i++)
+            rmax = fmax(rmax, fabs(md->dz[i]));
+        if (rmax * 180.0 / M_PI > c->rtolb) {
+            snprintf(si->why, sizeof si->why,
+                     "a correction turns the frame by %.3g degrees (RTOLB %.3g)",
+                     rmax * 180.0 / M_PI, c->rtolb);
+            si->iters = it + 1;
+            return 1;
+        }
+        apply(s, md->dz, 1.0);
+        for (size_t k = 0; k < nz; k++)
+            md->Dz[k] += md->dz[k];
+        kin(s);
+    }
+}
+
+double rf_nlm_damping_work(const nl *s)
+{
+    const nlmodal *md = s->md;
+    double w = 0;
+    for (size_t k = 0; k < md->nq; k++)
+        w += 0.5 * (md->fc0[k] + md->fc[k]) * (md->q[k] - md->q0[k]);
+    return w;
+}
+
+void rf_nlm_keep(nl *s, int to_start)
+{
+    nlmodal *md = s->md;
+    size_t nq = md->nq, n6 = 6 * md->ng;
+    struct {
+        double *now, *start;
+        size_t n;
+    } v[] = {{md->x, md->x0, 3},    {md->v, md->v0, 3},    {md->a, md->a0, 3},
+             {md->R, md->R0, 9},    {md->Om, md->Om0, 3},  {md->Am, md->Am0, 3},
+             {md->q, md->q0, nq},   {md->qd, md->qd0, nq}, {md->qdd, md->qdd0, nq},
+             {md->fe, md->fe0, nq}, {md->fc, md->fc0, nq}, {md->ue, md->ue0, n6},
+             {md->ve, md->ve0, n6}, {md->ae, md->ae0, n6}};
+    for (size_t k = 0; k < sizeof v / sizeof *v; k++)
+        memcpy(to_start ? v[k].start : v[k].now, to_start ? v[k].now : v[k].start,
+               v[k].n * sizeof(double));
+}
+
+/* ---- the start ----------------------------------------------------------------- */
+
+/* The six rigid motions about xc, unnormalised (g-set, CD): translations
+ * along x, y, z, then turns about them. */
+static void rigid_axes(const rf_model *m, const double xc[3], double *pr)
+{
+    size_t n = m->ndof;
+    memset(pr, 0, 6 * n * sizeof *pr);
+    for (int r = 0; r < 6; r++) {
+        double *p = pr + n * (size_t)r, e[3] = {r % 3 == 0, r % 3 == 1, r % 3 == 2};
+        for (size_t g = 0; g < m->ngrids; g++) {
+            const rf_grid *gr = &m->grids[g];
+            double d[3], c[3];
+            if (r < 3) {
+                tocd(gr, e, p + gr->dof);
+                continue;
+            }
+            for (int i = 0; i < 3; i++)
+                d[i] = gr->x[i] - xc[i];
+            rf_cross(e, d, c);
+            tocd(gr, c, p + gr->dof);
+            tocd(gr, e, p + gr->dof + 3);
+        }
+    }
+}
+
+/* A g-set motion y (TIC displacements or velocities, CD) as a rigid motion
+ * about xc on the free axes (the least squares in the mass, (P^T M P) w =
+ * P^T M y) and the shapes' share, y_q,k = phi_k^T M (y - P w) / m_k (the
+ * shapes are mass-orthogonal to the rigid motions and to each other); the
+ * part neither holds, relative to y, in the mass norm. 0, or -1. */
+static int project(nl *s, const double *y, const double *pr, double w6[6], double *yq, double *lost)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t ng = md->ng, nf = md->nf;
+    double *My = malloc(nf * sizeof *My), *Mp = malloc(nf * sizeof *Mp),
+           *e = malloc(nf * sizeof *e);
+    if (!My || !Mp || !e) {
+        free(My), free(Mp), free(e);
+        return -1;
+    }
+    double Mr[36] = {0}, br[6] = {0};
+    lapack_int na = 0, ax[6], piv[6];
+    for (int i = 0; i < 6; i++)
+        if (md->allow[i]) ax[na++] = i;
+    gemv(md->Md, nf, y, My);
+    for (lapack_int i = 0; i < na; i++)
+        br[i] = dotn(pr + nf * (size_t)ax[i], My, nf);
+    for (lapack_int j = 0; j < na; j++) {
+        gemv(md->Md, nf, pr + nf * (size_t)ax[j], Mp);
+        for (lapack_int i = 0; i < na; i++)
+            Mr[na * j + i] = dotn(pr + nf * (size_t)ax[i], Mp, nf);
+    }
+    int rc = 0;
+    if (na && LAPACKE_dgesv(LAPACK_COL_MAJOR, na, 1, Mr, na, piv, br, na) != 0) rc = -1;
+    memset(w6, 0, 6 * sizeof *w6);
+    for (lapack_int i = 0; i < na && !rc; i++)
+        w6[ax[i]] = br[i];
+    /* what is left: y - P w - Phi y_q */
+    memcpy(e, y, nf * sizeof *e);
+    for (int r = 0; r < 6; r++)
+        for (size_t i = 0; i < nf; i++)
+            e[i] -= w6[r] * pr[nf * (size_t)r + i];
+    gemv(md->Md, nf, e, Mp);
+    for (size_t k = 0; k < md->nq && !rc; k++) {
+        const double *p = md->phi + 6 * ng * k;
+        double sp = 0;
+        for (size_t g = 0; g < ng; g++) {
+            const rf_grid *gr = &m->grids[g];
+            double F[3], Mo[3];
+            tob(gr, Mp + gr->dof, F);
+            tob(gr, Mp + gr->dof + 3, Mo);
+            sp += dotn(p + 6 * g, F, 3) + dotn(p + 6 * g + 3, Mo, 3);
+        }
+        yq[k] = sp / md->mq[k];
+        for (size_t g = 0; g < ng; g++) {
+            const rf_grid *gr = &m->grids[g];
+            double c[3];
+            tocd(gr, p + 6 * g, c);
+            for (int i = 0; i < 3; i++)
+                e[gr->dof + i] -= yq[k] * c[i];
+            tocd(gr, p + 6 * g + 3, c);
+            for (int i = 0; i < 3; i++)
+                e[gr->dof + 3 + i] -= yq[k] * c[i];
+        }
+    }
+    gemv(md->Md, nf, e, Mp);
+    double ee = dotn(e, Mp, nf), yy = dotn(y, My, nf);
+    *lost = yy > 0 ? sqrt(fmax(ee, 0.0) / yy) : 0.0;
+    free(My), free(Mp), free(e);
+    return rc;
+}
+
+/* The initial state from TIC (already in s->u, s->v): the frame's offset,
+ * turn and velocities and the shapes' q, q'; then the accelerations that
+ * balance the loads at t. */
+int rf_nlm_start(nl *s, double t, rf_diags *dg)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t nq = md->nq, nz = md->nz, nf = md->nf;
+    double *pr = calloc(6 * nf, sizeof *pr);
+    if (!pr) return -1;
+    rigid_axes(m, md->xc, pr);
+    double w6[6], lost[2];
+    int rc = project(s, s->u, pr, w6, md->q, &lost[0]);
+    if (!rc) {
+        double E[9];
+        for (int i = 0; i < 3; i++)
+            md->x[i] = md->xc[i] + w6[i];
+        rf_rot_exp(w6 + 3, E);
+        memcpy(md->R, E, sizeof E);
+        rc = project(s, s->v, pr, w6, md->qd, &lost[1]);
+    }
+    free(pr);
+    if (rc) {
+        rf_diag_add(dg, RF_ERROR, rf_nl_top(m), 0,
+                    "PARAM,RFMODAL: the structure's mass does not resist its rigid motions");
+        return -1;
+    }
+    memcpy(md->v, w6, 3 * sizeof *w6);
+    rf_m3tv(md->R, w6 + 3, md->Om); /* spatial to body */
+    for (int k = 0; k < 2; k++)
+        if (lost[k] > 1e-3)
+            rf_diag_add(dg, RF_WARNING, rf_nl_top(m), 0,
+                        "PARAM,RFMODAL: %.3g of the TIC %s (in the mass norm) lies outside "
+                        "the frame's motion and the %zu shapes, and is left out",
+                        lost[k], k ? "velocities" : "displacements", nq);
+    free(md->Md), md->Md = NULL;
+    /* a TIC turn: the start (the frame's Newmark reference) is the state */
+    memcpy(md->R0, md->R, sizeof md->R);
+    /* accelerations: the residual is linear in them; without HHT's weights */
+    rf_hht keep = s->s;
+    s->s.alpha = s->s.alpha_m = 0.0;
+    memset(md->a, 0, sizeof md->a), memset(md->Am, 0, sizeof md->Am);
+    memset(md->qdd, 0, nq * sizeof *md->qdd);
+    memset(s->gn0, 0, s->n * sizeof *s->gn0), memset(s->gI0, 0, s->n * sizeof *s->gI0);
+    memset(md->fe0, 0, nq * sizeof *md->fe0);
+    rc = eval(s, t, md->r, NULL);
+    for (size_t j = 0; j < nz && !rc; j++) {
+        if (j < 6 && !md->allow[j]) {
+            for (size_t i = 0; i < nz; i++)
+                md->J[j * nz + i] = i == j;
+            continue;
+        }
+        double *acc = j < 3 ? md->a + j : j < 6 ? md->Am + (j - 3) : md->qdd + (j - 6);
+        *acc = 1.0;
+        if (eval(s, t, md->r1, NULL)) rc = -1;
+        *acc = 0.0;
+        for (size_t i = 0; i < nz && !rc; i++)
+            md->J[j * nz + i] = -(md->r1[i] - md->r[i]);
+    }
+    if (!rc) {
+        lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)nz, (lapack_int)nz, md->J,
+                                         (lapack_int)nz, md->ipiv);
+        if (info == 0) {
+            lu_solve(md, md->r, md->dz);
+            memcpy(md->a, md->dz, 3 * sizeof *md->a);
+            memcpy(md->Am, md->dz + 3, 3 * sizeof *md->Am);
+            memcpy(md->qdd, md->dz + 6, nq * sizeof *md->qdd);
+        } else {
+            rf_diag_add(dg, RF_ERROR, rf_nl_top(m), 0,
+                        "PARAM,RFMODAL: the reduced mass matrix is singular: the initial "
+                        "acceleration is undefined");
+            rc = -1;
+        }
+    }
+    md->factored = 0;
+    s->s = keep;
+    if (!rc) rc = eval(s, t, md->r, NULL); /* the g-set arrays and fe at the start */
+    md->direct = 0;                        /* the steps: Newmark's rule from here */
+    return rc;
+}
+
+/* ---- set-up ---------------------------------------------------------------------- */
+
+static int fail(nl *s, rf_diags *dg, const char *what)
+{
+    const rf_model *m = s->m;
+    const rf_deck *d = m->deck;
+    uint32_t line = 0;
+    char name[9];
+    const char *file = rf_nl_top(m);
+    for (size_t j = 0; j < d->ncards; j++)
+        if (d->cards[j].type == RF_C_PARAM &&
+            !strcmp(rf_card_str(&d->cards[j], RF_PARAM_N, name), "RFMODAL")) {
+            file = rf_model_where(m, (uint32_t)j, &line);
+            break;
+        }
+    rf_diag_add(dg, RF_ERROR, file, line, "PARAM,RFMODAL: %s", what);
+    return -1;
+}
+
+/* An f-set dense matrix (rf_nl_densify) onto the g-set, zero at the
+ * constrained DOFs */
+static void to_gset(const nl *s, const double *Af, double *Ag)
+{
+    size_t n = s->n, nfs = s->nf;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) {
+            int32_t fi = s->map[i], fj = s->map[j];
+            Ag[j * n + i] = fi >= 0 && fj >= 0 ? Af[(size_t)fj * nfs + (size_t)fi] : 0.0;
+        }
+}
+
+/* A load shape (g-set, CD) relieved by the rigid inertia it gives and
+ * solved statically on the factored B: psi = B^-1 (f - M Phi_r Phi_r^T f). */
+static void relieved_static(const double *Bf, const double *MPr, const double *Pr, size_t nf,
+                            double *f)
+{
+    for (int r = 0; r < 6; r++) {
+        double c = dotn(Pr + nf * (size_t)r, f, nf);
+        for (size_t i = 0; i < nf; i++)
+            f[i] -= c * MPr[nf * (size_t)r + i];
+    }
+    LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'L', (lapack_int)nf, 1, Bf, (lapack_int)nf, f, (lapack_int)nf);
+}
+
+int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
+{
+    const rf_model *m = s->m;
+    (void)sc;
+    if (!s->lg) return fail(s, dg, "needs PARAM,LGDISP,1 (the frame turns the structure)");
+    if (m->nmpc) return fail(s, dg, "MPCs are not supported (the shapes are the grids' own)");
+    for (size_t g = 0; g < m->ngrids; g++)
+        if (m->grids[g].scalar) return fail(s, dg, "scalar points are not supported");
+    if (s->nnol || s->ntf)
+        return fail(s, dg, "NOLIN loads and transfer functions are not supported");
+    if (s->have_ml) return fail(s, dg, "scalar masses (CMASS) are not supported");
+    size_t nf = s->n, nfs = s->nf, ng = m->ngrids; /* g-set shapes; f-set matrices */
+    int nmw = m->rfmodal;
+    nlmodal *md = calloc(1, sizeof *md);
+    double *K = malloc(nf * nf * sizeof *K), *C = malloc(nf * nf * sizeof *C);
+    double *M = malloc(nf * nf * sizeof *M), *B = malloc(nf * nf * sizeof *B);
+    double *Pr = calloc(6 * nf, sizeof *Pr), *MPr = calloc(6 * nf, sizeof *MPr);
+    size_t nwant = (size_t)nmw + 6 > nf ? nf : (size_t)nmw + 6;
+    double *mu = malloc(nf * sizeof *mu), *Z = malloc(nf * nwant * sizeof *Z);
+    lapack_int *ifail = malloc(nf * sizeof *ifail);
+    double *w = malloc(nf * sizeof *w), *Tf = malloc((nfs ? nfs * nfs : 1) * sizeof *Tf);
+    int rc = -1;
+    if (!md || !K || !C || !M || !B || !Pr || !MPr || !mu || !Z || !ifail || !w || !Tf) goto done;
+    md->ng = ng, md->nf = nf;
+    /* the structure's K, C and M at the reference, as the direct path's
+       tangent has them (elements alone: no loads) */
+    {
+        rf_rocket *rk = s->rk;
+        int hdl = s->have_dl;
+        rf_hht keep = s->s;
+        s->rk = NULL, s->have_dl = 0, s->lin = 1, s->lin_k = 1.0, s->lin_c = 0.0, s->h = 1.0;
+        s->s.alpha = s->s.alpha_m = 0.0;
+        int fr = rf_nl_forces(s, 0.0, 1, 0);
+        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, K);
+        s->lin_c = 1.0;
+        if (!fr) fr = rf_nl_forces(s, 0.0, 1, 0);
+        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, C);
+        if (!fr) fr = rf_nl_forces(s, 0.0, 1, 1);
+        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, M);
+        s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
+        if (fr) goto done;
+        for (size_t q = 0; q < nf * nf; q++)
+            C[q] -= K[q];
+    }
+    /* the reference centre of mass and size */
+    double mt = 0, mx[3] = {0, 0, 0};
+    md->lref = 1.0;
+    for (size_t g = 0; g < ng; g++) {
+        const body *b = &s->bd[g];
+        for (int i = 0; i < 3; i++) {
+            mx[i] += b->m * (m->grids[g].x[i] + b->c[i]);
+            md->lref = fmax(md->lref, fabs(m->grids[g].x[i]));
+        }
+        mt += b->m;
+    }
+    if (!(mt > 0)) {
+        rc = fail(s, dg, "the structure has no mass");
+        goto done;
+    }
+    md->mtot = mt;
+    for (int i = 0; i < 3; i++)
+        md->xc[i] = mx[i] / mt;
+    /* the rigid motions the SPCs leave free (zero on every constrained DOF),
+       mass-orthonormal (Gram-Schmidt) */
+    rigid_axes(m, md->xc, Pr);
+    for (int r = 0; r < 6; r++) {
+        double *p = Pr + nf * (size_t)r, big = 0, held = 0;
+        for (size_t k = 0; k < nf; k++)
+            big = fmax(big, fabs(p[k])), held = s->map[k] < 0 ? fmax(held, fabs(p[k])) : held;
+        md->allow[r] = held <= 1e-9 * big;
+        if (!md->allow[r]) {
+            memset(p, 0, nf * sizeof *p);
+            continue;
+        }
+        for (int k = 0; k < r; k++) {
+            double c = dotn(MPr + nf * (size_t)k, p, nf);
+            for (size_t i = 0; i < nf; i++)
+                p[i] -= c * Pr[nf * (size_t)k + i];
+        }
+        gemv(M, nf, p, MPr + nf * (size_t)r);
+        double n2 = dotn(p, MPr + nf * (size_t)r, nf);
+        if (!(n2 > 1e-12 * mt)) {
+            rc = fail(s, dg,
+                      "the structure's mass does not resist every rigid motion (no rotary "
+                      "inertia about an axis)");
+            goto done;
+        }
+        double sc1 = 1.0 / sqrt(n2);
+        for (size_t i = 0; i < nf; i++)
+            p[i] *= sc1, MPr[nf * (size_t)r + i] *= sc1;
+    }
+    /* M z = mu B z, B = K + (M Phi_r)(M Phi_r)^T: rigid motions at mu = 1,
+       elastic modes at 1 / omega^2, massless DOFs at 0 */
+    memcpy(B, K, nf * nf * sizeof *B);
+    for (int r = 0; r < 6; r++)
+        for (size_t j = 0; j < nf; j++)
+            for (size_t i = 0; i < nf; i++)
+                B[j * nf + i] += MPr[nf * (size_t)r + i] * MPr[nf * (size_t)r + j];
+    for (size_t k = 0; k < nf; k++) /* a constrained DOF: apart, without mass */
+        if (s->map[k] < 0) B[k * nf + k] = 1.0;
+    double *A = malloc(nf * nf * sizeof *A);
+    if (!A) goto done;
+    memcpy(A, M, nf * nf * sizeof *A);
+    lapack_int nfound = 0;
+    lapack_int info =
+        LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', 'I', 'L', (lapack_int)nf, A, (lapack_int)nf, B,
+                       (lapack_int)nf, 0.0, 0.0, (lapack_int)(nf - nwant + 1), (lapack_int)nf, 0.0,
+                       &nfound, mu, Z, (lapack_int)nf, ifail);
+    free(A);
+    if (info > (lapack_int)nf) {
+        rc = fail(s, dg,
+                  "the structure has a mechanism: its stiffness is singular beyond the "
+                  "six rigid motions");
+        goto done;
+    }
+    if (info != 0) {
+        rc = fail(s, dg, "the eigenvalue solution failed");
+        goto done;
+    }
+    /* the shapes, mass-normalised first: elastic modes by falling mu */
+    size_t cap = nwant + 8, nsh = 0;
+    for (size_t q = 0; q < s->dl.n; q++)
+        cap += 1 + s->dl.t[q].fol.n;
+    if (s->rk) cap += rf_rocket_axial_loads(s->rk, NULL);
+    double *sh = calloc(cap * nf, sizeof *sh);
+    md->lam = calloc(nwant + 1, sizeof *md->lam);
+    if (!sh || !md->lam) {
+        free(sh);
+        goto done;
+    }
+    for (lapack_int k = nfound - 1; k >= 0 && md->nmodes < (size_t)nmw; k--) {
+        double *z = Z + nf * (size_t)k;
+        gemv(M, nf, z, w);
+        double zm = dotn(z, w, nf), rig = 0;
+        for (int r = 0; r < 6; r++) {
+            double c = dotn(Pr + nf * (size_t)r, w, nf);
+            rig += c * c;
+        }
+        if (!(mu[k] > 0) || !(zm > 0) || rig > 0.5 * zm) continue; /* rigid or massless */
+        double *p = sh + nf * nsh++;
+        for (size_t i = 0; i < nf; i++)
+            p[i] = z[i] / sqrt(zm);
+        md->lam[md->nmodes++] = 1.0 / mu[k];
+    }
+    /* the axial load shapes: follower forces, the dynamic loads' spatial
+       vectors, the rocket's thrust and drag */
+    size_t nload0 = nsh;
+    for (size_t q = 0; q < s->dl.n; q++) {
+        const rf_tload *tl = &s->dl.t[q];
+        double *p = sh + nf * nsh;
+        int any = 0;
+        for (size_t i = 0; i < nf; i++)
+            p[i] = tl->a[i], any |= p[i] != 0.0;
+        if (any) nsh++;
+        for (size_t k = 0; k < tl->fol.n; k++) {
+            const rf_follower *fo = &tl->fol.v[k];
+            const rf_grid *gr = &m->grids[fo->g];
+            double a[3], b[3], cv[3];
+            const double *x0 = m->grids[fo->gg[0]].x, *x1 = m->grids[fo->gg[1]].x;
+            for (int i = 0; i < 3; i++)
+                a[i] = x1[i] - x0[i];
+            if (fo->two) {
+                const double *x2 = m->grids[fo->gg[2]].x, *x3 = m->grids[fo->gg[3]].x;
+                for (int i = 0; i < 3; i++)
+                    b[i] = x3[i] - x2[i];
+                rf_cross(a, b, cv);
+            } else {
+                memcpy(cv, a, sizeof cv);
+            }
+            double l = sqrt(dotn(cv, cv, 3));
+            if (!(l > 0)) continue;
+            for (int i = 0; i < 3; i++)
+                cv[i] /= l;
+            p = sh + nf * nsh++;
+            memset(p, 0, nf * sizeof *p);
+            tocd(gr, cv, p + gr->dof + (fo->moment ? 3 : 0));
+        }
+    }
+    if (s->rk) {
+        size_t nr = rf_rocket_axial_loads(s->rk, NULL);
+        double *f = malloc((nr ? nr : 1) * 6 * ng * sizeof *f);
+        if (!f) {
+            free(sh);
+            goto done;
+        }
+        rf_rocket_axial_loads(s->rk, f);
+        for (size_t k = 0; k < nr; k++) {
+            double *p = sh + nf * nsh++;
+            memset(p, 0, nf * sizeof *p);
+            for (size_t g = 0; g < ng; g++) {
+                tocd(&m->grids[g], f + 6 * ng * k + 6 * g, p + m->grids[g].dof);
+                tocd(&m->grids[g], f + 6 * ng * k + 6 * g + 3, p + m->grids[g].dof + 3);
+            }
+        }
+        free(f);
+    }
+    /* each load shape solved statically with inertia relief, then made
+       mass-orthogonal to the shapes before it; one that adds nothing new
+       (below 1e-6 of itself) is dropped */
+    size_t nk = nload0;
+    for (size_t j = nload0; j < nsh; j++) {
+        double *p = sh + nf * j;
+        relieved_static(B, MPr, Pr, nf, p);
+        gemv(M, nf, p, w);
+        double n0 = dotn(p, w, nf);
+        for (size_t k = 0; k < nk; k++) {
+            const double *o = sh + nf * k;
+            gemv(M, nf, o, w);
+            double c = dotn(w, p, nf);
+            for (size_t i = 0; i < nf; i++)
+                p[i] -= c * o[i];
+        }
+        gemv(M, nf, p, w);
+        double n1 = dotn(p, w, nf);
+        if (!(n1 > 1e-12 * n0)) continue;
+        double *o = sh + nf * nk++;
+        for (size_t i = 0; i < nf; i++)
+            o[i] = p[i] / sqrt(n1);
+    }
+    md->nload = nk - nload0;
+
+    md->nq = nk, md->nz = 6 + nk;
+    if (md->nmodes < (size_t)nmw)
+        rf_diag_add(dg, RF_WARNING, rf_nl_top(m), 0,
+                    "PARAM,RFMODAL,%d: the structure has only %zu elastic modes with mass", nmw,
+                    md->nmodes);
+    /* each shape scaled to a unit largest translation (a rotation counts at
+       the structure's size): the reduced forces then compare with forces */
+    size_t nq = md->nq, nz = md->nz;
+    for (size_t k = 0; k < nq; k++) {
+        double *p = sh + nf * k, big = 0;
+        for (size_t g = 0; g < ng; g++) {
+            const rf_grid *gr = &m->grids[g];
+            big = fmax(big, sqrt(dotn(p + gr->dof, p + gr->dof, 3)));
+            big = fmax(big, md->lref * sqrt(dotn(p + gr->dof + 3, p + gr->dof + 3, 3)));
+        }
+        for (size_t i = 0; i < nf && big > 0; i++)
+            p[i] /= big;
+    }
+    md->Kq = calloc(nq * nq + 1, sizeof *md->Kq), md->Cq = calloc(nq * nq + 1, sizeof *md->Cq);
+    md->mq = calloc(nq + 1, sizeof *md->mq);
+    md->phi = calloc(nq * 6 * ng + 1, sizeof *md->phi);
+    md->pn = calloc(nq * 2 * ng + 1, sizeof *md->pn);
+    double *Kp = malloc(nf * sizeof *Kp);
+    if (!md->Kq || !md->Cq || !md->mq || !md->phi || !md->pn || !Kp) {
+        free(sh), free(Kp);
+        goto done;
+    }
+    for (size_t k = 0; k < nq; k++) {
+        const double *pk = sh + nf * k;
+        gemv(K, nf, pk, Kp);
+        gemv(C, nf, pk, w);
+        for (size_t j = 0; j < nq; j++) {
+            md->Kq[nq * j + k] = dotn(sh + nf * j, Kp, nf);
+            md->Cq[nq * j + k] = dotn(sh + nf * j, w, nf);
+        }
+        gemv(M, nf, pk, w);
+        md->mq[k] = dotn(pk, w, nf);
+        for (size_t g = 0; g < ng; g++) {
+            const rf_grid *gr = &m->grids[g];
+            tob(gr, pk + gr->dof, md->phi + 6 * ng * k + 6 * g);
+            tob(gr, pk + gr->dof + 3, md->phi + 6 * ng * k + 6 * g + 3);
+            md->pn[2 * ng * k + 2 * g] = sqrt(dotn(pk + gr->dof, pk + gr->dof, 3));
+            md->pn[2 * ng * k + 2 * g + 1] = sqrt(dotn(pk + gr->dof + 3, pk + gr->dof + 3, 3));
+        }
+    }
+    free(sh), free(Kp);
+    /* the elements' geometric stiffness */
+    md->ge = calloc(s->nel + 1, sizeof *md->ge);
+    if (!md->ge) goto done;
+    for (size_t e = 0; e < s->nel; e++) {
+        const rf_corot *c = &s->el[e];
+        gel *G = &md->ge[md->nge++];
+        G->a = c->ga, G->b = c->gb;
+        for (int i = 0; i < 3; i++)
+            G->e[i] = c->R0[3 * i], G->wa[i] = c->wa[i], G->wb[i] = c->wb[i];
+        G->k = c->K7[0], G->l = c->l0;
+    }
+    /* the state */
+    double **vv[] = {&md->q,    &md->qd, &md->qdd, &md->q0, &md->qd0,
+                     &md->qdd0, &md->fe, &md->fe0, &md->fc, &md->fc0};
+    for (size_t k = 0; k < sizeof vv / sizeof *vv; k++)
+        if (!(*vv[k] = calloc(nq + 1, sizeof **vv[k]))) goto done;
+    double **vz[] = {&md->r, &md->ref, &md->dz, &md->Dz, &md->r1};
+    for (size_t k = 0; k < sizeof vz / sizeof *vz; k++)
+        if (!(*vz[k] = calloc(nz, sizeof **vz[k]))) goto done;
+    md->J = calloc(nz * nz, sizeof *md->J), md->ipiv = calloc(nz, sizeof *md->ipiv);
+    md->ue = calloc(6 * ng + 1, sizeof *md->ue), md->ve = calloc(6 * ng + 1, sizeof *md->ve);
+    md->ae = calloc(6 * ng + 1, sizeof *md->ae), md->fb = calloc(6 * ng + 1, sizeof *md->fb);
+    md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
+    md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0), md->ve0 = calloc(6 * ng + 1, sizeof *md->ve0);
+    md->ae0 = calloc(6 * ng + 1, sizeof *md->ae0), md->fp = calloc(2 * nq + 1, sizeof *md->fp);
+    if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
+        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp)
+        goto done;
+    md->direct = 1; /* until the start's state is in place */
+    memcpy(md->x, md->xc, sizeof md->x);
+    for (int i = 0; i < 9; i++)
+        md->R[i] = md->R0[i] = i % 4 == 0;
+    md->Md = M, M = NULL;
+    s->md = md, md = NULL;
+    {
+        nlmodal *d = s->md;
+        double f1 = d->nmodes ? sqrt(d->lam[0]) / (2 * M_PI) : 0.0;
+        double f2 = d->nmodes ? sqrt(d->lam[d->nmodes - 1]) / (2 * M_PI) : 0.0;
+        rf_diag_add(dg, RF_NOTE, rf_nl_top(m), 0,
+                    "PARAM,RFMODAL: a floating frame with %zu elastic modes (%.6g to %.6g Hz) "
+                    "and %zu axial load shapes: %zu unknowns for %zu DOFs",
+                    d->nmodes, f1, f2, d->nload, d->nz, s->n);
+    }
+    rc = 0;
+done:
+    if (md) {
+        s->md = md;
+        rf_nlm_free(s);
+    }
+    free(K), free(C), free(M), free(B), free(Pr), free(MPr), free(mu), free(Z), free(ifail),
+        free(w), free(Tf);
+    if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, rf_nl_top(m), 0, "out of memory in SOL 129");
+    return rc;
+}
+
+void rf_nlm_free(nl *s)
+{
+    nlmodal *md = s->md;
+    if (!md) return;
+    free(md->phi), free(md->pn), free(md->Kq), free(md->Cq), free(md->mq), free(md->lam),
+        free(md->ge);
+    free(md->q), free(md->qd), free(md->qdd), free(md->q0), free(md->qd0), free(md->qdd0);
+    free(md->fe), free(md->fe0), free(md->fc), free(md->fc0), free(md->ue), free(md->ve),
+        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->ue0), free(md->ve0),
+        free(md->ae0), free(md->fp);
+    free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
+        free(md->ipiv), free(md->Md);
+    free(md);
+    s->md = NULL;
+}
