@@ -33,9 +33,37 @@ flag() {
     printf '    %s | %s\n' "$1" "$5" >> "$out/sources.txt"
 }
 
+# run DECK [DIR]: rflex run into DIR ($out by default), its standard error in DIR/DECK.log
 run() {
-    build/rflex run --out "$out" "$1" > /dev/null 2> "$out/$(basename "$1" .bdf).log" || {
-        echo "rflex run $1 failed:"; cat "$out/$(basename "$1" .bdf).log"; fails=$((fails + 1)); }
+    o=${2:-$out}
+    build/rflex run --out "$o" "$1" > /dev/null 2> "$o/$(basename "$1" .bdf).log" || {
+        echo "rflex run $1 failed:"; cat "$o/$(basename "$1" .bdf).log"; fails=$((fails + 1)); }
+}
+
+# timed FILE CMD...: CMD with one BLAS thread, its wall, user and system times [s]
+# on FILE's last line; CMD's exit status
+timed() {
+    tf=$1
+    shift
+    if [ -x /usr/bin/time ]; then
+        OPENBLAS_NUM_THREADS=1 /usr/bin/time -f '%e %U %S' -o "$tf" "$@"
+    else
+        t0n=$(date +%s.%N)
+        OPENBLAS_NUM_THREADS=1 "$@"
+        trc=$?
+        awk -v a="$t0n" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f - -\n", b - a }' > "$tf"
+        return $trc
+    fi
+}
+
+# modal DECK LINE: DECK's copy in $out/modal/ with the line PARAM,RFMODAL,10 (the
+# floating frame, 10 free-free modes, docs/transient.md) after its line LINE, a
+# regular expression for its PARAM LGDISP 1
+modal() {
+    mkdir -p "$out/modal"
+    sed "/$2/a PARAM,RFMODAL,10" "$1" > "$out/modal/$(basename "$1")"
+    [ "$(grep -c '^PARAM,RFMODAL,10$' "$out/modal/$(basename "$1")")" = 1 ] || {
+        echo "validation/run.sh: no single line /$2/ in $1 for PARAM,RFMODAL,10"; fails=$((fails + 1)); }
 }
 
 cat > "$report" <<EOF
@@ -297,6 +325,19 @@ flag "SOL 129 free-free missile at 0.98 p_cr: largest bending [m]" \
 flag "SOL 129 free-free missile at 1.02 p_cr: largest bending [m]" \
     "$(colmax $out/missile_hi.disp.csv bend)" 1e-3 ">" \
     "p_cr = 109.69 EI/L^2: flutter by coalescence of the first two modes above it"
+# the same two missiles in the floating frame (PARAM,RFMODAL,10): the same bands.
+# Their TIC (a bent beam) lies partly outside the frame, the 10 modes and the
+# thrust's shape; the run warns of that part (6e-3 in the mass norm) and leaves it out
+for c in missile_lo missile_hi; do
+    modal validation/sol129/$c.bdf '^PARAM,LGDISP,1$'
+    run "$out/modal/$c.bdf" "$out/modal"
+done
+flag "SOL 129 free-free missile at 0.98 p_cr, floating frame (RFMODAL,10): largest bending [m]" \
+    "$(colmax $out/modal/missile_lo.disp.csv bend)" 2e-5 "<" \
+    "as the direct run: the two modes that coalesce at p_cr are the frame's first two (the limits of the direct runs)"
+flag "SOL 129 free-free missile at 1.02 p_cr, floating frame (RFMODAL,10): largest bending [m]" \
+    "$(colmax $out/modal/missile_hi.disp.csv bend)" 1e-3 ">" \
+    "as the direct run: flutter above p_cr in the modal basis too"
 
 # ---- GR-1 in flight: the four configurations with the rocket cards ------------
 # amax CSV COLUMN T0 T1: the largest |value| of a column over [T0, T1] and its time
@@ -310,7 +351,7 @@ gr1rows=""
 for c in 1 2 3 4; do
     d=decks/gr1/gr1_c${c}_rk.bdf
     b=$out/gr1_c${c}_rk
-    build/rflex cutoff --out "$out" "$d" > "$b.cutoff.txt" 2> "$b.log" || {
+    timed "$b.time" build/rflex cutoff --out "$out" "$d" > "$b.cutoff.txt" 2> "$b.log" || {
         echo "rflex cutoff $d failed:"; cat "$b.log"; fails=$((fails + 1)); }
     build/rflex divergence --out "$out" "$d" > "$b.div.txt" 2>> "$b.log" || {
         echo "rflex divergence $d failed:"; cat "$b.log"; fails=$((fails + 1)); }
@@ -322,6 +363,90 @@ for c in 1 2 3 4; do
 "
     tools/aoaplot "$b.aoa.csv" "validation/plots/gr1_c$c.png" "GR-1 C$c" > /dev/null || fails=$((fails + 1))
 done
+
+# ---- GR-1 in flight in the floating frame (PARAM,RFMODAL,10) against the direct path ----
+# each gr1_cN_rk.bdf's copy with PARAM,RFMODAL,10 after its LGDISP line, flown by
+# rflex cutoff into $out/modal/; the direct flights are the runs above. Both timed
+# with one BLAS thread (the files DECK.time).
+# apeak AOA T1: the largest |angle| of any monitor of a DECK.aoa.csv over [0, T1], and its time
+apeak() {
+    awk -F, -v t1="$2" 'NR > 1 && $1 <= t1 + 1e-9 { for (i = 5; i <= NF; i++) { v = $i < 0 ? -$i : $i;
+        if (v > m) { m = v; t = $1 } } } END { printf "%.10e %.10e", m, t }' "$1"
+}
+# cutrow CSV: a DECK.cutoff.csv as "exceeded time max_alpha_deg time_of_max" (time - when not reached)
+cutrow() {
+    awk -F, 'NR == 2 { print $1, ($2 == "" ? "-" : $2), $6, $7 }' "$1"
+}
+# rel A B: (A - B) / B in per cent; dms A B: (A - B) in ms
+rel() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%+.2f %%", 100 * (a - b) / b }'; }
+dms() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%+.1f ms", 1000 * (a - b) }'; }
+absms() { awk -v a="$1" -v b="$2" 'BEGIN { d = 1000 * (a - b); printf "%.10g", d < 0 ? -d : d }'; }
+# ranto LOG: how far a run got, from its SUBCASE line
+ranto() {
+    sed -n 's/^SUBCASE 1: done at t = \([^,]*\),.*/\1 s/p; s/^SUBCASE 1: stopped at t = \([^,]*\),.*/stopped at \1 s/p' "$1"
+}
+# wall TIMEFILE: "wall (user + system)" of a timed run
+wall() { tail -1 "$1" | awk '{ printf "%s (%s)", $1, $2 == "-" ? "-" : sprintf("%.2f", $2 + $3) }'; }
+mkdir -p "$out/modal"
+cp decks/gr1/gr1_aero.inc "$out/modal/"
+modalrows=""
+modalinfo=""
+for c in 1 2 3 4; do
+    b=$out/gr1_c${c}_rk
+    bm=$out/modal/gr1_c${c}_rk
+    modal decks/gr1/gr1_c${c}_rk.bdf '^PARAM   LGDISP  1$'
+    timed "$bm.time" build/rflex cutoff --out "$out/modal" "$bm.bdf" > "$bm.cutoff.txt" 2> "$bm.log"
+    rc=$?
+    # how far each flight ran. A modal flight that diverges past the limit may
+    # stop there (a Newton correction turning the frame by more than RTOLB):
+    # accepted only after its own cut-off, which is what is compared
+    rdir=$(ranto "$b.log")
+    rmod=$(ranto "$bm.log")
+    set -- $(cutrow "$b.cutoff.csv") $(cutrow "$bm.cutoff.csv")
+    ed=$1 td=$2 ad=$3 xd=$4 em=$5 tm=$6 am=$7 xm=$8
+    if [ "$rc" -ne 0 ]; then
+        stop=$(sed -n 's/^SUBCASE 1: stopped at t = \([^,]*\),.*/\1/p' "$bm.log")
+        if [ -n "$stop" ] && [ "$em" = 1 ] && awk -v s="$stop" -v t="$tm" 'BEGIN { exit !(s > t) }'; then
+            why=$(sed -n 's/.*did not converge after [^:]*: \(.*\) (E_U.*/\1/p' "$bm.log" | head -1)
+            rmod="$rmod, $(awk -v a="$stop" -v b="$tm" 'BEGIN { printf "%.3f", a - b }') s after its cut-off: ${why:-see $bm.log}"
+        else
+            echo "rflex cutoff $bm.bdf failed:"; cat "$bm.log"; fails=$((fails + 1)); rmod="FAILED: $rmod"
+        fi
+    fi
+    flag "GR-1 C$c floating frame (RFMODAL,10) against direct: limit reached, modal - direct (1 or 0 each)" \
+        "$(awk -v a="$em" -v b="$ed" 'BEGIN { print a - b }')" 0.5 "<" \
+        "the cut-off verdict itself: both paths must agree on it (the flag, no tolerance)"
+    if [ "$ed" = 1 ] && [ "$em" = 1 ]; then
+        te=$(awk -v a="$td" -v b="$tm" 'BEGIN { printf "%.10e", a < b ? a : b }')
+        flag "GR-1 C$c floating frame against direct: cut-off time, |modal - direct| [ms]" "$(absms "$tm" "$td")" 2 "<" \
+            "10 steps of 2e-4 s; the 10-mode truncation moves the crossing by 0.2-0.4 ms, and the angle rises by 1.4-2 % of the limit in 2 ms there (7-10 /s)"
+        pd=$(apeak "$b.aoa.csv" "$te" | cut -d' ' -f1)
+        pm=$(apeak "$bm.aoa.csv" "$te" | cut -d' ' -f1)
+        check "GR-1 C$c floating frame against direct: largest angle over 0 to the earlier cut-off [deg]" "$pm" "$pd" 1e-2 \
+            "the shared window of a flight that reaches the limit (as the two routes, gr1_routes/reading.md); 1 %: the bounded flights' tolerance, and 1.0-1.4 ms in the crossing"
+        pk="$(printf '%.5f / %.5f' "$pd" "$pm") ($(rel "$pm" "$pd"))"
+        cut="$(printf '%.4f / %.4f' "$td" "$tm") ($(dms "$tm" "$td"))"
+        whole="$(printf '%.5f / %.5f' "$ad" "$am") ($(rel "$am" "$ad")), not checked"
+        when="$(printf '%.4f / %.4f' "$xd" "$xm") ($(dms "$xm" "$xd")), not checked"
+        big=$(awk -v a="$am" -v b="$ad" 'BEGIN { e = (a - b) / b; print (e > 0.01 || e < -0.01) }')
+        [ "$big" = 1 ] && modalinfo="$modalinfo C$c ($(rel "$am" "$ad") at $(printf '%.3f' "$xd") s direct, $(printf '%.3f' "$xm") s modal)"
+    else
+        check "GR-1 C$c floating frame against direct: largest angle of attack, 0-6 s [deg]" "$am" "$ad" 1e-2 \
+            "10-mode truncation: 0.15 % (C1) and 0.59 % (C4) measured, C4 0.93 / 0.59 / 0.28 % with 5 / 10 / 20 modes; 1 %"
+        flag "GR-1 C$c floating frame against direct: time of the largest angle, |modal - direct| [ms]" \
+            "$(absms "$xm" "$xd")" 5 "<" \
+            "25 steps; a shift of the peak by the modes' frequency error (0.2 ms, one step, measured)"
+        pk="-"
+        cut="none / none"
+        whole="$(printf '%.5f / %.5f' "$ad" "$am") ($(rel "$am" "$ad"))"
+        when="$(printf '%.4f / %.4f' "$xd" "$xm") ($(dms "$xm" "$xd"))"
+    fi
+    modalrows="$modalrows| C$c | $rdir / $rmod | $(wall "$b.time") / $(wall "$bm.time") | $cut | $pk | $whole | $when |
+"
+done
+tools/aoacompare NOSE "$out/gr1_c2_rk.aoa.csv" direct "$out/modal/gr1_c2_rk.aoa.csv" "floating frame (RFMODAL,10)" \
+    validation/plots/gr1_c2_modal.png "GR-1 C2: the direct path against the floating frame (10 modes)" > /dev/null ||
+    fails=$((fails + 1))
 
 {
     echo
@@ -339,6 +464,27 @@ done
     printf '%s' "$gr1rows"
     echo
     for c in 1 2 3 4; do echo "![GR-1 C$c](plots/gr1_c$c.png)"; done
+    echo
+    echo "## GR-1 in flight in the floating frame (PARAM,RFMODAL,10) against the direct path"
+    echo
+    echo "Each \`gr1_cN_rk.bdf\` with \`PARAM,RFMODAL,10\` after its \`PARAM LGDISP 1\` (\`$out/modal/\`):"
+    echo "the rigid motion in a mean-axis frame, the elastic motion in 10 free-free modes and the"
+    echo "thrust's and drag's static shapes (\`docs/transient.md\`), against the flights above (the"
+    echo "full corotational model), both by \`rflex cutoff\`. Checked (table above): the same verdict"
+    echo "on the 0.5 deg limit; a bounded flight's largest angle within 1 % and its time within"
+    echo "5 ms; a flight that reaches the limit, its cut-off time within 2 ms and its largest angle"
+    echo "from 0 to the earlier cut-off within 1 %. A flight that reaches the limit has its"
+    echo "largest angle over the whole flight after the cut-off (C2: after burnout; C3: diverged),"
+    echo "a response past the design's limit: shown, not checked."
+    [ -z "$modalinfo" ] || { echo "That angle differs by more than 1 % in:$modalinfo."; }
+    echo "Wall times [s] (user + system in brackets) of \`rflex cutoff\` with OPENBLAS_NUM_THREADS=1,"
+    echo "in this \`make validate\`: not a benchmark (\`make bench\` is)."
+    echo
+    echo "| config | ran to: direct / modal | wall time [s]: direct / modal | cut-off [s]: direct / modal | largest angle to the earlier cut-off [deg]: direct / modal | largest angle 0-6 s [deg]: direct / modal | its time [s]: direct / modal |"
+    echo "|---|---|---|---|---|---|---|"
+    printf '%s' "$modalrows"
+    echo
+    echo "![GR-1 C2, direct and floating frame](plots/gr1_c2_modal.png)"
 } >> "$report"
 
 # ---- GR-1 by two routes (issue 7): the seed's NOLIN technique against the rocket cards ----
