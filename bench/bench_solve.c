@@ -296,6 +296,7 @@ static void linear_bench(rf_diags *dg);
    benchmarks, or all of them (a profiler run takes one). */
 int main(int argc, char **argv)
 {
+    rf_blas_serial();
     rf_diags dg;
     rf_diags_init(&dg, 100);
     if (wanted(argc, argv, "sol103") || wanted(argc, argv, "sol101")) linear_bench(&dg);

@@ -56,6 +56,13 @@ long rf_autospc(rf_model *m, rf_diags *dg);
  * free()). Returns 0 or -1 when memory runs out. */
 int rf_assemble_dense(const rf_model *m, double **K, double **M);
 
+/* BLAS on one thread when the user has not chosen (OPENBLAS_NUM_THREADS or
+ * OMP_NUM_THREADS unset) and the BLAS is OpenBLAS: rflex's matrices are small
+ * (a factorization's fronts, a reduced model's products), where OpenBLAS's
+ * threads cost more in hand-offs than they save, and studies run their cases
+ * in parallel processes instead. Returns 1 when it set it. */
+int rf_blas_serial(void);
+
 /* ---- sparse matrices and linear systems ----------------------------------- */
 
 typedef struct rf_csc {

@@ -783,6 +783,7 @@ static int cmd_optimize(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    rf_blas_serial();
     if (argc < 2) {
         usage(stderr);
         return 2;

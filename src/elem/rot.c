@@ -3,6 +3,7 @@
  * matrices are row-major; R maps body (reference) vectors to basic ones. */
 #include <math.h>
 
+#include "../util/mat3.h"
 #include "rflex/elem.h"
 
 void rf_skew(const double a[3], double S[9])
@@ -12,24 +13,9 @@ void rf_skew(const double a[3], double S[9])
     S[6] = -a[1], S[7] = a[0], S[8] = 0;
 }
 
-/* Rodrigues: R = I + sin t / t S + (1 - cos t) / t^2 S^2, S^2 = th th^T - t^2 I */
 void rf_rot_exp(const double th[3], double R[9])
 {
-    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], a, b;
-    if (t2 < 9e-4) { /* t < 0.03: the series' next terms, t^10/11! and t^10/12!,
-                        are below 1e-22 */
-        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
-        b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
-    } else {
-        double t = sqrt(t2);
-        a = sin(t) / t;
-        b = (1.0 - cos(t)) / t2;
-    }
-    double x = th[0], y = th[1], z = th[2], d = 1.0 - b * t2;
-    R[0] = d + b * x * x, R[4] = d + b * y * y, R[8] = d + b * z * z;
-    R[1] = b * x * y - a * z, R[3] = b * x * y + a * z;
-    R[2] = b * x * z + a * y, R[6] = b * x * z - a * y;
-    R[5] = b * y * z - a * x, R[7] = b * y * z + a * x;
+    rf_m3exp(th, R);
 }
 
 /* The rotation vector of R through its unit quaternion (Shepperd's choice of

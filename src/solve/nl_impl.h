@@ -104,6 +104,7 @@ typedef struct nl {
     /* PARAM,RFMODAL: the elastic forces are the modal ones of md, so forces()
        leaves out the elements and the constant stiffness and damping */
     struct nlmodal *md;
+    int no_bodies; /* forces() leaves out the grid bodies' inertia (md has its own) */
 } nl;
 
 /* The pieces of nltran.c the modal path calls (see there). */
@@ -125,6 +126,8 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg);
 int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);
 double rf_nlm_damping_work(const nl *s); /* the step's, of the modal damping */
+void rf_nlm_output(nl *s);               /* the g-set state complete, for the output */
+double rf_nlm_kinetic(const nl *s);      /* the kinetic energy, from the last evaluation */
 int rf_nlm_start(nl *s, double t, rf_diags *dg);
 void rf_nlm_free(nl *s);
 

@@ -60,9 +60,11 @@ typedef struct nlmodal {
     double *fc, *fc0; /* nq: their damping part, for the damping work */
     /* per grid, body frame: elastic displacement, velocity, acceleration (6) */
     double *ue, *ve, *ae, *fb, *fg, *rs;
+    double *fIb;             /* per grid, frame axes: the grid body's inertia force and moment */
     double *ue0, *ve0, *ae0; /* their values at the step start */
     double *fp;              /* 2 x nq: the shapes' projections of fb and fg */
     int direct;              /* map v and a by the shapes, not by Newmark's rule */
+    int moments;             /* a dynamic load has moments (their work needs the grids' turns) */
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
     int factored;
@@ -155,7 +157,7 @@ static void apply(nl *s, const double *dz, double c)
 
 /* Every grid's state from z: positions, rotations, velocities and
  * accelerations into the g-set arrays the direct path's forces read. */
-static void map(nl *s)
+static void map(nl *s, int full)
 {
     nlmodal *md = s->md;
     const rf_model *m = s->m;
@@ -179,6 +181,12 @@ static void map(nl *s)
         }
     }
     const double *R = md->R, *Om = md->Om, *Am = md->Am;
+    /* the grids' rotations and spatial angular velocities when something reads
+       them: the rocket cards' loads, the direct path's grid bodies, the output
+       (the frame path's inertia and energy work in the frame's axes) */
+    int needR = full || md->moments || s->rk || !s->no_bodies;
+    double Ra0[3]; /* the frame's acceleration in its axes */
+    rf_m3tv(R, md->a, Ra0);
     for (size_t g = 0; g < ng; g++) {
         const rf_grid *gr = &m->grids[g];
         const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
@@ -190,30 +198,28 @@ static void map(nl *s)
         for (int i = 0; i < 3; i++)
             t1[i] += ve[i];
         rf_m3v(R, t1, vb);
-        rf_cross(Am, r, t1);
+        double t1b[3]; /* the grid's acceleration in the frame's axes, less R^T a */
+        rf_cross(Am, r, t1b);
         rf_cross(Om, r, t2);
         rf_cross(Om, t2, t3);
         rf_cross(Om, ve, t2);
         for (int i = 0; i < 3; i++)
-            t1[i] += t3[i] + 2.0 * t2[i] + ae[i];
-        rf_m3v(R, t1, ab);
+            t1b[i] += t3[i] + 2.0 * t2[i] + ae[i];
         double d[3], vv[3], aa[3];
         for (int i = 0; i < 3; i++) {
             d[i] = md->x[i] + xw[i] - gr->x[i];
             vv[i] = md->v[i] + vb[i];
-            aa[i] = md->a[i] + ab[i];
         }
         tocd(gr, d, s->u + gr->dof);
         tocd(gr, vv, s->v + gr->dof);
-        tocd(gr, aa, s->a + gr->dof);
-        for (int i = 0; i < 3; i++)
-            s->du[gr->dof + i] = s->u[gr->dof + i] - s->u0[gr->dof + i];
         /* the grid's rotation R exp(theta); its material angular velocity
            E^T Om + theta' and acceleration E^T Am + (E^T Om) x theta' + theta'' */
         double E[9], Ri[9], eo[3], ea[3], *Omi = s->Om + 3 * g, *Ami = s->Am + 3 * g;
-        rf_rot_exp(ue + 3, E);
-        rf_m3m(R, E, Ri);
-        memcpy(s->R + 9 * g, Ri, sizeof Ri);
+        rf_m3exp(ue + 3, E);
+        if (needR) {
+            rf_m3m(R, E, Ri);
+            memcpy(s->R + 9 * g, Ri, sizeof Ri);
+        }
         rf_m3tv(E, Om, eo);
         rf_m3tv(E, Am, ea);
         rf_cross(eo, ve + 3, t1);
@@ -221,10 +227,49 @@ static void map(nl *s)
             Omi[i] = eo[i] + ve[3 + i];
             Ami[i] = ea[i] + t1[i] + ae[3 + i];
         }
-        rf_m3v(Ri, Omi, w);
-        tocd(gr, w, s->v + gr->dof + 3);
-        rf_m3v(Ri, Ami, w);
-        tocd(gr, w, s->a + gr->dof + 3);
+        if (needR) {
+            rf_m3v(Ri, Omi, w);
+            tocd(gr, w, s->v + gr->dof + 3);
+        }
+        if (!s->no_bodies || full) {
+            rf_m3v(R, t1b, ab);
+            for (int i = 0; i < 3; i++)
+                aa[i] = md->a[i] + ab[i];
+            tocd(gr, aa, s->a + gr->dof);
+            rf_m3v(Ri, Ami, w);
+            tocd(gr, w, s->a + gr->dof + 3);
+        }
+        if (!s->no_bodies) continue;
+        /* the grid body's inertia in the frame's axes: the direct path's
+           F = m (a + R_i (Am x c + Om x (Om x c))), M = R_i (J Am + Om x J Om)
+           + m (R_i c) x a (about the grid), turned by R^T: a_b = R^T a */
+        const body *b = &s->bd[g];
+        double *fI = md->fIb + 6 * g, ab2[3];
+        for (int i = 0; i < 3; i++)
+            ab2[i] = Ra0[i] + t1b[i];
+        double JO[3], JA[3], OJO[3], Mg[3];
+        rf_m3v(b->J, Omi, JO);
+        rf_m3v(b->J, Ami, JA);
+        rf_cross(Omi, JO, OJO);
+        for (int i = 0; i < 3; i++)
+            Mg[i] = JA[i] + OJO[i];
+        rf_m3v(E, Mg, fI + 3);
+        if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
+            double ac[3], oc[3], ooc[3], Fg[3], Fe[3], ce[3], ca[3];
+            rf_cross(Ami, b->c, ac);
+            rf_cross(Omi, b->c, oc);
+            rf_cross(Omi, oc, ooc);
+            for (int i = 0; i < 3; i++)
+                Fg[i] = ac[i] + ooc[i];
+            rf_m3v(E, Fg, Fe);
+            rf_m3v(E, b->c, ce);
+            rf_cross(ce, ab2, ca);
+            for (int i = 0; i < 3; i++)
+                fI[i] = b->m * (ab2[i] + Fe[i]), fI[3 + i] += b->m * ca[i];
+        } else {
+            for (int i = 0; i < 3; i++)
+                fI[i] = b->m * ab2[i];
+        }
     }
 }
 
@@ -235,32 +280,49 @@ static int eval(nl *s, double t, double *r, double *ref)
     nlmodal *md = s->md;
     const rf_model *m = s->m;
     size_t ng = md->ng, nq = md->nq;
-    map(s);
+    map(s, 0);
     if (rf_nl_forces(s, t, 0, 0)) return -1;
     double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m;
     memset(r, 0, md->nz * sizeof *r);
     if (ref) memset(ref, 0, md->nz * sizeof *ref);
     const double *R = md->R;
+    /* per grid, in the frame's axes: the residual force and moment (fb) and
+       their sums on the frame, sum F and sum (r x F + M) about its origin */
     for (size_t g = 0; g < ng; g++) {
         const rf_grid *gr = &m->grids[g];
-        double rg[6], rs[6], F[3], M[3], xr[3], c[3];
-        for (int i = 0; i < 6; i++) {
-            size_t k = (size_t)gr->dof + (size_t)i;
-            rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * (s->fd[k] - s->p[k]) -
-                      al * s->gn0[k]);
-            rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+        double rg[6], rs[6], F[3], M[3], c[3], *fb = md->fb + 6 * g;
+        if (s->no_bodies) { /* the inertia is the frame path's own (map) */
+            const double *fI = md->fIb + 6 * g;
+            for (int i = 0; i < 6; i++) {
+                size_t k = (size_t)gr->dof + (size_t)i;
+                rg[i] = c1 * (s->p[k] - s->fd[k]) + al * s->gn0[k];
+                rs[i] = c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+            }
+            tob(gr, rg, F);
+            tob(gr, rg + 3, M);
+            rf_m3tv(R, F, fb);
+            rf_m3tv(R, M, fb + 3);
+            for (int i = 0; i < 6; i++)
+                fb[i] -= fI[i], rs[i] += fabs(fI[i]);
+        } else {
+            for (int i = 0; i < 6; i++) {
+                size_t k = (size_t)gr->dof + (size_t)i;
+                rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * (s->fd[k] - s->p[k]) -
+                          al * s->gn0[k]);
+                rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+            }
+            tob(gr, rg, F);
+            tob(gr, rg + 3, M);
+            rf_m3tv(R, F, fb);
+            rf_m3tv(R, M, fb + 3);
         }
-        tob(gr, rg, F);
-        tob(gr, rg + 3, M);
-        double d[3];
-        tob(gr, s->u + gr->dof, d);
+        /* the lever in the frame's axes: X - X_c + u_e */
+        double xr[3];
         for (int i = 0; i < 3; i++)
-            xr[i] = gr->x[i] + d[i] - md->x[i];
-        rf_cross(xr, F, c);
+            xr[i] = gr->x[i] - md->xc[i] + md->ue[6 * g + i];
+        rf_cross(xr, fb, c);
         for (int i = 0; i < 3; i++)
-            r[i] += F[i], r[3 + i] += c[i] + M[i];
-        rf_m3tv(R, F, md->fb + 6 * g);
-        rf_m3tv(R, M, md->fb + 6 * g + 3);
+            r[i] += fb[i], r[3 + i] += c[i] + fb[3 + i];
         if (ref) {
             double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
             double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
@@ -314,13 +376,11 @@ static int eval(nl *s, double t, double *r, double *ref)
             ref[6 + k] = sr + c1 * fabs(fe[k]);
         }
     }
-    double rb[6];
-    rf_m3tv(R, r, rb);
-    rf_m3tv(R, r + 3, rb + 3);
-    for (int i = 0; i < 6; i++) {
-        r[i] = md->allow[i] ? rb[i] : 0.0;
-        if (ref && !md->allow[i]) ref[i] = 0.0;
-    }
+    for (int i = 0; i < 6; i++)
+        if (!md->allow[i]) {
+            r[i] = 0.0;
+            if (ref) ref[i] = 0.0;
+        }
     return 0;
 }
 
@@ -420,7 +480,8 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
         md->Dz[6 + k] = md->q[k] - md->q0[k];
     int maxit = c->maxiter > 0 ? c->maxiter : 10;
     for (int it = 0;; it++) {
-        if (eval(s, t, md->r, md->ref)) {
+        /* the reference force sizes of E_P from the step's prediction */
+        if (eval(s, t, md->r, it == 0 ? md->ref : NULL)) {
             snprintf(si->why, sizeof si->why, "the loads could not be evaluated");
             return 1;
         }
@@ -455,6 +516,8 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             if (rn > 0.5 * rold && dmax <= 1e-13 * md->lref) ok = 1;
             if (ok && it >= c->miniter) {
                 si->iters = it;
+                for (size_t k = 0; k < s->n; k++) /* the step's increment, for the work */
+                    s->du[k] = s->u[k] - s->u0[k];
                 return 0;
             }
             if (rn > rold) {
@@ -507,6 +570,38 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             md->Dz[k] += md->dz[k];
         kin(s);
     }
+}
+
+double rf_nlm_kinetic(const nl *s)
+{
+    const nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    double T = 0, vf[3];
+    rf_m3tv(md->R, md->v, vf);
+    for (size_t g = 0; g < md->ng; g++) {
+        const body *b = &s->bd[g];
+        if (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0) continue;
+        const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *Om = s->Om + 3 * g;
+        double r[3], v[3], E[9], oc[3], ce[3], JO[3];
+        for (int i = 0; i < 3; i++)
+            r[i] = m->grids[g].x[i] - md->xc[i] + ue[i];
+        rf_cross(md->Om, r, v);
+        for (int i = 0; i < 3; i++)
+            v[i] += vf[i] + ve[i];
+        /* as the direct path's kinetic(), in the frame's axes: the grid body
+           turned by E = exp(theta) */
+        rf_m3exp(ue + 3, E);
+        rf_cross(Om, b->c, oc);
+        rf_m3v(E, oc, ce);
+        rf_m3v(b->J, Om, JO);
+        T += 0.5 * b->m * dotn(v, v, 3) + b->m * dotn(v, ce, 3) + 0.5 * dotn(Om, JO, 3);
+    }
+    return T;
+}
+
+void rf_nlm_output(nl *s)
+{
+    map(s, 1); /* the accelerations too */
 }
 
 double rf_nlm_damping_work(const nl *s)
@@ -1046,8 +1141,9 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
     md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0), md->ve0 = calloc(6 * ng + 1, sizeof *md->ve0);
     md->ae0 = calloc(6 * ng + 1, sizeof *md->ae0), md->fp = calloc(2 * nq + 1, sizeof *md->fp);
+    md->fIb = calloc(6 * ng + 1, sizeof *md->fIb);
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
-        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp)
+        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp || !md->fIb)
         goto done;
     md->direct = 1; /* until the start's state is in place */
     memcpy(md->x, md->xc, sizeof md->x);
@@ -1055,6 +1151,18 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         md->R[i] = md->R0[i] = i % 4 == 0;
     md->Md = M, M = NULL;
     s->md = md, md = NULL;
+    /* the grid bodies' inertia computed in the frame's axes (map), not by the
+       direct path's forces(), unless ALPHA1 damps them or generalised-alpha
+       weighs the inertia (both on the direct path's g-set forces) */
+    s->no_bodies = m->alpha1 == 0.0 && s->s.alpha_m == 0.0;
+    for (size_t q = 0; q < s->dl.n; q++) {
+        const rf_tload *tl = &s->dl.t[q];
+        for (size_t k = 0; k < tl->fol.n; k++)
+            s->md->moments |= tl->fol.v[k].moment;
+        for (size_t g = 0; g < ng; g++)
+            for (int i = 3; i < 6; i++)
+                s->md->moments |= tl->a[m->grids[g].dof + i] != 0.0;
+    }
     {
         nlmodal *d = s->md;
         double f1 = d->nmodes ? sqrt(d->lam[0]) / (2 * M_PI) : 0.0;
@@ -1084,8 +1192,8 @@ void rf_nlm_free(nl *s)
         free(md->ge);
     free(md->q), free(md->qd), free(md->qdd), free(md->q0), free(md->qd0), free(md->qdd0);
     free(md->fe), free(md->fe0), free(md->fc), free(md->fc0), free(md->ue), free(md->ve),
-        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->ue0), free(md->ve0),
-        free(md->ae0), free(md->fp);
+        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->ue0),
+        free(md->ve0), free(md->ae0), free(md->fp);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
         free(md->ipiv), free(md->Md);
     free(md);

@@ -622,7 +622,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         }
     }
     /* grid rigid bodies */
-    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics; g++) {
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics && !s->no_bodies; g++) {
         const body *b = &s->bd[g];
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
@@ -1549,8 +1549,10 @@ static double kinetic(const nl *s)
 }
 
 /* The increment of the step (g-set, CD); under LGDISP a grid's rotation by
- * its spatial rotation vector log(R R0^T). */
-static void increment(const nl *s, double *du)
+ * its spatial rotation vector log(R R0^T). The floating frame's path needs
+ * it only for the work of moments (f: the forces at the step's ends, whose
+ * rotation entries are tested), the direct path everywhere (its predictor). */
+static void increment(const nl *s, double *du, const double *const f[4])
 {
     const rf_model *m = s->m;
     for (size_t q = 0; q < s->n; q++)
@@ -1558,6 +1560,14 @@ static void increment(const nl *s, double *du)
     for (size_t g = 0; g < m->ngrids && s->lg; g++) {
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || s->rfix[g]) continue; /* its increment's rotations stay 0 */
+        int moments = !s->md;
+        for (int k = 0; k < 4 && !moments; k++)
+            for (int i = 3; i < 6; i++)
+                moments |= f[k][gr->dof + i] != 0.0;
+        if (!moments) {
+            du[gr->dof + 3] = du[gr->dof + 4] = du[gr->dof + 5] = 0.0;
+            continue;
+        }
         const double *R = s->R + 9 * g, *R0 = s->R0 + 9 * g;
         double X[9], th[3];
         for (int i = 0; i < 3; i++) /* R R0^T */
@@ -2179,7 +2189,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
     double wext = run ? run->wext : 0.0, wdamp = run ? run->wdamp : 0.0;
     rf_nlstep rep = {.step = step0, .t = t, .dt = c->dt};
-    rep.ekin = kinetic(s);
+    rep.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
     rep.estrain = s->estrain;
     rep.wext = wext, rep.wdamp = wdamp;
     rep.rk = s->rk;
@@ -2264,9 +2274,12 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             slow = si.iters > 2 || si.iters > fresh_iters;
             /* energy: trapezoidal work of the applied and damping forces over the
                increment (rotations by their spatial increment, in CD) */
-            increment(s, s->rg);
-            memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
-            memcpy(s->dup, s->rg, n * sizeof *s->dup);
+            const double *const fw[4] = {pold, s->p, fdold, s->fd};
+            increment(s, s->rg, fw);
+            if (!s->md) { /* the predictor's history (the frame's path has its own) */
+                memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
+                memcpy(s->dup, s->rg, n * sizeof *s->dup);
+            }
             s->hpp = s->hp, s->hp = s->h;
             for (size_t q = 0; q < n; q++) {
                 wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
@@ -2290,13 +2303,14 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         t = tend;
         r.t = t;
         r.dt = s->h;
-        r.ekin = kinetic(s);
+        r.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
         r.estrain = s->estrain;
         r.wext = wext, r.wdamp = wdamp;
         r.rk = s->rk;
         r.alpha = rocket_alpha(s, t);
         if (log) log(lctx, &r);
         if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
+            if (s->md) rf_nlm_output(s);
             rotvec(s);
             rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
             if (out(octx, &ts)) break;

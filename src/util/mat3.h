@@ -3,6 +3,8 @@
 #ifndef RFLEX_MAT3_H
 #define RFLEX_MAT3_H
 
+#include <math.h>
+
 /* c = a x b */
 static inline void rf_cross(const double a[3], const double b[3], double c[3])
 {
@@ -55,6 +57,27 @@ static inline void rf_m3tm(const double A[9], const double B[9], double C[9])
         C[3 * i + 1] = a0 * b[1] + a1 * b[4] + a2 * b[7];
         C[3 * i + 2] = a0 * b[2] + a1 * b[5] + a2 * b[8];
     }
+}
+
+/* Rodrigues' exp of a rotation vector: R = I + a S + b S^2 with a = sin t / t,
+ * b = (1 - cos t) / t^2, S^2 = th th^T - t^2 I (rf_rot_exp). Below t = 0.03
+ * their series, whose next terms, t^10/11! and t^10/12!, are below 1e-22. */
+static inline void rf_m3exp(const double th[3], double R[9])
+{
+    double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], a, b;
+    if (t2 < 9e-4) {
+        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
+        b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
+    } else {
+        double t = sqrt(t2);
+        a = sin(t) / t;
+        b = (1.0 - cos(t)) / t2;
+    }
+    double x = th[0], y = th[1], z = th[2], d = 1.0 - b * t2;
+    R[0] = d + b * x * x, R[4] = d + b * y * y, R[8] = d + b * z * z;
+    R[1] = b * x * y - a * z, R[3] = b * x * y + a * z;
+    R[2] = b * x * z + a * y, R[6] = b * x * z - a * y;
+    R[5] = b * y * z - a * x, R[7] = b * y * z + a * x;
 }
 
 #endif
