@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "rflex/deck.h"
+#include "rflex/loads.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "rflex/study.h"
@@ -168,6 +169,9 @@ static void transient_bench(rf_diags *dg)
 
 typedef struct nl_count {
     size_t steps, iters, factors, cuts;
+    double cut; /* the first time a monitor passed its limit, or -1 */
+    size_t n;   /* the last output's displacements (g-set) */
+    double *u;
 } nl_count;
 
 static void nl_count_step(void *vc, const rf_nlstep *st)
@@ -177,11 +181,25 @@ static void nl_count_step(void *vc, const rf_nlstep *st)
     c->iters += (size_t)st->iters;
     c->factors += (size_t)st->factors;
     c->cuts += (size_t)st->cuts;
+    for (size_t k = 0; st->rk && st->alpha && c->cut < 0 && k < rf_rocket_nmonitors(st->rk); k++) {
+        double lim;
+        rf_rocket_monitor(st->rk, k, &lim);
+        if (fabs(st->alpha[k]) > lim) c->cut = st->t;
+    }
+}
+
+static int nl_keep_u(void *vc, const rf_tstate *ts)
+{
+    nl_count *c = vc;
+    memcpy(c->u, ts->u, c->n * sizeof *c->u);
+    return 0;
 }
 
 /* SOL 129: the free-free 72-CBEAM beam (3 m, lumped mass) under a follower
- * thrust along its tail element and a small lateral tail force, 30,000 steps
- * of 1e-4 s with TSTEPNL's defaults (ADAPT, KSTEP 2, CONV PW). */
+ * thrust along its tail element and a small lateral tail force (it tumbles
+ * and flies a curve), 30,000 steps of 1e-4 s with TSTEPNL's defaults (ADAPT,
+ * KSTEP 2, CONV PW); the direct path, then the floating frame with ten modes
+ * (PARAM,RFMODAL,10) and how far its end state is from the direct path's. */
 static void nl_bench(rf_diags *dg)
 {
     rf_deck *d;
@@ -189,22 +207,36 @@ static void nl_bench(rf_diags *dg)
                          "TSTEPNL,1,30000,1.-4,30000\nFORCE1,5,1,100.,1,2\n"
                          "FORCE,5,1,,1.,0.,1.,0.\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
                          &d, dg);
-    nl_count c = {0};
-    double t0 = now();
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, NULL, NULL, nl_count_step, &c);
-    double t1 = now();
-    size_t ns = c.steps > 1 ? c.steps - 1 : 1; /* the log has t = 0 too */
-    printf("SOL 129 (LGDISP 1, follower thrust), free-free 72 CBEAM, %zu DOFs, %zu steps: %.3f s, "
-           "%.0f steps/s, %.2f Newton iterations and %.3f factorizations per step, %zu "
-           "bisections; %.2f of the 0.5 s goal; %s\n",
-           m->ndof, ns, t1 - t0, (double)ns / (t1 - t0), (double)c.iters / (double)ns,
-           (double)c.factors / (double)ns, c.cuts, (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
+    double *u[2] = {calloc(m->ndof, sizeof(double)), calloc(m->ndof, sizeof(double))};
+    for (int modal = 0; modal < 2; modal++) {
+        m->rfmodal = modal ? 10 : 0;
+        nl_count c = {.cut = -1, .n = m->ndof, .u = u[modal]};
+        double t0 = now();
+        int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, nl_keep_u, &c, nl_count_step, &c);
+        double t1 = now();
+        size_t ns = c.steps > 1 ? c.steps - 1 : 1; /* the log has t = 0 too */
+        printf("SOL 129 (LGDISP 1, follower thrust), free-free 72 CBEAM, %zu DOFs, %s, %zu steps: "
+               "%.3f s, %.0f steps/s, %.2f Newton iterations and %.4f factorizations per step, "
+               "%zu bisections; %.2f of the 0.5 s goal; %s\n",
+               m->ndof, modal ? "floating frame, 10 modes" : "direct", ns, t1 - t0,
+               (double)ns / (t1 - t0), (double)c.iters / (double)ns, (double)c.factors / (double)ns,
+               c.cuts, (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
+    }
+    double du = 0, big = 0;
+    for (size_t k = 0; k < m->ndof; k++)
+        if (k % 6 < 3) du = fmax(du, fabs(u[1][k] - u[0][k])), big = fmax(big, fabs(u[0][k]));
+    printf("  the two end states (t = 3 s, the beam %.4g m from its start) differ by %.2e m at "
+           "most, %.2e of the beam's 3 m\n",
+           big, du, du / 3.0);
+    free(u[0]), free(u[1]);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
 }
 
 /* The GR-1 C2 flight (decks/gr1/gr1_c2_rk.bdf: 73 grids, rocket cards,
- * 30,000 steps of 2e-4 s), without output files: the issue's goal is 0.5 s. */
+ * 30,000 steps of 2e-4 s), without output files: the issue's goal is 0.5 s.
+ * The direct path, then the floating frame with ten modes and its cut-off
+ * time against the direct path's. */
 static void gr1_bench(rf_diags *dg)
 {
     rf_deck *d = NULL;
@@ -218,16 +250,24 @@ static void gr1_bench(rf_diags *dg)
         rf_deck_destroy(&d);
         return;
     }
-    nl_count c = {0};
-    double t0 = now();
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, NULL, NULL, nl_count_step, &c);
-    double t1 = now();
-    size_t ns = c.steps > 1 ? c.steps - 1 : 1;
-    printf("GR-1 C2 flight (rocket cards), %zu grids, %zu DOFs, %zu steps of 2e-4 s: %.3f s, "
-           "%.0f steps/s, %.2f Newton iterations and %.4f factorizations per step; %.1f x the "
-           "0.5 s goal; %s\n",
-           m->ngrids, m->ndof, ns, t1 - t0, (double)ns / (t1 - t0), (double)c.iters / (double)ns,
-           (double)c.factors / (double)ns, (t1 - t0) / 0.5, rc ? "FAILED" : "ok");
+    double cut[2];
+    for (int modal = 0; modal < 2; modal++) {
+        m->rfmodal = modal ? 10 : 0;
+        nl_count c = {.cut = -1};
+        double t0 = now();
+        int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, NULL, NULL, nl_count_step, &c);
+        double t1 = now();
+        size_t ns = c.steps > 1 ? c.steps - 1 : 1;
+        cut[modal] = c.cut;
+        printf("GR-1 C2 flight (rocket cards), %zu grids, %zu DOFs, %s, %zu steps of 2e-4 s: "
+               "%.3f s, %.0f steps/s, %.2f Newton iterations and %.4f factorizations per step; "
+               "%.2f x the 0.5 s goal; cut-off at %.5f s; %s\n",
+               m->ngrids, m->ndof, modal ? "floating frame, 10 modes" : "direct", ns, t1 - t0,
+               (double)ns / (t1 - t0), (double)c.iters / (double)ns, (double)c.factors / (double)ns,
+               (t1 - t0) / 0.5, c.cut, rc ? "FAILED" : "ok");
+    }
+    printf("  the floating frame's cut-off is %.2f ms from the direct path's\n",
+           1e3 * (cut[1] - cut[0]));
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
 }

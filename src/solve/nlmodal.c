@@ -68,8 +68,9 @@ typedef struct nlmodal {
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
     int factored;
-    double pref; /* the size of the applied loads at the last tangent */
-    double *Md;  /* the dense mass until the start (TIC projection) */
+    double pref;    /* the size of the applied loads at the last tangent */
+    double Rref[9]; /* the frame's rotation then */
+    double *Md;     /* the dense mass until the start (TIC projection) */
     size_t nf;
 } nlmodal;
 
@@ -495,6 +496,11 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
            within the tolerances but no nearer (a thrust's ramp) */
         double pn = sqrt(dotn(s->p, s->p, s->n));
         int stale = !(fabs(pn - md->pref) <= 0.1 * fmax(pn, md->pref));
+        /* or when the frame has turned by more than a degree since: loads fixed
+           in space (the flow, gravity) change in its axes as it turns */
+        double X[9];
+        rf_m3tm(md->Rref, md->R, X);
+        stale |= !(X[0] + X[4] + X[8] >= 1.0 + 2.0 * cos(M_PI / 180.0));
         int want = it == 0 ? refresh || !md->factored || stale : 0;
         if (it > 0) {
             double dn = sqrt(dotn(md->dz, md->dz, nz)), Dn = sqrt(dotn(md->Dz, md->Dz, nz));
@@ -553,6 +559,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             }
             si->refactors++;
             md->pref = pn;
+            memcpy(md->Rref, md->R, sizeof md->Rref);
         }
         if (lu_solve(md, md->r, md->dz)) return -1;
         double rmax = 0;
