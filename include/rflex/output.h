@@ -43,6 +43,7 @@ typedef struct rf_out {
     rf_outreq velo_cols, accel_cols, oload_cols, nlload_cols;
     FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
     FILE *csv_aoa; /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
+    double flushed; /* when the per-step logs were last flushed (monotonic seconds) */
     rf_aoasum aoa;
     int nl_head;         /* the .f06 convergence table header is written */
     struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "../util/fs.h"
 #include "rflex/elem.h"
@@ -789,6 +790,8 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
     }
     free(zero);
     fflush(o->f06);
+    if (o->csv_nl) fflush(o->csv_nl); /* the per-step logs up to this output time */
+    if (o->csv_aoa) fflush(o->csv_aoa);
 }
 
 int rf_aoa_track(rf_aoasum *a, const rf_nlstep *s)
@@ -850,7 +853,6 @@ static void aoa_row(rf_out *o, const rf_nlstep *s, rf_diags *diags)
         for (size_t k = 0; k < nm; k++)
             fprintf(o->csv_aoa, ",%.16e", s->alpha[k]);
         fprintf(o->csv_aoa, "\n");
-        fflush(o->csv_aoa);
     }
     rf_aoa_track(&o->aoa, s);
 }
@@ -876,8 +878,19 @@ void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags)
     fprintf(o->csv_nl, "%zu,%.16e,%.16e,%d,%d,%d,%.6e,%.6e,%.6e,%.16e,%.16e,%.16e,%.16e,%d\n",
             s->step, s->t, s->dt, s->iters, s->factors, s->cuts, s->eu, s->ep, s->ew, s->ekin,
             s->estrain, s->wext, s->wdamp, s->searches);
-    fflush(o->csv_nl);
     if (s->rk && s->alpha) aoa_row(o, s, diags);
+    /* the per-step rows reach the files at least every half second (and with
+       every output time's tables, and at the end): a flush per step would
+       cost a system call each, more than the step itself */
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    double now = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    if (now - o->flushed >= 0.5 || s->step == 0) {
+        fflush(o->csv_nl);
+        if (o->csv_aoa) fflush(o->csv_aoa);
+        fflush(o->f06);
+        o->flushed = now;
+    }
 }
 
 int rf_out_cutoff(rf_out *o, const rf_aoasum *a, double scale, rf_diags *diags)
