@@ -65,6 +65,7 @@ typedef struct nlmodal {
     double *fp;              /* 2 x nq: the shapes' projections of fb and fg */
     int direct;              /* map v and a by the shapes, not by Newmark's rule */
     int moments;             /* a dynamic load has moments (their work needs the grids' turns) */
+    double T;                /* the kinetic energy at the last map (own inertia) */
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
     int factored;
@@ -181,46 +182,48 @@ static void map(nl *s, int full)
             md->ve[i] = md->ve0[i] + h * ((1 - ga) * md->ae0[i] + ga * a);
         }
     }
-    const double *R = md->R, *Om = md->Om, *Am = md->Am;
+    /* the frame's state in locals: the stores below cannot alias them */
+    double R[9], Om[3], Am[3], xf[3], vf[3], xc[3], Ra0[3];
+    memcpy(R, md->R, sizeof R), memcpy(Om, md->Om, sizeof Om), memcpy(Am, md->Am, sizeof Am);
+    memcpy(xf, md->x, sizeof xf), memcpy(vf, md->v, sizeof vf), memcpy(xc, md->xc, sizeof xc);
+    rf_m3tv(R, md->a, Ra0); /* the frame's acceleration in its axes */
     /* the grids' rotations and spatial angular velocities when something reads
        them: the rocket cards' loads, the direct path's grid bodies, the output
        (the frame path's inertia and energy work in the frame's axes) */
     int needR = full || md->moments || s->rk || !s->no_bodies;
-    double Ra0[3]; /* the frame's acceleration in its axes */
-    rf_m3tv(R, md->a, Ra0);
+    int own = s->no_bodies, acc = !s->no_bodies || full;
+    double vfb[3], T = 0; /* the frame's velocity in its axes; the kinetic energy */
+    rf_m3tv(R, vf, vfb);
+    double *restrict u = s->u, *restrict v = s->v, *restrict a = s->a;
     for (size_t g = 0; g < ng; g++) {
         const rf_grid *gr = &m->grids[g];
         const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
-        double r[3], xw[3], vb[3], ab[3], t1[3], t2[3], t3[3], w[3];
+        double r[3], xw[3], vb[3], t1[3], t2[3], wr[3], w[3];
         for (int i = 0; i < 3; i++)
-            r[i] = gr->x[i] - md->xc[i] + ue[i];
+            r[i] = gr->x[i] - xc[i] + ue[i];
         rf_m3v(R, r, xw);
-        rf_cross(Om, r, t1);
+        rf_cross(Om, r, wr); /* Om x r, in the velocity and the acceleration */
+        double t1v[3];       /* the velocity relative to the frame's origin, its axes */
         for (int i = 0; i < 3; i++)
-            t1[i] += ve[i];
-        rf_m3v(R, t1, vb);
+            t1v[i] = wr[i] + ve[i];
+        rf_m3v(R, t1v, vb);
         double t1b[3]; /* the grid's acceleration in the frame's axes, less R^T a */
         rf_cross(Am, r, t1b);
-        rf_cross(Om, r, t2);
-        rf_cross(Om, t2, t3);
+        rf_cross(Om, wr, t1);
         rf_cross(Om, ve, t2);
         for (int i = 0; i < 3; i++)
-            t1b[i] += t3[i] + 2.0 * t2[i] + ae[i];
-        double d[3], vv[3], aa[3];
+            t1b[i] += t1[i] + 2.0 * t2[i] + ae[i];
+        double d[3], vv[3];
         for (int i = 0; i < 3; i++) {
-            d[i] = md->x[i] + xw[i] - gr->x[i];
-            vv[i] = md->v[i] + vb[i];
+            d[i] = xf[i] + xw[i] - gr->x[i];
+            vv[i] = vf[i] + vb[i];
         }
-        tocd(gr, d, s->u + gr->dof);
-        tocd(gr, vv, s->v + gr->dof);
+        tocd(gr, d, u + gr->dof);
+        tocd(gr, vv, v + gr->dof);
         /* the grid's rotation R exp(theta); its material angular velocity
            E^T Om + theta' and acceleration E^T Am + (E^T Om) x theta' + theta'' */
-        double E[9], Ri[9], eo[3], ea[3], *Omi = s->Om + 3 * g, *Ami = s->Am + 3 * g;
+        double E[9], Ri[9], eo[3], ea[3], Omi[3], Ami[3];
         rf_m3exp(ue + 3, E);
-        if (needR) {
-            rf_m3m(R, E, Ri);
-            memcpy(s->R + 9 * g, Ri, sizeof Ri);
-        }
         rf_m3tv(E, Om, eo);
         rf_m3tv(E, Am, ea);
         rf_cross(eo, ve + 3, t1);
@@ -228,19 +231,24 @@ static void map(nl *s, int full)
             Omi[i] = eo[i] + ve[3 + i];
             Ami[i] = ea[i] + t1[i] + ae[3 + i];
         }
+        memcpy(s->Om + 3 * g, Omi, sizeof Omi);
         if (needR) {
+            rf_m3m(R, E, Ri);
+            memcpy(s->R + 9 * g, Ri, sizeof Ri);
             rf_m3v(Ri, Omi, w);
-            tocd(gr, w, s->v + gr->dof + 3);
+            tocd(gr, w, v + gr->dof + 3);
         }
-        if (!s->no_bodies || full) {
+        if (acc) {
+            double ab[3], aa[3];
+            memcpy(s->Am + 3 * g, Ami, sizeof Ami);
             rf_m3v(R, t1b, ab);
             for (int i = 0; i < 3; i++)
                 aa[i] = md->a[i] + ab[i];
-            tocd(gr, aa, s->a + gr->dof);
+            tocd(gr, aa, a + gr->dof);
             rf_m3v(Ri, Ami, w);
-            tocd(gr, w, s->a + gr->dof + 3);
+            tocd(gr, w, a + gr->dof + 3);
         }
-        if (!s->no_bodies) continue;
+        if (!own) continue;
         /* the grid body's inertia in the frame's axes: the direct path's
            F = m (a + R_i (Am x c + Om x (Om x c))), M = R_i (J Am + Om x J Om)
            + m (R_i c) x a (about the grid), turned by R^T: a_b = R^T a */
@@ -255,8 +263,13 @@ static void map(nl *s, int full)
         for (int i = 0; i < 3; i++)
             Mg[i] = JA[i] + OJO[i];
         rf_m3v(E, Mg, fI + 3);
+        /* the kinetic energy, as the direct path's kinetic() in these axes:
+           the grid's velocity w_b = R^T v */
+        double wb[3] = {vfb[0] + t1v[0], vfb[1] + t1v[1], vfb[2] + t1v[2]};
+        T += 0.5 * b->m * (wb[0] * wb[0] + wb[1] * wb[1] + wb[2] * wb[2]) +
+             0.5 * (Omi[0] * JO[0] + Omi[1] * JO[1] + Omi[2] * JO[2]);
         if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
-            double ac[3], oc[3], ooc[3], Fg[3], Fe[3], ce[3], ca[3];
+            double ac[3], oc[3], ooc[3], Fg[3], Fe[3], ce[3], ca[3], eoc[3];
             rf_cross(Ami, b->c, ac);
             rf_cross(Omi, b->c, oc);
             rf_cross(Omi, oc, ooc);
@@ -267,11 +280,14 @@ static void map(nl *s, int full)
             rf_cross(ce, ab2, ca);
             for (int i = 0; i < 3; i++)
                 fI[i] = b->m * (ab2[i] + Fe[i]), fI[3 + i] += b->m * ca[i];
+            rf_m3v(E, oc, eoc);
+            T += b->m * (wb[0] * eoc[0] + wb[1] * eoc[1] + wb[2] * eoc[2]);
         } else {
             for (int i = 0; i < 3; i++)
                 fI[i] = b->m * ab2[i];
         }
     }
+    md->T = T;
 }
 
 /* The reduced residual of the current z into r (6 + nq) and its reference
@@ -297,14 +313,17 @@ static int eval(nl *s, double t, double *r, double *ref)
             for (int i = 0; i < 6; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
                 rg[i] = c1 * (s->p[k] - s->fd[k]) + al * s->gn0[k];
-                rs[i] = c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
             }
             tob(gr, rg, F);
             tob(gr, rg + 3, M);
             rf_m3tv(R, F, fb);
             rf_m3tv(R, M, fb + 3);
             for (int i = 0; i < 6; i++)
-                fb[i] -= fI[i], rs[i] += fabs(fI[i]);
+                fb[i] -= fI[i];
+            for (int i = 0; i < 6 && ref; i++) {
+                size_t k = (size_t)gr->dof + (size_t)i;
+                rs[i] = fabs(fI[i]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+            }
         } else {
             for (int i = 0; i < 6; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
@@ -435,8 +454,8 @@ static int jacobian(nl *s, double t, const double *r)
 static int lu_solve(nlmodal *md, const double *r, double *dz)
 {
     memcpy(dz, r, md->nz * sizeof *dz);
-    return LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)md->nz, 1, md->J, (lapack_int)md->nz,
-                          md->ipiv, dz, (lapack_int)md->nz) != 0;
+    return LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)md->nz, 1, md->J,
+                               (lapack_int)md->nz, md->ipiv, dz, (lapack_int)md->nz) != 0;
 }
 
 /* ---- one step -------------------------------------------------------------------- */
@@ -581,29 +600,9 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
 
 double rf_nlm_kinetic(const nl *s)
 {
-    const nlmodal *md = s->md;
-    const rf_model *m = s->m;
-    double T = 0, vf[3];
-    rf_m3tv(md->R, md->v, vf);
-    for (size_t g = 0; g < md->ng; g++) {
-        const body *b = &s->bd[g];
-        if (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0) continue;
-        const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *Om = s->Om + 3 * g;
-        double r[3], v[3], E[9], oc[3], ce[3], JO[3];
-        for (int i = 0; i < 3; i++)
-            r[i] = m->grids[g].x[i] - md->xc[i] + ue[i];
-        rf_cross(md->Om, r, v);
-        for (int i = 0; i < 3; i++)
-            v[i] += vf[i] + ve[i];
-        /* as the direct path's kinetic(), in the frame's axes: the grid body
-           turned by E = exp(theta) */
-        rf_m3exp(ue + 3, E);
-        rf_cross(Om, b->c, oc);
-        rf_m3v(E, oc, ce);
-        rf_m3v(b->J, Om, JO);
-        T += 0.5 * b->m * dotn(v, v, 3) + b->m * dotn(v, ce, 3) + 0.5 * dotn(Om, JO, 3);
-    }
-    return T;
+    /* the grid bodies' energy from the last map, or the direct path's from the
+       g-set state when its forces() integrates them */
+    return s->no_bodies ? s->md->T : rf_nl_kinetic(s);
 }
 
 void rf_nlm_output(nl *s)
@@ -1162,6 +1161,11 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
        direct path's forces(), unless ALPHA1 damps them or generalised-alpha
        weighs the inertia (both on the direct path's g-set forces) */
     s->no_bodies = m->alpha1 == 0.0 && s->s.alpha_m == 0.0;
+    if (s->no_bodies) { /* forces() no longer writes them */
+        memset(s->fi, 0, s->n * sizeof *s->fi);
+        memset(s->fd, 0, s->n * sizeof *s->fd);
+        memset(s->fI, 0, s->n * sizeof *s->fI);
+    }
     for (size_t q = 0; q < s->dl.n; q++) {
         const rf_tload *tl = &s->dl.t[q];
         for (size_t k = 0; k < tl->fol.n; k++)

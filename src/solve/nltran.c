@@ -549,9 +549,11 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     if (!mass_only) cI *= 1.0 - s->s.alpha_m; /* generalised-alpha */
     if (s->lin && !mass_only)                 /* rf_sol129_linearize: the parts of the tangent */
         c1 = cK = s->lin_k, cC = s->lin_c, cI = 0.0;
-    memset(s->fi, 0, n * sizeof *s->fi);
-    memset(s->fd, 0, n * sizeof *s->fd);
-    memset(s->fI, 0, n * sizeof *s->fI);
+    if (!(s->md && s->no_bodies)) { /* the floating frame leaves them zero */
+        memset(s->fi, 0, n * sizeof *s->fi);
+        memset(s->fd, 0, n * sizeof *s->fd);
+        memset(s->fI, 0, n * sizeof *s->fI);
+    }
     if (tangent) memset(s->S.x, 0, s->S.nnz * sizeof *s->S.x);
     s->estrain = 0;
     /* constant matrices, by their nonzero entries (under PARAM,RFMODAL their
