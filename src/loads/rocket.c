@@ -42,9 +42,9 @@ typedef struct monit {
 
 struct rf_rocket {
     const rf_model *m;
-    double t0[3];    /* the reference axis, nose to tail: the free stream's direction */
-    double c0[3];    /* the reference centre of mass */
-    double mass, ss; /* total mass, sum m s^2 */
+    double t0[3];        /* the reference axis, nose to tail: the free stream's direction */
+    double c0[3];        /* the reference centre of mass */
+    double mass, ss, ms; /* total mass, sum m s^2, sum m s (0 but for round-off) */
     mpoint *mp;
     size_t nmp;
     int have_thrust, have_spin, have_flight, have_drag, qsteady;
@@ -60,6 +60,13 @@ struct rf_rocket {
     imbal *ib;
     size_t nib;
     double *dl; /* per grid: its share of the drag (length / total length) */
+    /* the flight and the coefficients at the last time the loads were asked
+       for: Newton evaluates the same time several times a step */
+    struct rkcache {
+        int valid;
+        double t, vscale, D, *Q; /* Q per aerodynamic grid: q A CNa(M) */
+        rf_flight fl;
+    } * cc;
     monit *mo;
     size_t nmo;
 };
@@ -179,7 +186,9 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
     r->ib = calloc(nrk, sizeof *r->ib);
     r->mo = calloc(nrk, sizeof *r->mo);
     r->dl = calloc(ng + 1, sizeof *r->dl);
-    if (!r->mp || !r->ae || !r->ib || !r->mo || !r->dl) goto fail;
+    r->cc = calloc(1, sizeof *r->cc);
+    if (r->cc) r->cc->Q = calloc(nrk, sizeof *r->cc->Q);
+    if (!r->mp || !r->ae || !r->ib || !r->mo || !r->dl || !r->cc || !r->cc->Q) goto fail;
     /* the masses and their centre */
     for (size_t g = 0; g < ng; g++) {
         if (m->grids[g].scalar || !(gm[g] > 0)) continue;
@@ -352,6 +361,7 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
             dd[i] = m->grids[p->g].x[i] + p->c[i] - r->c0[i];
         p->s = dot3(dd, r->t0);
         r->ss += p->m * p->s * p->s;
+        r->ms += p->m * p->s;
     }
     if (r->have_spin && !(r->ss > 0)) {
         rf_diag_add(dg, RF_ERROR, f0, l0,
@@ -426,6 +436,8 @@ void rf_rocket_free(rf_rocket **rp)
     for (size_t k = 0; k < r->nae; k++)
         rf_table_free(&r->ae[k].cna);
     free(r->mp), free(r->ae), free(r->ib), free(r->mo), free(r->dl);
+    if (r->cc) free(r->cc->Q);
+    free(r->cc);
     free(r);
     *rp = NULL;
 }
@@ -480,22 +492,19 @@ static void fit(const rf_rocket *r, const double *x, const double *R, const doub
 {
     double g[3] = {0}, vb[3] = {0};
     memset(L, 0, sizeof *L);
+    /* one pass: sum m (x + R c), and sum m s (x + R c - c_L) as
+       sum m s (x + R c) - (sum m s) c_L */
     for (size_t k = 0; k < r->nmp; k++) {
         const mpoint *p = &r->mp[k];
         double rc[3];
         rf_m3v(R + 9 * p->g, p->c, rc);
-        for (int i = 0; i < 3; i++)
-            L->c[i] += p->m * (x[3 * p->g + i] + rc[i]);
+        for (int i = 0; i < 3; i++) {
+            double y = x[3 * p->g + i] + rc[i];
+            L->c[i] += p->m * y, g[i] += p->m * p->s * y;
+        }
     }
     for (int i = 0; i < 3; i++)
-        L->c[i] /= r->mass;
-    for (size_t k = 0; k < r->nmp; k++) {
-        const mpoint *p = &r->mp[k];
-        double rc[3];
-        rf_m3v(R + 9 * p->g, p->c, rc);
-        for (int i = 0; i < 3; i++)
-            g[i] += p->m * p->s * (x[3 * p->g + i] + rc[i] - L->c[i]);
-    }
+        L->c[i] /= r->mass, g[i] -= r->ms * L->c[i];
     double l = sqrt(dot3(g, g));
     for (int i = 0; i < 3; i++)
         L->e[i] = l > 0 ? g[i] / l : r->t0[i];
@@ -571,8 +580,15 @@ static void add6(double *f, int32_t g, int k, const double v[3])
 void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double *R,
                      const double *v, double *f, rf_rkadd_fn add, void *ctx)
 {
-    rf_flight fl;
-    rf_rocket_flight(r, t, &fl);
+    struct rkcache *cc = r->cc;
+    if (!cc->valid || cc->t != t || cc->vscale != r->vscale) {
+        rf_rocket_flight(r, t, &cc->fl);
+        for (size_t k = 0; k < r->nae; k++)
+            cc->Q[k] = cc->fl.q * r->aref * rf_table_eval(&r->ae[k].cna, cc->fl.mach);
+        cc->D = r->have_drag ? cc->fl.q * r->aref * rf_table_eval(&r->cd, cc->fl.mach) : 0.0;
+        cc->t = t, cc->vscale = r->vscale, cc->valid = 1;
+    }
+    const rf_flight fl = cc->fl;
     line L;
     fit(r, x, R, v, &L);
     double K[9], C[9], S1[9], S2[9];
@@ -698,7 +714,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
     if (fl.q > 0) {
         for (size_t k = 0; k < r->nae; k++) {
             const aero *e = &r->ae[k];
-            double Q = fl.q * r->aref * rf_table_eval(&e->cna, fl.mach);
+            double Q = cc->Q[k];
             if (Q == 0.0) continue;
             double w[3], tt[3], al[3], F[3];
             double lw = wind(r, &fl, &L, e->s, v + 6 * e->g, w);
@@ -734,7 +750,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
             add(ctx, e->g, 0, e->g, 3, K, NULL);
         }
         if (r->have_drag) {
-            double D = fl.q * r->aref * rf_table_eval(&r->cd, fl.mach);
+            double D = cc->D;
             for (size_t g = 0; g < r->m->ngrids && D != 0.0; g++) {
                 if (r->dl[g] == 0.0) continue;
                 double tt[3], F[3];
