@@ -116,7 +116,7 @@ void rf_out_diags(rf_out *o, const rf_diags *d)
     if (!o->f06 || !d->n) return;
     fprintf(o->f06, "\n *** MESSAGES\n");
     for (size_t j = 0; j < d->n; j++)
-        if (d->v[j].sev >= RF_WARNING) fprintf(o->f06, " *** %s\n", d->v[j].text);
+        fprintf(o->f06, " *** %s\n", d->v[j].text); /* information too, as NASTRAN's */
     fflush(o->f06);
 }
 
