@@ -1,137 +1,20 @@
-/* SOL 129 in a floating frame (PARAM,RFMODAL) against conservation laws and
- * against the direct path on the same decks:
- * - a free-free beam under a follower end thrust: the centre of mass moves as
- *   T t^2 / (2 M) and, once the axial vibration has been damped, the axial
- *   force is N(x) = T (mass ahead of x) / M (the thrust's static shape
- *   carries it exactly, with few modes);
- * - the same beam with a lateral load as well, against the direct path with
- *   every DOF: with every elastic mode the two are the same linear system
- *   plus the axial force's chord stiffness, which the corotational beams
- *   carry too;
- * - a beam tumbling end over end, undamped: the trapezoidal rule's energy
- *   error stays of order (w dt)^2, as in the direct path;
+/* SOL 129 in a floating frame (PARAM,RFMODAL) against the direct path on the
+ * same decks and against conservation laws (the follower-thrust beam's momentum
+ * and axial force are checked on both paths in test_sol129.c):
+ * - a free-free beam under a follower end thrust and a lateral tip load: with
+ *   every elastic mode the two paths are the same linear system plus the
+ *   axial force's chord stiffness, which the corotational beams carry too;
+ *   with eight modes, that less the truncation;
+ * - a beam tumbling end over end, undamped: the frame turns as a rigid body
+ *   and the energy stays to round-off;
  * - the errors: without LGDISP, with MPCs, located at the PARAM. */
 #include <math.h>
 
+#include "nlhist.h"
 #include "rflex/elem.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "testutil.h"
-
-typedef struct hist {
-    size_t n, cap, ndof;
-    double *t, *u;
-    rf_nlstep first, last;
-    size_t nlog;
-    double emax; /* largest |E - E0| / E0 of kinetic + strain - work + damping */
-} hist;
-
-static int keep(void *vc, const rf_tstate *s)
-{
-    hist *h = vc;
-    if (h->n == h->cap) {
-        h->cap = h->cap ? 2 * h->cap : 64;
-        h->t = realloc(h->t, h->cap * sizeof *h->t);
-        h->u = realloc(h->u, h->cap * h->ndof * sizeof *h->u);
-    }
-    h->t[h->n] = s->t;
-    memcpy(h->u + h->n * h->ndof, s->u, h->ndof * sizeof *s->u);
-    h->n++;
-    return 0;
-}
-
-static void logstep(void *vc, const rf_nlstep *s)
-{
-    hist *h = vc;
-    if (!h->nlog++) h->first = *s;
-    h->last = *s;
-    double e0 = h->first.ekin + h->first.estrain - h->first.wext + h->first.wdamp;
-    double e = s->ekin + s->estrain - s->wext + s->wdamp;
-    if (e0 != 0) h->emax = fmax(h->emax, fabs(e - e0) / fabs(e0));
-}
-
-/* Run the deck's first subcase with the trapezoidal rule; rf_sol129's status,
- * its messages in dg. */
-static int run(const char *text, hist *h, rf_diags *dg)
-{
-    rf_deck *d = whole(text);
-    rf_model *m = model_ok(d, dg);
-    memset(h, 0, sizeof *h);
-    h->ndof = m->ndof;
-    rf_hht newmark;
-    rf_hht_of(0.0, &newmark);
-    int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, dg, keep, h, logstep, h);
-    rf_model_destroy(&m);
-    rf_deck_destroy(&d);
-    return rc;
-}
-
-static void hist_free(hist *h)
-{
-    free(h->t), free(h->u);
-}
-
-/* n CBEAMs along x from x0 over L (27 kg/m), as in test_sol129.c */
-static void beam_cards(char *b, size_t cap, int n, double x0, double L)
-{
-    size_t k = strlen(b);
-    k += (size_t)snprintf(b + k, cap - k,
-                          "MAT1,1,7.E10,2.7E10,,2700.\nPBEAM,1,1,0.01,1.E-5,1.E-5,,2.E-5\n");
-    for (int i = 0; i <= n; i++)
-        k += (size_t)snprintf(b + k, cap - k, "GRID,%d,,%#.17g,0.,0.\n", i + 1, x0 + L * i / n);
-    for (int i = 0; i < n; i++)
-        k += (size_t)snprintf(b + k, cap - k, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i + 1, i + 1, i + 2);
-}
-
-static void test_modal_thrust(void **state)
-{
-    (void)state;
-    static char deck[8192];
-    const double T = 1000.0, M = 270.0, L = 10.0;
-    /* four elastic modes: the lowest are bending, so the axial response is the
-       thrust's static shape alone */
-    snprintf(deck, sizeof deck,
-             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
-             "PARAM,RFMODAL,4\nPARAM,G,0.2\nPARAM,W3,1600.\n"
-             "TSTEPNL,1,400,5.-4,400,,,,,\n,1.-8,1.-8,1.-12\n"
-             "FORCE1,5,1,%.1f,1,2\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
-             T);
-    beam_cards(deck, sizeof deck, 10, 0.0, L);
-    strcat(deck, "ENDDATA\n");
-    hist h;
-    rf_diags dg;
-    rf_diags_init(&dg, 100);
-    int rc = run(deck, &h, &dg);
-    if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
-    assert_int_equal(rc, 0);
-    assert_int_equal(h.n, 2);
-    const double *u = h.u + h.ndof;
-    double t = h.t[1], cm = 0, mass[11];
-    for (int i = 0; i <= 10; i++)
-        mass[i] = (i == 0 || i == 10) ? 13.5 : 27.0;
-    for (int i = 0; i <= 10; i++)
-        cm += mass[i] * u[6 * i] / M;
-    /* momentum: the frame's translation carries it; to the convergence
-       tolerance (EPSP 1e-8 of the forces) */
-    double want = 0.5 * T / M * t * t;
-    assert_true(fabs(cm - want) < 1e-7 * want);
-    /* the axial force from each element's stretch against T times the mass
-       ahead over M: the thrust's relieved static shape is in the basis, and
-       G / W3 has damped its vibration to below 1e-6 T (as the direct path) */
-    for (int i = 0; i < 10; i++) {
-        double l = L / 10 + u[6 * (i + 1)] - u[6 * i];
-        double N = 7e10 * 0.01 * (l - L / 10) / (L / 10), ahead = 0;
-        for (int j = i + 1; j <= 10; j++)
-            ahead += mass[j];
-        double Nref = -T * ahead / M;
-        if (fabs(N - Nref) > 1e-6 * T) fail_msg("element %d: N %g against %g", i + 1, N, Nref);
-    }
-    /* the energy balance: kinetic + strain + damping work = applied work */
-    double bal = h.last.ekin + h.last.estrain + h.last.wdamp - h.last.wext;
-    assert_true(fabs(bal) < 1e-6 * h.last.wext);
-    rf_diags_free(&dg);
-    hist_free(&h);
-}
 
 /* the thrust beam with a lateral tip load: direct against modal */
 static void lateral_deck(char *deck, size_t cap, int modes)
@@ -265,7 +148,6 @@ static void test_modal_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_modal_thrust),
         cmocka_unit_test(test_modal_matches_direct),
         cmocka_unit_test(test_modal_tumble),
         cmocka_unit_test(test_modal_errors),

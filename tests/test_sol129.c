@@ -15,82 +15,11 @@
  *   its tip at u = L (sin t / t - 1), v = (L / t)(1 - cos t) on the way. */
 #include <math.h>
 
+#include "nlhist.h"
 #include "rflex/elem.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 #include "testutil.h"
-
-typedef struct hist {
-    size_t n, cap, ndof;
-    double *t, *u, *v;
-    rf_nlstep last, first;
-    size_t nlog;
-    double emax;           /* largest |E - E0| / E0 of kinetic + strain - work */
-    double p6[6];          /* the applied load at grid 1 at the last output (OLOAD) */
-    double ef[RF_BEAM_NF]; /* the first beam's forces at the last output (LGDISP) */
-} hist;
-
-static int keep(void *vc, const rf_tstate *s)
-{
-    hist *h = vc;
-    double t = s->t;
-    const double *u = s->u, *v = s->v;
-    memcpy(h->p6, s->p, sizeof h->p6);
-    if (s->ef) memcpy(h->ef, s->ef, sizeof h->ef);
-    if (h->n == h->cap) {
-        h->cap = h->cap ? 2 * h->cap : 64;
-        h->t = realloc(h->t, h->cap * sizeof *h->t);
-        h->u = realloc(h->u, h->cap * h->ndof * sizeof *h->u);
-        h->v = realloc(h->v, h->cap * h->ndof * sizeof *h->v);
-    }
-    h->t[h->n] = t;
-    memcpy(h->u + h->n * h->ndof, u, h->ndof * sizeof *u);
-    memcpy(h->v + h->n * h->ndof, v, h->ndof * sizeof *v);
-    h->n++;
-    return 0;
-}
-
-static void logstep(void *vc, const rf_nlstep *s)
-{
-    hist *h = vc;
-    if (!h->nlog++) h->first = *s;
-    h->last = *s;
-    double e0 = h->first.ekin + h->first.estrain - h->first.wext + h->first.wdamp;
-    double e = s->ekin + s->estrain - s->wext + s->wdamp;
-    if (e0 != 0) h->emax = fmax(h->emax, fabs(e - e0) / fabs(e0));
-}
-
-/* Run the deck's first subcase; returns rf_sol129's status. */
-static int run(const char *text, hist *h, rf_diags *dg)
-{
-    rf_deck *d = whole(text);
-    rf_model *m = model_ok(d, dg);
-    memset(h, 0, sizeof *h);
-    h->ndof = m->ndof;
-    rf_hht newmark; /* the trapezoidal rule: the energy laws below are its own */
-    rf_hht_of(0.0, &newmark);
-    int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, dg, keep, h, logstep, h);
-    rf_model_destroy(&m);
-    rf_deck_destroy(&d);
-    return rc;
-}
-
-static void hist_free(hist *h)
-{
-    free(h->t), free(h->u), free(h->v);
-}
-
-/* n CBEAMs along x from x0 over L: aluminium tube-like section */
-static void beam_cards(char *b, size_t cap, int n, double x0, double L)
-{
-    size_t k = strlen(b);
-    k += (size_t)snprintf(b + k, cap - k,
-                          "MAT1,1,7.E10,2.7E10,,2700.\nPBEAM,1,1,0.01,1.E-5,1.E-5,,2.E-5\n");
-    for (int i = 0; i <= n; i++)
-        k += (size_t)snprintf(b + k, cap - k, "GRID,%d,,%#.17g,0.,0.\n", i + 1, x0 + L * i / n);
-    for (int i = 0; i < n; i++)
-        k += (size_t)snprintf(b + k, cap - k, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i + 1, i + 1, i + 2);
-}
 
 /* mass per length 27 kg/m, 10 m: 270 kg */
 static void test_follower_thrust(void **state)
@@ -99,15 +28,18 @@ static void test_follower_thrust(void **state)
     static char deck[8192];
     const double T = 1000.0, M = 270.0, L = 10.0;
     /* with the follower's tangent; without it; the damping from MAT1 GE with
-       PARAM,W4 instead of PARAM,G with W3 */
-    for (int variant = 0; variant < 3; variant++) {
+       PARAM,W4 instead of PARAM,G with W3; in the floating frame with four
+       modes (PARAM,RFMODAL: its lowest four are bending, so the axial response
+       is the thrust's relieved static shape alone, which carries N(x) exactly) */
+    for (int variant = 0; variant < 4; variant++) {
         int followk = variant != 1;
         snprintf(deck, sizeof deck,
-                 "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s%s"
+                 "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s%s%s"
                  "TSTEPNL,1,400,5.-4,400,,,,,\n,1.-8,1.-8,1.-12\n"
                  "FORCE1,5,1,%.1f,1,2\nTLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,10.,1.,ENDT\n",
                  followk ? "" : "PARAM,FOLLOWK,NO\n",
-                 variant == 2 ? "PARAM,W4,1600.\n" : "PARAM,G,0.2\nPARAM,W3,1600.\n", T);
+                 variant == 2 ? "PARAM,W4,1600.\n" : "PARAM,G,0.2\nPARAM,W3,1600.\n",
+                 variant == 3 ? "PARAM,RFMODAL,4\n" : "", T);
         beam_cards(deck, sizeof deck, 10, 0.0, L);
         if (variant == 2) { /* GE = 0.2 on the MAT1 */
             char *mat = strstr(deck, "MAT1,1,7.E10,2.7E10,,2700.\n");

@@ -9,7 +9,27 @@
 #include "rflex/loads.h"
 #include "rflex/solve.h"
 
+#include "../util/mat3.h"
+
 struct nlmodal;
+
+/* A grid's vector from its CD components to basic (tob) and back (tocd); a
+ * grid in the basic system (CD 0) copies. */
+static inline void tob(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3v(gr->T, x, y);
+}
+
+static inline void tocd(const rf_grid *gr, const double *x, double *y)
+{
+    if (gr->cd == 0)
+        y[0] = x[0], y[1] = x[1], y[2] = x[2];
+    else
+        rf_m3tv(gr->T, x, y);
+}
 
 /* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
  * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
@@ -122,6 +142,11 @@ typedef struct nl_stepinfo {
     double eu, ep, ew;
     char why[160];
 } nl_stepinfo;
+/* Newton's next move after iteration it (residual rn, before it rold; fresh:
+ * its tangent was new): 1 when the step fails (si->why says why), else 0 with
+ * *want set when a fresh tangent is due (both paths' rule). */
+int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, double rold,
+                      int fresh, int *ndiv, int *want, nl_stepinfo *si);
 int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg);
 int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);

@@ -75,22 +75,6 @@ typedef struct nlmodal {
     size_t nf;
 } nlmodal;
 
-static inline void tob(const rf_grid *gr, const double *x, double *y)
-{
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3v(gr->T, x, y);
-}
-
-static inline void tocd(const rf_grid *gr, const double *x, double *y)
-{
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3tv(gr->T, x, y);
-}
-
 static double dotn(const double *a, const double *b, size_t n)
 {
     double s = 0;
@@ -545,25 +529,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
                     s->du[k] = s->u[k] - s->u0[k];
                 return 0;
             }
-            if (rn > rold) {
-                if (fresh) {
-                    if (++ndiv >= c->maxdiv) {
-                        snprintf(si->why, sizeof si->why, "the residual grew in %d iterations",
-                                 ndiv);
-                        si->iters = it;
-                        return 1;
-                    }
-                } else {
-                    want = 1;
-                }
-            }
-            if (it >= maxit) {
-                snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
-                si->iters = it;
-                return 1;
-            }
-            double rate = rn / rold;
-            if (c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1))) want = 1;
+            if (rf_nl_newton_next(c, 1, it, maxit, rn, rold, fresh, &ndiv, &want, si)) return 1;
         }
         fresh = want;
         if (want) {

@@ -26,24 +26,6 @@ static const char *top(const rf_model *m)
     return m->deck->nfiles ? m->deck->files[0] : "deck";
 }
 
-/* A grid's vector from its CD components to basic (tob) and back (tocd); a
- * grid in the basic system (CD 0) copies. */
-static inline void tob(const rf_grid *gr, const double *x, double *y)
-{
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3v(gr->T, x, y);
-}
-
-static inline void tocd(const rf_grid *gr, const double *x, double *y)
-{
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3tv(gr->T, x, y);
-}
-
 /* ---- TSTEPNL ---------------------------------------------------------------- */
 
 int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
@@ -1741,31 +1723,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
                 si->iters = it;
                 return 0;
             }
-            /* a residual that grew: a divergence when the tangent was fresh (MAXDIV
-               of them stop the step), else first a fresh tangent */
-            if (rn > rold) {
-                if (fresh || !s->lg) {
-                    if (++ndiv >= c->maxdiv) {
-                        snprintf(si->why, sizeof si->why, "the residual grew in %d iterations",
-                                 ndiv);
-                        si->iters = it;
-                        return 1;
-                    }
-                } else {
-                    want = 1;
-                }
-            }
-            if (it >= maxit) {
-                snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
-                si->iters = it;
-                return 1;
-            }
-            /* AUTO and ADAPT: a fresh tangent when the residual falls slowly, by
-               less than half, or by less than 10x from the third iteration on
-               (TSTEP keeps its tangent through the step unless it diverges) */
-            double rate = rn / rold;
-            if (s->lg && c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1)))
-                want = 1;
+            if (rf_nl_newton_next(c, s->lg, it, maxit, rn, rold, fresh, &ndiv, &want, si)) return 1;
         }
         if (want && forces(s, t, 1, 0)) { /* the same state, with its tangent */
             snprintf(si->why, sizeof si->why, "an element collapsed (zero length)");
@@ -2357,6 +2315,35 @@ void rf_nlrun_free(rf_nlrun *r)
 }
 
 /* ---- for the floating-frame modal path (nlmodal.c) ------------------------------- */
+
+int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, double rold,
+                      int fresh, int *ndiv, int *want, nl_stepinfo *si)
+{
+    /* a residual that grew: a divergence when the tangent was fresh (MAXDIV of
+       them stop the step), else first a fresh tangent */
+    if (rn > rold) {
+        if (fresh || !lg) {
+            if (++*ndiv >= c->maxdiv) {
+                snprintf(si->why, sizeof si->why, "the residual grew in %d iterations", *ndiv);
+                si->iters = it;
+                return 1;
+            }
+        } else {
+            *want = 1;
+        }
+    }
+    if (it >= maxit) {
+        snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
+        si->iters = it;
+        return 1;
+    }
+    /* AUTO and ADAPT: a fresh tangent when the residual falls slowly, by less
+       than half, or by less than 10x from the third iteration on (TSTEP keeps
+       its tangent through the step unless it diverges) */
+    double rate = rn / rold;
+    if (lg && c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1))) *want = 1;
+    return 0;
+}
 
 const char *rf_nl_top(const rf_model *m)
 {
