@@ -66,6 +66,8 @@ typedef struct nlmodal {
     int direct;              /* map v and a by the shapes, not by Newmark's rule */
     int moments;             /* a dynamic load has moments (their work needs the grids' turns) */
     double T;                /* the kinetic energy at the last map (own inertia) */
+    double t_big, th_big;    /* the first time an elastic rotation passed 0.1 rad, or -1 */
+    size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
     int factored;
@@ -527,6 +529,12 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
                 si->iters = it;
                 for (size_t k = 0; k < s->n; k++) /* the step's increment, for the work */
                     s->du[k] = s->u[k] - s->u0[k];
+                if (md->t_big < 0) /* the elastic rotations' range (rf_nlm_report) */
+                    for (size_t g = 0; g < md->ng; g++) {
+                        const double *th = md->ue + 6 * g + 3;
+                        double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2];
+                        if (t2 > 0.01) md->t_big = t, md->th_big = sqrt(t2), md->g_big = g;
+                    }
                 return 0;
             }
             if (rf_nl_newton_next(c, 1, it, maxit, rn, rold, fresh, &ndiv, &want, si)) return 1;
@@ -569,6 +577,17 @@ double rf_nlm_kinetic(const nl *s)
     /* the grid bodies' energy from the last map, or the direct path's from the
        g-set state when its forces() integrates them */
     return s->no_bodies ? s->md->T : rf_nl_kinetic(s);
+}
+
+void rf_nlm_report(const nl *s, rf_diags *dg)
+{
+    const nlmodal *md = s->md;
+    if (md->t_big < 0) return;
+    rf_diag_add(dg, RF_WARNING, rf_nl_top(s->m), 0,
+                "PARAM,RFMODAL: at t = %.6g grid %d turned elastically by %.3g rad: the floating "
+                "frame's elastic rotations are meant small (below 0.1 rad); the results from "
+                "there on need the direct path's check",
+                md->t_big, s->m->grids[md->g_big].id, md->th_big);
 }
 
 void rf_nlm_output(nl *s)
@@ -1118,6 +1137,7 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         !md->ue0 || !md->ve0 || !md->ae0 || !md->fp || !md->fIb)
         goto done;
     md->direct = 1; /* until the start's state is in place */
+    md->t_big = -1.0;
     memcpy(md->x, md->xc, sizeof md->x);
     for (int i = 0; i < 9; i++)
         md->R[i] = md->R0[i] = i % 4 == 0;

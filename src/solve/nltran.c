@@ -2277,6 +2277,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
         }
     }
     free(pold), free(fdold);
+    if (s->md) rf_nlm_report(s, dg);
     if (run) { /* the end state, for the next subcase */
         size_t ng = m->ngrids ? m->ngrids : 1;
         if (!run->u) {
