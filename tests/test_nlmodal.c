@@ -115,6 +115,62 @@ static void test_modal_tumble(void **state)
     assert_true(e[1] < 1e-9);
 }
 
+/* The grid bodies' inertia from the shapes' integrals against the same
+ * inertia grid by grid (RF_GRID_INERTIA=1), on the thrust beam and on a beam
+ * spinning about its axis at 20 rad/s while it tumbles at 1 rad/s and bends:
+ * the same forces but for the rotary inertias' terms that the integrals leave
+ * out (theta x J al and theta x (w x J w), first order in the elastic
+ * rotations, and those second order in their rates). Measured: 1e-15 on the
+ * thrust beam (its torsional inertia does not turn), 4.6e-7 m against the
+ * spinning beam's 2.4 m of motion and 0.01 m of bending; 1e-6 of the motion
+ * leaves room for neither to grow unseen. */
+static void spin_bend_deck(char *deck, size_t cap)
+{
+    snprintf(deck, cap,
+             "SOL 129\nCEND\nTSTEPNL = 1\nIC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
+             "PARAM,RFMODAL,12\nTSTEPNL,1,500,1.-3,5,,,,,\n,1.-10,1.-12,1.-16\n");
+    beam_cards(deck, cap, 10, -5.0, 10.0);
+    size_t k = strlen(deck);
+    for (int i = 0; i <= 10; i++) {
+        double x = -5.0 + i;
+        k += (size_t)snprintf(deck + k, cap - k,
+                              "TIC,1,%d,2,0.,%#.17g\nTIC,1,%d,4,0.,20.\nTIC,1,%d,6,0.,1.\n"
+                              "TIC,1,%d,3,0.,%#.17g\n",
+                              i + 1, x, i + 1, i + 1, i + 1, 0.01 * cos(M_PI * x / 10.0));
+    }
+    strcat(deck, "ENDDATA\n");
+}
+
+static void test_modal_integrals(void **state)
+{
+    (void)state;
+    static char deck[16384];
+    for (int c = 0; c < 2; c++) {
+        if (c)
+            spin_bend_deck(deck, sizeof deck);
+        else
+            lateral_deck(deck, sizeof deck, 12);
+        hist hi, hg;
+        rf_diags dg;
+        rf_diags_init(&dg, 100);
+        assert_int_equal(run(deck, &hi, &dg), 0);
+        setenv("RF_GRID_INERTIA", "1", 1);
+        int rc = run(deck, &hg, &dg);
+        unsetenv("RF_GRID_INERTIA");
+        assert_int_equal(rc, 0);
+        assert_int_equal(hi.n, hg.n);
+        double big = 0, d = 0;
+        for (size_t k = 0; k < hi.n * hi.ndof; k++)
+            if (k % 6 < 3) big = fmax(big, fabs(hg.u[k])), d = fmax(d, fabs(hi.u[k] - hg.u[k]));
+        if (getenv("RF_VERBOSE"))
+            fprintf(stderr, "%s: integrals against grid by grid %.3g of %.3g\n",
+                    c ? "spinning, tumbling, bending beam" : "thrust beam", d, big);
+        assert_true(d < 1e-6 * big);
+        rf_diags_free(&dg);
+        hist_free(&hi), hist_free(&hg);
+    }
+}
+
 static void test_modal_errors(void **state)
 {
     (void)state;
@@ -150,6 +206,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modal_matches_direct),
         cmocka_unit_test(test_modal_tumble),
+        cmocka_unit_test(test_modal_integrals),
         cmocka_unit_test(test_modal_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

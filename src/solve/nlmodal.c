@@ -40,6 +40,19 @@ typedef struct gel { /* an element's geometric stiffness */
     double e[3], k, l, wa[3], wb[3];
 } gel;
 
+/* The shapes' inertia integrals over the grid bodies (point masses m at X,
+ * X from the centre of mass, and rotary inertias J; no offsets), for the
+ * inertia forces of the frame and the shapes without a pass over the grids:
+ * phi_k the shapes' translations, rho_k their rotations. */
+typedef struct invar {
+    double M, s0[3], G0[9], tr0; /* sum m, m X, m X X^T, m |X|^2 */
+    double *P, *a, *D, *B; /* per k: m phi_k (3), m X.phi_k, m X x phi_k (3), m phi_k X^T (9) */
+    double *Mq, *C, *E;    /* per k, l: m phi_k.phi_l, m phi_k phi_l^T (9), m phi_k x phi_l (3) */
+    double JS[9], *JP, *Lam, *Gam; /* sum J; per k: J rho_k (3), -J S(rho_k), S(rho_k) J (9) */
+    double *Jq,
+        *Y; /* per k, l: rho_k^T J rho_l; rho_l x J rho_k + J rho_l x rho_k + J (rho_k x rho_l) */
+} invar;
+
 typedef struct nlmodal {
     size_t ng, nq, nz, nmodes, nload;
     int allow[6];    /* the frame's axes the SPCs leave free: x, y, z, then turns about them */
@@ -61,12 +74,15 @@ typedef struct nlmodal {
     /* per grid, body frame: elastic displacement, velocity, acceleration (6) */
     double *ue, *ve, *ae, *fb, *fg, *rs;
     double *fIb;             /* per grid, frame axes: the grid body's inertia force and moment */
+    double *rs2;             /* with iv: the sizes of the shapes' inertia forces */
     double *ue0, *ve0, *ae0; /* their values at the step start */
     double *fp;              /* 2 x nq: the shapes' projections of fb and fg */
     int direct;              /* map v and a by the shapes, not by Newmark's rule */
     int moments;             /* a dynamic load has moments (their work needs the grids' turns) */
     double T;                /* the kinetic energy at the last map (own inertia) */
     double t_big, th_big;    /* the first time an elastic rotation passed 0.1 rad, or -1 */
+    invar *iv;               /* the inertia by the integrals (NULL: grid by grid, in map) */
+    uint8_t *active;         /* with iv: the grids the loads read or load */
     size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
@@ -181,7 +197,9 @@ static void map(nl *s, int full)
     double vfb[3], T = 0; /* the frame's velocity in its axes; the kinetic energy */
     rf_m3tv(R, vf, vfb);
     double *restrict u = s->u, *restrict v = s->v, *restrict a = s->a;
+    int some = md->iv && !full; /* only the grids the loads read: inertia by integrals */
     for (size_t g = 0; g < ng; g++) {
+        if (some && !md->active[g]) continue;
         const rf_grid *gr = &m->grids[g];
         const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
         double r[3], xw[3], vb[3], t1[3], t2[3], wr[3], w[3];
@@ -234,7 +252,7 @@ static void map(nl *s, int full)
             rf_m3v(Ri, Ami, w);
             tocd(gr, w, a + gr->dof + 3);
         }
-        if (!own) continue;
+        if (!own || md->iv) continue;
         /* the grid body's inertia in the frame's axes: the direct path's
            F = m (a + R_i (Am x c + Om x (Om x c))), M = R_i (J Am + Om x J Om)
            + m (R_i c) x a (about the grid), turned by R^T: a_b = R^T a */
@@ -276,6 +294,254 @@ static void map(nl *s, int full)
     md->T = T;
 }
 
+/* The inertia forces of the grid bodies on the frame (force, moment about
+ * its origin, its axes) and on the shapes, Q (6 + nq), from the integrals:
+ * exact for the point masses, the rotary inertias to first order in the
+ * elastic rates and zeroth in the elastic rotations (as small as the frame
+ * path takes them). With r = X + Phi q, v = Phi q', a = Phi q'' in the frame,
+ * a0 = R^T a_f, w and al the frame's angular velocity and acceleration:
+ *   F = m (a0 + al x r + w x (w x r) + 2 w x v + a) at each mass,
+ *   M = J (al + w x th' + th'') + (w + th') x J (w + th') at each grid. */
+static void inertia(const nlmodal *md, double *Q)
+{
+    const invar *iv = md->iv;
+    size_t nq = md->nq;
+    const double *q = md->q, *qd = md->qd, *qa = md->qdd, *w = md->Om, *al = md->Am;
+    double a0[3], S[3] = {iv->s0[0], iv->s0[1], iv->s0[2]}, Pqd[3] = {0}, Pqa[3] = {0};
+    rf_m3tv(md->R, md->a, a0);
+    /* the integrals contracted with q once: Cq_k = sum_l q_l C_kl (9 each),
+       Eq_k = sum_l q_l E_lk, Ed_k = sum_l q'_l E_lk, (M q)_k, (M q'')_k,
+       (J q'')_k, Yd_k = sum_l q'_l Y_kl */
+    double buf[64 * 21], *W = nq <= 64 ? buf : malloc(nq * 21 * sizeof *W);
+    if (!W) {
+        memset(Q, 0, (6 + nq) * sizeof *Q);
+        return;
+    }
+    double *Cq = W, *Eq = W + 9 * nq, *Ed = W + 12 * nq, *Mqq = W + 15 * nq, *Mqa = W + 16 * nq,
+           *Jqa = W + 17 * nq, *Yd = W + 18 * nq;
+    memset(W, 0, nq * 21 * sizeof *W);
+    for (size_t k = 0; k < nq; k++) {
+        double *ck = Cq + 9 * k, *ek = Eq + 3 * k, *edk = Ed + 3 * k, *yk = Yd + 3 * k;
+        for (size_t l = 0; l < nq; l++) {
+            const double *C = iv->C + 9 * (nq * k + l), *E = iv->E + 3 * (nq * l + k);
+            const double *Y = iv->Y + 3 * (nq * k + l);
+            double ql = q[l], qdl = qd[l];
+            for (int i = 0; i < 9; i++)
+                ck[i] += ql * C[i];
+            for (int i = 0; i < 3; i++)
+                ek[i] += ql * E[i], edk[i] += qdl * E[i], yk[i] += qdl * Y[i];
+            Mqq[k] += iv->Mq[nq * k + l] * ql, Mqa[k] += iv->Mq[nq * k + l] * qa[l];
+            Jqa[k] += iv->Jq[nq * k + l] * qa[l];
+        }
+        for (int i = 0; i < 3; i++)
+            S[i] += iv->P[3 * k + i] * q[k], Pqd[i] += iv->P[3 * k + i] * qd[k],
+                Pqa[i] += iv->P[3 * k + i] * qa[k];
+    }
+    /* I(q) = (sum m |r|^2) 1 - sum m r r^T; sum m r.v; sum m v r^T; sum m r x a */
+    double In[9], G[9], tr = iv->tr0, rv = 0, VR[9] = {0}, ra[3] = {0};
+    memcpy(G, iv->G0, sizeof G);
+    for (size_t k = 0; k < nq; k++) {
+        const double *Bk = iv->B + 9 * k, *ck = Cq + 9 * k;
+        tr += (2 * iv->a[k] + Mqq[k]) * q[k];
+        rv += (iv->a[k] + Mqq[k]) * qd[k];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                G[3 * i + j] += q[k] * (Bk[3 * i + j] + Bk[3 * j + i] + ck[3 * i + j]);
+        for (int i = 0; i < 9; i++)
+            VR[i] += qd[k] * (Bk[i] + ck[i]);
+        for (int i = 0; i < 3; i++)
+            ra[i] += qa[k] * (iv->D[3 * k + i] + Eq[3 * k + i]);
+    }
+    for (int i = 0; i < 9; i++)
+        In[i] = (i % 4 == 0 ? tr : 0.0) - G[i];
+    double t1[3], t2[3], t3[3], Iw[3], Ia[3], VRw[3];
+    /* the frame's force */
+    rf_cross(al, S, t1);
+    rf_cross(w, S, t2);
+    rf_cross(w, t2, t3);
+    rf_cross(w, Pqd, t2);
+    for (int i = 0; i < 3; i++)
+        Q[i] = iv->M * a0[i] + t1[i] + t3[i] + 2.0 * t2[i] + Pqa[i];
+    /* its moment */
+    rf_m3v(In, al, Ia);
+    rf_m3v(In, w, Iw);
+    rf_m3v(VR, w, VRw);
+    rf_cross(S, a0, t1);
+    rf_cross(w, Iw, t2);
+    for (int i = 0; i < 3; i++)
+        Q[3 + i] = t1[i] + Ia[i] + t2[i] + 2.0 * (w[i] * rv - VRw[i]) + ra[i];
+    /* the rotary inertias' moment: J al + w x J w + sum q'_k (Lam_k w + w x J rho_k
+       + Gam_k w) + sum q''_k J rho_k */
+    double Ja[3], Jw[3];
+    rf_m3v(iv->JS, al, Ja);
+    rf_m3v(iv->JS, w, Jw);
+    rf_cross(w, Jw, t1);
+    for (int i = 0; i < 3; i++)
+        Q[3 + i] += Ja[i] + t1[i];
+    double ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    for (size_t k = 0; k < nq; k++) {
+        double Lw[3], Gw[3], wJ[3], Bw[3], Bk[9];
+        const double *JPk = iv->JP + 3 * k, *ck = Cq + 9 * k;
+        rf_m3v(iv->Lam + 9 * k, w, Lw);
+        rf_m3v(iv->Gam + 9 * k, w, Gw);
+        rf_cross(w, JPk, wJ);
+        for (int i = 0; i < 3; i++)
+            Q[3 + i] += qd[k] * (Lw[i] + wJ[i] + Gw[i]) + qa[k] * JPk[i];
+        /* the shapes': P_k.a0 + al.(D_k + Eq_k) + w^T (B_k + Cq_k) w - |w|^2 (a_k +
+           (M q)_k) + 2 w.Ed_k + (M q'')_k, and the rotary rho_k.(J al + w x J w) +
+           Yd_k.w + (J q'')_k */
+        for (int i = 0; i < 9; i++)
+            Bk[i] = iv->B[9 * k + i] + ck[i];
+        rf_m3v(Bk, w, Bw);
+        double Qk = 0;
+        for (int i = 0; i < 3; i++)
+            Qk += iv->P[3 * k + i] * a0[i] + al[i] * (iv->D[3 * k + i] + Eq[3 * k + i]) +
+                  w[i] * Bw[i] + 2.0 * w[i] * Ed[3 * k + i] + JPk[i] * al[i] - w[i] * Gw[i] +
+                  Yd[3 * k + i] * w[i];
+        Q[6 + k] = Qk - ww * (iv->a[k] + Mqq[k]) + Mqa[k] + Jqa[k];
+    }
+    if (W != buf) free(W);
+}
+
+/* The kinetic energy from the integrals: 1/2 sum m |v0 + w x r + v|^2 +
+ * 1/2 sum (w + th').J (w + th'), as inertia() takes them. */
+static double inertia_energy(const nlmodal *md)
+{
+    const invar *iv = md->iv;
+    size_t nq = md->nq;
+    const double *q = md->q, *qd = md->qd, *w = md->Om;
+    double v0[3], S[3], Pqd[3], t1[3];
+    rf_m3tv(md->R, md->v, v0);
+    for (int i = 0; i < 3; i++) {
+        S[i] = iv->s0[i], Pqd[i] = 0;
+        for (size_t k = 0; k < nq; k++)
+            S[i] += iv->P[3 * k + i] * q[k], Pqd[i] += iv->P[3 * k + i] * qd[k];
+    }
+    double tr = iv->tr0, G[9], rxv[3] = {0, 0, 0}, vv = 0, JPq[3] = {0, 0, 0}, jq = 0;
+    memcpy(G, iv->G0, sizeof G);
+    for (size_t k = 0; k < nq; k++) {
+        tr += 2 * iv->a[k] * q[k];
+        for (int i = 0; i < 3; i++)
+            rxv[i] += qd[k] * iv->D[3 * k + i], JPq[i] += qd[k] * iv->JP[3 * k + i];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                G[3 * i + j] += q[k] * (iv->B[9 * k + 3 * i + j] + iv->B[9 * k + 3 * j + i]);
+        for (size_t l = 0; l < nq; l++) {
+            tr += iv->Mq[nq * k + l] * q[k] * q[l];
+            vv += iv->Mq[nq * k + l] * qd[k] * qd[l];
+            jq += iv->Jq[nq * k + l] * qd[k] * qd[l];
+            for (int i = 0; i < 9; i++)
+                G[i] += q[k] * q[l] * iv->C[9 * (nq * k + l) + i];
+            for (int i = 0; i < 3; i++)
+                rxv[i] += q[k] * qd[l] * iv->E[3 * (nq * k + l) + i];
+        }
+    }
+    double In[9], Iw[3], Jw[3];
+    for (int i = 0; i < 9; i++)
+        In[i] = (i % 4 == 0 ? tr : 0.0) - G[i];
+    rf_m3v(In, w, Iw);
+    rf_m3v(iv->JS, w, Jw);
+    rf_cross(w, S, t1);
+    return 0.5 * iv->M * dotn(v0, v0, 3) + dotn(v0, t1, 3) + dotn(v0, Pqd, 3) +
+           0.5 * dotn(w, Iw, 3) + dotn(w, rxv, 3) + 0.5 * vv + 0.5 * dotn(w, Jw, 3) +
+           dotn(w, JPq, 3) + 0.5 * jq;
+}
+
+/* The integrals over the grid bodies (none offset) and the grids the loads
+ * read; 0, 1 when a body is offset (grid by grid then), -1 out of memory. */
+static int inertia_setup(nl *s)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t ng = md->ng, nq = md->nq;
+    for (size_t g = 0; g < ng; g++) {
+        const body *b = &s->bd[g];
+        if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) return 1;
+    }
+    invar *iv = calloc(1, sizeof *iv);
+    md->active = calloc(ng + 1, 1);
+    if (!iv || !md->active) {
+        free(iv);
+        return -1;
+    }
+    size_t n2 = nq * nq + 1;
+    iv->P = calloc(3 * nq + 1, sizeof(double)), iv->a = calloc(nq + 1, sizeof(double));
+    iv->D = calloc(3 * nq + 1, sizeof(double)), iv->B = calloc(9 * nq + 1, sizeof(double));
+    iv->Mq = calloc(n2, sizeof(double)), iv->C = calloc(9 * n2, sizeof(double));
+    iv->E = calloc(3 * n2, sizeof(double)), iv->JP = calloc(3 * nq + 1, sizeof(double));
+    iv->Lam = calloc(9 * nq + 1, sizeof(double)), iv->Gam = calloc(9 * nq + 1, sizeof(double));
+    iv->Jq = calloc(n2, sizeof(double)), iv->Y = calloc(3 * n2, sizeof(double));
+    md->iv = iv;
+    if (!iv->P || !iv->a || !iv->D || !iv->B || !iv->Mq || !iv->C || !iv->E || !iv->JP ||
+        !iv->Lam || !iv->Gam || !iv->Jq || !iv->Y)
+        return -1;
+    for (size_t g = 0; g < ng; g++) {
+        const body *b = &s->bd[g];
+        double X[3], mb = b->m;
+        for (int i = 0; i < 3; i++)
+            X[i] = m->grids[g].x[i] - md->xc[i];
+        iv->M += mb;
+        for (int i = 0; i < 3; i++) {
+            iv->s0[i] += mb * X[i];
+            for (int j = 0; j < 3; j++)
+                iv->G0[3 * i + j] += mb * X[i] * X[j], iv->JS[3 * i + j] += b->J[3 * i + j];
+        }
+        iv->tr0 += mb * dotn(X, X, 3);
+        for (size_t k = 0; k < nq; k++) {
+            const double *pk = md->phi + 6 * ng * k + 6 * g, *rk = pk + 3;
+            double c[3], Jr[3], Sr[9], t[9];
+            rf_cross(X, pk, c);
+            rf_m3v(b->J, rk, Jr);
+            rf_skew(rk, Sr);
+            iv->a[k] += mb * dotn(X, pk, 3);
+            for (int i = 0; i < 3; i++) {
+                iv->P[3 * k + i] += mb * pk[i], iv->D[3 * k + i] += mb * c[i];
+                iv->JP[3 * k + i] += Jr[i];
+                for (int j = 0; j < 3; j++)
+                    iv->B[9 * k + 3 * i + j] += mb * pk[i] * X[j];
+            }
+            rf_m3m(b->J, Sr, t);
+            for (int i = 0; i < 9; i++)
+                iv->Lam[9 * k + i] -= t[i];
+            rf_m3m(Sr, b->J, t);
+            for (int i = 0; i < 9; i++)
+                iv->Gam[9 * k + i] += t[i];
+            for (size_t l = 0; l < nq; l++) {
+                const double *pl = md->phi + 6 * ng * l + 6 * g, *rl = pl + 3;
+                double e[3], Jl[3], y1[3], y2[3], y3[3], rr[3];
+                size_t kl = nq * k + l;
+                iv->Mq[kl] += mb * dotn(pk, pl, 3);
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++)
+                        iv->C[9 * kl + 3 * i + j] += mb * pk[i] * pl[j];
+                rf_cross(pk, pl, e);
+                rf_m3v(b->J, rl, Jl);
+                iv->Jq[kl] += dotn(rk, Jl, 3);
+                rf_cross(rl, Jr, y1); /* rho_l x J rho_k */
+                rf_cross(Jl, rk, y2); /* J rho_l x rho_k */
+                rf_cross(rk, rl, rr);
+                rf_m3v(b->J, rr, y3); /* J (rho_k x rho_l) */
+                for (int i = 0; i < 3; i++)
+                    iv->E[3 * kl + i] += mb * e[i], iv->Y[3 * kl + i] += y1[i] + y2[i] + y3[i];
+            }
+        }
+    }
+    /* the grids the loads read or load: the dynamic loads' and the followers' */
+    for (size_t q = 0; q < s->dl.n; q++) {
+        const rf_tload *tl = &s->dl.t[q];
+        for (size_t g = 0; g < ng; g++)
+            for (int i = 0; i < 6; i++)
+                if (tl->a[m->grids[g].dof + i] != 0.0) md->active[g] = 1;
+        for (size_t k = 0; k < tl->fol.n; k++) {
+            const rf_follower *fo = &tl->fol.v[k];
+            md->active[fo->g] = 1;
+            for (int e = 0; e < (fo->two ? 4 : 2); e++)
+                md->active[fo->gg[e]] = 1;
+        }
+    }
+    return 0;
+}
+
 /* The reduced residual of the current z into r (6 + nq) and its reference
  * force sizes into ref (may be NULL); 0, or -1 when the loads failed. */
 static int eval(nl *s, double t, double *r, double *ref)
@@ -292,6 +558,7 @@ static int eval(nl *s, double t, double *r, double *ref)
     /* per grid, in the frame's axes: the residual force and moment (fb) and
        their sums on the frame, sum F and sum (r x F + M) about its origin */
     for (size_t g = 0; g < ng; g++) {
+        if (md->iv && !md->active[g]) continue; /* no load, inertia by the integrals */
         const rf_grid *gr = &m->grids[g];
         double rg[6], rs[6], F[3], M[3], c[3], *fb = md->fb + 6 * g;
         if (s->no_bodies) { /* the inertia is the frame path's own (map) */
@@ -367,8 +634,29 @@ static int eval(nl *s, double t, double *r, double *ref)
         s->estrain += 0.5 * c * (dotn(du, du, 3) - ed * ed);
     }
     int n6 = (int)(6 * ng);
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0, md->fp,
-                1);
+    if (md->iv) { /* the loads' grids only; the inertia by the integrals */
+        double QI[6 + 64], *Q = nq <= 64 ? QI : malloc((6 + nq) * sizeof *Q);
+        if (!Q) return -1;
+        inertia(md, Q);
+        for (int i = 0; i < 6; i++) {
+            r[i] -= Q[i];
+            if (ref) ref[i] += fabs(Q[i]);
+        }
+        for (size_t k = 0; k < nq; k++) {
+            const double *p = md->phi + 6 * ng * k;
+            double sf = 0;
+            for (size_t g = 0; g < ng; g++)
+                if (md->active[g])
+                    for (int i = 0; i < 6; i++)
+                        sf += p[6 * g + i] * md->fb[6 * g + i];
+            md->fp[k] = sf - Q[6 + k];
+            md->rs2[k] = fabs(Q[6 + k]);
+        }
+        if (Q != QI) free(Q);
+    } else {
+        cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0,
+                    md->fp, 1);
+    }
     cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, fgb, 1, 0.0,
                 md->fp + nq, 1);
     for (size_t k = 0; k < nq; k++) {
@@ -379,7 +667,7 @@ static int eval(nl *s, double t, double *r, double *ref)
             const double *pn = md->pn + 2 * ng * k;
             for (size_t i = 0; i < 2 * ng; i++)
                 sr += pn[i] * md->rs[i];
-            ref[6 + k] = sr + c1 * fabs(fe[k]);
+            ref[6 + k] = sr + c1 * fabs(fe[k]) + (md->iv ? md->rs2[k] : 0.0);
         }
     }
     for (int i = 0; i < 6; i++)
@@ -576,6 +864,7 @@ double rf_nlm_kinetic(const nl *s)
 {
     /* the grid bodies' energy from the last map, or the direct path's from the
        g-set state when its forces() integrates them */
+    if (s->md->iv) return inertia_energy(s->md);
     return s->no_bodies ? s->md->T : rf_nl_kinetic(s);
 }
 
@@ -1132,9 +1421,9 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
     md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0), md->ve0 = calloc(6 * ng + 1, sizeof *md->ve0);
     md->ae0 = calloc(6 * ng + 1, sizeof *md->ae0), md->fp = calloc(2 * nq + 1, sizeof *md->fp);
-    md->fIb = calloc(6 * ng + 1, sizeof *md->fIb);
+    md->fIb = calloc(6 * ng + 1, sizeof *md->fIb), md->rs2 = calloc(nq + 1, sizeof *md->rs2);
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
-        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp || !md->fIb)
+        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp || !md->fIb || !md->rs2)
         goto done;
     md->direct = 1; /* until the start's state is in place */
     md->t_big = -1.0;
@@ -1152,6 +1441,11 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         memset(s->fd, 0, s->n * sizeof *s->fd);
         memset(s->fI, 0, s->n * sizeof *s->fI);
     }
+    /* without the rocket cards (whose loads read every grid) and offsets, the
+       inertia from the shapes' integrals */
+    if (s->no_bodies && !s->rk && !getenv("RF_GRID_INERTIA")) {
+        if (inertia_setup(s) < 0) goto done;
+    }
     for (size_t q = 0; q < s->dl.n; q++) {
         const rf_tload *tl = &s->dl.t[q];
         for (size_t k = 0; k < tl->fol.n; k++)
@@ -1166,8 +1460,10 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         double f2 = d->nmodes ? sqrt(d->lam[d->nmodes - 1]) / (2 * M_PI) : 0.0;
         rf_diag_add(dg, RF_NOTE, rf_nl_top(m), 0,
                     "PARAM,RFMODAL: a floating frame with %zu elastic modes (%.6g to %.6g Hz) "
-                    "and %zu axial load shapes: %zu unknowns for %zu DOFs",
-                    d->nmodes, f1, f2, d->nload, d->nz, s->n);
+                    "and %zu axial load shapes: %zu unknowns for %zu DOFs; the grid bodies' "
+                    "inertia %s",
+                    d->nmodes, f1, f2, d->nload, d->nz, s->n,
+                    d->iv ? "from the shapes' inertia integrals" : "grid by grid");
     }
     rc = 0;
 done:
@@ -1191,6 +1487,12 @@ void rf_nlm_free(nl *s)
     free(md->fe), free(md->fe0), free(md->fc), free(md->fc0), free(md->ue), free(md->ve),
         free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->ue0),
         free(md->ve0), free(md->ae0), free(md->fp);
+    if (md->iv) {
+        invar *iv = md->iv;
+        free(iv->P), free(iv->a), free(iv->D), free(iv->B), free(iv->Mq), free(iv->C), free(iv->E);
+        free(iv->JP), free(iv->Lam), free(iv->Gam), free(iv->Jq), free(iv->Y), free(iv);
+    }
+    free(md->active), free(md->rs2);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
         free(md->ipiv), free(md->Md);
     free(md);
