@@ -9,18 +9,21 @@
  * the modal truncation augmentation that carries the axial force
  * distribution exactly, from which the geometric stiffness is computed.
  *
- * The unknowns z = (x, the frame's spatial rotation, q) are integrated by
- * the direct path's scheme (Newmark or HHT on x and q, on the material
- * angular velocity for R). Each evaluation maps z to every grid's position,
- * rotation, velocity and acceleration, evaluates the direct path's inertia
- * of the grid bodies and its loads (follower forces, rocket cards) from
- * them, and projects the residual on the motions of z (Galerkin). The
- * elastic forces are the reduced stiffness K_q q, the reduced damping, and
- * each element's axial force N = EA (e . du) / l0 acting on its chord's
- * rotation, (N / l0) (I - e e^T) du: the geometric stiffness the
- * corotational elements carry. The tangent is the residual's derivative by
- * forward differences in z (6 + nq columns), refreshed when Newton asks for
- * it as in the direct path.
+ * The unknowns z = (the frame's translation and turn, both in its own axes,
+ * and q) are integrated by the direct path's scheme (Newmark or HHT on x and
+ * q, on the material angular velocity for R). Each evaluation maps z to the
+ * grids' positions, rotations and velocities, evaluates the direct path's
+ * loads (follower forces, rocket cards) from them, adds the grid bodies'
+ * inertia (grid by grid in the frame's axes, or from the shapes' inertia
+ * integrals when no body is offset and no rocket card reads every grid), and
+ * projects the residual on the motions of z (Galerkin). The elastic forces
+ * are the reduced stiffness K_q q, the reduced damping, and each element's
+ * axial force N = EA (e . du) / l0 acting on its chord's rotation,
+ * (N / l0) (I - e e^T) du: the geometric stiffness the corotational elements
+ * carry. The tangent is the residual's derivative by forward differences in
+ * z (6 + nq columns), refreshed when Newton asks for it as in the direct
+ * path, when the loads grew or fell by a tenth, and when the frame turned a
+ * degree.
  *
  * Elastic rotations are small (the grids' rotations are R exp(theta) with
  * theta = Phi_r q, first order in theta in the angular velocities); rigid
