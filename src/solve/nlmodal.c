@@ -1143,6 +1143,14 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     if (s->nnol || s->ntf)
         return fail(s, dg, "NOLIN loads and transfer functions are not supported");
     if (s->have_ml) return fail(s, dg, "scalar masses (CMASS) are not supported");
+    if (s->n > RF_EIG_DENSE_MAX) { /* K, C, M and the pencil are dense n x n here */
+        char why[160];
+        snprintf(why, sizeof why,
+                 "the model has %zu DOFs; the floating frame's modes are computed densely, up to "
+                 "%d",
+                 s->n, RF_EIG_DENSE_MAX);
+        return fail(s, dg, why);
+    }
     size_t nf = s->n, nfs = s->nf, ng = m->ngrids; /* g-set shapes; f-set matrices */
     int nmw = m->rfmodal;
     nlmodal *md = calloc(1, sizeof *md);
