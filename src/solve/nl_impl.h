@@ -49,6 +49,41 @@ typedef struct body {
     double m, c[3], J[9];
 } body;
 
+/* The inertia force F and moment M (about the grid) of a body whose own
+ * angular velocity and acceleration are Om, Am (its axes), turned by Rot into
+ * the axes of acc, the grid's acceleration: F = m (acc + Rot (Am x c + Om x
+ * (Om x c))), M = Rot (J Am + Om x J Om) + m (Rot c) x acc. Also J Om and
+ * Rot c (zero without an offset), which the callers' energy and tangent use. */
+static inline void rf_nl_body_inertia(const body *b, const double Rot[9], const double Om[3],
+                                      const double Am[3], const double acc[3], double F[3],
+                                      double M[3], double JO[3], double rc[3])
+{
+    double JA[3], OJO[3], Mb[3];
+    rf_m3v(b->J, Om, JO);
+    rf_m3v(b->J, Am, JA);
+    rf_cross(Om, JO, OJO);
+    for (int i = 0; i < 3; i++)
+        Mb[i] = JA[i] + OJO[i];
+    rf_m3v(Rot, Mb, M);
+    if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
+        double ac[3], oc[3], ooc[3], Fb[3], Fr[3], ra[3];
+        rf_cross(Am, b->c, ac);
+        rf_cross(Om, b->c, oc);
+        rf_cross(Om, oc, ooc);
+        for (int i = 0; i < 3; i++)
+            Fb[i] = ac[i] + ooc[i];
+        rf_m3v(Rot, Fb, Fr);
+        rf_m3v(Rot, b->c, rc);
+        rf_cross(rc, acc, ra);
+        for (int i = 0; i < 3; i++)
+            F[i] = b->m * (acc[i] + Fr[i]), M[i] += b->m * ra[i];
+    } else {
+        rc[0] = rc[1] = rc[2] = 0;
+        for (int i = 0; i < 3; i++)
+            F[i] = b->m * acc[i];
+    }
+}
+
 typedef struct nl {
     const rf_model *m;
     rf_nlctl ctl;

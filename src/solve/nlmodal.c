@@ -263,35 +263,18 @@ static void map(nl *s, int full)
         double *fI = md->fIb + 6 * g, ab2[3];
         for (int i = 0; i < 3; i++)
             ab2[i] = Ra0[i] + t1b[i];
-        double JO[3], JA[3], OJO[3], Mg[3];
-        rf_m3v(b->J, Omi, JO);
-        rf_m3v(b->J, Ami, JA);
-        rf_cross(Omi, JO, OJO);
-        for (int i = 0; i < 3; i++)
-            Mg[i] = JA[i] + OJO[i];
-        rf_m3v(E, Mg, fI + 3);
+        double JO[3], ce[3];
+        rf_nl_body_inertia(b, E, Omi, Ami, ab2, fI, fI + 3, JO, ce);
         /* the kinetic energy, as the direct path's kinetic() in these axes:
            the grid's velocity w_b = R^T v */
         double wb[3] = {vfb[0] + t1v[0], vfb[1] + t1v[1], vfb[2] + t1v[2]};
         T += 0.5 * b->m * (wb[0] * wb[0] + wb[1] * wb[1] + wb[2] * wb[2]) +
              0.5 * (Omi[0] * JO[0] + Omi[1] * JO[1] + Omi[2] * JO[2]);
         if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
-            double ac[3], oc[3], ooc[3], Fg[3], Fe[3], ce[3], ca[3], eoc[3];
-            rf_cross(Ami, b->c, ac);
+            double oc[3], eoc[3];
             rf_cross(Omi, b->c, oc);
-            rf_cross(Omi, oc, ooc);
-            for (int i = 0; i < 3; i++)
-                Fg[i] = ac[i] + ooc[i];
-            rf_m3v(E, Fg, Fe);
-            rf_m3v(E, b->c, ce);
-            rf_cross(ce, ab2, ca);
-            for (int i = 0; i < 3; i++)
-                fI[i] = b->m * (ab2[i] + Fe[i]), fI[3 + i] += b->m * ca[i];
             rf_m3v(E, oc, eoc);
             T += b->m * (wb[0] * eoc[0] + wb[1] * eoc[1] + wb[2] * eoc[2]);
-        } else {
-            for (int i = 0; i < 3; i++)
-                fI[i] = b->m * ab2[i];
         }
     }
     md->T = T;

@@ -611,34 +611,11 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
         /* in the body frame (Om, Am and the offset c are the body's), then turned
-           by R: F = m (acc + R (Am x c + Om x (Om x c))),
-           M = R (J Am + Om x J Om) + m r x acc, r = R c */
+           by R (rf_nl_body_inertia) */
         const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
-        double r[3], acc[3], JO[3], JA[3], OJO[3], Mb[3], F[3], Mo[3];
+        double r[3], acc[3], JO[3], F[3], Mo[3];
         tob(gr, s->a + gr->dof, acc);
-        rf_m3v(b->J, Om, JO);
-        rf_m3v(b->J, Am, JA);
-        rf_cross(Om, JO, OJO);
-        for (int i = 0; i < 3; i++)
-            Mb[i] = JA[i] + OJO[i];
-        rf_m3v(R, Mb, Mo);
-        if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
-            double ac[3], oc[3], ooc[3], Fb[3], Fr[3], ra[3];
-            rf_cross(Am, b->c, ac);
-            rf_cross(Om, b->c, oc);
-            rf_cross(Om, oc, ooc);
-            for (int i = 0; i < 3; i++)
-                Fb[i] = ac[i] + ooc[i];
-            rf_m3v(R, Fb, Fr);
-            rf_m3v(R, b->c, r);
-            rf_cross(r, acc, ra);
-            for (int i = 0; i < 3; i++)
-                F[i] = b->m * (acc[i] + Fr[i]), Mo[i] += b->m * ra[i];
-        } else {
-            r[0] = r[1] = r[2] = 0;
-            for (int i = 0; i < 3; i++)
-                F[i] = b->m * acc[i];
-        }
+        rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
         double Fc[3], Mc[3];
         tocd(gr, F, Fc);
         tocd(gr, Mo, Mc);
