@@ -83,4 +83,28 @@ static inline void beam_cards(char *b, size_t cap, int n, double x0, double L)
         k += (size_t)snprintf(b + k, cap - k, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i + 1, i + 1, i + 2);
 }
 
+/* spin w about the beam axis: J w constant, no strain; then the same spin
+   about a transverse axis through the middle (tumbling), with v = w x r;
+   params: more bulk cards (a PARAM) */
+static inline const char *spin_deck(char *deck, size_t cap, const char *params, int axial, double w,
+                                    double dt, int n)
+{
+    snprintf(deck, cap,
+             "SOL 129\nCEND\nTSTEPNL = 1\nIC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s"
+             "TSTEPNL,1,%d,%#.17g,%d,,,,,\n,1.-8,1.-10,1.-14\n",
+             params, n, dt, n);
+    beam_cards(deck, cap, 10, -5.0, 10.0);
+    size_t k = strlen(deck);
+    for (int i = 0; i <= 10; i++) {
+        double x = -5.0 + i;
+        if (axial)
+            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,4,0.,%#.17g\n", i + 1, w);
+        else
+            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,2,0.,%#.17g\nTIC,1,%d,6,0.,%#.17g\n",
+                                  i + 1, w * x, i + 1, w);
+    }
+    strcat(deck, "ENDDATA\n");
+    return deck;
+}
+
 #endif

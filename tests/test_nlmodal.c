@@ -84,17 +84,7 @@ static void test_modal_tumble(void **state)
     for (int r = 0; r < 2; r++) {
         int n = r ? 2000 : 1000;
         double dt = r ? 0.5e-3 : 1e-3;
-        snprintf(deck, sizeof deck,
-                 "SOL 129\nCEND\nTSTEPNL = 1\nIC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
-                 "PARAM,RFMODAL,12\nTSTEPNL,1,%d,%#.17g,%d,,,,,\n,1.-8,1.-10,1.-14\n",
-                 n, dt, n);
-        beam_cards(deck, sizeof deck, 10, -5.0, 10.0);
-        size_t k = strlen(deck);
-        for (int i = 0; i <= 10; i++)
-            k += (size_t)snprintf(deck + k, sizeof deck - k,
-                                  "TIC,1,%d,2,0.,%#.17g\nTIC,1,%d,6,0.,%#.17g\n", i + 1,
-                                  w * (-5.0 + i), i + 1, w);
-        strcat(deck, "ENDDATA\n");
+        spin_deck(deck, sizeof deck, "PARAM,RFMODAL,12\n", 0, w, dt, n);
         hist h;
         rf_diags dg;
         rf_diags_init(&dg, 100);

@@ -96,28 +96,6 @@ static void test_follower_thrust(void **state)
     }
 }
 
-/* spin w about the beam axis: J w constant, no strain; then the same spin
-   about a transverse axis through the middle (tumbling), with v = w x r */
-static const char *spin_deck(char *deck, size_t cap, int axial, double w, double dt, int n)
-{
-    snprintf(deck, cap,
-             "SOL 129\nCEND\nTSTEPNL = 1\nIC = 1\nBEGIN BULK\nPARAM,LGDISP,1\n"
-             "TSTEPNL,1,%d,%#.17g,%d,,,,,\n,1.-8,1.-10,1.-14\n",
-             n, dt, n);
-    beam_cards(deck, cap, 10, -5.0, 10.0);
-    size_t k = strlen(deck);
-    for (int i = 0; i <= 10; i++) {
-        double x = -5.0 + i;
-        if (axial)
-            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,4,0.,%#.17g\n", i + 1, w);
-        else
-            k += (size_t)snprintf(deck + k, cap - k, "TIC,1,%d,2,0.,%#.17g\nTIC,1,%d,6,0.,%#.17g\n",
-                                  i + 1, w * x, i + 1, w);
-    }
-    strcat(deck, "ENDDATA\n");
-    return deck;
-}
-
 static void test_spin_energy(void **state)
 {
     (void)state;
@@ -126,7 +104,7 @@ static void test_spin_energy(void **state)
     rf_diags dg;
     rf_diags_init(&dg, 100);
     /* spin about the axis: 20 rad/s for 1000 steps (3 turns) */
-    assert_int_equal(run(spin_deck(deck, sizeof deck, 1, 20.0, 1e-3, 1000), &h, &dg), 0);
+    assert_int_equal(run(spin_deck(deck, sizeof deck, "", 1, 20.0, 1e-3, 1000), &h, &dg), 0);
     /* rotation vector at the end: 20 rad about x, wrapped to [-pi, pi] */
     double th = h.u[h.ndof + 3], want = remainder(20.0, 2 * M_PI);
     if (getenv("RF_VERBOSE"))
@@ -144,7 +122,7 @@ static void test_spin_energy(void **state)
     for (int q = 0; q < 2; q++) {
         double dt = q ? 5e-4 : 1e-3;
         assert_int_equal(
-            run(spin_deck(deck, sizeof deck, 0, 1.0, dt, (int)(4.0 / dt + 0.5)), &h, &dg), 0);
+            run(spin_deck(deck, sizeof deck, "", 0, 1.0, dt, (int)(4.0 / dt + 0.5)), &h, &dg), 0);
         e[q] = h.emax;
         /* 4 rad turned: the ends moved by about 2 x 5 sin(2) */
         double uy = h.u[h.ndof * (h.n - 1) + 1];
