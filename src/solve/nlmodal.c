@@ -52,8 +52,9 @@ typedef struct invar {
     double *P, *a, *D, *B; /* per k: m phi_k (3), m X.phi_k, m X x phi_k (3), m phi_k X^T (9) */
     double *Mq, *C, *E;    /* per k, l: m phi_k.phi_l, m phi_k phi_l^T (9), m phi_k x phi_l (3) */
     double JS[9], *JP, *Lam, *Gam; /* sum J; per k: J rho_k (3), -J S(rho_k), S(rho_k) J (9) */
-    double *Jq,
-        *Y; /* per k, l: rho_k^T J rho_l; rho_l x J rho_k + J rho_l x rho_k + J (rho_k x rho_l) */
+    /* per k, l: rho_k^T J rho_l; rho_l x J rho_k + J rho_l x rho_k + J (rho_k x rho_l) */
+    double *Jq, *Y;
+    double *W, *Q; /* work: the contractions with q (21 per k), the forces (6 + nq) */
 } invar;
 
 typedef struct nlmodal {
@@ -298,13 +299,8 @@ static void inertia(const nlmodal *md, double *Q)
     /* the integrals contracted with q once: Cq_k = sum_l q_l C_kl (9 each),
        Eq_k = sum_l q_l E_lk, Ed_k = sum_l q'_l E_lk, (M q)_k, (M q'')_k,
        (J q'')_k, Yd_k = sum_l q'_l Y_kl */
-    double buf[64 * 21], *W = nq <= 64 ? buf : malloc(nq * 21 * sizeof *W);
-    if (!W) {
-        memset(Q, 0, (6 + nq) * sizeof *Q);
-        return;
-    }
-    double *Cq = W, *Eq = W + 9 * nq, *Ed = W + 12 * nq, *Mqq = W + 15 * nq, *Mqa = W + 16 * nq,
-           *Jqa = W + 17 * nq, *Yd = W + 18 * nq;
+    double *W = iv->W, *Cq = W, *Eq = W + 9 * nq, *Ed = W + 12 * nq, *Mqq = W + 15 * nq,
+           *Mqa = W + 16 * nq, *Jqa = W + 17 * nq, *Yd = W + 18 * nq;
     memset(W, 0, nq * 21 * sizeof *W);
     for (size_t k = 0; k < nq; k++) {
         double *ck = Cq + 9 * k, *ek = Eq + 3 * k, *edk = Ed + 3 * k, *yk = Yd + 3 * k;
@@ -386,7 +382,6 @@ static void inertia(const nlmodal *md, double *Q)
                   Yd[3 * k + i] * w[i];
         Q[6 + k] = Qk - ww * (iv->a[k] + Mqq[k]) + Mqa[k] + Jqa[k];
     }
-    if (W != buf) free(W);
 }
 
 /* The kinetic energy from the integrals: 1/2 sum m |v0 + w x r + v|^2 +
@@ -457,9 +452,10 @@ static int inertia_setup(nl *s)
     iv->E = calloc(3 * n2, sizeof(double)), iv->JP = calloc(3 * nq + 1, sizeof(double));
     iv->Lam = calloc(9 * nq + 1, sizeof(double)), iv->Gam = calloc(9 * nq + 1, sizeof(double));
     iv->Jq = calloc(n2, sizeof(double)), iv->Y = calloc(3 * n2, sizeof(double));
+    iv->W = calloc(21 * nq + 1, sizeof(double)), iv->Q = calloc(6 + nq, sizeof(double));
     md->iv = iv;
     if (!iv->P || !iv->a || !iv->D || !iv->B || !iv->Mq || !iv->C || !iv->E || !iv->JP ||
-        !iv->Lam || !iv->Gam || !iv->Jq || !iv->Y)
+        !iv->Lam || !iv->Gam || !iv->Jq || !iv->Y || !iv->W || !iv->Q)
         return -1;
     for (size_t g = 0; g < ng; g++) {
         const body *b = &s->bd[g];
@@ -621,8 +617,7 @@ static int eval(nl *s, double t, double *r, double *ref)
     }
     int n6 = (int)(6 * ng);
     if (md->iv) { /* the loads' grids only; the inertia by the integrals */
-        double QI[6 + 64], *Q = nq <= 64 ? QI : malloc((6 + nq) * sizeof *Q);
-        if (!Q) return -1;
+        double *Q = md->iv->Q;
         inertia(md, Q);
         for (int i = 0; i < 6; i++) {
             r[i] -= Q[i];
@@ -638,7 +633,6 @@ static int eval(nl *s, double t, double *r, double *ref)
             md->fp[k] = sf - Q[6 + k];
             md->rs2[k] = fabs(Q[6 + k]);
         }
-        if (Q != QI) free(Q);
     } else {
         cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0,
                     md->fp, 1);
@@ -1484,7 +1478,8 @@ void rf_nlm_free(nl *s)
     if (md->iv) {
         invar *iv = md->iv;
         free(iv->P), free(iv->a), free(iv->D), free(iv->B), free(iv->Mq), free(iv->C), free(iv->E);
-        free(iv->JP), free(iv->Lam), free(iv->Gam), free(iv->Jq), free(iv->Y), free(iv);
+        free(iv->JP), free(iv->Lam), free(iv->Gam), free(iv->Jq), free(iv->Y), free(iv->W),
+            free(iv->Q), free(iv);
     }
     free(md->active), free(md->rs2);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
