@@ -7,6 +7,9 @@
  *   with eight modes, that less the truncation;
  * - a beam tumbling end over end, undamped: the frame turns as a rigid body
  *   and the energy stays to round-off;
+ * - the shapes' inertia integrals against the grid-by-grid inertia, and with
+ *   offset bodies under the thrust's acceleration both against the direct
+ *   path (the offsets' second-order turn, a pendulum's stiffness);
  * - the errors: without LGDISP, with MPCs, located at the PARAM. */
 #include <math.h>
 
@@ -16,8 +19,10 @@
 #include "rflex/solve.h"
 #include "testutil.h"
 
-/* the thrust beam with a lateral tip load: direct against modal */
-static void lateral_deck(char *deck, size_t cap, int modes)
+/* the thrust beam with a lateral tip load: direct against modal; with
+   offset, a CONM2 at every grid offset by (0.05, 0.02, 0.01) as a rocket's
+   strip masses (their centres off the grids) */
+static void lateral_deck_with(char *deck, size_t cap, int modes, int offset)
 {
     char pm[32] = "";
     if (modes) snprintf(pm, sizeof pm, "PARAM,RFMODAL,%d\n", modes);
@@ -28,7 +33,17 @@ static void lateral_deck(char *deck, size_t cap, int modes)
              "TLOAD1,1,5,,,7\nTABLED1,7\n,0.,0.,0.05,1.,10.,1.,ENDT\n",
              pm);
     beam_cards(deck, cap, 10, 0.0, 10.0);
+    for (int i = 0; i <= 10 && offset; i++) {
+        size_t k = strlen(deck);
+        snprintf(deck + k, cap - k, "CONM2,%d,%d,,50.,0.5,0.02,0.01\n,0.2,,0.4,,,0.4\n", 101 + i,
+                 i + 1);
+    }
     strcat(deck, "ENDDATA\n");
+}
+
+static void lateral_deck(char *deck, size_t cap, int modes)
+{
+    lateral_deck_with(deck, cap, modes, 0);
 }
 
 static void test_modal_matches_direct(void **state)
@@ -161,6 +176,55 @@ static void test_modal_integrals(void **state)
     }
 }
 
+/* Offset bodies under a thrust's acceleration: their offsets turn with the
+ * grids' elastic rotations, E c = c + th x c + th x (th x c) / 2, and the
+ * second-order part does work against m a (a pendulum's stiffness, first
+ * order in q), which the integrals carry. With every mode the floating frame
+ * is the direct path's linear system, so both inertia paths must agree with
+ * it as test_modal_matches_direct does. */
+static void test_modal_offsets(void **state)
+{
+    (void)state;
+    static char deck[16384];
+    hist hd, hi, hg;
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    lateral_deck_with(deck, sizeof deck, 0, 1);
+    assert_int_equal(run(deck, &hd, &dg), 0);
+    lateral_deck_with(deck, sizeof deck, 200, 1);
+    assert_int_equal(run(deck, &hi, &dg), 0);
+    int integrals = 0;
+    for (size_t j = 0; j < dg.n; j++)
+        integrals |= strstr(dg.v[j].text, "from the shapes' inertia integrals") != NULL;
+    assert_true(integrals);
+    setenv("RF_GRID_INERTIA", "1", 1);
+    int rc = run(deck, &hg, &dg);
+    unsetenv("RF_GRID_INERTIA");
+    assert_int_equal(rc, 0);
+    assert_int_equal(hd.n, hi.n);
+    assert_int_equal(hd.n, hg.n);
+    double big = 0, di = 0, dgr = 0;
+    for (size_t k = 0; k < hd.n; k++) {
+        const double *ud = hd.u + k * hd.ndof, *ui = hi.u + k * hd.ndof, *ug = hg.u + k * hd.ndof;
+        for (int c = 1; c <= 2; c++) {
+            double bd = ud[60 + c] - ud[30 + c];
+            big = fmax(big, fabs(bd));
+            di = fmax(di, fabs(ui[60 + c] - ui[30 + c] - bd));
+            dgr = fmax(dgr, fabs(ug[60 + c] - ug[30 + c] - bd));
+        }
+    }
+    if (getenv("RF_VERBOSE"))
+        fprintf(stderr, "offset bodies, bending %g: integrals %g, grid by grid %g\n", big, di / big,
+                dgr / big);
+    /* as test_modal_matches_direct: the corotational beams' second-order end
+       moments (measured 9e-7 there) */
+    assert_true(big > 1e-4);
+    assert_true(di < 1e-5 * big);
+    assert_true(dgr < 1e-5 * big);
+    rf_diags_free(&dg);
+    hist_free(&hd), hist_free(&hi), hist_free(&hg);
+}
+
 static void test_modal_errors(void **state)
 {
     (void)state;
@@ -194,9 +258,8 @@ static void test_modal_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_modal_matches_direct),
-        cmocka_unit_test(test_modal_tumble),
-        cmocka_unit_test(test_modal_integrals),
+        cmocka_unit_test(test_modal_matches_direct), cmocka_unit_test(test_modal_tumble),
+        cmocka_unit_test(test_modal_integrals),      cmocka_unit_test(test_modal_offsets),
         cmocka_unit_test(test_modal_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -481,7 +481,7 @@ static void test_spin_axisg(void **state)
             }
         }
         memset(f, 0, sizeof f);
-        rf_rocket_loads(r, 0.0, x, R, v, f, NULL, NULL);
+        rf_rocket_loads(r, 0.0, NULL, x, R, v, f, NULL, NULL);
         for (int g = 0; g < 5; g++) {
             double ref = pass == 0 ? 0.0 : gm[g] * w2 * (z[g] - zcg + sin(th[2]) * (g - 2.0));
             fprintf(stderr, "AXISG pass %d grid %d: F_z %.12e, reference %.12e\n", pass, g + 1,

@@ -120,10 +120,15 @@ typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, c
                             const double C[9]);
 
 /* The loads at time t and state (per grid: position x, 3; rotation R, 9;
- * velocity and spatial angular velocity v, 6; all basic) added to f (6 per
- * grid: force, moment, basic), and with add their derivative. */
-void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double *R,
-                     const double *v, double *f, rf_rkadd_fn add, void *ctx);
+ * velocity and spatial angular velocity v, 6) added to f (6 per grid: force,
+ * moment), and with add their derivative. The state and the loads are in
+ * basic (Rf NULL) or in axes turned by Rf from basic (a vector a in them is
+ * Rf a in basic; the origin anywhere): the loads depend only on the
+ * rocket's shape and motion relative to the free stream, which flows along
+ * Rf^T t0 in those axes. A grid's rotation maps its reference vectors into
+ * the same axes. */
+void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
+                     const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx);
 
 /* The shapes of the axial loads in the reference configuration, a unit
  * thrust at G1 along G1 -> G2 and the drag's shares along the axis, into f
@@ -135,10 +140,11 @@ size_t rf_rocket_axial_loads(const rf_rocket *r, double *f);
 size_t rf_rocket_pairs(const rf_rocket *r, int32_t *pairs);
 
 /* The angle-of-attack monitors (RKMONIT): their number, name (NAME, or
- * "G<id>"), limit [deg]; alpha [deg] of each at a state. */
+ * "G<id>"), limit [deg]; alpha [deg] of each at a state (axes as
+ * rf_rocket_loads). */
 size_t rf_rocket_nmonitors(const rf_rocket *r);
 const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit);
-void rf_rocket_alpha(const rf_rocket *r, double t, const double *x, const double *R,
-                     const double *v, double *alpha);
+void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const double *x,
+                     const double *R, const double *v, double *alpha);
 
 #endif

@@ -488,7 +488,8 @@ typedef struct line {
     double c[3], e[3], b[3];
 } line;
 
-static void fit(const rf_rocket *r, const double *x, const double *R, const double *v, line *L)
+static void fit(const rf_rocket *r, const double tf[3], const double *x, const double *R,
+                const double *v, line *L)
 {
     double g[3] = {0}, vb[3] = {0};
     memset(L, 0, sizeof *L);
@@ -507,7 +508,7 @@ static void fit(const rf_rocket *r, const double *x, const double *R, const doub
         L->c[i] /= r->mass, g[i] -= r->ms * L->c[i];
     double l = sqrt(dot3(g, g));
     for (int i = 0; i < 3; i++)
-        L->e[i] = l > 0 ? g[i] / l : r->t0[i];
+        L->e[i] = l > 0 ? g[i] / l : tf[i];
     if (r->axis_g >= 0) /* RKSPIN AXISG: the seed's axis, that grid's turned reference axis */
         rf_m3v(R + 9 * r->axis_g, r->t0, L->e);
     if (!v) return;
@@ -515,9 +516,9 @@ static void fit(const rf_rocket *r, const double *x, const double *R, const doub
        with mass over their stations; sum m s = 0, so the mean drops out */
     for (size_t k = 0; k < r->nmp && r->ss > 0; k++) {
         const double *vg = v + 6 * r->mp[k].g;
-        double d = dot3(vg, r->t0);
+        double d = dot3(vg, tf);
         for (int i = 0; i < 3; i++)
-            vb[i] += r->mp[k].m * r->mp[k].s * (vg[i] - d * r->t0[i]);
+            vb[i] += r->mp[k].m * r->mp[k].s * (vg[i] - d * tf[i]);
     }
     for (int i = 0; i < 3 && r->ss > 0; i++)
         L->b[i] = vb[i] / r->ss;
@@ -526,23 +527,23 @@ static void fit(const rf_rocket *r, const double *x, const double *R, const doub
 /* The local flow at an aerodynamic grid (station s): the unit relative wind
  * w and its length; the lateral velocity of the grid, QSTEADY's or the
  * rigid pitching one. */
-static double wind(const rf_rocket *r, const rf_flight *f, const line *L, double s,
-                   const double *vg, double w[3])
+static double wind(const rf_rocket *r, const double tf[3], const rf_flight *f, const line *L,
+                   double s, const double *vg, double w[3])
 {
     double vl[3];
     if (r->qsteady) {
-        double d = dot3(vg, r->t0);
+        double d = dot3(vg, tf);
         for (int i = 0; i < 3; i++)
-            vl[i] = vg[i] - d * r->t0[i];
+            vl[i] = vg[i] - d * tf[i];
     } else {
         for (int i = 0; i < 3; i++)
             vl[i] = s * L->b[i];
     }
     for (int i = 0; i < 3; i++)
-        w[i] = f->V * r->t0[i] - vl[i];
+        w[i] = f->V * tf[i] - vl[i];
     double l = sqrt(dot3(w, w));
     if (!(l > 0)) { /* at rest: no angle of attack */
-        memcpy(w, r->t0, 3 * sizeof *w);
+        memcpy(w, tf, 3 * sizeof *w);
         return 0.0;
     }
     for (int i = 0; i < 3; i++)
@@ -561,14 +562,14 @@ static double wind(const rf_rocket *r, const rf_flight *f, const line *L, double
  * shortens (by some 1e-3 for GR-1 C3), and that change of station times the
  * axis' tilt changes dr near the critical spin by as much as 1.5 % in the
  * response (validation/gr1_routes/reading.md). */
-static void seed_dr(const rf_rocket *r, const line *L, double s, const double d[3], double dr[3])
+static void seed_dr(const double tf[3], const line *L, double s, const double d[3], double dr[3])
 {
     double a[3];
     for (int i = 0; i < 3; i++)
         a[i] = d[i] - s * L->e[i];
-    double at = dot3(a, r->t0);
+    double at = dot3(a, tf);
     for (int i = 0; i < 3; i++)
-        dr[i] = a[i] - at * r->t0[i];
+        dr[i] = a[i] - at * tf[i];
 }
 
 static void add6(double *f, int32_t g, int k, const double v[3])
@@ -577,20 +578,40 @@ static void add6(double *f, int32_t g, int k, const double v[3])
         f[6 * g + k + i] += v[i];
 }
 
-void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double *R,
-                     const double *v, double *f, rf_rkadd_fn add, void *ctx)
+/* The flight and the coefficients at t, from the cache when t is the last
+ * time asked for */
+static const struct rkcache *flight_at(const rf_rocket *r, double t)
 {
     struct rkcache *cc = r->cc;
-    if (!cc->valid || cc->t != t || cc->vscale != r->vscale) {
+    /* the same time to round-off (a step's end reached by t0 + h or by k DT) */
+    if (!cc->valid || !(fabs(cc->t - t) <= 1e-12 * fmax(fabs(t), 1.0)) || cc->vscale != r->vscale) {
         rf_rocket_flight(r, t, &cc->fl);
         for (size_t k = 0; k < r->nae; k++)
             cc->Q[k] = cc->fl.q * r->aref * rf_table_eval(&r->ae[k].cna, cc->fl.mach);
         cc->D = r->have_drag ? cc->fl.q * r->aref * rf_table_eval(&r->cd, cc->fl.mach) : 0.0;
         cc->t = t, cc->vscale = r->vscale, cc->valid = 1;
     }
+    return cc;
+}
+
+/* The free stream's direction in the state's axes: t0 turned by Rf^T */
+static void stream(const rf_rocket *r, const double *Rf, double tf[3])
+{
+    if (Rf)
+        rf_m3tv(Rf, r->t0, tf);
+    else
+        memcpy(tf, r->t0, sizeof r->t0);
+}
+
+void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
+                     const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx)
+{
+    const struct rkcache *cc = flight_at(r, t);
     const rf_flight fl = cc->fl;
+    double tf[3];
+    stream(r, Rf, tf);
     line L;
-    fit(r, x, R, v, &L);
+    fit(r, tf, x, R, v, &L);
     double K[9], C[9], S1[9], S2[9];
     /* thrust along G1 -> G2, tilted by the misalignment towards N (which turns
        with G1), its line moved OFFSET along the tilt */
@@ -653,7 +674,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
     if (w2 > 0) {
         /* the projection normal to the axis e; with AXISG normal to t0, as
            the seed's eq. 8 (seed_dr) */
-        const double *pn = r->axis_g >= 0 ? r->t0 : L.e;
+        const double *pn = r->axis_g >= 0 ? tf : L.e;
         double P[9];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
@@ -665,7 +686,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
             for (int i = 0; i < 3; i++)
                 d[i] = x[3 * p->g + i] + rc[i] - L.c[i];
             if (r->axis_g >= 0)
-                seed_dr(r, &L, p->s, d, dr);
+                seed_dr(tf, &L, p->s, d, dr);
             else
                 rf_m3v(P, d, dr);
             for (int i = 0; i < 3; i++)
@@ -717,7 +738,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
             double Q = cc->Q[k];
             if (Q == 0.0) continue;
             double w[3], tt[3], al[3], F[3];
-            double lw = wind(r, &fl, &L, e->s, v + 6 * e->g, w);
+            double lw = wind(r, tf, &fl, &L, e->s, v + 6 * e->g, w);
             rf_m3v(R + 9 * e->g, r->t0, tt);
             double tw = dot3(tt, w);
             for (int i = 0; i < 3; i++)
@@ -741,7 +762,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *x, const double
                 double P0[9];
                 for (int i = 0; i < 3; i++)
                     for (int j = 0; j < 3; j++)
-                        P0[3 * i + j] = (i == j) - r->t0[i] * r->t0[j];
+                        P0[3 * i + j] = (i == j) - tf[i] * tf[j];
                 rf_m3m(C, P0, S1);
                 for (int i = 0; i < 9; i++)
                     C[i] = -Q * S1[i];
@@ -790,17 +811,18 @@ const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit)
     return r->mo[k].name;
 }
 
-void rf_rocket_alpha(const rf_rocket *r, double t, const double *x, const double *R,
-                     const double *v, double *alpha)
+void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const double *x,
+                     const double *R, const double *v, double *alpha)
 {
-    rf_flight fl;
-    rf_rocket_flight(r, t, &fl);
+    const rf_flight fl = flight_at(r, t)->fl;
+    double tf[3];
+    stream(r, Rf, tf);
     line L;
-    fit(r, x, R, v, &L);
+    fit(r, tf, x, R, v, &L);
     for (size_t k = 0; k < r->nmo; k++) {
         const monit *e = &r->mo[k];
         double w[3], tt[3], al[3];
-        wind(r, &fl, &L, e->s, v + 6 * e->g, w);
+        wind(r, tf, &fl, &L, e->s, v + 6 * e->g, w);
         rf_m3v(R + 9 * e->g, r->t0, tt);
         double tw = dot3(tt, w);
         for (int i = 0; i < 3; i++)

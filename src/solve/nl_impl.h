@@ -185,9 +185,15 @@ int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, d
 int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg);
 int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);
-double rf_nlm_damping_work(const nl *s);       /* the step's, of the modal damping */
-void rf_nlm_output(nl *s);                     /* the g-set state complete, for the output */
-double rf_nlm_kinetic(const nl *s);            /* the kinetic energy, from the last evaluation */
+double rf_nlm_damping_work(const nl *s); /* the step's, of the modal damping */
+void rf_nlm_output(nl *s);               /* the g-set state complete, for the output */
+/* 1 when the floating frame keeps the step's work and state itself (no HHT
+   or generalised-alpha weights on g-set forces): the g-set state is then
+   made only for the output (rf_nlm_output), not at every step */
+int rf_nlm_own(const nl *s);
+double rf_nlm_ext_work(const nl *s);         /* with rf_nlm_own: the step's, of the applied loads */
+const double *rf_nlm_alpha(nl *s, double t); /* the monitors' angles, or NULL */
+double rf_nlm_kinetic(const nl *s);          /* the kinetic energy, from the last evaluation */
 void rf_nlm_report(const nl *s, rf_diags *dg); /* a warning when theta left its range */
 int rf_nlm_start(nl *s, double t, rf_diags *dg);
 void rf_nlm_free(nl *s);

@@ -13,10 +13,12 @@
  * and q) are integrated by the direct path's scheme (Newmark or HHT on x and
  * q, on the material angular velocity for R). Each evaluation maps z to the
  * grids' positions, rotations and velocities, evaluates the direct path's
- * loads (follower forces, rocket cards) from them, adds the grid bodies'
- * inertia (grid by grid in the frame's axes, or from the shapes' inertia
- * integrals when no body is offset and no rocket card reads every grid), and
- * projects the residual on the motions of z (Galerkin). The elastic forces
+ * loads from them (follower forces on the g-set, the rocket cards in the
+ * frame's axes), adds the grid bodies' inertia (from the shapes' inertia
+ * integrals, offsets included; grid by grid in the frame's axes for checks
+ * or when the direct path's forces carry the bodies), and projects the
+ * residual on the motions of z (Galerkin). The g-set state is made at the
+ * output times; the step's work and HHT's start term are kept on z. The elastic forces
  * are the reduced stiffness K_q q, the reduced damping, and each element's
  * axial force N = EA (e . du) / l0 acting on its chord's rotation,
  * (N / l0) (I - e e^T) du: the geometric stiffness the corotational elements
@@ -40,7 +42,7 @@
 
 typedef struct gel { /* an element's geometric stiffness */
     int32_t a, b;
-    double e[3], k, l, wa[3], wb[3];
+    double e[3], kl, wa[3], wb[3]; /* kl = EA / l0^2 */
 } gel;
 
 /* The shapes' inertia integrals over the grid bodies (point masses m at X,
@@ -54,8 +56,17 @@ typedef struct invar {
     double JS[9], *JP, *Lam, *Gam; /* sum J; per k: J rho_k (3), -J S(rho_k), S(rho_k) J (9) */
     /* per k, l: rho_k^T J rho_l; rho_l x J rho_k + J rho_l x rho_k + J (rho_k x rho_l) */
     double *Jq, *Y;
-    double *W, *Q; /* work: the contractions with q (21 per k), the forces (6 + nq) */
+    /* the offsets' turn to second order, per k, l: h_kl = sum m (rho_k x (rho_l x c)
+       + rho_l x (rho_k x c)) / 2 (3) and sum h_kl X^T (9); NULL without offsets */
+    double *Ho, *Hx;
+    /* the same packed for one product each with q, q', q'': rows k by k,
+       ZQ (NZQ per k: C_kl, E_lk, M_kl, h_kl, H_kl), ZD (E_lk, Y_kl), ZA (M_kl,
+       J_kl); columns l */
+    double *ZQ, *ZD, *ZA;
+    double *W, *Q; /* work: the contractions (NZQ + 8 per k), the forces (6 + nq) */
 } invar;
+
+enum { NZQ = 25, NZD = 6, NZA = 2 };
 
 typedef struct nlmodal {
     size_t ng, nq, nz, nmodes, nload;
@@ -77,16 +88,26 @@ typedef struct nlmodal {
     double *fc, *fc0; /* nq: their damping part, for the damping work */
     /* per grid, body frame: elastic displacement, velocity, acceleration (6) */
     double *ue, *ve, *ae, *fb, *fg, *rs;
-    double *fIb;             /* per grid, frame axes: the grid body's inertia force and moment */
-    double *rs2;             /* with iv: the sizes of the shapes' inertia forces */
-    double *ue0, *ve0, *ae0; /* their values at the step start */
-    double *fp;              /* 2 x nq: the shapes' projections of fb and fg */
-    int direct;              /* map v and a by the shapes, not by Newmark's rule */
-    int moments;             /* a dynamic load has moments (their work needs the grids' turns) */
-    double T;                /* the kinetic energy at the last map (own inertia) */
-    double t_big, th_big;    /* the first time an elastic rotation passed 0.1 rad, or -1 */
-    invar *iv;               /* the inertia by the integrals (NULL: grid by grid, in map) */
-    uint8_t *active;         /* with iv: the grids the loads read or load */
+    double *fIb;          /* per grid, frame axes: the grid body's inertia force and moment */
+    double *rs2;          /* with iv: the sizes of the shapes' inertia forces */
+    double *fp;           /* 2 x nq: the shapes' projections of fb and fg */
+    double T;             /* the kinetic energy at the last map (own inertia) */
+    double t_big, th_big; /* the first time an elastic rotation passed 0.1 rad, or -1 */
+    invar *iv;            /* the inertia by the integrals (NULL: grid by grid, in map) */
+    uint8_t *active;      /* with iv: the grids the loads read or load */
+    uint8_t *reads;       /* the grids whose g-set state the direct path's loads read */
+    /* with the rocket cards, per grid in the frame's axes: the position from
+       the reference centre of mass (3), the rotation (9), the velocity and
+       angular velocity (6), and the rocket's loads (6) */
+    double *xb, *Eb, *vb, *fr;
+    /* the applied loads: per grid in the frame's axes (6), and on z (6 + nq:
+       force in basic, moment about the origin in the frame's axes, shapes')
+       now and at the step start; the step's work; the frame's turn in it */
+    double *pa, *pz, *pz0, dW, dth[3];
+    double *pb, *pb0; /* per grid, basic: the applied loads now, at the step start */
+    int own;          /* rf_nlm_own */
+    double *monit;    /* the monitors' angles */
+    double pnow;      /* the size of the applied loads at the last evaluation */
     size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
@@ -138,6 +159,7 @@ static void kin(nl *s)
     double X[9], th[3];
     rf_m3tm(md->R0, md->R, X);
     rf_rot_log(X, th);
+    memcpy(md->dth, th, sizeof th);
     for (int i = 0; i < 3; i++) {
         md->Am[i] = (th[i] - h * md->Om0[i] - h * h * (0.5 - be) * md->Am0[i]) / (be * h * h);
         md->Om[i] = md->Om0[i] + h * ((1 - ga) * md->Am0[i] + ga * md->Am[i]);
@@ -163,89 +185,101 @@ static void apply(nl *s, const double *dz, double c)
         md->q[k] += c * dz[6 + k];
 }
 
-/* Every grid's state from z: positions, rotations, velocities and
- * accelerations into the g-set arrays the direct path's forces read. */
+/* A grid's g-set state (CD) from its state in the frame's axes: r the
+ * position from the reference centre of mass, t1v the velocity relative to
+ * the frame's origin, E the elastic rotation, Omi the material angular
+ * velocity. Its rotation R E and spatial angular velocity into R and Om. */
+static void grid_gset(nl *s, size_t g, const double r[3], const double t1v[3], const double E[9],
+                      const double Omi[3])
+{
+    const nlmodal *md = s->md;
+    const rf_grid *gr = &s->m->grids[g];
+    double xw[3], vb[3], d[3], vv[3], Ri[9], w[3];
+    rf_m3v(md->R, r, xw);
+    rf_m3v(md->R, t1v, vb);
+    for (int i = 0; i < 3; i++) {
+        d[i] = md->x[i] + xw[i] - gr->x[i];
+        vv[i] = md->v[i] + vb[i];
+    }
+    tocd(gr, d, s->u + gr->dof);
+    tocd(gr, vv, s->v + gr->dof);
+    rf_m3m(md->R, E, Ri);
+    memcpy(s->R + 9 * g, Ri, sizeof Ri);
+    memcpy(s->Om + 3 * g, Omi, 3 * sizeof *Omi);
+    rf_m3v(Ri, Omi, w);
+    tocd(gr, w, s->v + gr->dof + 3);
+}
+
+/* Every grid's state from z. In the frame's axes for the rocket cards
+ * (xb, Eb, vb) and the frame path's own inertia; in the g-set arrays
+ * (positions, rotations, velocities, and with full the accelerations) where
+ * the direct path reads them: its follower loads' grids, its grid bodies,
+ * the output. publish() fills the rest at a step's end. */
 static void map(nl *s, int full)
 {
     nlmodal *md = s->md;
     const rf_model *m = s->m;
     size_t ng = md->ng, nq = md->nq;
     int n6 = (int)(6 * ng);
-    /* u_e = Phi q; in a step v_e and a_e by Newmark's rule from the start's,
-       as kin() has q' and q'' (one product instead of three) */
-    cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->q, 1, 0.0, md->ue, 1);
-    if (md->direct) {
-        cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->qd, 1, 0.0,
-                    md->ve, 1);
-        cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, md->qdd, 1, 0.0,
-                    md->ae, 1);
-    } else {
-        double h = s->h, be = s->s.beta, ga = s->s.gamma, cb = 1.0 / (be * h * h);
-        for (int i = 0; i < n6; i++) {
-            double a =
-                (md->ue[i] - md->ue0[i] - h * md->ve0[i] - h * h * (0.5 - be) * md->ae0[i]) * cb;
-            md->ae[i] = a;
-            md->ve[i] = md->ve0[i] + h * ((1 - ga) * md->ae0[i] + ga * a);
-        }
-    }
+    int own = s->no_bodies, acc = !s->no_bodies || full, rk = s->rk != NULL;
+    /* u_e, v_e and, where read, a_e = Phi (q, q', q'') */
+    const double *qs[3] = {md->q, md->qd, md->qdd};
+    double *us[3] = {md->ue, md->ve, md->ae};
+    for (int k = 0; k < (acc || (own && !md->iv) ? 3 : 2); k++)
+        cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n6, 1.0, md->phi, n6, qs[k], 1, 0.0, us[k],
+                    1);
     /* the frame's state in locals: the stores below cannot alias them */
-    double R[9], Om[3], Am[3], xf[3], vf[3], xc[3], Ra0[3];
+    double R[9], Om[3], Am[3], vf[3], xc[3], Ra0[3];
     memcpy(R, md->R, sizeof R), memcpy(Om, md->Om, sizeof Om), memcpy(Am, md->Am, sizeof Am);
-    memcpy(xf, md->x, sizeof xf), memcpy(vf, md->v, sizeof vf), memcpy(xc, md->xc, sizeof xc);
+    memcpy(vf, md->v, sizeof vf), memcpy(xc, md->xc, sizeof xc);
     rf_m3tv(R, md->a, Ra0); /* the frame's acceleration in its axes */
-    /* the grids' rotations and spatial angular velocities when something reads
-       them: the rocket cards' loads, the direct path's grid bodies, the output
-       (the frame path's inertia and energy work in the frame's axes) */
-    int needR = full || md->moments || s->rk || !s->no_bodies;
-    int own = s->no_bodies, acc = !s->no_bodies || full;
-    double vfb[3], T = 0; /* the frame's velocity in its axes; the kinetic energy */
+    double vfb[3], T = 0;   /* the frame's velocity in its axes; the kinetic energy */
     rf_m3tv(R, vf, vfb);
-    double *restrict u = s->u, *restrict v = s->v, *restrict a = s->a;
-    int some = md->iv && !full; /* only the grids the loads read: inertia by integrals */
+    double *restrict a = s->a;
+    /* with the integrals only the grids the loads read or load */
+    int some = md->iv && !full && !rk;
     for (size_t g = 0; g < ng; g++) {
         if (some && !md->active[g]) continue;
+        int gset = full || !s->no_bodies || md->reads[g];
+        if (!gset && !rk && (!own || md->iv)) continue;
         const rf_grid *gr = &m->grids[g];
         const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
-        double r[3], xw[3], vb[3], t1[3], t2[3], wr[3], w[3];
+        double r[3], t1[3], t2[3], wr[3], w[3];
         for (int i = 0; i < 3; i++)
             r[i] = gr->x[i] - xc[i] + ue[i];
-        rf_m3v(R, r, xw);
         rf_cross(Om, r, wr); /* Om x r, in the velocity and the acceleration */
         double t1v[3];       /* the velocity relative to the frame's origin, its axes */
         for (int i = 0; i < 3; i++)
             t1v[i] = wr[i] + ve[i];
-        rf_m3v(R, t1v, vb);
-        double t1b[3]; /* the grid's acceleration in the frame's axes, less R^T a */
+        /* the grid's rotation R exp(theta); its material angular velocity
+           E^T Om + theta' */
+        double E[9], eo[3], Omi[3];
+        rf_m3exp(ue + 3, E);
+        rf_m3tv(E, Om, eo);
+        for (int i = 0; i < 3; i++)
+            Omi[i] = eo[i] + ve[3 + i];
+        if (rk) { /* the rocket's state, in the frame's axes */
+            double *xb = md->xb + 3 * g, *vb = md->vb + 6 * g;
+            memcpy(xb, r, sizeof r);
+            memcpy(md->Eb + 9 * g, E, sizeof E);
+            for (int i = 0; i < 3; i++)
+                vb[i] = vfb[i] + t1v[i];
+            rf_m3v(E, Omi, vb + 3);
+        }
+        if (gset) grid_gset(s, g, r, t1v, E, Omi);
+        if (!acc && (!own || md->iv)) continue;
+        /* the acceleration in the frame's axes, less R^T a; the material
+           angular acceleration E^T Am + (E^T Om) x theta' + theta'' */
+        double t1b[3], ea[3], Ami[3];
         rf_cross(Am, r, t1b);
         rf_cross(Om, wr, t1);
         rf_cross(Om, ve, t2);
         for (int i = 0; i < 3; i++)
             t1b[i] += t1[i] + 2.0 * t2[i] + ae[i];
-        double d[3], vv[3];
-        for (int i = 0; i < 3; i++) {
-            d[i] = xf[i] + xw[i] - gr->x[i];
-            vv[i] = vf[i] + vb[i];
-        }
-        tocd(gr, d, u + gr->dof);
-        tocd(gr, vv, v + gr->dof);
-        /* the grid's rotation R exp(theta); its material angular velocity
-           E^T Om + theta' and acceleration E^T Am + (E^T Om) x theta' + theta'' */
-        double E[9], Ri[9], eo[3], ea[3], Omi[3], Ami[3];
-        rf_m3exp(ue + 3, E);
-        rf_m3tv(E, Om, eo);
         rf_m3tv(E, Am, ea);
         rf_cross(eo, ve + 3, t1);
-        for (int i = 0; i < 3; i++) {
-            Omi[i] = eo[i] + ve[3 + i];
+        for (int i = 0; i < 3; i++)
             Ami[i] = ea[i] + t1[i] + ae[3 + i];
-        }
-        memcpy(s->Om + 3 * g, Omi, sizeof Omi);
-        if (needR) {
-            rf_m3m(R, E, Ri);
-            memcpy(s->R + 9 * g, Ri, sizeof Ri);
-            rf_m3v(Ri, Omi, w);
-            tocd(gr, w, v + gr->dof + 3);
-        }
         if (acc) {
             double ab[3], aa[3];
             memcpy(s->Am + 3 * g, Ami, sizeof Ami);
@@ -253,7 +287,7 @@ static void map(nl *s, int full)
             for (int i = 0; i < 3; i++)
                 aa[i] = md->a[i] + ab[i];
             tocd(gr, aa, a + gr->dof);
-            rf_m3v(Ri, Ami, w);
+            rf_m3v(s->R + 9 * g, Ami, w);
             tocd(gr, w, a + gr->dof + 3);
         }
         if (!own || md->iv) continue;
@@ -281,6 +315,99 @@ static void map(nl *s, int full)
     md->T = T;
 }
 
+/* The applied loads of the last evaluation on z (pz), and with the step
+ * start's (pz0) their work over the step by the trapezoidal rule: frame
+ * force (basic) on its translation, moment on its turn log(R0^T R), the
+ * shapes' loads on q. */
+static void applied_work(nl *s)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    size_t ng = md->ng, nq = md->nq;
+    double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+    for (size_t g = 0; g < ng; g++) {
+        const double *pa = md->pa + 6 * g;
+        double xr[3], c[3];
+        for (int i = 0; i < 3; i++)
+            xr[i] = m->grids[g].x[i] - md->xc[i] + md->ue[6 * g + i];
+        rf_cross(xr, pa, c);
+        for (int i = 0; i < 3; i++)
+            F[i] += pa[i], M[i] += c[i] + pa[3 + i];
+    }
+    rf_m3v(md->R, F, md->pz);
+    memcpy(md->pz + 3, M, sizeof M);
+    for (size_t g = 0; g < ng; g++) { /* in basic, for HHT's start term */
+        rf_m3v(md->R, md->pa + 6 * g, md->pb + 6 * g);
+        rf_m3v(md->R, md->pa + 6 * g + 3, md->pb + 6 * g + 3);
+    }
+    int n6 = (int)(6 * ng);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->pa, 1, 0.0,
+                md->pz + 6, 1);
+    double W = 0;
+    for (int i = 0; i < 3; i++)
+        W += (md->pz0[i] + md->pz[i]) * (md->x[i] - md->x0[i]) +
+             (md->pz0[3 + i] + md->pz[3 + i]) * md->dth[i];
+    for (size_t k = 0; k < nq; k++)
+        W += (md->pz0[6 + k] + md->pz[6 + k]) * (md->q[k] - md->q0[k]);
+    md->dW = 0.5 * W;
+}
+
+int rf_nlm_own(const nl *s)
+{
+    return s->md->own;
+}
+
+double rf_nlm_ext_work(const nl *s)
+{
+    return s->md->dW;
+}
+
+const double *rf_nlm_alpha(nl *s, double t)
+{
+    nlmodal *md = s->md;
+    if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
+    rf_rocket_alpha(s->rk, t, md->R, md->xb, md->Eb, md->vb, md->monit);
+    return md->monit;
+}
+
+/* The g-set state of every grid at the current z (map's last shapes' rates),
+ * with the rocket's loads of the last evaluation in p and the nonlinear
+ * loads: what the step's end (work, monitors, output, HHT's start) reads. */
+static void publish(nl *s)
+{
+    nlmodal *md = s->md;
+    const rf_model *m = s->m;
+    double Om[3];
+    memcpy(Om, md->Om, sizeof Om);
+    for (size_t g = 0; g < md->ng; g++) {
+        const rf_grid *gr = &m->grids[g];
+        const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g;
+        double r[3], t1v[3], E[9], eo[3], Omi[3];
+        for (int i = 0; i < 3; i++)
+            r[i] = gr->x[i] - md->xc[i] + ue[i];
+        rf_cross(Om, r, t1v);
+        for (int i = 0; i < 3; i++)
+            t1v[i] += ve[i];
+        rf_m3exp(ue + 3, E);
+        rf_m3tv(E, Om, eo);
+        for (int i = 0; i < 3; i++)
+            Omi[i] = eo[i] + ve[3 + i];
+        grid_gset(s, g, r, t1v, E, Omi);
+    }
+    if (!s->rk) return;
+    memset(s->pnl, 0, s->n * sizeof *s->pnl);
+    for (size_t g = 0; g < md->ng; g++) {
+        const rf_grid *gr = &m->grids[g];
+        for (int k = 0; k < 6; k += 3) {
+            double f[3];
+            rf_m3v(md->R, md->fr + 6 * g + k, f);
+            tocd(gr, f, s->pnl + gr->dof + k);
+        }
+    }
+    for (size_t k = 0; k < s->n; k++)
+        s->p[k] += s->pnl[k];
+}
+
 /* The inertia forces of the grid bodies on the frame (force, moment about
  * its origin, its axes) and on the shapes, Q (6 + nq), from the integrals:
  * exact for the point masses, the rotary inertias to first order in the
@@ -296,43 +423,40 @@ static void inertia(const nlmodal *md, double *Q)
     const double *q = md->q, *qd = md->qd, *qa = md->qdd, *w = md->Om, *al = md->Am;
     double a0[3], S[3] = {iv->s0[0], iv->s0[1], iv->s0[2]}, Pqd[3] = {0}, Pqa[3] = {0};
     rf_m3tv(md->R, md->a, a0);
-    /* the integrals contracted with q once: Cq_k = sum_l q_l C_kl (9 each),
-       Eq_k = sum_l q_l E_lk, Ed_k = sum_l q'_l E_lk, (M q)_k, (M q'')_k,
-       (J q'')_k, Yd_k = sum_l q'_l Y_kl */
-    double *W = iv->W, *Cq = W, *Eq = W + 9 * nq, *Ed = W + 12 * nq, *Mqq = W + 15 * nq,
-           *Mqa = W + 16 * nq, *Jqa = W + 17 * nq, *Yd = W + 18 * nq;
-    memset(W, 0, nq * 21 * sizeof *W);
-    for (size_t k = 0; k < nq; k++) {
-        double *ck = Cq + 9 * k, *ek = Eq + 3 * k, *edk = Ed + 3 * k, *yk = Yd + 3 * k;
-        for (size_t l = 0; l < nq; l++) {
-            const double *C = iv->C + 9 * (nq * k + l), *E = iv->E + 3 * (nq * l + k);
-            const double *Y = iv->Y + 3 * (nq * k + l);
-            double ql = q[l], qdl = qd[l];
-            for (int i = 0; i < 9; i++)
-                ck[i] += ql * C[i];
-            for (int i = 0; i < 3; i++)
-                ek[i] += ql * E[i], edk[i] += qdl * E[i], yk[i] += qdl * Y[i];
-            Mqq[k] += iv->Mq[nq * k + l] * ql, Mqa[k] += iv->Mq[nq * k + l] * qa[l];
-            Jqa[k] += iv->Jq[nq * k + l] * qa[l];
-        }
+    /* the integrals contracted with q, q', q'' once (three products): per k,
+       Cq_k = sum_l q_l C_kl (9), Eq_k = sum_l q_l E_lk, (M q)_k, hq_k = sum_l q_l
+       h_kl, Hq_k = sum_l q_l H_kl (9); Ed_k = sum_l q'_l E_lk, Yd_k = sum_l q'_l
+       Y_kl; (M q'')_k, (J q'')_k */
+    double *W = iv->W, *WQ = W, *WD = W + NZQ * nq, *WA = WD + NZD * nq;
+    int n = (int)nq;
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZQ * n, n, 1.0, iv->ZQ, n, q, 1, 0.0, WQ, 1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZD * n, n, 1.0, iv->ZD, n, qd, 1, 0.0, WD, 1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZA * n, n, 1.0, iv->ZA, n, qa, 1, 0.0, WA, 1);
+#define CQ(k) (WQ + NZQ * (k))
+#define EQ(k) (WQ + NZQ * (k) + 9)
+#define MQQ(k) (WQ[NZQ * (k) + 12])
+#define ED(k) (WD + NZD * (k))
+#define YD(k) (WD + NZD * (k) + 3)
+#define MQA(k) (WA[NZA * (k)])
+#define JQA(k) (WA[NZA * (k) + 1])
+    for (size_t k = 0; k < nq; k++)
         for (int i = 0; i < 3; i++)
             S[i] += iv->P[3 * k + i] * q[k], Pqd[i] += iv->P[3 * k + i] * qd[k],
                 Pqa[i] += iv->P[3 * k + i] * qa[k];
-    }
     /* I(q) = (sum m |r|^2) 1 - sum m r r^T; sum m r.v; sum m v r^T; sum m r x a */
     double In[9], G[9], tr = iv->tr0, rv = 0, VR[9] = {0}, ra[3] = {0};
     memcpy(G, iv->G0, sizeof G);
     for (size_t k = 0; k < nq; k++) {
-        const double *Bk = iv->B + 9 * k, *ck = Cq + 9 * k;
-        tr += (2 * iv->a[k] + Mqq[k]) * q[k];
-        rv += (iv->a[k] + Mqq[k]) * qd[k];
+        const double *Bk = iv->B + 9 * k, *ck = CQ(k);
+        tr += (2 * iv->a[k] + MQQ(k)) * q[k];
+        rv += (iv->a[k] + MQQ(k)) * qd[k];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 G[3 * i + j] += q[k] * (Bk[3 * i + j] + Bk[3 * j + i] + ck[3 * i + j]);
         for (int i = 0; i < 9; i++)
             VR[i] += qd[k] * (Bk[i] + ck[i]);
         for (int i = 0; i < 3; i++)
-            ra[i] += qa[k] * (iv->D[3 * k + i] + Eq[3 * k + i]);
+            ra[i] += qa[k] * (iv->D[3 * k + i] + EQ(k)[i]);
     }
     for (int i = 0; i < 9; i++)
         In[i] = (i % 4 == 0 ? tr : 0.0) - G[i];
@@ -363,7 +487,7 @@ static void inertia(const nlmodal *md, double *Q)
     double ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     for (size_t k = 0; k < nq; k++) {
         double Lw[3], Gw[3], wJ[3], Bw[3], Bk[9];
-        const double *JPk = iv->JP + 3 * k, *ck = Cq + 9 * k;
+        const double *JPk = iv->JP + 3 * k, *ck = CQ(k);
         rf_m3v(iv->Lam + 9 * k, w, Lw);
         rf_m3v(iv->Gam + 9 * k, w, Gw);
         rf_cross(w, JPk, wJ);
@@ -377,11 +501,35 @@ static void inertia(const nlmodal *md, double *Q)
         rf_m3v(Bk, w, Bw);
         double Qk = 0;
         for (int i = 0; i < 3; i++)
-            Qk += iv->P[3 * k + i] * a0[i] + al[i] * (iv->D[3 * k + i] + Eq[3 * k + i]) +
-                  w[i] * Bw[i] + 2.0 * w[i] * Ed[3 * k + i] + JPk[i] * al[i] - w[i] * Gw[i] +
-                  Yd[3 * k + i] * w[i];
-        Q[6 + k] = Qk - ww * (iv->a[k] + Mqq[k]) + Mqa[k] + Jqa[k];
+            Qk += iv->P[3 * k + i] * a0[i] + al[i] * (iv->D[3 * k + i] + EQ(k)[i]) + w[i] * Bw[i] +
+                  2.0 * w[i] * ED(k)[i] + JPk[i] * al[i] - w[i] * Gw[i] + YD(k)[i] * w[i];
+        Q[6 + k] = Qk - ww * (iv->a[k] + MQQ(k)) + MQA(k) + JQA(k);
     }
+    if (!iv->Ho) return;
+    /* the offsets turned to second order, E c = c + th x c + th x (th x c) / 2, in
+       the rigid acceleration a0 + A X, A = S(al) + S(w) S(w): the virtual work of
+       m (a0 + A X) through the second-order part, sum_l q_l (h_kl . a0 + A : H_kl),
+       first order in q (a thrust's acceleration on offset masses) */
+    double A[9], Sw[9], Sa[9];
+    rf_skew(w, Sw);
+    rf_skew(al, Sa);
+    rf_m3m(Sw, Sw, A);
+    for (int i = 0; i < 9; i++)
+        A[i] += Sa[i];
+    for (size_t k = 0; k < nq; k++) {
+        const double *h = WQ + NZQ * k + 13, *H = h + 3;
+        double d = h[0] * a0[0] + h[1] * a0[1] + h[2] * a0[2];
+        for (int i = 0; i < 9; i++)
+            d += A[i] * H[i];
+        Q[6 + k] += d;
+    }
+#undef CQ
+#undef EQ
+#undef MQQ
+#undef ED
+#undef YD
+#undef MQA
+#undef JQA
 }
 
 /* The kinetic energy from the integrals: 1/2 sum m |v0 + w x r + v|^2 +
@@ -428,17 +576,16 @@ static double inertia_energy(const nlmodal *md)
            dotn(w, JPq, 3) + 0.5 * jq;
 }
 
-/* The integrals over the grid bodies (none offset) and the grids the loads
- * read; 0, 1 when a body is offset (grid by grid then), -1 out of memory. */
+/* The integrals over the grid bodies and the grids the loads read or load;
+ * 0, or -1 out of memory. A body offset by c from its grid is its mass at
+ * X + c, moving with the shapes phi_k + rho_k x c (the offset turned by the
+ * grid to first order in its elastic rotation, as the frame path takes
+ * them), and its inertia about its centre of mass, J - m (|c|^2 1 - c c^T). */
 static int inertia_setup(nl *s)
 {
     nlmodal *md = s->md;
     const rf_model *m = s->m;
     size_t ng = md->ng, nq = md->nq;
-    for (size_t g = 0; g < ng; g++) {
-        const body *b = &s->bd[g];
-        if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) return 1;
-    }
     invar *iv = calloc(1, sizeof *iv);
     md->active = calloc(ng + 1, 1);
     if (!iv || !md->active) {
@@ -452,16 +599,43 @@ static int inertia_setup(nl *s)
     iv->E = calloc(3 * n2, sizeof(double)), iv->JP = calloc(3 * nq + 1, sizeof(double));
     iv->Lam = calloc(9 * nq + 1, sizeof(double)), iv->Gam = calloc(9 * nq + 1, sizeof(double));
     iv->Jq = calloc(n2, sizeof(double)), iv->Y = calloc(3 * n2, sizeof(double));
-    iv->W = calloc(21 * nq + 1, sizeof(double)), iv->Q = calloc(6 + nq, sizeof(double));
+    iv->W = calloc((NZQ + NZD + NZA) * nq + 1, sizeof(double));
+    iv->Q = calloc(6 + nq, sizeof(double));
+    iv->ZQ = calloc(NZQ * n2, sizeof(double)), iv->ZD = calloc(NZD * n2, sizeof(double));
+    iv->ZA = calloc(NZA * n2, sizeof(double));
     md->iv = iv;
     if (!iv->P || !iv->a || !iv->D || !iv->B || !iv->Mq || !iv->C || !iv->E || !iv->JP ||
-        !iv->Lam || !iv->Gam || !iv->Jq || !iv->Y || !iv->W || !iv->Q)
+        !iv->Lam || !iv->Gam || !iv->Jq || !iv->Y || !iv->W || !iv->Q || !iv->ZQ || !iv->ZD ||
+        !iv->ZA)
         return -1;
+    double *ph = malloc((3 * nq + 1) * sizeof *ph); /* one grid's phi_k + rho_k x c */
+    if (!ph) return -1;
+    for (size_t g = 0; g < ng && !iv->Ho; g++) {
+        const double *c = s->bd[g].c;
+        if (s->bd[g].m != 0 && (c[0] != 0 || c[1] != 0 || c[2] != 0)) {
+            iv->Ho = calloc(3 * n2, sizeof(double)), iv->Hx = calloc(9 * n2, sizeof(double));
+            if (!iv->Ho || !iv->Hx) {
+                free(ph);
+                return -1;
+            }
+        }
+    }
     for (size_t g = 0; g < ng; g++) {
-        const body *b = &s->bd[g];
-        double X[3], mb = b->m;
-        for (int i = 0; i < 3; i++)
-            X[i] = m->grids[g].x[i] - md->xc[i];
+        const body *bg = &s->bd[g];
+        double X[3], mb = bg->m, cc = dotn(bg->c, bg->c, 3);
+        body bc = *bg, *b = &bc; /* J about the centre of mass */
+        for (int i = 0; i < 3; i++) {
+            X[i] = m->grids[g].x[i] - md->xc[i] + bg->c[i];
+            for (int j = 0; j < 3; j++)
+                b->J[3 * i + j] -= mb * ((i == j) * cc - bg->c[i] * bg->c[j]);
+        }
+        for (size_t k = 0; k < nq; k++) {
+            const double *pk = md->phi + 6 * ng * k + 6 * g;
+            double rc[3];
+            rf_cross(pk + 3, bg->c, rc);
+            for (int i = 0; i < 3; i++)
+                ph[3 * k + i] = pk[i] + rc[i];
+        }
         iv->M += mb;
         for (int i = 0; i < 3; i++) {
             iv->s0[i] += mb * X[i];
@@ -470,7 +644,7 @@ static int inertia_setup(nl *s)
         }
         iv->tr0 += mb * dotn(X, X, 3);
         for (size_t k = 0; k < nq; k++) {
-            const double *pk = md->phi + 6 * ng * k + 6 * g, *rk = pk + 3;
+            const double *pk = ph + 3 * k, *rk = md->phi + 6 * ng * k + 6 * g + 3;
             double c[3], Jr[3], Sr[9], t[9];
             rf_cross(X, pk, c);
             rf_m3v(b->J, rk, Jr);
@@ -489,7 +663,7 @@ static int inertia_setup(nl *s)
             for (int i = 0; i < 9; i++)
                 iv->Gam[9 * k + i] += t[i];
             for (size_t l = 0; l < nq; l++) {
-                const double *pl = md->phi + 6 * ng * l + 6 * g, *rl = pl + 3;
+                const double *pl = ph + 3 * l, *rl = md->phi + 6 * ng * l + 6 * g + 3;
                 double e[3], Jl[3], y1[3], y2[3], y3[3], rr[3];
                 size_t kl = nq * k + l;
                 iv->Mq[kl] += mb * dotn(pk, pl, 3);
@@ -505,10 +679,40 @@ static int inertia_setup(nl *s)
                 rf_m3v(b->J, rr, y3); /* J (rho_k x rho_l) */
                 for (int i = 0; i < 3; i++)
                     iv->E[3 * kl + i] += mb * e[i], iv->Y[3 * kl + i] += y1[i] + y2[i] + y3[i];
+                if (!iv->Ho) continue;
+                const double *cg = bg->c;
+                double rkc = dotn(rk, cg, 3), rlc = dotn(rl, cg, 3), rkl = dotn(rk, rl, 3), h[3];
+                for (int i = 0; i < 3; i++)
+                    h[i] = 0.5 * mb * (rkc * rl[i] + rlc * rk[i] - 2.0 * rkl * cg[i]);
+                for (int i = 0; i < 3; i++) {
+                    iv->Ho[3 * kl + i] += h[i];
+                    for (int j = 0; j < 3; j++)
+                        iv->Hx[9 * kl + 3 * i + j] += h[i] * X[j];
+                }
             }
         }
     }
-    /* the grids the loads read or load: the dynamic loads' and the followers' */
+    free(ph);
+    for (size_t k = 0; k < nq; k++) /* packed for inertia()'s products */
+        for (size_t l = 0; l < nq; l++) {
+            size_t kl = nq * k + l, lk = nq * l + k;
+            double *zq = iv->ZQ + NZQ * nq * k + l, *zd = iv->ZD + NZD * nq * k + l;
+            double *za = iv->ZA + NZA * nq * k + l;
+            for (int i = 0; i < 9; i++)
+                zq[nq * i] = iv->C[9 * kl + i];
+            for (int i = 0; i < 3; i++)
+                zq[nq * (9 + i)] = iv->E[3 * lk + i], zd[nq * i] = iv->E[3 * lk + i],
+                             zd[nq * (3 + i)] = iv->Y[3 * kl + i];
+            zq[nq * 12] = iv->Mq[kl];
+            for (int i = 0; i < 3 && iv->Ho; i++)
+                zq[nq * (13 + i)] = iv->Ho[3 * kl + i];
+            for (int i = 0; i < 9 && iv->Ho; i++)
+                zq[nq * (16 + i)] = iv->Hx[9 * kl + i];
+            za[0] = iv->Mq[kl], za[nq] = iv->Jq[kl];
+        }
+    /* the grids the loads read or load: the dynamic loads' and the followers',
+       every grid under the rocket cards */
+    if (s->rk) memset(md->active, 1, ng);
     for (size_t q = 0; q < s->dl.n; q++) {
         const rf_tload *tl = &s->dl.t[q];
         for (size_t g = 0; g < ng; g++)
@@ -532,8 +736,12 @@ static int eval(nl *s, double t, double *r, double *ref)
     const rf_model *m = s->m;
     size_t ng = md->ng, nq = md->nq;
     map(s, 0);
-    if (rf_nl_forces(s, t, 0, 0)) return -1;
-    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m;
+    if (rf_nl_forces(s, t, 0, 0)) return -1; /* the g-set loads: TLOADs, followers */
+    if (s->rk) {                             /* the rocket's, in the frame's axes */
+        memset(md->fr, 0, 6 * ng * sizeof *md->fr);
+        rf_rocket_loads(s->rk, t, md->R, md->xb, md->Eb, md->vb, md->fr, NULL, NULL);
+    }
+    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m, pn2 = 0;
     memset(r, 0, md->nz * sizeof *r);
     if (ref) memset(ref, 0, md->nz * sizeof *ref);
     const double *R = md->R;
@@ -543,33 +751,48 @@ static int eval(nl *s, double t, double *r, double *ref)
         if (md->iv && !md->active[g]) continue; /* no load, inertia by the integrals */
         const rf_grid *gr = &m->grids[g];
         double rg[6], rs[6], F[3], M[3], c[3], *fb = md->fb + 6 * g;
-        if (s->no_bodies) { /* the inertia is the frame path's own (map) */
-            const double *fI = md->fIb + 6 * g;
+        double pa[6] = {0}; /* the applied loads, frame axes */
+        if (s->have_dl) {   /* the g-set loads of this evaluation */
+            tob(gr, s->p + gr->dof, F);
+            tob(gr, s->p + gr->dof + 3, M);
+            rf_m3tv(R, F, pa);
+            rf_m3tv(R, M, pa + 3);
+        }
+        if (md->own && al == 0.0) {
+            memset(fb, 0, 6 * sizeof *fb);
+        } else if (md->own) { /* HHT's start term: - alpha p(n), kept here (basic) */
+            const double *p0 = md->pb0 + 6 * g;
+            rf_m3tv(R, p0, fb);
+            rf_m3tv(R, p0 + 3, fb + 3);
+            for (int i = 0; i < 6; i++)
+                fb[i] *= -al;
+        } else { /* and the direct path's grid bodies, on the g-set */
             for (int i = 0; i < 6; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
-                rg[i] = c1 * (s->p[k] - s->fd[k]) + al * s->gn0[k];
+                rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
             }
             tob(gr, rg, F);
             tob(gr, rg + 3, M);
             rf_m3tv(R, F, fb);
             rf_m3tv(R, M, fb + 3);
+        }
+        if (s->rk)
+            for (int i = 0; i < 6; i++)
+                pa[i] += md->fr[6 * g + i];
+        for (int i = 0; i < 6; i++)
+            fb[i] += c1 * pa[i], pn2 += pa[i] * pa[i];
+        memcpy(md->pa + 6 * g, pa, sizeof pa);
+        if (s->no_bodies) { /* (then fd is zero) */
+            const double *fI = md->fIb + 6 * g;
             for (int i = 0; i < 6; i++)
                 fb[i] -= fI[i];
+            for (int i = 0; i < 6 && ref; i++)
+                rs[i] = fabs(fI[i]) + c1 * fabs(pa[i]);
+        } else {
             for (int i = 0; i < 6 && ref; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
-                rs[i] = fabs(fI[i]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
+                rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(pa[i]));
             }
-        } else {
-            for (int i = 0; i < 6; i++) {
-                size_t k = (size_t)gr->dof + (size_t)i;
-                rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * (s->fd[k] - s->p[k]) -
-                          al * s->gn0[k]);
-                rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(s->p[k]));
-            }
-            tob(gr, rg, F);
-            tob(gr, rg + 3, M);
-            rf_m3tv(R, F, fb);
-            rf_m3tv(R, M, fb + 3);
         }
         /* the lever in the frame's axes: X - X_c + u_e */
         double xr[3];
@@ -608,7 +831,7 @@ static int eval(nl *s, double t, double *r, double *ref)
         rf_cross(ub + 3, G->wb, wb);
         for (int i = 0; i < 3; i++)
             du[i] = (ub[i] + wb[i]) - (ua[i] + wa[i]);
-        double ed = dotn(G->e, du, 3), N = G->k * ed, c = N / G->l;
+        double ed = dotn(G->e, du, 3), c = G->kl * ed; /* N / l0 */
         for (int i = 0; i < 3; i++) {
             double f = c * (du[i] - G->e[i] * ed);
             fgb[6 * G->b + i] += f, fgb[6 * G->a + i] -= f;
@@ -623,38 +846,31 @@ static int eval(nl *s, double t, double *r, double *ref)
             r[i] -= Q[i];
             if (ref) ref[i] += fabs(Q[i]);
         }
-        for (size_t k = 0; k < nq; k++) {
-            const double *p = md->phi + 6 * ng * k;
-            double sf = 0;
-            for (size_t g = 0; g < ng; g++)
-                if (md->active[g])
-                    for (int i = 0; i < 6; i++)
-                        sf += p[6 * g + i] * md->fb[6 * g + i];
-            md->fp[k] = sf - Q[6 + k];
-            md->rs2[k] = fabs(Q[6 + k]);
-        }
-    } else {
-        cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0,
-                    md->fp, 1);
     }
+    /* the shapes' loads (fb stays zero at the grids skipped: no load) */
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0, md->fp,
+                1);
+    if (md->iv)
+        for (size_t k = 0; k < nq; k++) {
+            md->fp[k] -= md->iv->Q[6 + k];
+            md->rs2[k] = fabs(md->iv->Q[6 + k]);
+        }
     cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, fgb, 1, 0.0,
                 md->fp + nq, 1);
+    if (ref) /* the grids' reference sizes on the shapes: ref_q = |Phi| rs */
+        cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, (int)(2 * ng), 1.0, md->pn, (int)(2 * ng),
+                    md->rs, 1, 0.0, ref + 6, 1);
     for (size_t k = 0; k < nq; k++) {
-        double sf = md->fp[k], sg = md->fp[nq + k], sr = 0;
-        fe[k] += sg;
-        r[6 + k] = sf - (c1 * fe[k] - al * md->fe0[k]);
-        if (ref) {
-            const double *pn = md->pn + 2 * ng * k;
-            for (size_t i = 0; i < 2 * ng; i++)
-                sr += pn[i] * md->rs[i];
-            ref[6 + k] = sr + c1 * fabs(fe[k]) + (md->iv ? md->rs2[k] : 0.0);
-        }
+        fe[k] += md->fp[nq + k];
+        r[6 + k] = md->fp[k] - (c1 * fe[k] - al * md->fe0[k]);
+        if (ref) ref[6 + k] += c1 * fabs(fe[k]) + (md->iv ? md->rs2[k] : 0.0);
     }
     for (int i = 0; i < 6; i++)
         if (!md->allow[i]) {
             r[i] = 0.0;
             if (ref) ref[i] = 0.0;
         }
+    md->pnow = sqrt(pn2);
     return 0;
 }
 
@@ -767,7 +983,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
            the last one: its follower, aerodynamic and geometric stiffness grow
            with them, and a step on a stale one converges in one iteration to
            within the tolerances but no nearer (a thrust's ramp) */
-        double pn = sqrt(dotn(s->p, s->p, s->n));
+        double pn = md->pnow;
         int stale = !(fabs(pn - md->pref) <= 0.1 * fmax(pn, md->pref));
         /* or when the frame has turned by more than a degree since: loads fixed
            in space (the flow, gravity) change in its axes as it turns */
@@ -795,8 +1011,13 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             if (rn > 0.5 * rold && dmax <= 1e-13 * md->lref) ok = 1;
             if (ok && it >= c->miniter) {
                 si->iters = it;
-                for (size_t k = 0; k < s->n; k++) /* the step's increment, for the work */
-                    s->du[k] = s->u[k] - s->u0[k];
+                if (md->own) {
+                    applied_work(s);
+                } else { /* the g-set state, and its increment for the work */
+                    publish(s);
+                    for (size_t k = 0; k < s->n; k++)
+                        s->du[k] = s->u[k] - s->u0[k];
+                }
                 if (md->t_big < 0) /* the elastic rotations' range (rf_nlm_report) */
                     for (size_t g = 0; g < md->ng; g++) {
                         const double *th = md->ue + 6 * g + 3;
@@ -861,7 +1082,8 @@ void rf_nlm_report(const nl *s, rf_diags *dg)
 
 void rf_nlm_output(nl *s)
 {
-    map(s, 1); /* the accelerations too */
+    map(s, 1);                  /* the accelerations too */
+    if (s->md->own) publish(s); /* and the rocket's loads in p */
 }
 
 double rf_nlm_damping_work(const nl *s)
@@ -876,15 +1098,15 @@ double rf_nlm_damping_work(const nl *s)
 void rf_nlm_keep(nl *s, int to_start)
 {
     nlmodal *md = s->md;
-    size_t nq = md->nq, n6 = 6 * md->ng;
+    size_t nq = md->nq;
     struct {
         double *now, *start;
         size_t n;
-    } v[] = {{md->x, md->x0, 3},    {md->v, md->v0, 3},    {md->a, md->a0, 3},
-             {md->R, md->R0, 9},    {md->Om, md->Om0, 3},  {md->Am, md->Am0, 3},
-             {md->q, md->q0, nq},   {md->qd, md->qd0, nq}, {md->qdd, md->qdd0, nq},
-             {md->fe, md->fe0, nq}, {md->fc, md->fc0, nq}, {md->ue, md->ue0, n6},
-             {md->ve, md->ve0, n6}, {md->ae, md->ae0, n6}};
+    } v[] = {{md->x, md->x0, 3},           {md->v, md->v0, 3},    {md->a, md->a0, 3},
+             {md->R, md->R0, 9},           {md->Om, md->Om0, 3},  {md->Am, md->Am0, 3},
+             {md->q, md->q0, nq},          {md->qd, md->qd0, nq}, {md->qdd, md->qdd0, nq},
+             {md->fe, md->fe0, nq},        {md->fc, md->fc0, nq}, {md->pz, md->pz0, 6 + nq},
+             {md->pb, md->pb0, 6 * md->ng}};
     for (size_t k = 0; k < sizeof v / sizeof *v; k++)
         memcpy(to_start ? v[k].start : v[k].now, to_start ? v[k].now : v[k].start,
                v[k].n * sizeof(double));
@@ -1061,7 +1283,14 @@ int rf_nlm_start(nl *s, double t, rf_diags *dg)
     md->factored = 0;
     s->s = keep;
     if (!rc) rc = eval(s, t, md->r, NULL); /* the g-set arrays and fe at the start */
-    md->direct = 0;                        /* the steps: Newmark's rule from here */
+    if (!rc) publish(s);
+    if (!rc) { /* the applied loads at the start, for the first step's work */
+        memcpy(md->x0, md->x, sizeof md->x);
+        memcpy(md->q0, md->q, nq * sizeof *md->q);
+        memset(md->dth, 0, sizeof md->dth);
+        memcpy(md->pz0, md->pz, (6 + nq) * sizeof *md->pz);
+        applied_work(s);
+    }
     return rc;
 }
 
@@ -1393,7 +1622,7 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         G->a = c->ga, G->b = c->gb;
         for (int i = 0; i < 3; i++)
             G->e[i] = c->R0[3 * i], G->wa[i] = c->wa[i], G->wb[i] = c->wb[i];
-        G->k = c->K7[0], G->l = c->l0;
+        G->kl = c->K7[0] / c->l0;
     }
     /* the state */
     double **vv[] = {&md->q,    &md->qd, &md->qdd, &md->q0, &md->qd0,
@@ -1407,13 +1636,29 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->ue = calloc(6 * ng + 1, sizeof *md->ue), md->ve = calloc(6 * ng + 1, sizeof *md->ve);
     md->ae = calloc(6 * ng + 1, sizeof *md->ae), md->fb = calloc(6 * ng + 1, sizeof *md->fb);
     md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
-    md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0), md->ve0 = calloc(6 * ng + 1, sizeof *md->ve0);
-    md->ae0 = calloc(6 * ng + 1, sizeof *md->ae0), md->fp = calloc(2 * nq + 1, sizeof *md->fp);
+    md->fp = calloc(2 * nq + 1, sizeof *md->fp);
     md->fIb = calloc(6 * ng + 1, sizeof *md->fIb), md->rs2 = calloc(nq + 1, sizeof *md->rs2);
+    md->reads = calloc(ng + 1, 1);
+    md->pa = calloc(6 * ng + 1, sizeof *md->pa), md->pz = calloc(6 + nq, sizeof *md->pz);
+    md->pz0 = calloc(6 + nq, sizeof *md->pz0);
+    md->pb = calloc(6 * ng + 1, sizeof *md->pb), md->pb0 = calloc(6 * ng + 1, sizeof *md->pb0);
+    md->monit = calloc((s->rk ? rf_rocket_nmonitors(s->rk) : 0) + 1, sizeof *md->monit);
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
-        !md->ue0 || !md->ve0 || !md->ae0 || !md->fp || !md->fIb || !md->rs2)
+        !md->fp || !md->fIb || !md->rs2 || !md->reads || !md->pa || !md->pz || !md->pz0 ||
+        !md->monit || !md->pb || !md->pb0)
         goto done;
-    md->direct = 1; /* until the start's state is in place */
+    if (s->rk) {
+        md->xb = calloc(3 * ng, sizeof *md->xb), md->Eb = calloc(9 * ng, sizeof *md->Eb);
+        md->vb = calloc(6 * ng, sizeof *md->vb), md->fr = calloc(6 * ng, sizeof *md->fr);
+        if (!md->xb || !md->Eb || !md->vb || !md->fr) goto done;
+    }
+    for (size_t q = 0; q < s->dl.n; q++) /* the follower loads' grids */
+        for (size_t k = 0; k < s->dl.t[q].fol.n; k++) {
+            const rf_follower *fo = &s->dl.t[q].fol.v[k];
+            md->reads[fo->g] = 1;
+            for (int e = 0; e < (fo->two ? 4 : 2); e++)
+                md->reads[fo->gg[e]] = 1;
+        }
     md->t_big = -1.0;
     memcpy(md->x, md->xc, sizeof md->x);
     for (int i = 0; i < 9; i++)
@@ -1429,18 +1674,13 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         memset(s->fd, 0, s->n * sizeof *s->fd);
         memset(s->fI, 0, s->n * sizeof *s->fI);
     }
-    /* without the rocket cards (whose loads read every grid) and offsets, the
-       inertia from the shapes' integrals */
-    if (s->no_bodies && !s->rk && !getenv("RF_GRID_INERTIA")) {
+    /* the step's work, HHT's start term and the state kept here, unless the
+       direct path's grid bodies need the g-set state every step */
+    s->md->own = s->no_bodies;
+    /* the inertia from the shapes' integrals (RF_GRID_INERTIA=1: grid by grid,
+       for checks) */
+    if (s->no_bodies && !getenv("RF_GRID_INERTIA")) {
         if (inertia_setup(s) < 0) goto done;
-    }
-    for (size_t q = 0; q < s->dl.n; q++) {
-        const rf_tload *tl = &s->dl.t[q];
-        for (size_t k = 0; k < tl->fol.n; k++)
-            s->md->moments |= tl->fol.v[k].moment;
-        for (size_t g = 0; g < ng; g++)
-            for (int i = 3; i < 6; i++)
-                s->md->moments |= tl->a[m->grids[g].dof + i] != 0.0;
     }
     {
         nlmodal *d = s->md;
@@ -1473,15 +1713,17 @@ void rf_nlm_free(nl *s)
         free(md->ge);
     free(md->q), free(md->qd), free(md->qdd), free(md->q0), free(md->qd0), free(md->qdd0);
     free(md->fe), free(md->fe0), free(md->fc), free(md->fc0), free(md->ue), free(md->ve),
-        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->ue0),
-        free(md->ve0), free(md->ae0), free(md->fp);
+        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->fp);
     if (md->iv) {
         invar *iv = md->iv;
         free(iv->P), free(iv->a), free(iv->D), free(iv->B), free(iv->Mq), free(iv->C), free(iv->E);
         free(iv->JP), free(iv->Lam), free(iv->Gam), free(iv->Jq), free(iv->Y), free(iv->W),
-            free(iv->Q), free(iv);
+            free(iv->Q), free(iv->Ho), free(iv->Hx), free(iv->ZQ), free(iv->ZD), free(iv->ZA),
+            free(iv);
     }
-    free(md->active), free(md->rs2);
+    free(md->active), free(md->rs2), free(md->reads), free(md->xb), free(md->Eb), free(md->vb),
+        free(md->fr), free(md->pa), free(md->pz), free(md->pz0), free(md->monit), free(md->pb),
+        free(md->pb0);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
         free(md->ipiv), free(md->Md);
     free(md);

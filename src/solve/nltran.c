@@ -676,8 +676,9 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     } else {
         memset(s->p, 0, n * sizeof *s->p);
     }
-    /* the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards */
-    if (s->nnol || s->rk) {
+    /* the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards (the
+       floating frame evaluates the rocket's in its own axes) */
+    if (s->nnol || (s->rk && !s->md)) {
         memset(s->pnl, 0, n * sizeof *s->pnl);
         if (s->nnol) nolins(s, s->pnl, tangent && !mass_only, c1);
         if (s->rk) rocket_loads(s, t, tangent && !mass_only, c1, cC);
@@ -1037,7 +1038,7 @@ static void rocket_loads(nl *s, double t, int tangent, double c1, double cC)
     rocket_state(s);
     memset(s->rkf, 0, 6 * m->ngrids * sizeof *s->rkf);
     rkctx x = {s, c1, cC};
-    rf_rocket_loads(s->rk, t, s->rkx, s->R, s->rkv, s->rkf, tangent ? rocket_add : NULL, &x);
+    rf_rocket_loads(s->rk, t, NULL, s->rkx, s->R, s->rkv, s->rkf, tangent ? rocket_add : NULL, &x);
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
@@ -1053,9 +1054,10 @@ static void rocket_loads(nl *s, double t, int tangent, double c1, double cC)
 /* the monitors' angles of attack now */
 static const double *rocket_alpha(nl *s, double t)
 {
+    if (s->md) return rf_nlm_alpha(s, t); /* from the frame's own state */
     if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
     rocket_state(s);
-    rf_rocket_alpha(s->rk, t, s->rkx, s->R, s->rkv, s->alpha);
+    rf_rocket_alpha(s->rk, t, NULL, s->rkx, s->R, s->rkv, s->alpha);
     return s->alpha;
 }
 
@@ -1477,7 +1479,9 @@ static void keep_state(nl *s, int to_start)
     double *now[] = {s->u, s->v, s->a, s->gn, s->gI, s->R, s->Om, s->Am};
     double *start[] = {s->u0, s->v0, s->a0, s->gn0, s->gI0, s->R0, s->Om0, s->Am0};
     size_t len[] = {n, n, n, n, n, 9 * ng, 3 * ng, 3 * ng};
-    for (int k = 0; k < 8; k++)
+    /* the floating frame keeps its own (rf_nlm_own: the g-set state is made
+       for the output only) */
+    for (int k = 0; k < 8 && !(s->md && rf_nlm_own(s)); k++)
         memcpy(to_start ? start[k] : now[k], to_start ? now[k] : start[k], len[k]);
     if (s->md) rf_nlm_keep(s, to_start);
 }
@@ -1853,7 +1857,7 @@ static int rocket_jacobian(nl *s, double t, double *K, double *C)
                         rf_m3m(E, R + 9 * g, s->R + 9 * g);
                     }
                     memset(f[sg], 0, 6 * ng * sizeof *fp);
-                    rf_rocket_loads(s->rk, t, s->rkx, s->R, s->rkv, f[sg], NULL, NULL);
+                    rf_rocket_loads(s->rk, t, NULL, s->rkx, s->R, s->rkv, f[sg], NULL, NULL);
                     memcpy(x, x0, sizeof x0), memcpy(v, v0, sizeof v0);
                     memcpy(s->R + 9 * g, R + 9 * g, 9 * sizeof *R);
                 }
@@ -2209,24 +2213,29 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
                takes two iterations to converge does not ask for one every step. */
             if (refresh || si.iters < fresh_iters) fresh_iters = si.iters;
             slow = si.iters > 2 || si.iters > fresh_iters;
-            /* energy: trapezoidal work of the applied and damping forces over the
-               increment (rotations by their spatial increment, in CD) */
-            const double *const fw[4] = {pold, s->p, fdold, s->fd};
-            increment(s, s->rg, fw);
-            if (!s->md) { /* the predictor's history (the frame's path has its own) */
-                memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
-                memcpy(s->dup, s->rg, n * sizeof *s->dup);
-            }
             s->hpp = s->hp, s->hp = s->h;
-            for (size_t q = 0; q < n; q++) {
-                wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
-                wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
+            if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
+                wext += rf_nlm_ext_work(s);
+                wdamp += rf_nlm_damping_work(s);
+            } else {
+                /* energy: trapezoidal work of the applied and damping forces over
+                   the increment (rotations by their spatial increment, in CD) */
+                const double *const fw[4] = {pold, s->p, fdold, s->fd};
+                increment(s, s->rg, fw);
+                if (!s->md) { /* the predictor's history (the frame's path has its own) */
+                    memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
+                    memcpy(s->dup, s->rg, n * sizeof *s->dup);
+                }
+                for (size_t q = 0; q < n; q++) {
+                    wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
+                    wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
+                }
+                if (s->md) wdamp += rf_nlm_damping_work(s);
+                memcpy(pold, s->p, n * sizeof *pold);
+                memcpy(fdold, s->fd, n * sizeof *fdold);
+                for (size_t q = 0; q < n; q++)
+                    s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
             }
-            if (s->md) wdamp += rf_nlm_damping_work(s);
-            memcpy(pold, s->p, n * sizeof *pold);
-            memcpy(fdold, s->fd, n * sizeof *fdold);
-            for (size_t q = 0; q < n; q++)
-                s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
             t += s->h;
             r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
             /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
@@ -2257,6 +2266,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     if (s->md) rf_nlm_report(s, dg);
     if (run) { /* the end state, for the next subcase */
         size_t ng = m->ngrids ? m->ngrids : 1;
+        if (s->md) rf_nlm_output(s);
         if (!run->u) {
             run->u = malloc((n ? n : 1) * sizeof *run->u);
             run->v = malloc((n ? n : 1) * sizeof *run->v);
