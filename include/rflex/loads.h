@@ -120,8 +120,9 @@ typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, c
                             const double C[9]);
 
 /* The loads at time t and state (per grid: position x, 3; rotation R, 9;
- * velocity and spatial angular velocity v, 6) added to f (6 per grid: force,
- * moment), and with add their derivative. The state and the loads are in
+ * velocity and spatial angular velocity v, 6, of which only the velocity is
+ * read) added to f (6 per grid: force, moment), and with add their
+ * derivative. The state and the loads are in
  * basic (Rf NULL) or in axes turned by Rf from basic (a vector a in them is
  * Rf a in basic; the origin anywhere): the loads depend only on the
  * rocket's shape and motion relative to the free stream, which flows along

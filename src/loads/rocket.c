@@ -66,6 +66,9 @@ struct rf_rocket {
         int valid;
         double t, vscale, D, *Q; /* Q per aerodynamic grid: q A CNa(M) */
         rf_flight fl;
+        /* work of one evaluation: each mass's turned offset R c (fit), each
+           grid's turned axis R t0 (lift, drag) */
+        double *rc, *tt;
     } * cc;
     monit *mo;
     size_t nmo;
@@ -187,8 +190,14 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
     r->mo = calloc(nrk, sizeof *r->mo);
     r->dl = calloc(ng + 1, sizeof *r->dl);
     r->cc = calloc(1, sizeof *r->cc);
-    if (r->cc) r->cc->Q = calloc(nrk, sizeof *r->cc->Q);
-    if (!r->mp || !r->ae || !r->ib || !r->mo || !r->dl || !r->cc || !r->cc->Q) goto fail;
+    if (r->cc) {
+        r->cc->Q = calloc(nrk, sizeof *r->cc->Q);
+        r->cc->rc = calloc(3 * ng + 1, sizeof *r->cc->rc);
+        r->cc->tt = calloc(3 * ng + 1, sizeof *r->cc->tt);
+    }
+    if (!r->mp || !r->ae || !r->ib || !r->mo || !r->dl || !r->cc || !r->cc->Q || !r->cc->rc ||
+        !r->cc->tt)
+        goto fail;
     /* the masses and their centre */
     for (size_t g = 0; g < ng; g++) {
         if (m->grids[g].scalar || !(gm[g] > 0)) continue;
@@ -436,7 +445,7 @@ void rf_rocket_free(rf_rocket **rp)
     for (size_t k = 0; k < r->nae; k++)
         rf_table_free(&r->ae[k].cna);
     free(r->mp), free(r->ae), free(r->ib), free(r->mo), free(r->dl);
-    if (r->cc) free(r->cc->Q);
+    if (r->cc) free(r->cc->Q), free(r->cc->rc), free(r->cc->tt);
     free(r->cc);
     free(r);
     *rp = NULL;
@@ -491,21 +500,21 @@ typedef struct line {
 static void fit(const rf_rocket *r, const double tf[3], const double *x, const double *R,
                 const double *v, line *L)
 {
-    double g[3] = {0}, vb[3] = {0};
+    double g[3] = {0}, vb[3] = {0}, c[3] = {0}; /* sums in locals, not through L */
     memset(L, 0, sizeof *L);
     /* one pass: sum m (x + R c), and sum m s (x + R c - c_L) as
        sum m s (x + R c) - (sum m s) c_L */
     for (size_t k = 0; k < r->nmp; k++) {
         const mpoint *p = &r->mp[k];
-        double rc[3];
+        double *rc = r->cc->rc + 3 * k; /* for the centrifugal forces */
         rf_m3v(R + 9 * p->g, p->c, rc);
         for (int i = 0; i < 3; i++) {
             double y = x[3 * p->g + i] + rc[i];
-            L->c[i] += p->m * y, g[i] += p->m * p->s * y;
+            c[i] += p->m * y, g[i] += p->m * p->s * y;
         }
     }
     for (int i = 0; i < 3; i++)
-        L->c[i] /= r->mass, g[i] -= r->ms * L->c[i];
+        L->c[i] = c[i] / r->mass, g[i] -= r->ms * L->c[i];
     double l = sqrt(dot3(g, g));
     for (int i = 0; i < 3; i++)
         L->e[i] = l > 0 ? g[i] / l : tf[i];
@@ -546,8 +555,9 @@ static double wind(const rf_rocket *r, const double tf[3], const rf_flight *f, c
         memcpy(w, tf, 3 * sizeof *w);
         return 0.0;
     }
+    double il = 1.0 / l;
     for (int i = 0; i < 3; i++)
-        w[i] /= l;
+        w[i] *= il;
     return l;
 }
 
@@ -572,7 +582,7 @@ static void seed_dr(const double tf[3], const line *L, double s, const double d[
         dr[i] = a[i] - at * tf[i];
 }
 
-static void add6(double *f, int32_t g, int k, const double v[3])
+static void add6(double *restrict f, int32_t g, int k, const double v[3])
 {
     for (int i = 0; i < 3; i++)
         f[6 * g + k + i] += v[i];
@@ -604,7 +614,8 @@ static void stream(const rf_rocket *r, const double *Rf, double tf[3])
 }
 
 void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
-                     const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx)
+                     const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
+                     void *ctx)
 {
     const struct rkcache *cc = flight_at(r, t);
     const rf_flight fl = cc->fl;
@@ -681,8 +692,8 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
                 P[3 * i + j] = (i == j) - pn[i] * pn[j];
         for (size_t k = 0; k < r->nmp; k++) {
             const mpoint *p = &r->mp[k];
-            double rc[3], d[3], dr[3], F[3], Mo[3];
-            rf_m3v(R + 9 * p->g, p->c, rc);
+            const double *rc = cc->rc + 3 * k; /* fit's */
+            double d[3], dr[3], F[3], Mo[3];
             for (int i = 0; i < 3; i++)
                 d[i] = x[3 * p->g + i] + rc[i] - L.c[i];
             if (r->axis_g >= 0)
@@ -733,13 +744,15 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
     /* lift q A CNa(M) alpha: alpha the part of the relative wind normal to the
        grid's axis t = R t0; and drag q A CD(M) l_i / l along t */
     if (fl.q > 0) {
+        for (size_t g = 0; g < r->m->ngrids; g++) /* every grid's turned axis, once */
+            rf_m3v(R + 9 * g, r->t0, cc->tt + 3 * g);
         for (size_t k = 0; k < r->nae; k++) {
             const aero *e = &r->ae[k];
             double Q = cc->Q[k];
             if (Q == 0.0) continue;
-            double w[3], tt[3], al[3], F[3];
+            double w[3], al[3], F[3];
+            const double *tt = cc->tt + 3 * e->g;
             double lw = wind(r, tf, &fl, &L, e->s, v + 6 * e->g, w);
-            rf_m3v(R + 9 * e->g, r->t0, tt);
             double tw = dot3(tt, w);
             for (int i = 0; i < 3; i++)
                 al[i] = w[i] - tw * tt[i], F[i] = Q * al[i];
@@ -774,8 +787,8 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
             double D = cc->D;
             for (size_t g = 0; g < r->m->ngrids && D != 0.0; g++) {
                 if (r->dl[g] == 0.0) continue;
-                double tt[3], F[3];
-                rf_m3v(R + 9 * g, r->t0, tt);
+                double F[3];
+                const double *tt = cc->tt + 3 * g;
                 for (int i = 0; i < 3; i++)
                     F[i] = D * r->dl[g] * tt[i];
                 add6(f, (int32_t)g, 0, F);

@@ -60,13 +60,13 @@ typedef struct invar {
        + rho_l x (rho_k x c)) / 2 (3) and sum h_kl X^T (9); NULL without offsets */
     double *Ho, *Hx;
     /* the same packed for one product each with q, q', q'': rows k by k,
-       ZQ (NZQ per k: C_kl, E_lk, M_kl, h_kl, H_kl), ZD (E_lk, Y_kl), ZA (M_kl,
-       J_kl); columns l */
+       ZQ (NZQ per k: C_kl, E_lk, M_kl, h_kl, H_kl), ZD (E_lk, Y_kl, M_kl, J_kl),
+       ZA (M_kl, J_kl); columns l, column-major */
     double *ZQ, *ZD, *ZA;
     double *W, *Q; /* work: the contractions (NZQ + 8 per k), the forces (6 + nq) */
 } invar;
 
-enum { NZQ = 25, NZD = 6, NZA = 2 };
+enum { NZQ = 25, NZD = 8, NZA = 2 };
 
 typedef struct nlmodal {
     size_t ng, nq, nz, nmodes, nload;
@@ -77,6 +77,7 @@ typedef struct nlmodal {
     double *mq;      /* nq: generalised masses */
     double *lam;     /* nmodes: omega^2 */
     double xc[3];    /* the reference centre of mass */
+    double *lx;      /* per grid: |X - X_c| */
     double lref, mtot;
     gel *ge;
     size_t nge;
@@ -87,7 +88,7 @@ typedef struct nlmodal {
     double *fe, *fe0; /* nq: elastic forces (HHT's start value) */
     double *fc, *fc0; /* nq: their damping part, for the damping work */
     /* per grid, body frame: elastic displacement, velocity, acceleration (6) */
-    double *ue, *ve, *ae, *fb, *fg, *rs;
+    double *ue, *ve, *ae, *fb, *fg, *rs, *ft; /* ft: fb less the elements' forces */
     double *fIb;          /* per grid, frame axes: the grid body's inertia force and moment */
     double *rs2;          /* with iv: the sizes of the shapes' inertia forces */
     double *fp;           /* 2 x nq: the shapes' projections of fb and fg */
@@ -100,14 +101,13 @@ typedef struct nlmodal {
        the reference centre of mass (3), the rotation (9), the velocity and
        angular velocity (6), and the rocket's loads (6) */
     double *xb, *Eb, *vb, *fr;
-    /* the applied loads: per grid in the frame's axes (6), and on z (6 + nq:
-       force in basic, moment about the origin in the frame's axes, shapes')
-       now and at the step start; the step's work; the frame's turn in it */
-    double *pa, *pz, *pz0, dW, dth[3];
-    double *pb, *pb0; /* per grid, basic: the applied loads now, at the step start */
-    int own;          /* rf_nlm_own */
-    double *monit;    /* the monitors' angles */
-    double pnow;      /* the size of the applied loads at the last evaluation */
+    /* the applied loads: per grid in the frame's axes (6), and on the frame
+       (force in basic, moment about the origin in the frame's axes), now and
+       at the step start, with u_e then; the step's work; the frame's turn */
+    double *pa, *pa0, *ue0, pz[6], pz0[6], dW, dth[3];
+    int own;       /* rf_nlm_own */
+    double *monit; /* the monitors' angles */
+    double pnow;   /* the size of the applied loads at the last evaluation */
     size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
@@ -253,21 +253,22 @@ static void map(nl *s, int full)
             t1v[i] = wr[i] + ve[i];
         /* the grid's rotation R exp(theta); its material angular velocity
            E^T Om + theta' */
-        double E[9], eo[3], Omi[3];
+        double El[9], *E = rk ? md->Eb + 9 * g : El, eo[3], Omi[3];
         rf_m3exp(ue + 3, E);
+        if (rk) { /* the rocket's state, in the frame's axes (it reads no
+                     angular velocity) */
+            double *xb = md->xb + 3 * g, *vb = md->vb + 6 * g;
+            memcpy(xb, r, sizeof r);
+            for (int i = 0; i < 3; i++)
+                vb[i] = vfb[i] + t1v[i];
+        }
+        int inert = acc || (own && !md->iv); /* the grid body's inertia here */
+        if (!gset && !inert) continue;
         rf_m3tv(E, Om, eo);
         for (int i = 0; i < 3; i++)
             Omi[i] = eo[i] + ve[3 + i];
-        if (rk) { /* the rocket's state, in the frame's axes */
-            double *xb = md->xb + 3 * g, *vb = md->vb + 6 * g;
-            memcpy(xb, r, sizeof r);
-            memcpy(md->Eb + 9 * g, E, sizeof E);
-            for (int i = 0; i < 3; i++)
-                vb[i] = vfb[i] + t1v[i];
-            rf_m3v(E, Omi, vb + 3);
-        }
         if (gset) grid_gset(s, g, r, t1v, E, Omi);
-        if (!acc && (!own || md->iv)) continue;
+        if (!inert) continue;
         /* the acceleration in the frame's axes, less R^T a; the material
            angular acceleration E^T Am + (E^T Om) x theta' + theta'' */
         double t1b[3], ea[3], Ami[3];
@@ -323,7 +324,7 @@ static void applied_work(nl *s)
 {
     nlmodal *md = s->md;
     const rf_model *m = s->m;
-    size_t ng = md->ng, nq = md->nq;
+    size_t ng = md->ng;
     double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
     for (size_t g = 0; g < ng; g++) {
         const double *pa = md->pa + 6 * g;
@@ -336,20 +337,23 @@ static void applied_work(nl *s)
     }
     rf_m3v(md->R, F, md->pz);
     memcpy(md->pz + 3, M, sizeof M);
-    for (size_t g = 0; g < ng; g++) { /* in basic, for HHT's start term */
-        rf_m3v(md->R, md->pa + 6 * g, md->pb + 6 * g);
-        rf_m3v(md->R, md->pa + 6 * g + 3, md->pb + 6 * g + 3);
-    }
-    int n6 = (int)(6 * ng);
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->pa, 1, 0.0,
-                md->pz + 6, 1);
     double W = 0;
     for (int i = 0; i < 3; i++)
         W += (md->pz0[i] + md->pz[i]) * (md->x[i] - md->x0[i]) +
              (md->pz0[3 + i] + md->pz[3 + i]) * md->dth[i];
-    for (size_t k = 0; k < nq; k++)
-        W += (md->pz0[6 + k] + md->pz[6 + k]) * (md->q[k] - md->q0[k]);
+    /* the shapes' loads on q: (Phi^T p) . dq = p . (u_e - u_e0), grid by grid */
+    for (size_t i = 0; i < 6 * ng; i++)
+        W += (md->pa0[i] + md->pa[i]) * (md->ue[i] - md->ue0[i]);
     md->dW = 0.5 * W;
+}
+
+/* The elastic forces complete at the step's end: the elements' geometric
+ * stiffness of the last evaluation added to fe, HHT's start value */
+static void geo_forces(nlmodal *md)
+{
+    int n6 = (int)(6 * md->ng);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)md->nq, n6, 1.0, md->phi, n6, md->fg, 1, 1.0,
+                md->fe, 1);
 }
 
 int rf_nlm_own(const nl *s)
@@ -429,9 +433,9 @@ static void inertia(const nlmodal *md, double *Q)
        Y_kl; (M q'')_k, (J q'')_k */
     double *W = iv->W, *WQ = W, *WD = W + NZQ * nq, *WA = WD + NZD * nq;
     int n = (int)nq;
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZQ * n, n, 1.0, iv->ZQ, n, q, 1, 0.0, WQ, 1);
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZD * n, n, 1.0, iv->ZD, n, qd, 1, 0.0, WD, 1);
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, NZA * n, n, 1.0, iv->ZA, n, qa, 1, 0.0, WA, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, NZQ * n, n, 1.0, iv->ZQ, NZQ * n, q, 1, 0.0, WQ, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, NZD * n, n, 1.0, iv->ZD, NZD * n, qd, 1, 0.0, WD, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, NZA * n, n, 1.0, iv->ZA, NZA * n, qa, 1, 0.0, WA, 1);
 #define CQ(k) (WQ + NZQ * (k))
 #define EQ(k) (WQ + NZQ * (k) + 9)
 #define MQQ(k) (WQ[NZQ * (k) + 12])
@@ -533,36 +537,30 @@ static void inertia(const nlmodal *md, double *Q)
 }
 
 /* The kinetic energy from the integrals: 1/2 sum m |v0 + w x r + v|^2 +
- * 1/2 sum (w + th').J (w + th'), as inertia() takes them. */
+ * 1/2 sum (w + th').J (w + th'), as inertia() takes them, from the
+ * contractions of its last call (the state of the last evaluation). */
 static double inertia_energy(const nlmodal *md)
 {
     const invar *iv = md->iv;
     size_t nq = md->nq;
     const double *q = md->q, *qd = md->qd, *w = md->Om;
+    const double *WQ = iv->W, *WD = WQ + NZQ * nq;
     double v0[3], S[3], Pqd[3], t1[3];
     rf_m3tv(md->R, md->v, v0);
-    for (int i = 0; i < 3; i++) {
-        S[i] = iv->s0[i], Pqd[i] = 0;
-        for (size_t k = 0; k < nq; k++)
-            S[i] += iv->P[3 * k + i] * q[k], Pqd[i] += iv->P[3 * k + i] * qd[k];
-    }
     double tr = iv->tr0, G[9], rxv[3] = {0, 0, 0}, vv = 0, JPq[3] = {0, 0, 0}, jq = 0;
     memcpy(G, iv->G0, sizeof G);
+    memcpy(S, iv->s0, sizeof S);
+    memset(Pqd, 0, sizeof Pqd);
     for (size_t k = 0; k < nq; k++) {
-        tr += 2 * iv->a[k] * q[k];
-        for (int i = 0; i < 3; i++)
-            rxv[i] += qd[k] * iv->D[3 * k + i], JPq[i] += qd[k] * iv->JP[3 * k + i];
-        for (int i = 0; i < 3; i++)
+        const double *cq = WQ + NZQ * k, *eq = cq + 9, *Bk = iv->B + 9 * k;
+        /* q_k (2 a_k + (M q)_k); q_k (B_k + B_k^T + Cq_k); q'_k (D_k + Eq_k) */
+        tr += q[k] * (2 * iv->a[k] + cq[12]);
+        vv += qd[k] * WD[NZD * k + 6], jq += qd[k] * WD[NZD * k + 7];
+        for (int i = 0; i < 3; i++) {
+            S[i] += iv->P[3 * k + i] * q[k], Pqd[i] += iv->P[3 * k + i] * qd[k];
+            rxv[i] += qd[k] * (iv->D[3 * k + i] + eq[i]), JPq[i] += qd[k] * iv->JP[3 * k + i];
             for (int j = 0; j < 3; j++)
-                G[3 * i + j] += q[k] * (iv->B[9 * k + 3 * i + j] + iv->B[9 * k + 3 * j + i]);
-        for (size_t l = 0; l < nq; l++) {
-            tr += iv->Mq[nq * k + l] * q[k] * q[l];
-            vv += iv->Mq[nq * k + l] * qd[k] * qd[l];
-            jq += iv->Jq[nq * k + l] * qd[k] * qd[l];
-            for (int i = 0; i < 9; i++)
-                G[i] += q[k] * q[l] * iv->C[9 * (nq * k + l) + i];
-            for (int i = 0; i < 3; i++)
-                rxv[i] += q[k] * qd[l] * iv->E[3 * (nq * k + l) + i];
+                G[3 * i + j] += q[k] * (Bk[3 * i + j] + Bk[3 * j + i] + cq[3 * i + j]);
         }
     }
     double In[9], Iw[3], Jw[3];
@@ -696,19 +694,20 @@ static int inertia_setup(nl *s)
     for (size_t k = 0; k < nq; k++) /* packed for inertia()'s products */
         for (size_t l = 0; l < nq; l++) {
             size_t kl = nq * k + l, lk = nq * l + k;
-            double *zq = iv->ZQ + NZQ * nq * k + l, *zd = iv->ZD + NZD * nq * k + l;
-            double *za = iv->ZA + NZA * nq * k + l;
+            double *zq = iv->ZQ + NZQ * (nq * l + k), *zd = iv->ZD + NZD * (nq * l + k);
+            double *za = iv->ZA + NZA * (nq * l + k);
             for (int i = 0; i < 9; i++)
-                zq[nq * i] = iv->C[9 * kl + i];
+                zq[i] = iv->C[9 * kl + i];
             for (int i = 0; i < 3; i++)
-                zq[nq * (9 + i)] = iv->E[3 * lk + i], zd[nq * i] = iv->E[3 * lk + i],
-                             zd[nq * (3 + i)] = iv->Y[3 * kl + i];
-            zq[nq * 12] = iv->Mq[kl];
+                zq[9 + i] = iv->E[3 * lk + i], zd[i] = iv->E[3 * lk + i],
+                       zd[3 + i] = iv->Y[3 * kl + i];
+            zq[12] = iv->Mq[kl];
             for (int i = 0; i < 3 && iv->Ho; i++)
-                zq[nq * (13 + i)] = iv->Ho[3 * kl + i];
+                zq[13 + i] = iv->Ho[3 * kl + i];
             for (int i = 0; i < 9 && iv->Ho; i++)
-                zq[nq * (16 + i)] = iv->Hx[9 * kl + i];
-            za[0] = iv->Mq[kl], za[nq] = iv->Jq[kl];
+                zq[16 + i] = iv->Hx[9 * kl + i];
+            zd[6] = iv->Mq[kl], zd[7] = iv->Jq[kl];
+            za[0] = iv->Mq[kl], za[1] = iv->Jq[kl];
         }
     /* the grids the loads read or load: the dynamic loads' and the followers',
        every grid under the rocket cards */
@@ -744,7 +743,10 @@ static int eval(nl *s, double t, double *r, double *ref)
     double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m, pn2 = 0;
     memset(r, 0, md->nz * sizeof *r);
     if (ref) memset(ref, 0, md->nz * sizeof *ref);
+    if (ref) memset(md->rs, 0, 2 * ng * sizeof *md->rs);
     const double *R = md->R;
+    double X0[9]; /* the start's axes into the frame's now, for HHT */
+    rf_m3tm(R, md->R0, X0);
     /* per grid, in the frame's axes: the residual force and moment (fb) and
        their sums on the frame, sum F and sum (r x F + M) about its origin */
     for (size_t g = 0; g < ng; g++) {
@@ -760,10 +762,11 @@ static int eval(nl *s, double t, double *r, double *ref)
         }
         if (md->own && al == 0.0) {
             memset(fb, 0, 6 * sizeof *fb);
-        } else if (md->own) { /* HHT's start term: - alpha p(n), kept here (basic) */
-            const double *p0 = md->pb0 + 6 * g;
-            rf_m3tv(R, p0, fb);
-            rf_m3tv(R, p0 + 3, fb + 3);
+        } else if (md->own) { /* HHT's start term: - alpha p(n), from the start's
+                                 axes (pa0) into these by X = R^T R0 */
+            const double *p0 = md->pa0 + 6 * g;
+            rf_m3v(X0, p0, fb);
+            rf_m3v(X0, p0 + 3, fb + 3);
             for (int i = 0; i < 6; i++)
                 fb[i] *= -al;
         } else { /* and the direct path's grid bodies, on the g-set */
@@ -782,7 +785,10 @@ static int eval(nl *s, double t, double *r, double *ref)
         for (int i = 0; i < 6; i++)
             fb[i] += c1 * pa[i], pn2 += pa[i] * pa[i];
         memcpy(md->pa + 6 * g, pa, sizeof pa);
-        if (s->no_bodies) { /* (then fd is zero) */
+        if (md->iv) { /* the inertia is the integrals' (below); fd is zero */
+            for (int i = 0; i < 6 && ref; i++)
+                rs[i] = c1 * fabs(pa[i]);
+        } else if (s->no_bodies) { /* the frame path's own, grid by grid (map) */
             const double *fI = md->fIb + 6 * g;
             for (int i = 0; i < 6; i++)
                 fb[i] -= fI[i];
@@ -804,13 +810,14 @@ static int eval(nl *s, double t, double *r, double *ref)
         if (ref) {
             double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
             double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
-            double lx = sqrt(dotn(xr, xr, 3));
+            double lx = md->lx[g]; /* the reference lever (u_e is small) */
             for (int i = 0; i < 3; i++)
                 ref[i] += fr, ref[3 + i] += lx * fr + mr;
             md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
         }
     }
-    /* the elastic forces: K_q q + C_q q' + the elements' geometric stiffness */
+    /* the elastic forces: K_q q + C_q q' (in fe; the elements' geometric
+       stiffness, below, is added to fe at the step's end, geo_forces) */
     double *fe = md->fe, ek = 0;
     for (size_t k = 0; k < nq; k++) {
         double sk = 0, sc = 0;
@@ -839,6 +846,16 @@ static int eval(nl *s, double t, double *r, double *ref)
         s->estrain += 0.5 * c * (dotn(du, du, 3) - ed * ed);
     }
     int n6 = (int)(6 * ng);
+    /* on the shapes in one product with the loads, fb - (1 + alpha) fg (the
+       frame's equations have the loads alone: the elements' forces are
+       internal); their sizes join the grids' in E_P's reference */
+    double *ft = md->ft;
+    for (int i = 0; i < n6; i++)
+        ft[i] = md->fb[i] - c1 * fgb[i];
+    for (size_t g = 0; g < ng && ref; g++) {
+        const double *f = fgb + 6 * g;
+        md->rs[2 * g] += c1 * sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    }
     if (md->iv) { /* the loads' grids only; the inertia by the integrals */
         double *Q = md->iv->Q;
         inertia(md, Q);
@@ -848,20 +865,16 @@ static int eval(nl *s, double t, double *r, double *ref)
         }
     }
     /* the shapes' loads (fb stays zero at the grids skipped: no load) */
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, md->fb, 1, 0.0, md->fp,
-                1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, ft, 1, 0.0, md->fp, 1);
     if (md->iv)
         for (size_t k = 0; k < nq; k++) {
             md->fp[k] -= md->iv->Q[6 + k];
             md->rs2[k] = fabs(md->iv->Q[6 + k]);
         }
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, n6, 1.0, md->phi, n6, fgb, 1, 0.0,
-                md->fp + nq, 1);
     if (ref) /* the grids' reference sizes on the shapes: ref_q = |Phi| rs */
         cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, (int)(2 * ng), 1.0, md->pn, (int)(2 * ng),
                     md->rs, 1, 0.0, ref + 6, 1);
     for (size_t k = 0; k < nq; k++) {
-        fe[k] += md->fp[nq + k];
         r[6 + k] = md->fp[k] - (c1 * fe[k] - al * md->fe0[k]);
         if (ref) ref[6 + k] += c1 * fabs(fe[k]) + (md->iv ? md->rs2[k] : 0.0);
     }
@@ -1011,6 +1024,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             if (rn > 0.5 * rold && dmax <= 1e-13 * md->lref) ok = 1;
             if (ok && it >= c->miniter) {
                 si->iters = it;
+                if (s->s.alpha != 0.0) geo_forces(md);
                 if (md->own) {
                     applied_work(s);
                 } else { /* the g-set state, and its increment for the work */
@@ -1102,11 +1116,21 @@ void rf_nlm_keep(nl *s, int to_start)
     struct {
         double *now, *start;
         size_t n;
-    } v[] = {{md->x, md->x0, 3},           {md->v, md->v0, 3},    {md->a, md->a0, 3},
-             {md->R, md->R0, 9},           {md->Om, md->Om0, 3},  {md->Am, md->Am0, 3},
-             {md->q, md->q0, nq},          {md->qd, md->qd0, nq}, {md->qdd, md->qdd0, nq},
-             {md->fe, md->fe0, nq},        {md->fc, md->fc0, nq}, {md->pz, md->pz0, 6 + nq},
-             {md->pb, md->pb0, 6 * md->ng}};
+    } v[] = {{md->x, md->x0, 3},
+             {md->v, md->v0, 3},
+             {md->a, md->a0, 3},
+             {md->R, md->R0, 9},
+             {md->Om, md->Om0, 3},
+             {md->Am, md->Am0, 3},
+             {md->q, md->q0, nq},
+             {md->qd, md->qd0, nq},
+             {md->qdd, md->qdd0, nq},
+             {md->fe, md->fe0, nq},
+             {md->fc, md->fc0, nq},
+             {md->pz, md->pz0, 6},
+
+             {md->pa, md->pa0, 6 * md->ng},
+             {md->ue, md->ue0, 6 * md->ng}};
     for (size_t k = 0; k < sizeof v / sizeof *v; k++)
         memcpy(to_start ? v[k].start : v[k].now, to_start ? v[k].now : v[k].start,
                v[k].n * sizeof(double));
@@ -1283,12 +1307,14 @@ int rf_nlm_start(nl *s, double t, rf_diags *dg)
     md->factored = 0;
     s->s = keep;
     if (!rc) rc = eval(s, t, md->r, NULL); /* the g-set arrays and fe at the start */
+    if (!rc) geo_forces(md);
     if (!rc) publish(s);
     if (!rc) { /* the applied loads at the start, for the first step's work */
         memcpy(md->x0, md->x, sizeof md->x);
         memcpy(md->q0, md->q, nq * sizeof *md->q);
         memset(md->dth, 0, sizeof md->dth);
-        memcpy(md->pz0, md->pz, (6 + nq) * sizeof *md->pz);
+        memcpy(md->pa0, md->pa, 6 * md->ng * sizeof *md->pa);
+        memcpy(md->ue0, md->ue, 6 * md->ng * sizeof *md->ue);
         applied_work(s);
     }
     return rc;
@@ -1636,16 +1662,15 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->ue = calloc(6 * ng + 1, sizeof *md->ue), md->ve = calloc(6 * ng + 1, sizeof *md->ve);
     md->ae = calloc(6 * ng + 1, sizeof *md->ae), md->fb = calloc(6 * ng + 1, sizeof *md->fb);
     md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
-    md->fp = calloc(2 * nq + 1, sizeof *md->fp);
+    md->fp = calloc(2 * nq + 1, sizeof *md->fp), md->ft = calloc(6 * ng + 1, sizeof *md->ft);
     md->fIb = calloc(6 * ng + 1, sizeof *md->fIb), md->rs2 = calloc(nq + 1, sizeof *md->rs2);
     md->reads = calloc(ng + 1, 1);
-    md->pa = calloc(6 * ng + 1, sizeof *md->pa), md->pz = calloc(6 + nq, sizeof *md->pz);
-    md->pz0 = calloc(6 + nq, sizeof *md->pz0);
-    md->pb = calloc(6 * ng + 1, sizeof *md->pb), md->pb0 = calloc(6 * ng + 1, sizeof *md->pb0);
+    md->pa = calloc(6 * ng + 1, sizeof *md->pa), md->pa0 = calloc(6 * ng + 1, sizeof *md->pa0),
+    md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0);
     md->monit = calloc((s->rk ? rf_rocket_nmonitors(s->rk) : 0) + 1, sizeof *md->monit);
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
-        !md->fp || !md->fIb || !md->rs2 || !md->reads || !md->pa || !md->pz || !md->pz0 ||
-        !md->monit || !md->pb || !md->pb0)
+        !md->fp || !md->ft || !md->fIb || !md->rs2 || !md->reads || !md->pa || !md->pa0 ||
+        !md->ue0 || !md->monit)
         goto done;
     if (s->rk) {
         md->xb = calloc(3 * ng, sizeof *md->xb), md->Eb = calloc(9 * ng, sizeof *md->Eb);
@@ -1661,6 +1686,13 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         }
     md->t_big = -1.0;
     memcpy(md->x, md->xc, sizeof md->x);
+    if (!(md->lx = calloc(ng + 1, sizeof *md->lx))) goto done;
+    for (size_t g = 0; g < ng; g++) {
+        double d[3];
+        for (int i = 0; i < 3; i++)
+            d[i] = m->grids[g].x[i] - md->xc[i];
+        md->lx[g] = sqrt(dotn(d, d, 3));
+    }
     for (int i = 0; i < 9; i++)
         md->R[i] = md->R0[i] = i % 4 == 0;
     md->Md = M, M = NULL;
@@ -1713,7 +1745,8 @@ void rf_nlm_free(nl *s)
         free(md->ge);
     free(md->q), free(md->qd), free(md->qdd), free(md->q0), free(md->qd0), free(md->qdd0);
     free(md->fe), free(md->fe0), free(md->fc), free(md->fc0), free(md->ue), free(md->ve),
-        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->fp);
+        free(md->ae), free(md->fb), free(md->fg), free(md->rs), free(md->fIb), free(md->fp),
+        free(md->ft), free(md->lx);
     if (md->iv) {
         invar *iv = md->iv;
         free(iv->P), free(iv->a), free(iv->D), free(iv->B), free(iv->Mq), free(iv->C), free(iv->E);
@@ -1722,8 +1755,7 @@ void rf_nlm_free(nl *s)
             free(iv);
     }
     free(md->active), free(md->rs2), free(md->reads), free(md->xb), free(md->Eb), free(md->vb),
-        free(md->fr), free(md->pa), free(md->pz), free(md->pz0), free(md->monit), free(md->pb),
-        free(md->pb0);
+        free(md->fr), free(md->pa), free(md->pa0), free(md->ue0), free(md->monit);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
         free(md->ipiv), free(md->Md);
     free(md);

@@ -66,8 +66,15 @@ static inline void rf_m3exp(const double th[3], double R[9])
 {
     double t2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2], a, b;
     if (t2 < 9e-4) {
-        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
-        b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
+        /* multiplied by the reciprocals, not divided (every grid's turn, every
+           evaluation): their rounding reaches only the corrections, below
+           1.5e-4 of the leading 1 */
+        a = 1.0 -
+            t2 * (1.0 / 6.0) *
+                (1.0 - t2 * (1.0 / 20.0) * (1.0 - t2 * (1.0 / 42.0) * (1.0 - t2 * (1.0 / 72.0))));
+        b = 0.5 * (1.0 - t2 * (1.0 / 12.0) *
+                             (1.0 - t2 * (1.0 / 30.0) *
+                                        (1.0 - t2 * (1.0 / 56.0) * (1.0 - t2 * (1.0 / 90.0)))));
     } else {
         double t = sqrt(t2);
         a = sin(t) / t;
