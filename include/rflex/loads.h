@@ -147,5 +147,7 @@ size_t rf_rocket_nmonitors(const rf_rocket *r);
 const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit);
 void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *alpha);
+/* The same at the time and state of the last rf_rocket_loads. */
+void rf_rocket_alpha_last(const rf_rocket *r, double *alpha);
 
 #endif

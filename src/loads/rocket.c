@@ -69,6 +69,7 @@ struct rf_rocket {
         /* work of one evaluation: each mass's turned offset R c (fit), each
            grid's turned axis R t0 (lift, drag) */
         double *rc, *tt;
+        double *alpha; /* the monitors' angles at the last loads */
     } * cc;
     monit *mo;
     size_t nmo;
@@ -194,9 +195,10 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
         r->cc->Q = calloc(nrk, sizeof *r->cc->Q);
         r->cc->rc = calloc(3 * ng + 1, sizeof *r->cc->rc);
         r->cc->tt = calloc(3 * ng + 1, sizeof *r->cc->tt);
+        r->cc->alpha = calloc(nrk + 1, sizeof *r->cc->alpha);
     }
     if (!r->mp || !r->ae || !r->ib || !r->mo || !r->dl || !r->cc || !r->cc->Q || !r->cc->rc ||
-        !r->cc->tt)
+        !r->cc->tt || !r->cc->alpha)
         goto fail;
     /* the masses and their centre */
     for (size_t g = 0; g < ng; g++) {
@@ -445,7 +447,7 @@ void rf_rocket_free(rf_rocket **rp)
     for (size_t k = 0; k < r->nae; k++)
         rf_table_free(&r->ae[k].cna);
     free(r->mp), free(r->ae), free(r->ib), free(r->mo), free(r->dl);
-    if (r->cc) free(r->cc->Q), free(r->cc->rc), free(r->cc->tt);
+    if (r->cc) free(r->cc->Q), free(r->cc->rc), free(r->cc->tt), free(r->cc->alpha);
     free(r->cc);
     free(r);
     *rp = NULL;
@@ -613,11 +615,30 @@ static void stream(const rf_rocket *r, const double *Rf, double tf[3])
         memcpy(tf, r->t0, sizeof r->t0);
 }
 
+/* The monitors' angles [deg] on the fitted line L */
+static void monitors(const rf_rocket *r, const rf_flight *f, const double tf[3], const line *L,
+                     const double *R, const double *v, double *alpha)
+{
+    const rf_flight fl = *f;
+    for (size_t k = 0; k < r->nmo; k++) {
+        const monit *e = &r->mo[k];
+        double w[3], tt[3], al[3];
+        wind(r, tf, &fl, L, e->s, v + 6 * e->g, w);
+        rf_m3v(R + 9 * e->g, r->t0, tt);
+        double tw = dot3(tt, w);
+        for (int i = 0; i < 3; i++)
+            al[i] = w[i] - tw * tt[i];
+        int total = e->n[0] == 0 && e->n[1] == 0 && e->n[2] == 0;
+        double sn = total ? sqrt(dot3(al, al)) : dot3(al, e->n);
+        alpha[k] = asin(fmax(-1.0, fmin(1.0, sn))) * 180.0 / M_PI;
+    }
+}
+
 void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
                      void *ctx)
 {
-    const struct rkcache *cc = flight_at(r, t);
+    struct rkcache *cc = (struct rkcache *)flight_at(r, t);
     const rf_flight fl = cc->fl;
     double tf[3];
     stream(r, Rf, tf);
@@ -801,6 +822,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
             }
         }
     }
+    monitors(r, &fl, tf, &L, R, v, cc->alpha); /* rf_rocket_alpha_last */
 }
 
 size_t rf_rocket_pairs(const rf_rocket *r, int32_t *pairs)
@@ -832,16 +854,10 @@ void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const doubl
     stream(r, Rf, tf);
     line L;
     fit(r, tf, x, R, v, &L);
-    for (size_t k = 0; k < r->nmo; k++) {
-        const monit *e = &r->mo[k];
-        double w[3], tt[3], al[3];
-        wind(r, tf, &fl, &L, e->s, v + 6 * e->g, w);
-        rf_m3v(R + 9 * e->g, r->t0, tt);
-        double tw = dot3(tt, w);
-        for (int i = 0; i < 3; i++)
-            al[i] = w[i] - tw * tt[i];
-        int total = e->n[0] == 0 && e->n[1] == 0 && e->n[2] == 0;
-        double sn = total ? sqrt(dot3(al, al)) : dot3(al, e->n);
-        alpha[k] = asin(fmax(-1.0, fmin(1.0, sn))) * 180.0 / M_PI;
-    }
+    monitors(r, &fl, tf, &L, R, v, alpha);
+}
+
+void rf_rocket_alpha_last(const rf_rocket *r, double *alpha)
+{
+    memcpy(alpha, r->cc->alpha, r->nmo * sizeof *alpha);
 }

@@ -105,9 +105,10 @@ typedef struct nlmodal {
        (force in basic, moment about the origin in the frame's axes), now and
        at the step start, with u_e then; the step's work; the frame's turn */
     double *pa, *pa0, *ue0, pz[6], pz0[6], dW, dth[3];
-    int own;       /* rf_nlm_own */
-    double *monit; /* the monitors' angles */
-    double pnow;   /* the size of the applied loads at the last evaluation */
+    double *pq, *pq0; /* with HHT: the shapes' applied loads now, at the step start */
+    int own;          /* rf_nlm_own */
+    double *monit;    /* the monitors' angles */
+    double pnow;      /* the size of the applied loads at the last evaluation */
     size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
@@ -337,6 +338,11 @@ static void applied_work(nl *s)
     }
     rf_m3v(md->R, F, md->pz);
     memcpy(md->pz + 3, M, sizeof M);
+    if (s->s.alpha != 0.0) { /* HHT's start term of the next step */
+        int n6 = (int)(6 * ng);
+        cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)md->nq, n6, 1.0, md->phi, n6, md->pa, 1, 0.0,
+                    md->pq, 1);
+    }
     double W = 0;
     for (int i = 0; i < 3; i++)
         W += (md->pz0[i] + md->pz[i]) * (md->x[i] - md->x0[i]) +
@@ -370,7 +376,8 @@ const double *rf_nlm_alpha(nl *s, double t)
 {
     nlmodal *md = s->md;
     if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
-    rf_rocket_alpha(s->rk, t, md->R, md->xb, md->Eb, md->vb, md->monit);
+    (void)t; /* the last evaluation's, the step's end */
+    rf_rocket_alpha_last(s->rk, md->monit);
     return md->monit;
 }
 
@@ -745,8 +752,6 @@ static int eval(nl *s, double t, double *r, double *ref)
     if (ref) memset(ref, 0, md->nz * sizeof *ref);
     if (ref) memset(md->rs, 0, 2 * ng * sizeof *md->rs);
     const double *R = md->R;
-    double X0[9]; /* the start's axes into the frame's now, for HHT */
-    rf_m3tm(R, md->R0, X0);
     /* per grid, in the frame's axes: the residual force and moment (fb) and
        their sums on the frame, sum F and sum (r x F + M) about its origin */
     for (size_t g = 0; g < ng; g++) {
@@ -760,16 +765,9 @@ static int eval(nl *s, double t, double *r, double *ref)
             rf_m3tv(R, F, pa);
             rf_m3tv(R, M, pa + 3);
         }
-        if (md->own && al == 0.0) {
+        if (md->own) { /* HHT's start term on z, below */
             memset(fb, 0, 6 * sizeof *fb);
-        } else if (md->own) { /* HHT's start term: - alpha p(n), from the start's
-                                 axes (pa0) into these by X = R^T R0 */
-            const double *p0 = md->pa0 + 6 * g;
-            rf_m3v(X0, p0, fb);
-            rf_m3v(X0, p0 + 3, fb + 3);
-            for (int i = 0; i < 6; i++)
-                fb[i] *= -al;
-        } else { /* and the direct path's grid bodies, on the g-set */
+        } else { /* HHT's start term and the direct path's grid bodies, on the g-set */
             for (int i = 0; i < 6; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
                 rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
@@ -846,6 +844,19 @@ static int eval(nl *s, double t, double *r, double *ref)
         s->estrain += 0.5 * c * (dotn(du, du, 3) - ed * ed);
     }
     int n6 = (int)(6 * ng);
+    if (md->own && al != 0.0) {
+        /* HHT's start term -alpha p(n) on z, as the elastic forces' (fe0): the
+           step start's loads on the same material points (the direct path's
+           on the same DOFs), their force and moment about the frame's origin
+           (pz0: basic, and the start's axes) turned into the frame's axes
+           now; the shapes' loads then (pq0) */
+        double X0[9], F0[3], M0[3];
+        rf_m3tm(R, md->R0, X0);
+        rf_m3tv(R, md->pz0, F0);
+        rf_m3v(X0, md->pz0 + 3, M0);
+        for (int i = 0; i < 3; i++)
+            r[i] -= al * F0[i], r[3 + i] -= al * M0[i];
+    }
     /* on the shapes in one product with the loads, fb - (1 + alpha) fg (the
        frame's equations have the loads alone: the elements' forces are
        internal); their sizes join the grids' in E_P's reference */
@@ -875,7 +886,7 @@ static int eval(nl *s, double t, double *r, double *ref)
         cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, (int)(2 * ng), 1.0, md->pn, (int)(2 * ng),
                     md->rs, 1, 0.0, ref + 6, 1);
     for (size_t k = 0; k < nq; k++) {
-        r[6 + k] = md->fp[k] - (c1 * fe[k] - al * md->fe0[k]);
+        r[6 + k] = md->fp[k] - (c1 * fe[k] - al * md->fe0[k]) - (md->own ? al * md->pq0[k] : 0.0);
         if (ref) ref[6 + k] += c1 * fabs(fe[k]) + (md->iv ? md->rs2[k] : 0.0);
     }
     for (int i = 0; i < 6; i++)
@@ -1128,6 +1139,7 @@ void rf_nlm_keep(nl *s, int to_start)
              {md->fe, md->fe0, nq},
              {md->fc, md->fc0, nq},
              {md->pz, md->pz0, 6},
+             {md->pq, md->pq0, nq},
 
              {md->pa, md->pa0, 6 * md->ng},
              {md->ue, md->ue0, 6 * md->ng}};
@@ -1667,10 +1679,11 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->reads = calloc(ng + 1, 1);
     md->pa = calloc(6 * ng + 1, sizeof *md->pa), md->pa0 = calloc(6 * ng + 1, sizeof *md->pa0),
     md->ue0 = calloc(6 * ng + 1, sizeof *md->ue0);
+    md->pq = calloc(nq + 1, sizeof *md->pq), md->pq0 = calloc(nq + 1, sizeof *md->pq0);
     md->monit = calloc((s->rk ? rf_rocket_nmonitors(s->rk) : 0) + 1, sizeof *md->monit);
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
         !md->fp || !md->ft || !md->fIb || !md->rs2 || !md->reads || !md->pa || !md->pa0 ||
-        !md->ue0 || !md->monit)
+        !md->ue0 || !md->monit || !md->pq || !md->pq0)
         goto done;
     if (s->rk) {
         md->xb = calloc(3 * ng, sizeof *md->xb), md->Eb = calloc(9 * ng, sizeof *md->Eb);
@@ -1755,7 +1768,8 @@ void rf_nlm_free(nl *s)
             free(iv);
     }
     free(md->active), free(md->rs2), free(md->reads), free(md->xb), free(md->Eb), free(md->vb),
-        free(md->fr), free(md->pa), free(md->pa0), free(md->ue0), free(md->monit);
+        free(md->fr), free(md->pa), free(md->pa0), free(md->ue0), free(md->monit), free(md->pq),
+        free(md->pq0);
     free(md->r), free(md->ref), free(md->dz), free(md->Dz), free(md->J), free(md->r1),
         free(md->ipiv), free(md->Md);
     free(md);
