@@ -592,7 +592,7 @@ static void add6(double *restrict f, int32_t g, int k, const double v[3])
 
 /* The flight and the coefficients at t, from the cache when t is the last
  * time asked for */
-static const struct rkcache *flight_at(const rf_rocket *r, double t)
+static struct rkcache *flight_at(const rf_rocket *r, double t)
 {
     struct rkcache *cc = r->cc;
     /* the same time to round-off (a step's end reached by t0 + h or by k DT) */
@@ -616,14 +616,13 @@ static void stream(const rf_rocket *r, const double *Rf, double tf[3])
 }
 
 /* The monitors' angles [deg] on the fitted line L */
-static void monitors(const rf_rocket *r, const rf_flight *f, const double tf[3], const line *L,
+static void monitors(const rf_rocket *r, const rf_flight *fl, const double tf[3], const line *L,
                      const double *R, const double *v, double *alpha)
 {
-    const rf_flight fl = *f;
     for (size_t k = 0; k < r->nmo; k++) {
         const monit *e = &r->mo[k];
         double w[3], tt[3], al[3];
-        wind(r, tf, &fl, L, e->s, v + 6 * e->g, w);
+        wind(r, tf, fl, L, e->s, v + 6 * e->g, w);
         rf_m3v(R + 9 * e->g, r->t0, tt);
         double tw = dot3(tt, w);
         for (int i = 0; i < 3; i++)
@@ -638,7 +637,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
                      const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
                      void *ctx)
 {
-    struct rkcache *cc = (struct rkcache *)flight_at(r, t);
+    struct rkcache *cc = flight_at(r, t);
     const rf_flight fl = cc->fl;
     double tf[3];
     stream(r, Rf, tf);

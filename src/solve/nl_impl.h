@@ -187,13 +187,14 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);
 double rf_nlm_damping_work(const nl *s); /* the step's, of the modal damping */
 void rf_nlm_output(nl *s);               /* the g-set state complete, for the output */
-/* 1 when the floating frame keeps the step's work and state itself (no HHT
-   or generalised-alpha weights on g-set forces): the g-set state is then
-   made only for the output (rf_nlm_output), not at every step */
+/* 1 when the floating frame keeps the step's work, HHT's start term and its
+   state itself (unless ALPHA1 or generalised-alpha put the grid bodies on the
+   direct path's g-set forces): the g-set state is then made only for the
+   output (rf_nlm_output), not at every step */
 int rf_nlm_own(const nl *s);
-double rf_nlm_ext_work(const nl *s);         /* with rf_nlm_own: the step's, of the applied loads */
-const double *rf_nlm_alpha(nl *s, double t); /* the monitors' angles, or NULL */
-double rf_nlm_kinetic(const nl *s);          /* the kinetic energy, from the last evaluation */
+double rf_nlm_ext_work(const nl *s); /* with rf_nlm_own: the step's, of the applied loads */
+const double *rf_nlm_alpha(nl *s);   /* the monitors' angles at the last evaluation, or NULL */
+double rf_nlm_kinetic(const nl *s);  /* the kinetic energy, from the last evaluation */
 void rf_nlm_report(const nl *s, rf_diags *dg); /* a warning when theta left its range */
 int rf_nlm_start(nl *s, double t, rf_diags *dg);
 void rf_nlm_free(nl *s);

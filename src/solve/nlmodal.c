@@ -18,11 +18,11 @@
  * integrals, offsets included; grid by grid in the frame's axes for checks
  * or when the direct path's forces carry the bodies), and projects the
  * residual on the motions of z (Galerkin). The g-set state is made at the
- * output times; the step's work and HHT's start term are kept on z. The elastic forces
- * are the reduced stiffness K_q q, the reduced damping, and each element's
- * axial force N = EA (e . du) / l0 acting on its chord's rotation,
- * (N / l0) (I - e e^T) du: the geometric stiffness the corotational elements
- * carry. The tangent is the residual's derivative by forward differences in
+ * output times; the step's work and HHT's start term are kept on z. The
+ * elastic forces are the reduced stiffness K_q q, the reduced damping, and
+ * each element's axial force N = EA (e . du) / l0 acting on its chord's
+ * rotation, (N / l0) (I - e e^T) du: the geometric stiffness the
+ * corotational elements carry. The tangent is the residual's derivative by forward differences in
  * z (6 + nq columns), refreshed when Newton asks for it as in the direct
  * path, when the loads grew or fell by a tenth, and when the frame turned a
  * degree.
@@ -91,15 +91,15 @@ typedef struct nlmodal {
     double *ue, *ve, *ae, *fb, *fg, *rs, *ft; /* ft: fb less the elements' forces */
     double *fIb;          /* per grid, frame axes: the grid body's inertia force and moment */
     double *rs2;          /* with iv: the sizes of the shapes' inertia forces */
-    double *fp;           /* 2 x nq: the shapes' projections of fb and fg */
+    double *fp;           /* nq: the shapes' projection of ft */
     double T;             /* the kinetic energy at the last map (own inertia) */
     double t_big, th_big; /* the first time an elastic rotation passed 0.1 rad, or -1 */
     invar *iv;            /* the inertia by the integrals (NULL: grid by grid, in map) */
     uint8_t *active;      /* with iv: the grids the loads read or load */
     uint8_t *reads;       /* the grids whose g-set state the direct path's loads read */
     /* with the rocket cards, per grid in the frame's axes: the position from
-       the reference centre of mass (3), the rotation (9), the velocity and
-       angular velocity (6), and the rocket's loads (6) */
+       the reference centre of mass (3), the rotation (9), the velocity (6, the
+       angular velocity left zero: the rocket reads none), the rocket's loads (6) */
     double *xb, *Eb, *vb, *fr;
     /* the applied loads: per grid in the frame's axes (6), and on the frame
        (force in basic, moment about the origin in the frame's axes), now and
@@ -372,18 +372,18 @@ double rf_nlm_ext_work(const nl *s)
     return s->md->dW;
 }
 
-const double *rf_nlm_alpha(nl *s, double t)
+const double *rf_nlm_alpha(nl *s)
 {
     nlmodal *md = s->md;
     if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
-    (void)t; /* the last evaluation's, the step's end */
     rf_rocket_alpha_last(s->rk, md->monit);
     return md->monit;
 }
 
 /* The g-set state of every grid at the current z (map's last shapes' rates),
  * with the rocket's loads of the last evaluation in p and the nonlinear
- * loads: what the step's end (work, monitors, output, HHT's start) reads. */
+ * loads: what the output reads, and without rf_nlm_own the step's end (the
+ * work, HHT's start term gn0). */
 static void publish(nl *s)
 {
     nlmodal *md = s->md;
@@ -437,7 +437,7 @@ static void inertia(const nlmodal *md, double *Q)
     /* the integrals contracted with q, q', q'' once (three products): per k,
        Cq_k = sum_l q_l C_kl (9), Eq_k = sum_l q_l E_lk, (M q)_k, hq_k = sum_l q_l
        h_kl, Hq_k = sum_l q_l H_kl (9); Ed_k = sum_l q'_l E_lk, Yd_k = sum_l q'_l
-       Y_kl; (M q'')_k, (J q'')_k */
+       Y_kl, (M q')_k, (J q')_k (the energy's); (M q'')_k, (J q'')_k */
     double *W = iv->W, *WQ = W, *WD = W + NZQ * nq, *WA = WD + NZD * nq;
     int n = (int)nq;
     cblas_dgemv(CblasColMajor, CblasNoTrans, NZQ * n, n, 1.0, iv->ZQ, NZQ * n, q, 1, 0.0, WQ, 1);

@@ -1054,7 +1054,7 @@ static void rocket_loads(nl *s, double t, int tangent, double c1, double cC)
 /* the monitors' angles of attack now */
 static const double *rocket_alpha(nl *s, double t)
 {
-    if (s->md) return rf_nlm_alpha(s, t); /* from the frame's own state */
+    if (s->md) return rf_nlm_alpha(s); /* at the frame's last evaluation, the step's end */
     if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
     rocket_state(s);
     rf_rocket_alpha(s->rk, t, NULL, s->rkx, s->R, s->rkv, s->alpha);
