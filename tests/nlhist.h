@@ -51,19 +51,26 @@ static inline void logstep(void *vc, const rf_nlstep *s)
     if (e0 != 0) h->emax = fmax(h->emax, fabs(e - e0) / fabs(e0));
 }
 
-/* Run the deck's first subcase; returns rf_sol129's status. */
-static inline int run(const char *text, hist *h, rf_diags *dg)
+/* Run the deck's first subcase by HHT's alpha (0: the trapezoidal rule);
+   returns rf_sol129's status. */
+static inline int run_hht(const char *text, double alpha, hist *h, rf_diags *dg)
 {
     rf_deck *d = whole(text);
     rf_model *m = model_ok(d, dg);
     memset(h, 0, sizeof *h);
     h->ndof = m->ndof;
-    rf_hht newmark; /* the trapezoidal rule: the energy laws below are its own */
-    rf_hht_of(0.0, &newmark);
-    int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, dg, keep, h, logstep, h);
+    rf_hht scheme;
+    rf_hht_of(alpha, &scheme);
+    int rc = rf_sol129(m, &d->cc.sub[0], &scheme, NULL, dg, keep, h, logstep, h);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     return rc;
+}
+
+/* the same by the trapezoidal rule: the energy laws below are its own */
+static inline int run(const char *text, hist *h, rf_diags *dg)
+{
+    return run_hht(text, 0.0, h, dg);
 }
 
 static inline void hist_free(hist *h)

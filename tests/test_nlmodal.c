@@ -20,25 +20,34 @@
 #include "testutil.h"
 
 /* the thrust beam with a lateral tip load: direct against modal; with
-   offset, a CONM2 at every grid offset by (0.05, 0.02, 0.01) as a rocket's
-   strip masses (their centres off the grids) */
-static void lateral_deck_with(char *deck, size_t cap, int modes, int offset)
+   offset, a 50 kg CONM2 at every grid offset by (0.5, 0.02, 0.01) as a
+   rocket's strip masses (their centres off the grids); flying at v0 along
+   its axis from the start */
+static void lateral_deck_fly(char *deck, size_t cap, int modes, int offset, double v0)
 {
     char pm[32] = "";
     if (modes) snprintf(pm, sizeof pm, "PARAM,RFMODAL,%d\n", modes);
     snprintf(deck, cap,
-             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s"
+             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\n%sBEGIN BULK\nPARAM,LGDISP,1\n%s"
              "TSTEPNL,1,400,5.-4,10,,,,,\n,1.-10,1.-12,1.-16\n"
              "FORCE1,5,1,2000.,1,2\nFORCE,5,11,,1.,0.,50.,20.\n"
              "TLOAD1,1,5,,,7\nTABLED1,7\n,0.,0.,0.05,1.,10.,1.,ENDT\n",
-             pm);
+             v0 != 0.0 ? "IC = 1\n" : "", pm);
     beam_cards(deck, cap, 10, 0.0, 10.0);
-    for (int i = 0; i <= 10 && offset; i++) {
+    for (int i = 0; i <= 10; i++) {
         size_t k = strlen(deck);
-        snprintf(deck + k, cap - k, "CONM2,%d,%d,,50.,0.5,0.02,0.01\n,0.2,,0.4,,,0.4\n", 101 + i,
-                 i + 1);
+        if (offset)
+            k += (size_t)snprintf(deck + k, cap - k,
+                                  "CONM2,%d,%d,,50.,0.5,0.02,0.01\n,0.2,,0.4,,,0.4\n", 101 + i,
+                                  i + 1);
+        if (v0 != 0.0) snprintf(deck + k, cap - k, "TIC,1,%d,1,0.,%#.17g\n", i + 1, -v0);
     }
     strcat(deck, "ENDDATA\n");
+}
+
+static void lateral_deck_with(char *deck, size_t cap, int modes, int offset)
+{
+    lateral_deck_fly(deck, cap, modes, offset, 0.0);
 }
 
 static void lateral_deck(char *deck, size_t cap, int modes)
@@ -225,6 +234,62 @@ static void test_modal_offsets(void **state)
     hist_free(&hd), hist_free(&hi), hist_free(&hg);
 }
 
+/* HHT's start term and the step's work, which the floating frame keeps on
+ * its unknowns: with every mode, HHT (alpha = -0.1) on the offset thrust beam
+ * flying at 1000 m/s (the start's loads on the same material points, half a
+ * metre behind in space each step) agrees with the direct path as the
+ * trapezoidal rule does; and by the
+ * trapezoidal rule, from rest, kinetic + strain energy + damping work equal
+ * the work of the thrust and the tip load, and that work is the direct
+ * path's. */
+static void test_modal_hht_work(void **state)
+{
+    (void)state;
+    static char deck[16384];
+    hist hd, hm;
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    lateral_deck_fly(deck, sizeof deck, 0, 1, 1000.0);
+    assert_int_equal(run_hht(deck, -0.1, &hd, &dg), 0);
+    lateral_deck_fly(deck, sizeof deck, 200, 1, 1000.0);
+    assert_int_equal(run_hht(deck, -0.1, &hm, &dg), 0);
+    assert_int_equal(hd.n, hm.n);
+    double big = 0, d = 0;
+    for (size_t k = 0; k < hd.n; k++) {
+        const double *ud = hd.u + k * hd.ndof, *um = hm.u + k * hd.ndof;
+        for (int c = 1; c <= 2; c++) {
+            double bd = ud[60 + c] - ud[30 + c];
+            big = fmax(big, fabs(bd));
+            d = fmax(d, fabs(um[60 + c] - um[30 + c] - bd));
+        }
+    }
+    hist_free(&hd), hist_free(&hm);
+    lateral_deck_with(deck, sizeof deck, 0, 1);
+    assert_int_equal(run(deck, &hd, &dg), 0);
+    lateral_deck_with(deck, sizeof deck, 200, 1);
+    assert_int_equal(run(deck, &hm, &dg), 0);
+    /* the balance at the end, from rest: kinetic + strain + damping work = work */
+    const rf_nlstep *ld = &hd.last, *lm = &hm.last;
+    double bd = fabs(ld->ekin + ld->estrain + ld->wdamp - ld->wext) / ld->wext;
+    double bm = fabs(lm->ekin + lm->estrain + lm->wdamp - lm->wext) / lm->wext;
+    if (getenv("RF_VERBOSE"))
+        fprintf(stderr,
+                "HHT -0.1, bending %g: modal against direct %g; energy balance of the work "
+                "%g J: direct %g, modal %g\n",
+                big, d / big, lm->wext, bd, bm);
+    assert_true(big > 1e-4);
+    assert_true(d < 1e-5 * big); /* as test_modal_offsets' trapezoidal rule */
+    assert_true(lm->wext > 0 && fabs(lm->wext - ld->wext) < 1e-4 * ld->wext);
+    /* the work's own error is the trapezoidal rule's, as the direct path's
+       (1.5e-11); the floating frame's balance is measured at 5.1e-7, the
+       same with the direct path's g-set work: its kinetic energy from the
+       integrals leaves the offsets' second-order turn out (1.9e-8 without
+       offsets). A work that lost a part would be off by its whole size. */
+    assert_true(bm < 2e-6);
+    rf_diags_free(&dg);
+    hist_free(&hd), hist_free(&hm);
+}
+
 static void test_modal_errors(void **state)
 {
     (void)state;
@@ -260,7 +325,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modal_matches_direct), cmocka_unit_test(test_modal_tumble),
         cmocka_unit_test(test_modal_integrals),      cmocka_unit_test(test_modal_offsets),
-        cmocka_unit_test(test_modal_errors),
+        cmocka_unit_test(test_modal_hht_work),       cmocka_unit_test(test_modal_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
