@@ -290,6 +290,114 @@ static void test_modal_hht_work(void **state)
     hist_free(&hd), hist_free(&hm);
 }
 
+/* The rocket cards on the floating frame: a 2 m, 8 kg flexible rocket with a
+ * 0.2 kg CONM2 offset at each grid, under a misaligned follower thrust, spin
+ * with an imbalance, lift at every grid and drag, flying from 100 to 200 m/s.
+ * With every mode its monitors' angles and its bending agree with the direct
+ * path's, the loads evaluated in the frame's axes and the offset bodies'
+ * inertia from the integrals; AXISG and QSTEADY as a second variant (the
+ * direct path is exercised on these cards in test_rocket.c). */
+typedef struct rkhist {
+    hist h;
+    size_t n;
+    double a[2][400];
+} rkhist;
+
+static void rk_log(void *vc, const rf_nlstep *s)
+{
+    rkhist *k = vc;
+    logstep(&k->h, s);
+    if (s->alpha && k->n < 400) k->a[0][k->n] = s->alpha[0], k->a[1][k->n] = s->alpha[1], k->n++;
+}
+
+static int rk_run(const char *text, rkhist *k, rf_diags *dg)
+{
+    rf_deck *d = whole(text);
+    rf_model *m = model_ok(d, dg);
+    memset(k, 0, sizeof *k);
+    k->h.ndof = m->ndof;
+    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep, &k->h, rk_log, k);
+    if (rc) rf_diags_print(dg, stderr, RF_NOTE);
+    rf_model_destroy(&m);
+    rf_deck_destroy(&d);
+    return rc;
+}
+
+static void rocket_deck(char *deck, size_t cap, int modes, int variant)
+{
+    char pm[32] = "";
+    if (modes) snprintf(pm, sizeof pm, "PARAM,RFMODAL,%d\n", modes);
+    size_t k = (size_t)snprintf(
+        deck, cap,
+        "SOL 129\nCEND\nTSTEPNL = 1\nBEGIN BULK\nPARAM,LGDISP,1\n%s"
+        "TSTEPNL,1,300,2.-4,10,,,,,\n,1.-10,1.-12,1.-16\n"
+        "MAT1,1,7.E10,,0.3,0.\nPBEAM,1,1,2.E-4,2.E-8,2.E-8,,4.E-8\n"
+        "TABLED1,1\n,0.,0.,0.01,1000.,10.,1000.,ENDT\nTABLED1,2\n,0.,50.,10.,50.,ENDT\n"
+        "TABLED1,3\n,0.,100.,0.06,200.,10.,200.,ENDT\nTABLED1,4\n,0.,0.5,2.,0.6,ENDT\n"
+        "TABLED1,5\n,0.,2.,2.,2.4,ENDT\n"
+        "RKTHRST,11,10,1\nRKMISAL,0.01,0.,0.,1.\nRKSPIN,2%s\nRKIMBAL,2,0.01,0.05,0.,1.,0.\n"
+        "RKFLITE,3,,0.01,1.2,340.,%d\nRKDRAG,4\nRKMONIT,1,1,0.5,NOSE\n"
+        "RKMONIT,2,11,0.5,TAIL,0.,0.,1.\n",
+        pm, variant ? ",,6" : "", variant);
+    for (int i = 0; i <= 10; i++)
+        k += (size_t)snprintf(deck + k, cap - k,
+                              "GRID,%d,,%#.17g,0.,0.\nCONM2,%d,%d,,0.8,0.1,0.,0.\n,1.E-4,,1.E-4,,,"
+                              "1.E-4\nRKAERO,%d,5\n",
+                              i + 1, 0.2 * i, 101 + i, i + 1, i + 1);
+    for (int i = 0; i < 10; i++)
+        k +=
+            (size_t)snprintf(deck + k, cap - k, "CBEAM,%d,1,%d,%d,0.,1.,0.\n", i + 1, i + 1, i + 2);
+    snprintf(deck + k, cap - k, "ENDDATA\n");
+}
+
+static void test_modal_rocket(void **state)
+{
+    (void)state;
+    static char deck[16384];
+    static rkhist kd, km;
+    for (int variant = 0; variant < 2; variant++) {
+        rf_diags dg;
+        rf_diags_init(&dg, 100);
+        rocket_deck(deck, sizeof deck, 0, variant);
+        assert_int_equal(rk_run(deck, &kd, &dg), 0);
+        rocket_deck(deck, sizeof deck, 200, variant);
+        assert_int_equal(rk_run(deck, &km, &dg), 0);
+        int integrals = 0;
+        for (size_t j = 0; j < dg.n; j++)
+            integrals |= strstr(dg.v[j].text, "from the shapes' inertia integrals") != NULL;
+        assert_true(integrals);
+        assert_int_equal(kd.n, km.n);
+        assert_int_equal(kd.h.n, km.h.n);
+        double amax = 0, da = 0, big = 0, db = 0;
+        for (size_t i = 0; i < kd.n; i++)
+            for (int c = 0; c < 2; c++)
+                amax = fmax(amax, fabs(kd.a[c][i])), da = fmax(da, fabs(km.a[c][i] - kd.a[c][i]));
+        /* the bending: the middle grid against the ends' chord, in Z */
+        for (size_t i = 0; i < kd.h.n; i++) {
+            const double *ud = kd.h.u + i * kd.h.ndof, *um = km.h.u + i * kd.h.ndof;
+            double bd = ud[32] - 0.5 * (ud[2] + ud[62]), bm = um[32] - 0.5 * (um[2] + um[62]);
+            big = fmax(big, fabs(bd)), db = fmax(db, fabs(bm - bd));
+        }
+        if (getenv("RF_VERBOSE"))
+            fprintf(stderr,
+                    "rocket%s: angles up to %g deg, modal against direct %g; bending %g, %g\n",
+                    variant ? " (AXISG, QSTEADY)" : "", amax, da / amax, big, db / big);
+        /* with every mode the two are the same linear structure; what is left
+           is the frame path's first order in the elastic turns: measured 4.3e-4
+           and 8.5e-4 of the angles (6e-5 with the grid-by-grid inertia: the
+           integrals take the offsets, half a strip here, and the rotary
+           inertias to first order in the elastic turns, some 3e-3 rad here),
+           1.8e-4 of the bending. A load in the wrong axes would be off by the
+           angle itself. */
+        assert_true(amax > 0.1);
+        assert_true(big > 1e-4);
+        assert_true(da < 2e-3 * amax);
+        assert_true(db < 1e-3 * big);
+        rf_diags_free(&dg);
+        hist_free(&kd.h), hist_free(&km.h);
+    }
+}
+
 static void test_modal_errors(void **state)
 {
     (void)state;
@@ -325,7 +433,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modal_matches_direct), cmocka_unit_test(test_modal_tumble),
         cmocka_unit_test(test_modal_integrals),      cmocka_unit_test(test_modal_offsets),
-        cmocka_unit_test(test_modal_hht_work),       cmocka_unit_test(test_modal_errors),
+        cmocka_unit_test(test_modal_hht_work),       cmocka_unit_test(test_modal_rocket),
+        cmocka_unit_test(test_modal_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
