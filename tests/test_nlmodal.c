@@ -55,6 +55,23 @@ static void lateral_deck(char *deck, size_t cap, int modes)
     lateral_deck_with(deck, cap, modes, 0);
 }
 
+/* The largest difference of the tip's bending (grid 11 against grid 6, Y and
+   Z) of run b from run a's over their output times, and a's largest bending */
+static double bend_diff(const hist *a, const hist *b, double *big)
+{
+    double d = 0;
+    *big = 0;
+    for (size_t k = 0; k < a->n; k++) {
+        const double *ua = a->u + k * a->ndof, *ub = b->u + k * a->ndof;
+        for (int c = 1; c <= 2; c++) {
+            double ba = ua[60 + c] - ua[30 + c];
+            *big = fmax(*big, fabs(ba));
+            d = fmax(d, fabs(ub[60 + c] - ub[30 + c] - ba));
+        }
+    }
+    return d;
+}
+
 static void test_modal_matches_direct(void **state)
 {
     (void)state;
@@ -79,17 +96,7 @@ static void test_modal_matches_direct(void **state)
        corotational beam's second-order terms in its end moments add (the
        frame path carries the axial force on the chord alone), measured at
        9e-7 of the largest bending; eight modes truncate it to 6e-5. */
-    double big = 0, dall = 0, d8 = 0;
-    for (size_t k = 0; k < hd.n; k++) {
-        const double *ud = hd.u + k * hd.ndof, *um = hm.u + k * hd.ndof, *u8 = h8.u + k * hd.ndof;
-        for (int c = 1; c <= 2; c++) {
-            double bd = ud[60 + c] - ud[30 + c], bm = um[60 + c] - um[30 + c];
-            double b8 = u8[60 + c] - u8[30 + c];
-            big = fmax(big, fabs(bd));
-            dall = fmax(dall, fabs(bm - bd));
-            d8 = fmax(d8, fabs(b8 - bd));
-        }
-    }
+    double big, dall = bend_diff(&hd, &hm, &big), d8 = bend_diff(&hd, &h8, &big);
     if (getenv("RF_VERBOSE"))
         fprintf(stderr, "bending %g: all modes %g, 8 modes %g\n", big, dall / big, d8 / big);
     assert_true(big > 1e-4);
@@ -212,16 +219,7 @@ static void test_modal_offsets(void **state)
     assert_int_equal(rc, 0);
     assert_int_equal(hd.n, hi.n);
     assert_int_equal(hd.n, hg.n);
-    double big = 0, di = 0, dgr = 0;
-    for (size_t k = 0; k < hd.n; k++) {
-        const double *ud = hd.u + k * hd.ndof, *ui = hi.u + k * hd.ndof, *ug = hg.u + k * hd.ndof;
-        for (int c = 1; c <= 2; c++) {
-            double bd = ud[60 + c] - ud[30 + c];
-            big = fmax(big, fabs(bd));
-            di = fmax(di, fabs(ui[60 + c] - ui[30 + c] - bd));
-            dgr = fmax(dgr, fabs(ug[60 + c] - ug[30 + c] - bd));
-        }
-    }
+    double big, di = bend_diff(&hd, &hi, &big), dgr = bend_diff(&hd, &hg, &big);
     if (getenv("RF_VERBOSE"))
         fprintf(stderr, "offset bodies, bending %g: integrals %g, grid by grid %g\n", big, di / big,
                 dgr / big);
@@ -254,15 +252,7 @@ static void test_modal_hht_work(void **state)
     lateral_deck_fly(deck, sizeof deck, 200, 1, 1000.0);
     assert_int_equal(run_hht(deck, -0.1, &hm, &dg), 0);
     assert_int_equal(hd.n, hm.n);
-    double big = 0, d = 0;
-    for (size_t k = 0; k < hd.n; k++) {
-        const double *ud = hd.u + k * hd.ndof, *um = hm.u + k * hd.ndof;
-        for (int c = 1; c <= 2; c++) {
-            double bd = ud[60 + c] - ud[30 + c];
-            big = fmax(big, fabs(bd));
-            d = fmax(d, fabs(um[60 + c] - um[30 + c] - bd));
-        }
-    }
+    double big, d = bend_diff(&hd, &hm, &big);
     hist_free(&hd), hist_free(&hm);
     lateral_deck_with(deck, sizeof deck, 0, 1);
     assert_int_equal(run(deck, &hd, &dg), 0);

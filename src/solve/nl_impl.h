@@ -13,6 +13,14 @@
 
 struct nlmodal;
 
+static inline double dot(const double *a, const double *b, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
 /* A grid's vector from its CD components to basic (tob) and back (tocd); a
  * grid in the basic system (CD 0) copies. */
 static inline void tob(const rf_grid *gr, const double *x, double *y)

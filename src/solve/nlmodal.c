@@ -109,6 +109,7 @@ typedef struct nlmodal {
     int own;          /* rf_nlm_own */
     double *monit;    /* the monitors' angles */
     double pnow;      /* the size of the applied loads at the last evaluation */
+    int p_rk;         /* publish() added the rocket's loads to p (forces() resets it) */
     size_t g_big;
     double *r, *ref, *dz, *Dz, *J, *r1;
     lapack_int *ipiv;
@@ -119,25 +120,10 @@ typedef struct nlmodal {
     size_t nf;
 } nlmodal;
 
-static double dotn(const double *a, const double *b, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
-}
-
 /* y = A x for a dense nf x nf matrix (column-major, as rf_nl_densify) */
 static void gemv(const double *A, size_t n, const double *x, double *y)
 {
-    memset(y, 0, n * sizeof *y);
-    for (size_t j = 0; j < n; j++) {
-        double xj = x[j];
-        if (xj == 0.0) continue;
-        const double *c = A + j * n;
-        for (size_t i = 0; i < n; i++)
-            y[i] += c[i] * xj;
-    }
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, A, (int)n, x, 1, 0.0, y, 1);
 }
 
 /* ---- the state ----------------------------------------------------------------- */
@@ -380,32 +366,17 @@ const double *rf_nlm_alpha(nl *s)
     return md->monit;
 }
 
-/* The g-set state of every grid at the current z (map's last shapes' rates),
- * with the rocket's loads of the last evaluation in p and the nonlinear
- * loads: what the output reads, and without rf_nlm_own the step's end (the
- * work, HHT's start term gn0). */
+/* The g-set state of every grid at the current z (map's, accelerations
+ * included), with the rocket's loads of the last evaluation in p and the
+ * nonlinear loads: what the output reads, and without rf_nlm_own the step's
+ * end (the work, HHT's start term gn0). */
 static void publish(nl *s)
 {
     nlmodal *md = s->md;
     const rf_model *m = s->m;
-    double Om[3];
-    memcpy(Om, md->Om, sizeof Om);
-    for (size_t g = 0; g < md->ng; g++) {
-        const rf_grid *gr = &m->grids[g];
-        const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g;
-        double r[3], t1v[3], E[9], eo[3], Omi[3];
-        for (int i = 0; i < 3; i++)
-            r[i] = gr->x[i] - md->xc[i] + ue[i];
-        rf_cross(Om, r, t1v);
-        for (int i = 0; i < 3; i++)
-            t1v[i] += ve[i];
-        rf_m3exp(ue + 3, E);
-        rf_m3tv(E, Om, eo);
-        for (int i = 0; i < 3; i++)
-            Omi[i] = eo[i] + ve[3 + i];
-        grid_gset(s, g, r, t1v, E, Omi);
-    }
-    if (!s->rk) return;
+    map(s, 1);
+    if (!s->rk || md->p_rk) return; /* p has them since the last evaluation */
+    md->p_rk = 1;
     memset(s->pnl, 0, s->n * sizeof *s->pnl);
     for (size_t g = 0; g < md->ng; g++) {
         const rf_grid *gr = &m->grids[g];
@@ -576,9 +547,8 @@ static double inertia_energy(const nlmodal *md)
     rf_m3v(In, w, Iw);
     rf_m3v(iv->JS, w, Jw);
     rf_cross(w, S, t1);
-    return 0.5 * iv->M * dotn(v0, v0, 3) + dotn(v0, t1, 3) + dotn(v0, Pqd, 3) +
-           0.5 * dotn(w, Iw, 3) + dotn(w, rxv, 3) + 0.5 * vv + 0.5 * dotn(w, Jw, 3) +
-           dotn(w, JPq, 3) + 0.5 * jq;
+    return 0.5 * iv->M * dot(v0, v0, 3) + dot(v0, t1, 3) + dot(v0, Pqd, 3) + 0.5 * dot(w, Iw, 3) +
+           dot(w, rxv, 3) + 0.5 * vv + 0.5 * dot(w, Jw, 3) + dot(w, JPq, 3) + 0.5 * jq;
 }
 
 /* The integrals over the grid bodies and the grids the loads read or load;
@@ -627,7 +597,7 @@ static int inertia_setup(nl *s)
     }
     for (size_t g = 0; g < ng; g++) {
         const body *bg = &s->bd[g];
-        double X[3], mb = bg->m, cc = dotn(bg->c, bg->c, 3);
+        double X[3], mb = bg->m, cc = dot(bg->c, bg->c, 3);
         body bc = *bg, *b = &bc; /* J about the centre of mass */
         for (int i = 0; i < 3; i++) {
             X[i] = m->grids[g].x[i] - md->xc[i] + bg->c[i];
@@ -647,14 +617,14 @@ static int inertia_setup(nl *s)
             for (int j = 0; j < 3; j++)
                 iv->G0[3 * i + j] += mb * X[i] * X[j], iv->JS[3 * i + j] += b->J[3 * i + j];
         }
-        iv->tr0 += mb * dotn(X, X, 3);
+        iv->tr0 += mb * dot(X, X, 3);
         for (size_t k = 0; k < nq; k++) {
             const double *pk = ph + 3 * k, *rk = md->phi + 6 * ng * k + 6 * g + 3;
             double c[3], Jr[3], Sr[9], t[9];
             rf_cross(X, pk, c);
             rf_m3v(b->J, rk, Jr);
             rf_skew(rk, Sr);
-            iv->a[k] += mb * dotn(X, pk, 3);
+            iv->a[k] += mb * dot(X, pk, 3);
             for (int i = 0; i < 3; i++) {
                 iv->P[3 * k + i] += mb * pk[i], iv->D[3 * k + i] += mb * c[i];
                 iv->JP[3 * k + i] += Jr[i];
@@ -671,13 +641,13 @@ static int inertia_setup(nl *s)
                 const double *pl = ph + 3 * l, *rl = md->phi + 6 * ng * l + 6 * g + 3;
                 double e[3], Jl[3], y1[3], y2[3], y3[3], rr[3];
                 size_t kl = nq * k + l;
-                iv->Mq[kl] += mb * dotn(pk, pl, 3);
+                iv->Mq[kl] += mb * dot(pk, pl, 3);
                 for (int i = 0; i < 3; i++)
                     for (int j = 0; j < 3; j++)
                         iv->C[9 * kl + 3 * i + j] += mb * pk[i] * pl[j];
                 rf_cross(pk, pl, e);
                 rf_m3v(b->J, rl, Jl);
-                iv->Jq[kl] += dotn(rk, Jl, 3);
+                iv->Jq[kl] += dot(rk, Jl, 3);
                 rf_cross(rl, Jr, y1); /* rho_l x J rho_k */
                 rf_cross(Jl, rk, y2); /* J rho_l x rho_k */
                 rf_cross(rk, rl, rr);
@@ -686,7 +656,7 @@ static int inertia_setup(nl *s)
                     iv->E[3 * kl + i] += mb * e[i], iv->Y[3 * kl + i] += y1[i] + y2[i] + y3[i];
                 if (!iv->Ho) continue;
                 const double *cg = bg->c;
-                double rkc = dotn(rk, cg, 3), rlc = dotn(rl, cg, 3), rkl = dotn(rk, rl, 3), h[3];
+                double rkc = dot(rk, cg, 3), rlc = dot(rl, cg, 3), rkl = dot(rk, rl, 3), h[3];
                 for (int i = 0; i < 3; i++)
                     h[i] = 0.5 * mb * (rkc * rl[i] + rlc * rk[i] - 2.0 * rkl * cg[i]);
                 for (int i = 0; i < 3; i++) {
@@ -716,21 +686,14 @@ static int inertia_setup(nl *s)
             zd[6] = iv->Mq[kl], zd[7] = iv->Jq[kl];
             za[0] = iv->Mq[kl], za[1] = iv->Jq[kl];
         }
-    /* the grids the loads read or load: the dynamic loads' and the followers',
-       every grid under the rocket cards */
+    /* the grids the loads read or load: the followers' (reads), the dynamic
+       loads', every grid under the rocket cards */
+    memcpy(md->active, md->reads, ng);
     if (s->rk) memset(md->active, 1, ng);
-    for (size_t q = 0; q < s->dl.n; q++) {
-        const rf_tload *tl = &s->dl.t[q];
+    for (size_t q = 0; q < s->dl.n; q++)
         for (size_t g = 0; g < ng; g++)
             for (int i = 0; i < 6; i++)
-                if (tl->a[m->grids[g].dof + i] != 0.0) md->active[g] = 1;
-        for (size_t k = 0; k < tl->fol.n; k++) {
-            const rf_follower *fo = &tl->fol.v[k];
-            md->active[fo->g] = 1;
-            for (int e = 0; e < (fo->two ? 4 : 2); e++)
-                md->active[fo->gg[e]] = 1;
-        }
-    }
+                if (s->dl.t[q].a[m->grids[g].dof + i] != 0.0) md->active[g] = 1;
     return 0;
 }
 
@@ -743,7 +706,8 @@ static int eval(nl *s, double t, double *r, double *ref)
     size_t ng = md->ng, nq = md->nq;
     map(s, 0);
     if (rf_nl_forces(s, t, 0, 0)) return -1; /* the g-set loads: TLOADs, followers */
-    if (s->rk) {                             /* the rocket's, in the frame's axes */
+    md->p_rk = 0;
+    if (s->rk) { /* the rocket's, in the frame's axes */
         memset(md->fr, 0, 6 * ng * sizeof *md->fr);
         rf_rocket_loads(s->rk, t, md->R, md->xb, md->Eb, md->vb, md->fr, NULL, NULL);
     }
@@ -836,12 +800,12 @@ static int eval(nl *s, double t, double *r, double *ref)
         rf_cross(ub + 3, G->wb, wb);
         for (int i = 0; i < 3; i++)
             du[i] = (ub[i] + wb[i]) - (ua[i] + wa[i]);
-        double ed = dotn(G->e, du, 3), c = G->kl * ed; /* N / l0 */
+        double ed = dot(G->e, du, 3), c = G->kl * ed; /* N / l0 */
         for (int i = 0; i < 3; i++) {
             double f = c * (du[i] - G->e[i] * ed);
             fgb[6 * G->b + i] += f, fgb[6 * G->a + i] -= f;
         }
-        s->estrain += 0.5 * c * (dotn(du, du, 3) - ed * ed);
+        s->estrain += 0.5 * c * (dot(du, du, 3) - ed * ed);
     }
     int n6 = (int)(6 * ng);
     if (md->own && al != 0.0) {
@@ -1000,8 +964,8 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
             return 1;
         }
         double rold = it ? rn : INFINITY;
-        rn = sqrt(dotn(md->r, md->r, nz));
-        refn = sqrt(dotn(md->ref, md->ref, nz));
+        rn = sqrt(dot(md->r, md->r, nz));
+        refn = sqrt(dot(md->ref, md->ref, nz));
 
         /* a fresh tangent also when the applied loads changed by a tenth since
            the last one: its follower, aerodynamic and geometric stiffness grow
@@ -1016,10 +980,10 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
         stale |= !(X[0] + X[4] + X[8] >= 1.0 + 2.0 * cos(M_PI / 180.0));
         int want = it == 0 ? refresh || !md->factored || stale : 0;
         if (it > 0) {
-            double dn = sqrt(dotn(md->dz, md->dz, nz)), Dn = sqrt(dotn(md->Dz, md->Dz, nz));
+            double dn = sqrt(dot(md->dz, md->dz, nz)), Dn = sqrt(dot(md->Dz, md->Dz, nz));
             si->eu = Dn > 0 ? dn / Dn : 0.0;
             si->ep = refn > 0 ? rn / refn : 0.0;
-            double wd = fabs(dotn(md->dz, md->r, nz)), wD = 0;
+            double wd = fabs(dot(md->dz, md->r, nz)), wD = 0;
             for (size_t k = 0; k < nz; k++)
                 wD += fabs(md->Dz[k] * md->ref[k]);
             si->ew = wD > 0 ? wd / wD : 0.0;
@@ -1107,8 +1071,10 @@ void rf_nlm_report(const nl *s, rf_diags *dg)
 
 void rf_nlm_output(nl *s)
 {
-    map(s, 1);                  /* the accelerations too */
-    if (s->md->own) publish(s); /* and the rocket's loads in p */
+    if (s->md->own)
+        publish(s); /* the state and the rocket's loads in p */
+    else
+        map(s, 1); /* the state with the accelerations (p is the step's) */
 }
 
 double rf_nlm_damping_work(const nl *s)
@@ -1196,11 +1162,11 @@ static int project(nl *s, const double *y, const double *pr, double w6[6], doubl
         if (md->allow[i]) ax[na++] = i;
     gemv(md->Md, nf, y, My);
     for (lapack_int i = 0; i < na; i++)
-        br[i] = dotn(pr + nf * (size_t)ax[i], My, nf);
+        br[i] = dot(pr + nf * (size_t)ax[i], My, nf);
     for (lapack_int j = 0; j < na; j++) {
         gemv(md->Md, nf, pr + nf * (size_t)ax[j], Mp);
         for (lapack_int i = 0; i < na; i++)
-            Mr[na * j + i] = dotn(pr + nf * (size_t)ax[i], Mp, nf);
+            Mr[na * j + i] = dot(pr + nf * (size_t)ax[i], Mp, nf);
     }
     int rc = 0;
     if (na && LAPACKE_dgesv(LAPACK_COL_MAJOR, na, 1, Mr, na, piv, br, na) != 0) rc = -1;
@@ -1221,7 +1187,7 @@ static int project(nl *s, const double *y, const double *pr, double w6[6], doubl
             double F[3], Mo[3];
             tob(gr, Mp + gr->dof, F);
             tob(gr, Mp + gr->dof + 3, Mo);
-            sp += dotn(p + 6 * g, F, 3) + dotn(p + 6 * g + 3, Mo, 3);
+            sp += dot(p + 6 * g, F, 3) + dot(p + 6 * g + 3, Mo, 3);
         }
         yq[k] = sp / md->mq[k];
         for (size_t g = 0; g < ng; g++) {
@@ -1236,7 +1202,7 @@ static int project(nl *s, const double *y, const double *pr, double w6[6], doubl
         }
     }
     gemv(md->Md, nf, e, Mp);
-    double ee = dotn(e, Mp, nf), yy = dotn(y, My, nf);
+    double ee = dot(e, Mp, nf), yy = dot(y, My, nf);
     *lost = yy > 0 ? sqrt(fmax(ee, 0.0) / yy) : 0.0;
     free(My), free(Mp), free(e);
     return rc;
@@ -1369,7 +1335,7 @@ static void relieved_static(const double *Bf, const double *MPr, const double *P
                             double *f)
 {
     for (int r = 0; r < 6; r++) {
-        double c = dotn(Pr + nf * (size_t)r, f, nf);
+        double c = dot(Pr + nf * (size_t)r, f, nf);
         for (size_t i = 0; i < nf; i++)
             f[i] -= c * MPr[nf * (size_t)r + i];
     }
@@ -1459,12 +1425,12 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
             continue;
         }
         for (int k = 0; k < r; k++) {
-            double c = dotn(MPr + nf * (size_t)k, p, nf);
+            double c = dot(MPr + nf * (size_t)k, p, nf);
             for (size_t i = 0; i < nf; i++)
                 p[i] -= c * Pr[nf * (size_t)k + i];
         }
         gemv(M, nf, p, MPr + nf * (size_t)r);
-        double n2 = dotn(p, MPr + nf * (size_t)r, nf);
+        double n2 = dot(p, MPr + nf * (size_t)r, nf);
         if (!(n2 > 1e-12 * mt)) {
             rc = fail(s, dg,
                       "the structure's mass does not resist every rigid motion (no rotary "
@@ -1517,9 +1483,9 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     for (lapack_int k = nfound - 1; k >= 0 && md->nmodes < (size_t)nmw; k--) {
         double *z = Z + nf * (size_t)k;
         gemv(M, nf, z, w);
-        double zm = dotn(z, w, nf), rig = 0;
+        double zm = dot(z, w, nf), rig = 0;
         for (int r = 0; r < 6; r++) {
-            double c = dotn(Pr + nf * (size_t)r, w, nf);
+            double c = dot(Pr + nf * (size_t)r, w, nf);
             rig += c * c;
         }
         if (!(mu[k] > 0) || !(zm > 0) || rig > 0.5 * zm) continue; /* rigid or massless */
@@ -1553,7 +1519,7 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
             } else {
                 memcpy(cv, a, sizeof cv);
             }
-            double l = sqrt(dotn(cv, cv, 3));
+            double l = sqrt(dot(cv, cv, 3));
             if (!(l > 0)) continue;
             for (int i = 0; i < 3; i++)
                 cv[i] /= l;
@@ -1588,16 +1554,16 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         double *p = sh + nf * j;
         relieved_static(B, MPr, Pr, nf, p);
         gemv(M, nf, p, w);
-        double n0 = dotn(p, w, nf);
+        double n0 = dot(p, w, nf);
         for (size_t k = 0; k < nk; k++) {
             const double *o = sh + nf * k;
             gemv(M, nf, o, w);
-            double c = dotn(w, p, nf);
+            double c = dot(w, p, nf);
             for (size_t i = 0; i < nf; i++)
                 p[i] -= c * o[i];
         }
         gemv(M, nf, p, w);
-        double n1 = dotn(p, w, nf);
+        double n1 = dot(p, w, nf);
         if (!(n1 > 1e-12 * n0)) continue;
         double *o = sh + nf * nk++;
         for (size_t i = 0; i < nf; i++)
@@ -1617,8 +1583,8 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         double *p = sh + nf * k, big = 0;
         for (size_t g = 0; g < ng; g++) {
             const rf_grid *gr = &m->grids[g];
-            big = fmax(big, sqrt(dotn(p + gr->dof, p + gr->dof, 3)));
-            big = fmax(big, md->lref * sqrt(dotn(p + gr->dof + 3, p + gr->dof + 3, 3)));
+            big = fmax(big, sqrt(dot(p + gr->dof, p + gr->dof, 3)));
+            big = fmax(big, md->lref * sqrt(dot(p + gr->dof + 3, p + gr->dof + 3, 3)));
         }
         for (size_t i = 0; i < nf && big > 0; i++)
             p[i] /= big;
@@ -1637,17 +1603,17 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         gemv(K, nf, pk, Kp);
         gemv(C, nf, pk, w);
         for (size_t j = 0; j < nq; j++) {
-            md->Kq[nq * j + k] = dotn(sh + nf * j, Kp, nf);
-            md->Cq[nq * j + k] = dotn(sh + nf * j, w, nf);
+            md->Kq[nq * j + k] = dot(sh + nf * j, Kp, nf);
+            md->Cq[nq * j + k] = dot(sh + nf * j, w, nf);
         }
         gemv(M, nf, pk, w);
-        md->mq[k] = dotn(pk, w, nf);
+        md->mq[k] = dot(pk, w, nf);
         for (size_t g = 0; g < ng; g++) {
             const rf_grid *gr = &m->grids[g];
             tob(gr, pk + gr->dof, md->phi + 6 * ng * k + 6 * g);
             tob(gr, pk + gr->dof + 3, md->phi + 6 * ng * k + 6 * g + 3);
-            md->pn[2 * ng * k + 2 * g] = sqrt(dotn(pk + gr->dof, pk + gr->dof, 3));
-            md->pn[2 * ng * k + 2 * g + 1] = sqrt(dotn(pk + gr->dof + 3, pk + gr->dof + 3, 3));
+            md->pn[2 * ng * k + 2 * g] = sqrt(dot(pk + gr->dof, pk + gr->dof, 3));
+            md->pn[2 * ng * k + 2 * g + 1] = sqrt(dot(pk + gr->dof + 3, pk + gr->dof + 3, 3));
         }
     }
     free(sh), free(Kp);
@@ -1674,7 +1640,7 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     md->ue = calloc(6 * ng + 1, sizeof *md->ue), md->ve = calloc(6 * ng + 1, sizeof *md->ve);
     md->ae = calloc(6 * ng + 1, sizeof *md->ae), md->fb = calloc(6 * ng + 1, sizeof *md->fb);
     md->fg = calloc(6 * ng + 1, sizeof *md->fg), md->rs = calloc(2 * ng + 1, sizeof *md->rs);
-    md->fp = calloc(2 * nq + 1, sizeof *md->fp), md->ft = calloc(6 * ng + 1, sizeof *md->ft);
+    md->fp = calloc(nq + 1, sizeof *md->fp), md->ft = calloc(6 * ng + 1, sizeof *md->ft);
     md->fIb = calloc(6 * ng + 1, sizeof *md->fIb), md->rs2 = calloc(nq + 1, sizeof *md->rs2);
     md->reads = calloc(ng + 1, 1);
     md->pa = calloc(6 * ng + 1, sizeof *md->pa), md->pa0 = calloc(6 * ng + 1, sizeof *md->pa0),
@@ -1704,7 +1670,7 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
         double d[3];
         for (int i = 0; i < 3; i++)
             d[i] = m->grids[g].x[i] - md->xc[i];
-        md->lx[g] = sqrt(dotn(d, d, 3));
+        md->lx[g] = sqrt(dot(d, d, 3));
     }
     for (int i = 0; i < 9; i++)
         md->R[i] = md->R0[i] = i % 4 == 0;

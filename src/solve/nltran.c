@@ -82,14 +82,6 @@ int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
 
 /* ---- the model in motion ------------------------------------------------------ */
 
-static double dot(const double *a, const double *b, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
-}
-
 /* translation of grid g in basic */
 static void disp_b(const rf_grid *gr, const double *u, double d[3])
 {
