@@ -62,10 +62,11 @@ build/san/%.o: src/%.c $(wildcard include/rflex/*.h src/*/*.h) | build/.deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) -O1 -g $(SAN) -c $< -o $@
 
+# made anew each time, so that an object whose source is gone leaves it
 build/librflex.a: $(OBJ)
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 build/librflex-san.a: $(SAN_OBJ)
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 build/rflex: $(CLI_SRC) build/librflex.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) $(CLI_SRC) build/librflex.a $(LDLIBS) -o $@

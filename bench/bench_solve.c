@@ -207,7 +207,7 @@ static double nl_best(rf_model *m, rf_deck *d, rf_diags *dg, int keep, nl_count 
     for (int k = 0; k < NRUN; k++) {
         *c = c0;
         double t0 = now();
-        *rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep ? nl_keep_u : NULL, c, nl_count_step,
+        *rc = rf_sol129(m, NULL, NULL, dg, keep ? nl_keep_u : NULL, c, nl_count_step,
                         c);
         best = fmin(best, now() - t0);
         if (*rc) break;
@@ -410,7 +410,7 @@ static void linear_bench(rf_diags *dg)
     rf_csc_pattern(m, map, nf, 1, &K);
     double t3a = now();
     rf_statics st;
-    rc = rf_sol101(m, &d->cc.sub[0], dg, &st);
+    rc = rf_sol101(m, dg, &st);
     double t4 = now();
     printf("SOL 101, %zu grids, %zu DOFs, cantilever with a tip load (CHOLMOD)\n", m->ngrids, n);
     printf("  read %.3f s, model %.3f s; pattern %.3f s, assembly %.3f s, factorisation %.3f s, "

@@ -51,9 +51,11 @@ static inline void logstep(void *vc, const rf_nlstep *s)
     if (e0 != 0) h->emax = fmax(h->emax, fabs(e - e0) / fabs(e0));
 }
 
-/* Run the deck's first subcase by HHT's alpha (0: the trapezoidal rule);
+/* Run the deck's first subcase by HHT's alpha (0: the trapezoidal rule),
+   with the floating frame's grid-by-grid inertia when grid_inertia is set;
    returns rf_sol129's status. */
-static inline int run_hht(const char *text, double alpha, hist *h, rf_diags *dg)
+static inline int run_with(const char *text, double alpha, int grid_inertia, hist *h,
+                           rf_diags *dg)
 {
     rf_deck *d = whole(text);
     rf_model *m = model_ok(d, dg);
@@ -61,10 +63,16 @@ static inline int run_hht(const char *text, double alpha, hist *h, rf_diags *dg)
     h->ndof = m->ndof;
     rf_hht scheme;
     rf_hht_of(alpha, &scheme);
-    int rc = rf_sol129(m, &d->cc.sub[0], &scheme, NULL, dg, keep, h, logstep, h);
+    rf_nlopts opt = {.scheme = &scheme, .grid_inertia = grid_inertia};
+    int rc = rf_sol129(m, &opt, NULL, dg, keep, h, logstep, h);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     return rc;
+}
+
+static inline int run_hht(const char *text, double alpha, hist *h, rf_diags *dg)
+{
+    return run_with(text, alpha, 0, h, dg);
 }
 
 /* the same by the trapezoidal rule: the energy laws below are its own */

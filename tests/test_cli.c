@@ -27,6 +27,32 @@ static void test_exit_status(void **st)
     assert_int_equal(run_cmd(cmd, out, sizeof out), 2);
 }
 
+/* rflex check makes the model's cross-reference: a deck that reads but whose
+ * CBAR names a property the deck lacks, or whose coordinate systems refer to
+ * each other, fails check as it would fail run, each error once although
+ * two subcases build the model. */
+static void test_check_cross_reference(void **st)
+{
+    (void)st;
+    static char out[1 << 16];
+    char cmd[512];
+    FILE *fp = fopen("build/tests/xref.bdf", "w");
+    fputs("SOL 101\nCEND\nSUBCASE 1\nLOAD = 1\nSUBCASE 2\nLOAD = 1\nBEGIN BULK\n"
+          "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,1,7,1,2,0.,1.,0.\n"
+          "CORD2R,5,6,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\nCORD2R,6,5,0.,0.,0.,0.,0.,1.\n,1.,0.,0.\n"
+          "FORCE,1,2,,1.,0.,0.,1.\nENDDATA\n",
+          fp);
+    fclose(fp);
+    snprintf(cmd, sizeof cmd, "%s check build/tests/xref.bdf 2>&1", rflex_bin());
+    assert_int_equal(run_cmd(cmd, out, sizeof out), 1);
+    const char *msg = "build/tests/xref.bdf:10: CBAR 1: property 7 is not defined";
+    const char *e = strstr(out, msg);
+    assert_non_null(e);
+    assert_null(strstr(e + strlen(msg), "CBAR 1: property 7 is not defined"));
+    assert_non_null(strstr(out, "CORD2R 5"));
+    assert_null(strstr(out, "0 error(s)"));
+}
+
 /* --echo to stdout, read back with --bulk: the same cards, and an echo of the
  * echo is byte-identical. */
 static void test_echo(void **st)
@@ -228,6 +254,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exit_status),     cmocka_unit_test(test_echo),
+        cmocka_unit_test(test_check_cross_reference),
         cmocka_unit_test(test_punch),           cmocka_unit_test(test_punch_sort2),
         cmocka_unit_test(test_rocket_commands), cmocka_unit_test(test_out_dir),
     };

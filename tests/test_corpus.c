@@ -124,7 +124,7 @@ static void test_msc_cantilever(void **st)
     rf_model *m = NULL;
     assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
     rf_statics res;
-    assert_int_equal(rf_sol101(m, &d->cc.sub[0], &dg, &res), 0);
+    assert_int_equal(rf_sol101(m, &dg, &res), 0);
     for (int pass = 0; pass < 2; pass++) {
         double(*want)[6] = pass ? refs : ref, big = 0;
         const double *got = pass ? res.spcf : res.u;
@@ -213,7 +213,7 @@ static void mystran_static(const char *name, int ngrids, int nbars)
     rf_model *m = NULL;
     assert_int_equal(rf_model_build(d, 0, &dg, &m), 0);
     rf_statics res;
-    assert_int_equal(rf_sol101(m, &d->cc.sub[0], &dg, &res), 0);
+    assert_int_equal(rf_sol101(m, &dg, &res), 0);
     for (int i = 0; i < ng; i++) {
         long g = rf_model_grid(m, gid[i]);
         for (int k = 0; k < 6; k++) {

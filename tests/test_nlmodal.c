@@ -137,7 +137,7 @@ static void test_modal_tumble(void **state)
 }
 
 /* The grid bodies' inertia from the shapes' integrals against the same
- * inertia grid by grid (RF_GRID_INERTIA=1), on the thrust beam and on a beam
+ * inertia grid by grid (rf_nlopts grid_inertia), on the thrust beam and on a beam
  * spinning about its axis at 20 rad/s while it tumbles at 1 rad/s and bends:
  * the same forces but for the rotary inertias' terms that the integrals leave
  * out (theta x J al and theta x (w x J w), first order in the elastic
@@ -175,9 +175,7 @@ static void test_modal_integrals(void **state)
         rf_diags dg;
         rf_diags_init(&dg, 100);
         assert_int_equal(run(deck, &hi, &dg), 0);
-        setenv("RF_GRID_INERTIA", "1", 1);
-        int rc = run(deck, &hg, &dg);
-        unsetenv("RF_GRID_INERTIA");
+        int rc = run_with(deck, 0.0, 1, &hg, &dg);
         assert_int_equal(rc, 0);
         assert_int_equal(hi.n, hg.n);
         double big = 0, d = 0;
@@ -213,9 +211,7 @@ static void test_modal_offsets(void **state)
     for (size_t j = 0; j < dg.n; j++)
         integrals |= strstr(dg.v[j].text, "from the shapes' inertia integrals") != NULL;
     assert_true(integrals);
-    setenv("RF_GRID_INERTIA", "1", 1);
-    int rc = run(deck, &hg, &dg);
-    unsetenv("RF_GRID_INERTIA");
+    int rc = run_with(deck, 0.0, 1, &hg, &dg);
     assert_int_equal(rc, 0);
     assert_int_equal(hd.n, hi.n);
     assert_int_equal(hd.n, hg.n);
@@ -307,7 +303,7 @@ static int rk_run(const char *text, rkhist *k, rf_diags *dg)
     rf_model *m = model_ok(d, dg);
     memset(k, 0, sizeof *k);
     k->h.ndof = m->ndof;
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep, &k->h, rk_log, k);
+    int rc = rf_sol129(m, NULL, NULL, dg, keep, &k->h, rk_log, k);
     if (rc) rf_diags_print(dg, stderr, RF_NOTE);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);

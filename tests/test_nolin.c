@@ -43,7 +43,7 @@ static int run(const char *bulk_lines, double dt, int n, last *l, rf_diags *dg)
     memset(l, 0, sizeof *l);
     rf_hht newmark;
     rf_hht_of(0.0, &newmark);
-    int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, dg, keep, l, NULL, NULL);
+    int rc = rf_sol129(m, &(rf_nlopts){.scheme = &newmark}, NULL, dg, keep, l, NULL, NULL);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     return rc;

@@ -80,7 +80,7 @@ static int run(const char *text, track *k, rf_diags *dg, int32_t grid, int comp)
     rf_deck *d = whole(text);
     rf_model *m = model_ok(d, dg);
     k->dof = m->grids[rf_model_grid(m, grid)].dof + comp - 1;
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep, k, keep_alpha, k);
+    int rc = rf_sol129(m, NULL, NULL, dg, keep, k, keep_alpha, k);
     if (rc) rf_diags_print(dg, stderr, RF_NOTE);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
@@ -304,7 +304,7 @@ static void test_initial_acceleration(void **state)
     rf_model *m = model_ok(d, &dg);
     first_acc fa = {.n = m->ndof};
     fa.a = calloc(m->ndof, sizeof *fa.a);
-    assert_int_equal(rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_a0, &fa, NULL, NULL), 0);
+    assert_int_equal(rf_sol129(m, NULL, NULL, &dg, keep_a0, &fa, NULL, NULL), 0);
     /* the mass-weighted mean of the grids' accelerations at t = 0 (the lumped
        beam mass: h at the inner grids, h / 2 at the ends) is the centre's,
        F / M: thrust along -X tilted towards +Z, drag along +X, the imbalance
@@ -352,7 +352,7 @@ static void test_quasi_steady(void **state)
         rf_model *m = model_ok(d, &dg);
         first_acc fa = {.n = m->ndof};
         fa.a = calloc(m->ndof, sizeof *fa.a);
-        assert_int_equal(rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_a0, &fa, NULL, NULL), 0);
+        assert_int_equal(rf_sol129(m, NULL, NULL, &dg, keep_a0, &fa, NULL, NULL), 0);
         double az = 0, h = L / 10;
         for (int g = 0; g <= 10; g++)
             az += mpl * h * (g == 0 || g == 10 ? 0.5 : 1.0) * fa.a[6 * g + 2] / M;
@@ -383,7 +383,7 @@ static void test_divergence_spin(void **state)
     rf_model *m = model_ok(d, &dg);
     rf_divopts o = {.t = 0.0, .dk = 0.1};
     rf_divres r;
-    int rc = rf_divergence(m, &d->cc.sub[0], &o, &r, &dg);
+    int rc = rf_divergence(m, &o, &r, &dg);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     fprintf(stderr, "divergence: scale %.8g, w1 / w0 %.8g (%s)\n", r.k, wfe / w0,
@@ -421,7 +421,7 @@ static void test_divergence_rigid_pitch(void **state)
     rf_model *m = model_ok(d, &dg);
     rf_divopts o = {.t = 0.0, .kmax = 1.5};
     rf_divres r;
-    assert_int_equal(rf_divergence(m, &d->cc.sub[0], &o, &r, &dg), 0);
+    assert_int_equal(rf_divergence(m, &o, &r, &dg), 0);
     double ref = q * aref * cna * sm / I;
     fprintf(stderr, "rigid pitch: %.8g (rad/s)^2, q A CNa SM / I %.8g; found %d\n",
             r.pts[0].static_min, ref, r.found);
@@ -567,7 +567,7 @@ static void expect_error(const char *text, const char *needle)
     rf_diags dg;
     rf_diags_init(&dg, 100);
     rf_model *m = model_ok(d, &dg);
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, NULL, NULL, NULL, NULL);
+    int rc = rf_sol129(m, NULL, NULL, &dg, NULL, NULL, NULL, NULL);
     assert_int_not_equal(rc, 0);
     const char *msg = rf_diags_find(&dg, needle);
     if (!msg) rf_diags_print(&dg, stderr, RF_NOTE);

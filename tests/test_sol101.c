@@ -32,7 +32,7 @@ static int solve(run *r, const char *text)
     int rc = rf_model_build(r->d, 0, &r->dg, &r->m);
     if (rc) rf_diags_print(&r->dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
-    return rf_sol101(r->m, &r->d->cc.sub[0], &r->dg, &r->st);
+    return rf_sol101(r->m, &r->dg, &r->st);
 }
 
 static void done(run *r)
@@ -597,7 +597,7 @@ static void test_autospc(void **st)
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 2 has no stiffness"));
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 3 component 6 has no stiffness"));
     assert_null(rf_diags_find(&r.dg, "grid 2 component 1 has"));
-    assert_int_equal(rf_sol101(r.m, &r.d->cc.sub[0], &r.dg, &r.st), 0);
+    assert_int_equal(rf_sol101(r.m, &r.dg, &r.st), 0);
     close_to(at(&r, 2, 1), 1000.0 * 3 / (7e10 * 2e-4), ROUND, "rod extension");
     done(&r);
 }
@@ -668,7 +668,7 @@ static void test_autospc_skewed(void **st)
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 component 3 has no stiffness"));
     assert_non_null(rf_diags_find(&r.dg, "PARAM,AUTOSPC: grid 2 is singular along the "
                                          "translational direction"));
-    assert_int_equal(rf_sol101(r.m, &r.d->cc.sub[0], &r.dg, &r.st), 0);
+    assert_int_equal(rf_sol101(r.m, &r.dg, &r.st), 0);
     double EA = 7e10 * 2e-4, L = sqrt(2.0), P = 1000.0, f[2];
     rf_rod_forces(r.m, &r.m->rods[0], r.st.u, f);
     close_to(f[0], P, ROUND, "rod force");

@@ -187,7 +187,7 @@ static void test_sol106_rollup(void **state)
     hist h;
     memset(&h, 0, sizeof h);
     h.ndof = m->ndof;
-    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, keep, &h, logstep, &h);
+    int rc = rf_sol106(m, NULL, &dg, keep, &h, logstep, &h);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     assert_int_equal(h.n, 9); /* t = 0 and the 8 increments (INTOUT = YES) */
@@ -255,7 +255,7 @@ static int string_run(int maxls, int maxqn, double *w, strhist *h)
     rf_diags_init(&dg, 100);
     rf_model *m = model_ok(d, &dg);
     *h = (strhist){m->grids[1].dof + 1, 0.0, 0, 0};
-    int rc = rf_sol106(m, &d->cc.sub[0], NULL, &dg, string_keep, h, string_log, h);
+    int rc = rf_sol106(m, NULL, &dg, string_keep, h, string_log, h);
     *w = h->w;
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
@@ -320,7 +320,7 @@ static void test_conm2_offset(void **state)
     rf_diags_init(&dg, 100);
     rf_model *m = model_ok(d, &dg);
     last6 h = {{0}};
-    assert_int_equal(rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_last6, &h, NULL, NULL), 0);
+    assert_int_equal(rf_sol129(m, NULL, NULL, &dg, keep_last6, &h, NULL, NULL), 0);
     fprintf(stderr, "offset CONM2 at 0.1 s: R2 %.8f (0.005), T3 %.8f (0.01)\n", h.u[4], h.u[2]);
     assert_true(fabs(h.u[4] - 0.005) < 2e-5 * 0.005 + 1e-9);
     assert_true(fabs(h.u[2] - 0.01) < 2e-5 * 0.01 + 1e-9);
@@ -368,7 +368,7 @@ static void test_dummy_rod(void **state)
     rf_diags_init(&dg, 100);
     rf_model *m = model_ok(d, &dg);
     sig g = {0, 0, m->grids[rf_model_grid(m, 11)].dof};
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_signal, &g, NULL, NULL);
+    int rc = rf_sol129(m, NULL, NULL, &dg, keep_signal, &g, NULL, NULL);
     if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     assert_int_equal(g.n, 201);
@@ -387,7 +387,7 @@ static void test_dummy_rod(void **state)
     rf_diags_init(&dg, 100);
     m = model_ok(d, &dg);
     g = (sig){0, 0, m->grids[rf_model_grid(m, 11)].dof};
-    assert_int_equal(rf_sol129(m, &d->cc.sub[0], NULL, NULL, &dg, keep_signal, &g, NULL, NULL), 0);
+    assert_int_equal(rf_sol129(m, NULL, NULL, &dg, keep_signal, &g, NULL, NULL), 0);
     const char *w = rf_diags_find(&dg, "CROD 9: a dummy ROD (grid 11 carries nothing else)");
     if (!w) rf_diags_print(&dg, stderr, RF_NOTE);
     assert_non_null(w);
@@ -441,7 +441,7 @@ static void test_mpc(void **state)
                  sqrt(12.0 / 4.0)};
         rf_hht newmark;
         rf_hht_of(0.0, &newmark);
-        int rc = rf_sol129(m, &d->cc.sub[0], &newmark, NULL, &dg, keep_two, &p, NULL, NULL);
+        int rc = rf_sol129(m, &(rf_nlopts){.scheme = &newmark}, NULL, &dg, keep_two, &p, NULL, NULL);
         if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
         assert_int_equal(rc, 0);
         fprintf(stderr, "MPC (LGDISP %d): error %.3e against the discrete solution, tie %.3e\n", lg,
@@ -499,8 +499,8 @@ static void test_linear_matches_sol109(void **state)
             rf_diags_init(&dg, 100);
             rf_model *m = model_ok(d, &dg);
             p.which = w;
-            int rc = w ? rf_sol109(m, &d->cc.sub[0], &sch[q], &dg, keep_pair, &p)
-                       : rf_sol129(m, &d->cc.sub[0], &sch[q], NULL, &dg, keep_pair, &p, NULL, NULL);
+            int rc = w ? rf_sol109(m, &sch[q], &dg, keep_pair, &p)
+                       : rf_sol129(m, &(rf_nlopts){.scheme = &sch[q]}, NULL, &dg, keep_pair, &p, NULL, NULL);
             if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
             assert_int_equal(rc, 0);
             rf_model_destroy(&m);

@@ -5,7 +5,7 @@
  * read at another value than NASTRAN reads it. */
 #include <math.h>
 
-#include "rflex/model.h"
+#include "../src/model/model_impl.h" /* rf_table_build: the model build's table reader */
 #include "testutil.h"
 
 /* The table of the first TABLEDi card of a bulk text. */

@@ -36,7 +36,7 @@ static int run(const char *tf, double dt, hist *h, rf_diags *dg)
     rf_model *m = model_ok(d, dg);
     memset(h, 0, sizeof *h);
     h->d1 = m->grids[rf_model_grid(m, 1)].dof, h->d2 = m->grids[rf_model_grid(m, 2)].dof;
-    int rc = rf_sol129(m, &d->cc.sub[0], NULL, NULL, dg, keep, h, NULL, NULL);
+    int rc = rf_sol129(m, NULL, NULL, dg, keep, h, NULL, NULL);
     rf_model_destroy(&m);
     rf_deck_destroy(&d);
     return rc;

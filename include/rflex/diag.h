@@ -48,6 +48,10 @@ void rf_diag_add(rf_diags *d, rf_severity sev, const char *file, uint32_t line, 
 void rf_diag_vadd(rf_diags *d, rf_severity sev, const char *file, uint32_t line, const char *fmt,
                   va_list ap);
 
+/* Add the stored messages of from that to does not hold yet (the same
+ * severity and text), in their order. */
+void rf_diags_merge(rf_diags *to, const rf_diags *from);
+
 /* Print every stored message, one per line, and a line saying how many
  * errors were not stored, if any. */
 void rf_diags_print(const rf_diags *d, FILE *fp, rf_severity min_sev);

@@ -133,4 +133,20 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
 void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[12], double coef,
                    double fd[12], double *Cd);
 
+/* ---- element iteration --------------------------------------------------- */
+
+/* Every element's matrices with its global DOFs: fn(ctx, dof, nd, K, M)
+ * for each beam, rod and CONM2 (K NULL for a mass). One mechanism for every
+ * assembly, dense or sparse, and for element-level products. */
+typedef void (*rf_elem_fn)(void *ctx, const int32_t *dof, int nd, const double *K, const double *M);
+/* With the MPC-dependent DOFs of each element replaced by their independent
+ * terms (K_n = T^T K T): what the solutions assemble. */
+void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
+/* One element matrix pair (K or M may be NULL, neither need be symmetric)
+ * through the same MPC expansion, for state-dependent element matrices. */
+void rf_elem_emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
+                  const double *K, const double *M);
+/* On the grids' own DOFs (the g-set), for mass properties. */
+void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
+
 #endif

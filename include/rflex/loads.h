@@ -10,6 +10,75 @@
 #include "rflex/diag.h"
 #include "rflex/model.h"
 
+/* ---- NASTRAN's static loads ------------------------------------------------ */
+
+/* The load vector of a LOAD selection: a LOAD combination or a set of
+ * FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV with that SID (added into p);
+ * 0 or -1 with a located error. */
+int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *diags, double *p);
+
+/* A FORCE1/FORCE2/MOMENT1/MOMENT2 kept as a follower load: its direction is
+ * that of G1->G2 (or (G1->G2) x (G3->G4)) at the current positions. */
+typedef struct rf_follower {
+    int moment, two; /* a MOMENTi; a FORCE2/MOMENT2 */
+    int32_t g;       /* grid index of the load */
+    int32_t gg[4];   /* direction grids (indices; -1 unused) */
+    double f;        /* magnitude with the LOAD factors */
+} rf_follower;
+typedef struct rf_followers {
+    size_t n, cap;
+    rf_follower *v; /* owned */
+} rf_followers;
+void rf_followers_free(rf_followers *fl);
+/* As rf_load_vector; with fl not NULL the FORCE1/2 and MOMENT1/2 cards go to
+ * fl instead of p. */
+int rf_load_vector_follow(const rf_model *m, int32_t sid, rf_diags *diags, double *p,
+                          rf_followers *fl);
+/* 1 when a LOAD combination or any static load card has SID sid. */
+int rf_load_set_has(const rf_model *m, int32_t sid);
+
+/* ---- dynamic loads: DLOAD, TLOAD1, TLOAD2 ------------------------------------- */
+
+/* One TLOAD1/TLOAD2 of a dynamic load set, scaled by its DLOAD factors. */
+typedef struct rf_tload {
+    int kind;     /* 1 TLOAD1, 2 TLOAD2 */
+    double scale; /* DLOAD S * Si (1 for a TLOAD selected directly) */
+    double *a;    /* owned, ndof: the spatial vector {A} (DAREA + static set EXCITEID) */
+    int32_t *nz;  /* owned: the DOFs where a is not zero, nnz of them (NULL: not listed) */
+    size_t nnz;
+    double *tau;                      /* owned, ndof: per-DOF delay (DELAY card), or NULL */
+    double tau0;                      /* a delay given as a real */
+    rf_table tab;                     /* TLOAD1 with a table */
+    double f;                         /* TLOAD1 with a real TID: F(t) = f */
+    double t1, t2, freq, phase, c, b; /* TLOAD2 (phase in degrees, as NASTRAN) */
+    rf_followers fol; /* follower loads of EXCITEID (rf_dload_build_follow), not in a */
+} rf_tload;
+
+typedef struct rf_dload {
+    size_t n, ndof;
+    rf_tload *t; /* owned */
+} rf_dload;
+
+/* The dynamic load a case-control DLOAD = sid selects: a DLOAD combination or
+ * a TLOAD1/TLOAD2 set. EXCITEID sums the DAREA entries and the static load
+ * set (LOAD, FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV) of that SID; DELAY is
+ * a DELAY card or a real. Enforced motion (TYPE 1-3) is refused, with the
+ * card. Returns 0, or -1 with located errors. */
+int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
+/* p(t) (ndof values, overwritten): sum scale {A} F(t - tau), TLOAD1
+ * F = the table at t - tau (NASTRAN's table rules, so a table should cover
+ * the times it is read at); TLOAD2, with u = t - T1 - tau,
+ * F = u^B e^(C u) cos(2 pi F u + P) for 0 <= u <= T2 - T1, else 0. */
+void rf_dload_eval(const rf_dload *d, double t, double *p);
+/* As rf_dload_build, with FORCE1/2 and MOMENT1/2 of the static sets kept as
+ * follower loads in each rf_tload's fol (not in a); rf_dload_eval then
+ * leaves them out, and rf_tload_factor gives the factor they take at t. */
+int rf_dload_build_follow(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
+/* scale F(t - tau) of one TLOAD (tau its DELAY real, or at DOF k when it has
+ * a DELAY card) */
+double rf_tload_factor(const rf_tload *t, double time, size_t k);
+void rf_dload_free(rf_dload *d);
+
 /* ---- US Standard Atmosphere 1976 ------------------------------------------ */
 
 typedef struct rf_atmos {
@@ -127,8 +196,10 @@ typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, c
  * Rf a in basic; the origin anywhere): the loads depend only on the
  * rocket's shape and motion relative to the free stream, which flows along
  * Rf^T t0 in those axes. A grid's rotation maps its reference vectors into
- * the same axes. */
-void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
+ * the same axes. r keeps the flight and coefficients of the last time asked
+ * for (Newton evaluates one time several times a step) and the monitors'
+ * angles: the loads and rf_rocket_alpha write it. */
+void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx);
 
 /* The same, of the parts named: RF_RK_POINT the loads at a grid or two
@@ -137,7 +208,7 @@ void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const doubl
  * for rf_rocket_alpha_last are theirs). rf_rocket_point_grids gives the
  * grids the point loads read, into g (may be NULL), and their number. */
 enum { RF_RK_POINT = 1, RF_RK_SPREAD = 2 };
-void rf_rocket_loads_of(const rf_rocket *r, int parts, double t, const double *Rf, const double *x,
+void rf_rocket_loads_of(rf_rocket *r, int parts, double t, const double *Rf, const double *x,
                         const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx);
 size_t rf_rocket_point_grids(const rf_rocket *r, int32_t *g);
 
@@ -155,7 +226,7 @@ size_t rf_rocket_pairs(const rf_rocket *r, int32_t *pairs);
  * rf_rocket_loads). */
 size_t rf_rocket_nmonitors(const rf_rocket *r);
 const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit);
-void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const double *x,
+void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *alpha);
 /* The same at the time and state of the last rf_rocket_loads. */
 void rf_rocket_alpha_last(const rf_rocket *r, double *alpha);

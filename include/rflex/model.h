@@ -12,12 +12,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "rflex/deck.h"
 #include "rflex/diag.h"
+
+struct rf_deck;
 
 typedef struct rf_grid {
     int32_t id;
     uint8_t scalar; /* 1 for an SPOINT or EPOINT (one DOF) */
+    uint8_t epoint; /* 1 for an EPOINT */
     int32_t cd;     /* displacement system id (0 basic) */
     double x[3];    /* position in basic */
     double T[9];    /* CD axes in basic, row-major: u_basic = T u_cd */
@@ -60,6 +62,7 @@ typedef struct rf_rod {
     double E, G, A, J, m;
     double ge; /* MAT1 GE */
     double C;  /* torsional stress coefficient (PROD, CONROD C) */
+    int conrod; /* 1 for a CONROD, 0 for a CROD */
 } rf_rod;
 
 /* CONM2 or CONM1 as a 6x6 mass matrix about its grid, in basic (WTMASS applied). */
@@ -89,9 +92,181 @@ typedef struct rf_coord {
     double T[9]; /* axes in basic, row-major: x_basic = o + T x_local */
 } rf_coord;
 
+/* A TABLEDi card ready to evaluate. Points ascending (a descending card is
+ * reversed); TABLED4 keeps its coefficients A0, A1, ... in y. */
+typedef struct rf_table {
+    int32_t id;
+    int kind;       /* 1..4: TABLED1..TABLED4 */
+    int xlog, ylog; /* TABLED1 LOG axes */
+    double x1, x2;  /* TABLED2 shift X1; TABLED3/4 (x - X1) / X2 */
+    double x3, x4;  /* TABLED4 clamp of x */
+    size_t n;
+    double *x, *y; /* owned */
+} rf_table;
+
+/* ---- the cards the solutions and loads read, as typed records ---------------
+ * The model build copies every such card into a record with its card index
+ * (rf_model_where names its file and line); past src/model nothing reads the
+ * deck. Grid and point references are kept as the ids the card gives: the
+ * solution that uses a record resolves and checks them, so a set that no
+ * subcase selects is never an error. */
+
+/* The case control of the subcase the model is built for (0: not selected). */
+typedef struct rf_modsub {
+    int32_t id;    /* SUBCASE id (1 for a deck without one) */
+    uint32_t line; /* line of its SUBCASE command in the top file (0: implicit) */
+    int32_t spc, mpc, load, dload, tstepnl, tstep, nonlinear, ic, method, nlparm;
+    int32_t *tfl; /* owned: the TFL set ids, ntfl of them */
+    size_t ntfl;
+} rf_modsub;
+
+/* FORCE, MOMENT (F N1-N3 in CID at G), FORCE1/2, MOMENT1/2 (F along grids
+ * G1-G4), GRAV (A N1-N3 in CID) and SPCD (values at grid components). */
+enum {
+    RF_SL_FORCE,
+    RF_SL_MOMENT,
+    RF_SL_FORCE1,
+    RF_SL_FORCE2,
+    RF_SL_MOMENT1,
+    RF_SL_MOMENT2,
+    RF_SL_GRAV
+};
+extern const char *const rf_sload_name[]; /* "FORCE", ... by RF_SL_* */
+typedef struct rf_sload {
+    int kind; /* RF_SL_* */
+    int32_t sid;
+    uint32_t card;
+    int32_t g;     /* the loaded grid id (not GRAV) */
+    int32_t cid;   /* FORCE, MOMENT, GRAV */
+    double f;      /* F (M, A) */
+    double n[3];   /* FORCE, MOMENT, GRAV: N1-N3 */
+    int32_t gg[4]; /* FORCE1/2, MOMENT1/2: direction grid ids (G3, G4: the "2" cards only) */
+} rf_sload;
+
+/* A combination S * sum_i S_i (set L_i): LOAD, DLOAD. Terms in the model's
+ * comb_s / comb_l from index at, n of them. */
+typedef struct rf_combo {
+    int32_t sid;
+    uint32_t card;
+    double s;
+    size_t at, n;
+} rf_combo;
+
+/* One (grid, components, values) entry of DAREA, DELAY, SPCD (two per card:
+ * field tells which) or TIC. */
+typedef struct rf_dofval {
+    int32_t sid;
+    uint32_t card;
+    int field;    /* its grid's field number on the card (3 or 6; TIC 3) */
+    int32_t g;    /* grid or point id */
+    int64_t comp; /* component digits (0: a scalar point) */
+    double v, v2; /* the value; TIC: U0 and V0 */
+} rf_dofval;
+
+/* TLOAD1 and TLOAD2. */
+typedef struct rf_tlcard {
+    int kind; /* 1, 2 */
+    int32_t sid;
+    uint32_t card;
+    int applied;      /* TYPE blank, 0 or LOAD: an applied load (else enforced motion) */
+    int32_t exciteid; /* DAREA and static load set */
+    int delay;        /* DELAY: 0 none, 1 the real tau0, 2 the DELAY set delay_id */
+    double tau0;
+    int32_t delay_id;
+    int tid_real; /* TLOAD1: TID is the real f, not a table id */
+    double f;
+    int32_t tid;
+    double t1, t2, freq, phase, c, b; /* TLOAD2 */
+} rf_tlcard;
+
+/* NOLIN1-4: the load on GI-CI driven by GJ-CJ (and GK-CK); t is NOLIN1's
+ * TID, NOLIN2's GK, NOLIN3/4's exponent A (as the real a). */
+typedef struct rf_nolcard {
+    int kind; /* 1..4 */
+    int32_t sid;
+    uint32_t card;
+    double s;
+    int64_t gi, ci, gj, cj, t, ck;
+    double a;
+} rf_nolcard;
+
+/* TF: the dependent DOF's row (GD, CD, B0-B2) and its terms (G(i), C(i),
+ * A0(i)-A2(i)), in the model's tf_terms from index at, n of them; the first
+ * term is the dependent DOF's own B. */
+typedef struct rf_tfterm {
+    int64_t g, c;
+    double a[3];
+} rf_tfterm;
+typedef struct rf_tfcard {
+    int32_t sid;
+    uint32_t card;
+    size_t at, n;
+} rf_tfcard;
+
+/* TSTEP: segments of N steps of DT, output every NO-th; in the model's
+ * tstep_seg from index at, n of them. */
+typedef struct rf_tstepseg {
+    size_t n;
+    double dt;
+    size_t no;
+} rf_tstepseg;
+typedef struct rf_tstepcard {
+    int32_t id;
+    uint32_t card;
+    size_t at, n;
+} rf_tstepcard;
+
+enum { RF_NL_ADAPT, RF_NL_AUTO, RF_NL_TSTEP };
+enum { RF_CONV_U = 1, RF_CONV_P = 2, RF_CONV_W = 4 };
+
+/* A TSTEPNL card (or an NLPARM, for SOL 106), with NASTRAN's defaults for
+ * blank fields. */
+typedef struct rf_nlctl {
+    int32_t id;
+    uint32_t card; /* its index in the deck, for messages */
+    size_t ndt;    /* steps of DT: the subcase lasts NDT DT (NLPARM: NINC increments) */
+    double dt;
+    int no;     /* output every NO-th step (and the last) */
+    int method; /* RF_NL_*: when the tangent is refreshed and whether DT comes back */
+    int kstep, maxiter, conv, maxdiv, maxqn, maxls, maxbis, adjust, miniter;
+    double epsu, epsp, epsw, rtolb;
+    double lstol; /* line search when |d . r(u + d)| > LSTOL |d . r(u)| (MAXLS > 0) */
+} rf_nlctl;
+
+typedef struct rf_eigopts {
+    double f1, f2; /* frequency range in Hz (f2 <= 0: no upper bound) */
+    int nd;        /* roots wanted (0: all in the range; the sparse path finds 20) */
+    int path;      /* RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE */
+} rf_eigopts;
+enum { RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE };
+
+/* The rocket cards (docs/cards.md), field by field. */
+enum { RF_RK_THRST, RF_RK_MISAL, RF_RK_SPIN, RF_RK_IMBAL, RF_RK_FLITE, RF_RK_AERO, RF_RK_DRAG,
+       RF_RK_MONIT };
+extern const char *const rf_rkcard_name[]; /* "RKTHRST", ... by RF_RK_* */
+typedef struct rf_rkcard {
+    int kind; /* RF_RK_* */
+    uint32_t card;
+    int32_t g;         /* RKTHRST G1; RKIMBAL, RKAERO, RKMONIT G; RKSPIN AXISG (0: blank) */
+    int32_t g2;        /* RKTHRST G2 */
+    int32_t tid, tid2; /* RKTHRST, RKSPIN, RKAERO, RKDRAG TID; RKFLITE TV and TH (0: blank) */
+    double scale;      /* RKTHRST, RKSPIN SCALE */
+    double angle, offset;     /* RKMISAL */
+    double mass, radius;      /* RKIMBAL */
+    double aref, rho, asound; /* RKFLITE */
+    int qsteady;              /* RKFLITE */
+    int32_t id;               /* RKMONIT */
+    double limit;             /* RKMONIT */
+    char name[9];             /* RKMONIT NAME ("": blank) */
+    double n[3];              /* RKMISAL, RKIMBAL, RKMONIT N1-N3 */
+    int n_blank;              /* 1 when N1-N3 are all blank */
+} rf_rkcard;
+
 typedef struct rf_model {
-    const rf_deck *deck;
-    int32_t subcase;  /* the subcase it was built for */
+    const struct rf_deck *deck; /* read by src/model only */
+    const char *file;           /* the deck's top file, for messages without a card */
+    int32_t subcase;            /* the subcase it was built for */
+    rf_modsub sub;              /* its case control */
     rf_coord *coords; /* owned: basic (id 0) and every resolved CORD2R/CORD1R */
     size_t ncoords;
     rf_grid *grids; /* owned, sorted by id */
@@ -137,12 +312,40 @@ typedef struct rf_model {
                               by it (rflex cutoff --search, studies) */
     int rfmodal;           /* PARAM,RFMODAL (0): SOL 129 in a floating frame with this many
                               free-free elastic modes (docs/transient.md, Floating frame) */
+    uint32_t rfmodal_card; /* its PARAM card, for messages (UINT32_MAX: none) */
+    /* the typed records (owned), in deck order */
+    rf_table *tables; /* every TABLED1-4 */
+    size_t ntables;
+    rf_sload *sloads; /* FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV */
+    size_t nsloads;
+    rf_combo *loadc, *dloadc; /* LOAD and DLOAD combinations */
+    size_t nloadc, ndloadc;
+    double *comb_s; /* their terms: S_i, L_i */
+    int32_t *comb_l;
+    rf_dofval *darea, *delay, *spcd, *tic;
+    size_t ndarea, ndelay, nspcd, ntic;
+    rf_tlcard *tloads; /* TLOAD1, TLOAD2 */
+    size_t ntloads;
+    rf_nolcard *nolins;
+    size_t nnolins;
+    rf_tfcard *tfs;
+    size_t ntfs;
+    rf_tfterm *tf_terms;
+    rf_tstepcard *tsteps;
+    size_t ntsteps;
+    rf_tstepseg *tstep_seg;
+    rf_rkcard *rk; /* the rocket cards */
+    size_t nrk;
+    /* the subcase's solution control, when it selects one the deck has: its
+       TSTEPNL (TSTEPNL = n, or TSTEP = n naming one) and NLPARM */
+    int have_tstepnl, have_nlparm;
+    rf_nlctl tstepnl, nlparm;
 } rf_model;
 
 /* Build the model of one subcase (index into deck->cc.sub). Every problem is
  * reported in diags with the file and line of the card that causes it.
  * Returns 0, or a negative value when the model cannot be used (errors). */
-int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
+int rf_model_build(const struct rf_deck *deck, size_t subcase, rf_diags *diags, rf_model **out);
 void rf_model_destroy(rf_model **m);
 
 /* The grid (or scalar point) id and component (1-6, 0 for a scalar) of DOF k. */
@@ -175,22 +378,17 @@ long rf_model_grid_of_dof(const rf_model *m, int32_t k);
 /* The file and line of card k of the deck, for messages. */
 const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);
 
+/* Eigen-options of the METHOD a subcase selects (EIGRL or EIGR); 0 or -1
+ * with a located error. */
+int rf_eigopts_of(const struct rf_deck *d, int32_t method, rf_diags *diags, rf_eigopts *o);
+
 /* ---- tables: TABLED1-4 ----------------------------------------------------- */
 
-/* A TABLEDi card ready to evaluate. Points ascending (a descending card is
- * reversed); TABLED4 keeps its coefficients A0, A1, ... in y. */
-typedef struct rf_table {
-    int32_t id;
-    int kind;       /* 1..4: TABLED1..TABLED4 */
-    int xlog, ylog; /* TABLED1 LOG axes */
-    double x1, x2;  /* TABLED2 shift X1; TABLED3/4 (x - X1) / X2 */
-    double x3, x4;  /* TABLED4 clamp of x */
-    size_t n;
-    double *x, *y; /* owned */
-} rf_table;
 
-/* From a TABLED1..4 record the reader accepted; 0, or -1 (memory). */
-int rf_table_build(const rf_card *c, rf_table *t);
+/* The table of that id (TABLED1 first, then TABLED2, 3, 4), or NULL. */
+const rf_table *rf_model_table(const rf_model *m, int32_t id);
+/* A deep copy of a table into t; 0, or -1 (memory). */
+int rf_table_copy(const rf_table *src, rf_table *t);
 /* y(x) as NASTRAN evaluates it: linear (or LOG-axis) interpolation, the
  * average at a jump, linear extrapolation from the two end points outside
  * the table (TABLED1-3); TABLED4 sum A_i ((x - X1)/X2)^i with x clamped to

@@ -8,22 +8,11 @@
 #include <stddef.h>
 
 #include "rflex/diag.h"
+#include "rflex/elem.h"
 #include "rflex/loads.h"
 #include "rflex/model.h"
 
-/* Every element's matrices with its global DOFs: fn(ctx, dof, nd, K, M)
- * for each beam, rod and CONM2 (K NULL for a mass). One mechanism for every
- * assembly, dense or sparse, and for element-level products. */
-typedef void (*rf_elem_fn)(void *ctx, const int32_t *dof, int nd, const double *K, const double *M);
-/* With the MPC-dependent DOFs of each element replaced by their independent
- * terms (K_n = T^T K T): what the solutions assemble. */
-void rf_elem_each(const rf_model *m, rf_elem_fn fn, void *ctx);
-/* One element matrix pair (K or M may be NULL, neither need be symmetric)
- * through the same MPC expansion, for state-dependent element matrices. */
-void rf_elem_emit(const rf_model *m, rf_elem_fn fn, void *ctx, const int32_t *dof, int nd,
-                  const double *K, const double *M);
-/* On the grids' own DOFs (the g-set), for mass properties. */
-void rf_elem_each_g(const rf_model *m, rf_elem_fn fn, void *ctx);
+/* The element iteration (rf_elem_each, rf_elem_emit) is in rflex/elem.h. */
 
 /* Grid point singularity processing (NASTRAN's GPSP): each grid's 3x3
  * translational and rotational diagonal blocks of the stiffness (MPCs
@@ -110,46 +99,16 @@ typedef struct rf_statics {
     double t_pattern, t_assemble, t_factor, t_solve; /* seconds per phase (wall) */
 } rf_statics;
 
-/* The load vector of a LOAD selection: a LOAD combination or a set of
- * FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV with that SID; 0 or -1. */
-int rf_load_vector(const rf_model *m, int32_t sid, rf_diags *diags, double *p);
-
-/* A FORCE1/FORCE2/MOMENT1/MOMENT2 kept as a follower load: its direction is
- * that of G1->G2 (or (G1->G2) x (G3->G4)) at the current positions. */
-typedef struct rf_follower {
-    int moment, two; /* a MOMENTi; a FORCE2/MOMENT2 */
-    int32_t g;       /* grid index of the load */
-    int32_t gg[4];   /* direction grids (indices; -1 unused) */
-    double f;        /* magnitude with the LOAD factors */
-} rf_follower;
-typedef struct rf_followers {
-    size_t n, cap;
-    rf_follower *v; /* owned */
-} rf_followers;
-void rf_followers_free(rf_followers *fl);
-/* As rf_load_vector; with fl not NULL the FORCE1/2 and MOMENT1/2 cards go to
- * fl instead of p. */
-int rf_load_vector_follow(const rf_model *m, int32_t sid, rf_diags *diags, double *p,
-                          rf_followers *fl);
 
 /* Linear statics K u = P with the subcase's SPCs (enforced values too),
  * CHOLMOD; a singular model is reported by grid and component. */
-int rf_sol101(const rf_model *m, const rf_subcase *sc, rf_diags *diags, rf_statics *out);
+int rf_sol101(const rf_model *m, rf_diags *diags, rf_statics *out);
 void rf_statics_free(rf_statics *s);
-
-typedef struct rf_eigopts {
-    double f1, f2; /* frequency range in Hz (f2 <= 0: no upper bound) */
-    int nd;        /* roots wanted (0: all in the range; the sparse path finds 20) */
-    int path;      /* RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE */
-} rf_eigopts;
 
 /* Dense LAPACK up to this many unconstrained DOFs, sparse Lanczos above. */
 #define RF_EIG_DENSE_MAX 2000
-enum { RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE };
+/* rf_eigopts (rflex/model.h): the EIGR/EIGRL of a METHOD, path RF_EIG_*. */
 
-/* Eigen-options of the METHOD a subcase selects (EIGRL or EIGR); 0 or -1
- * with a located error. */
-int rf_eigopts_of(const rf_deck *d, int32_t method, rf_diags *diags, rf_eigopts *o);
 
 typedef struct rf_modes {
     size_t n;       /* modes found */
@@ -169,47 +128,8 @@ typedef struct rf_modes {
 int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes *out);
 void rf_modes_free(rf_modes *md);
 
-/* ---- dynamic loads: DLOAD, TLOAD1, TLOAD2 ------------------------------------- */
+/* The static and dynamic loads (rf_load_vector, rf_dload_build) are in rflex/loads.h. */
 
-/* One TLOAD1/TLOAD2 of a dynamic load set, scaled by its DLOAD factors. */
-typedef struct rf_tload {
-    int kind;     /* 1 TLOAD1, 2 TLOAD2 */
-    double scale; /* DLOAD S * Si (1 for a TLOAD selected directly) */
-    double *a;    /* owned, ndof: the spatial vector {A} (DAREA + static set EXCITEID) */
-    int32_t *nz;  /* owned: the DOFs where a is not zero, nnz of them (NULL: not listed) */
-    size_t nnz;
-    double *tau;                      /* owned, ndof: per-DOF delay (DELAY card), or NULL */
-    double tau0;                      /* a delay given as a real */
-    rf_table tab;                     /* TLOAD1 with a table */
-    double f;                         /* TLOAD1 with a real TID: F(t) = f */
-    double t1, t2, freq, phase, c, b; /* TLOAD2 (phase in degrees, as NASTRAN) */
-    rf_followers fol; /* follower loads of EXCITEID (rf_dload_build_follow), not in a */
-} rf_tload;
-
-typedef struct rf_dload {
-    size_t n, ndof;
-    rf_tload *t; /* owned */
-} rf_dload;
-
-/* The dynamic load a case-control DLOAD = sid selects: a DLOAD combination or
- * a TLOAD1/TLOAD2 set. EXCITEID sums the DAREA entries and the static load
- * set (LOAD, FORCE, MOMENT, FORCE1/2, MOMENT1/2, GRAV) of that SID; DELAY is
- * a DELAY card or a real. Enforced motion (TYPE 1-3) is refused, with the
- * card. Returns 0, or -1 with located errors. */
-int rf_dload_build(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
-/* p(t) (ndof values, overwritten): sum scale {A} F(t - tau), TLOAD1
- * F = the table at t - tau (NASTRAN's table rules, so a table should cover
- * the times it is read at); TLOAD2, with u = t - T1 - tau,
- * F = u^B e^(C u) cos(2 pi F u + P) for 0 <= u <= T2 - T1, else 0. */
-void rf_dload_eval(const rf_dload *d, double t, double *p);
-/* As rf_dload_build, with FORCE1/2 and MOMENT1/2 of the static sets kept as
- * follower loads in each rf_tload's fol (not in a); rf_dload_eval then
- * leaves them out, and rf_tload_factor gives the factor they take at t. */
-int rf_dload_build_follow(const rf_model *m, int32_t sid, rf_diags *diags, rf_dload *out);
-/* scale F(t - tau) of one TLOAD (tau its DELAY real, or at DOF k when it has
- * a DELAY card) */
-double rf_tload_factor(const rf_tload *t, double time, size_t k);
-void rf_dload_free(rf_dload *d);
 
 /* ---- linear transient: Newmark / HHT-alpha --------------------------------- */
 
@@ -295,29 +215,13 @@ int rf_assemble_damping(const rf_model *m, const int32_t *map, const rf_csc *K, 
  * located error (no TIC in the set, a grid not defined). */
 int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *diags, double *u0, double *v0);
 
-int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *diags,
-              rf_tstate_fn out, void *octx);
+int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *diags, rf_tstate_fn out,
+              void *octx);
 
 /* ---- SOL 129: nonlinear direct transient ----------------------------------- */
 
-enum { RF_NL_ADAPT, RF_NL_AUTO, RF_NL_TSTEP };
-enum { RF_CONV_U = 1, RF_CONV_P = 2, RF_CONV_W = 4 };
-
-/* A TSTEPNL card, with NASTRAN's defaults for blank fields. */
-typedef struct rf_nlctl {
-    int32_t id;
-    uint32_t card; /* its index in the deck, for messages */
-    size_t ndt;    /* steps of DT: the subcase lasts NDT DT */
-    double dt;
-    int no;     /* output every NO-th step (and the last) */
-    int method; /* RF_NL_*: when the tangent is refreshed and whether DT comes back */
-    int kstep, maxiter, conv, maxdiv, maxqn, maxls, maxbis, adjust, miniter;
-    double epsu, epsp, epsw, rtolb;
-    double lstol; /* line search when |d . r(u + d)| > LSTOL |d . r(u)| (MAXLS > 0) */
-} rf_nlctl;
-
-/* The TSTEPNL of that id; 0, or -1 when there is none. */
-int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *diags, rf_nlctl *c);
+/* The TSTEPNL (NLPARM) a subcase selects is the model's rf_nlctl record
+ * (rflex/model.h, tstepnl and nlparm). */
 
 /* The state carried from one SOL 129 subcase to the next (zeroed at first). */
 typedef struct rf_nlrun {
@@ -369,8 +273,16 @@ typedef void (*rf_nlstep_fn)(void *ctx, const rf_nlstep *s);
  * velocity and acceleration, CD), the applied loads and, under LGDISP, the
  * element forces, at t = 0 and every NO-th step; log gets every step.
  * Returns 0, or -1 with located errors (the output so far stays valid). */
-int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_nlrun *run,
-              rf_diags *diags, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+typedef struct rf_nlopts {
+    const rf_hht *scheme; /* NULL: HHT alpha = -PARAM,NDAMP */
+    double vscale;        /* the rocket cards' speed and spin scaled by it, on top of
+                             PARAM,RKVSCALE (0: 1; rflex cutoff --search, studies) */
+    int grid_inertia;     /* PARAM,RFMODAL: the grids' inertia one by one instead of the
+                             shapes' integrals (the integrals' check) */
+} rf_nlopts;
+
+int rf_sol129(const rf_model *m, const rf_nlopts *opt, rf_nlrun *run, rf_diags *diags,
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 /* SOL 106 on one subcase, the same Newton machinery without inertia or
  * damping: NLPARM (NLPARM = n) gives NINC increments of the load, which goes
@@ -380,8 +292,8 @@ int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_
  * TSTEPNL's. out gets the state at every increment (INTOUT = YES/ALL) or at
  * the end, with t the load factor counted over subcases (NASTRAN's LOAD
  * STEP: subcase k ends at k). */
-int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *diags,
-              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
+int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *diags, rf_tstate_fn out, void *octx,
+              rf_nlstep_fn log, void *lctx);
 
 /* A SOL 129 model linearised at its reference state (u = v = 0, no rotation)
  * at time t: over the f-set (map: g-set DOF -> f-set index, or -1), dense and
@@ -404,8 +316,8 @@ typedef struct rf_linear {
  * reference state has no axial preload: a flight condition with thrust
  * linearises its follower stiffness but not the compression it causes.
  * Returns 0, or -1 with located errors. */
-int rf_sol129_linearize(const rf_model *m, const rf_subcase *sc, double t, double vscale,
-                        rf_linear *out, rf_diags *diags);
+int rf_sol129_linearize(const rf_model *m, double t, double vscale, rf_linear *out,
+                        rf_diags *diags);
 void rf_linear_free(rf_linear *l);
 
 /* ---- rflex divergence: the linearised stability of the flight ---------------- */
@@ -446,8 +358,7 @@ typedef struct rf_divres {
  * the flight is unstable at k = 1, down by dk to where it is stable), then
  * bisected to 1e-5. Thrust, altitude and everything else stay those of t.
  * Returns 0, or -1 with located errors. */
-int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, rf_divres *out,
-                  rf_diags *diags);
+int rf_divergence(const rf_model *m, const rf_divopts *o, rf_divres *out, rf_diags *diags);
 void rf_divres_free(rf_divres *d);
 
 /* ---- grid point weight generator ----------------------------------------- */

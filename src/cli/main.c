@@ -82,6 +82,25 @@ static void usage(FILE *fp)
             RF_DIAG_MAX_ERRORS);
 }
 
+/* The cross-reference a run makes: the model of every subcase built (every
+ * element's property and material, the coordinate systems, the SPC and MPC
+ * sets, the cards the solutions read), its messages added to the deck's
+ * once each (subcases share most cards); -1 when a model has errors. */
+static int cross_reference(rf_deck *deck)
+{
+    int bad = 0;
+    for (size_t k = 0; k < (deck->cc.nsub ? deck->cc.nsub : 1); k++) {
+        rf_diags mdg;
+        rf_diags_init(&mdg, RF_DIAG_MAX_ERRORS);
+        rf_model *m = NULL;
+        if (rf_model_build(deck, k, &mdg, &m)) bad = 1;
+        rf_model_destroy(&m);
+        rf_diags_merge(&deck->diags, &mdg);
+        rf_diags_free(&mdg);
+    }
+    return bad ? -1 : 0;
+}
+
 static int cmd_check(int argc, char **argv)
 {
     rf_read_opts opts = {0};
@@ -128,6 +147,7 @@ static int cmd_check(int argc, char **argv)
         fprintf(stderr, "rflex check: out of memory\n");
         return 1;
     }
+    if (rc == 0 && !opts.bulk_only && cross_reference(deck)) rc = -1;
     rf_diags_print(&deck->diags, stderr, notes ? RF_NOTE : RF_WARNING);
     FILE *sum = echo ? stderr : stdout;
     if (echo && rf_deck_write_bulk(deck, stdout)) {
@@ -201,7 +221,7 @@ static int run_statics(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg,
     rf_statics st = {0};
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
-    rc = rf_sol101(m, sc, dg, &st);
+    rc = rf_sol101(m, dg, &st);
     if (rc) goto done;
     rf_out_statics(out, m, sc, &st, dg);
     double umax = 0;
@@ -243,7 +263,7 @@ static int run_transient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *d
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     tr_ctx c = {.out = out, .m = m, .sc = sc, .dg = dg};
-    rc = rf_sol109(m, sc, scheme, dg, tr_state, &c);
+    rc = rf_sol109(m, scheme, dg, tr_state, &c);
     rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr, "SUBCASE %d: %s at t = %.6g, %zu output times, largest displacement %.6g\n",
             sc->id, rc ? "stopped" : "done", c.tlast, c.nout, c.umax);
@@ -278,8 +298,9 @@ static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags 
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
     nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
-    rc = deck->sol == 106 ? rf_sol106(m, sc, run, dg, tr_state, &c.tr, nl_log, &c)
-                          : rf_sol129(m, sc, scheme, run, dg, tr_state, &c.tr, nl_log, &c);
+    rf_nlopts opt = {.scheme = scheme};
+    rc = deck->sol == 106 ? rf_sol106(m, run, dg, tr_state, &c.tr, nl_log, &c)
+                          : rf_sol129(m, &opt, run, dg, tr_state, &c.tr, nl_log, &c);
     rf_out_transient_end(out, m, sc, dg);
     fprintf(stderr,
             "SUBCASE %d: %s at t = %.6g, %zu steps, %zu Newton iterations, %zu factorizations, "
@@ -324,8 +345,8 @@ static int trial(const rf_deck *deck, const rf_hht *scheme, double k, rf_aoasum 
             rc = -1;
             break;
         }
-        m->rkvscale *= k;
-        rc = rf_sol129(m, &deck->cc.sub[j], scheme, &run, dg, trial_out, &c, trial_log, &c);
+        rf_nlopts opt = {.scheme = scheme, .vscale = k};
+        rc = rf_sol129(m, &opt, &run, dg, trial_out, &c, trial_log, &c);
         rf_model_destroy(&m);
     }
     rf_nlrun_free(&run);
@@ -593,7 +614,7 @@ static int cmd_divergence(int argc, char **argv)
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
                     "rflex divergence needs a SOL 129 deck with rocket cards (found SOL %d)",
                     deck->sol);
-    else if (!rf_model_build(deck, 0, &dg, &m) && !rf_divergence(m, &deck->cc.sub[0], &o, &d, &dg))
+    else if (!rf_model_build(deck, 0, &dg, &m) && !rf_divergence(m, &o, &d, &dg))
         rc = rf_out_divergence(path, outdir, &d, &dg);
     if (!rc) {
         printf("flight condition: t = %.6g s, speed %.6g, Mach %.4g, q %.6g, spin %.6g rad/s "

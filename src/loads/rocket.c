@@ -76,44 +76,31 @@ struct rf_rocket {
     size_t nmo;
 };
 
-static const rf_card *table_card(const rf_model *m, int64_t tid)
+/* the table tid of a card's field, copied into t; -1 with a located error */
+static int table_of(const rf_model *m, const rf_rkcard *c, const char *field, int32_t tid,
+                    rf_table *t, rf_diags *dg)
 {
-    const rf_deck *d = m->deck;
-    for (size_t q = 0; q < d->ncards; q++) {
-        int t = d->cards[q].type;
-        if ((t == RF_C_TABLED1 || t == RF_C_TABLED2 || t == RF_C_TABLED3 || t == RF_C_TABLED4) &&
-            rf_card_int(&d->cards[q], 0) == tid)
-            return &d->cards[q];
-    }
-    return NULL;
-}
-
-/* the table of a field, or -1 with a located error */
-static int table_of(const rf_model *m, uint32_t card, uint32_t slot, rf_table *t, rf_diags *dg)
-{
-    const rf_card *c = &m->deck->cards[card];
-    int64_t tid = rf_card_int(c, slot);
-    const rf_card *tc = table_card(m, tid);
-    if (!tc) {
+    const rf_table *tb = rf_model_table(m, tid);
+    if (!tb) {
         uint32_t line;
-        const char *file = rf_model_where(m, card, &line);
+        const char *file = rf_model_where(m, c->card, &line);
         rf_diag_add(dg, RF_ERROR, file, line, "%s field %s: TABLEDi %lld is not defined",
-                    rf_card_name(c->type), rf_card_field_name(c->type, slot), (long long)tid);
+                    rf_rkcard_name[c->kind], field, (long long)tid);
         return -1;
     }
-    return rf_table_build(tc, t);
+    return rf_table_copy(tb, t);
 }
 
-static long grid_of(const rf_model *m, uint32_t card, uint32_t slot, rf_diags *dg)
+/* the grid of a card's field; -1 with a located error */
+static long grid_of(const rf_model *m, const rf_rkcard *c, const char *field, int32_t id,
+                    rf_diags *dg)
 {
-    const rf_card *c = &m->deck->cards[card];
-    int64_t id = rf_card_int(c, slot);
-    long g = rf_model_grid(m, (int32_t)id);
+    long g = rf_model_grid(m, id);
     if (g < 0 || m->grids[g].scalar) {
         uint32_t line;
-        const char *file = rf_model_where(m, card, &line);
-        rf_diag_add(dg, RF_ERROR, file, line, "%s field %s: %s %lld %s", rf_card_name(c->type),
-                    rf_card_field_name(c->type, slot), g < 0 ? "grid" : "point", (long long)id,
+        const char *file = rf_model_where(m, c->card, &line);
+        rf_diag_add(dg, RF_ERROR, file, line, "%s field %s: %s %lld %s", rf_rkcard_name[c->kind],
+                    field, g < 0 ? "grid" : "point", (long long)id,
                     g < 0 ? "is not defined" : "is a scalar point: a GRID is needed");
         return -1;
     }
@@ -121,14 +108,11 @@ static long grid_of(const rf_model *m, uint32_t card, uint32_t slot, rf_diags *d
 }
 
 /* (N1, N2, N3) of a card, unit; blank: basic Z */
-static void dir_of(const rf_card *c, uint32_t s, double n[3])
+static void dir_of(const rf_rkcard *c, double n[3])
 {
-    int blank = 1;
-    for (int i = 0; i < 3; i++) {
-        n[i] = rf_card_real(c, s + (uint32_t)i);
-        blank &= rf_card_kind(c, s + (uint32_t)i) == RF_BLANK;
-    }
-    if (blank) n[0] = n[1] = 0.0, n[2] = 1.0;
+    for (int i = 0; i < 3; i++)
+        n[i] = c->n[i];
+    if (c->n_blank) n[0] = n[1] = 0.0, n[2] = 1.0;
     double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (int i = 0; i < 3; i++)
         n[i] /= l;
@@ -175,10 +159,7 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
                     rf_rocket **out)
 {
     *out = NULL;
-    const rf_deck *d = m->deck;
-    size_t nrk = 0;
-    for (size_t j = 0; j < d->ncards; j++)
-        nrk += d->cards[j].type >= RF_C_RKTHRST && d->cards[j].type <= RF_C_RKMONIT;
+    size_t nrk = m->nrk;
     if (!nrk) return 0;
     rf_rocket *r = calloc(1, sizeof *r);
     if (!r) return -1;
@@ -212,11 +193,8 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
             r->c0[i] += p->m * (m->grids[g].x[i] + p->c[i]);
     }
     size_t nerr0 = dg->nerr;
-    const char *f0 = NULL;
     uint32_t l0 = 0;
-    for (size_t j = 0; j < d->ncards && !f0; j++)
-        if (d->cards[j].type >= RF_C_RKTHRST && d->cards[j].type <= RF_C_RKMONIT)
-            f0 = rf_model_where(m, (uint32_t)j, &l0);
+    const char *f0 = rf_model_where(m, m->rk[0].card, &l0);
     if (!(r->mass > 0)) {
         rf_diag_add(dg, RF_ERROR, f0, l0,
                     "the RK cards need a rocket with mass: no grid carries any (CONM2, beam "
@@ -227,61 +205,59 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
         r->c0[i] /= r->mass;
     /* the cards */
     int32_t aero_card = -1;
-    for (size_t j = 0; j < d->ncards; j++) {
-        const rf_card *c = &d->cards[j];
-        uint32_t cj = (uint32_t)j;
-        switch (c->type) {
-        case RF_C_RKTHRST: {
-            long a = grid_of(m, cj, RF_RKTHRST_G1, dg), b = grid_of(m, cj, RF_RKTHRST_G2, dg);
-            if (a < 0 || b < 0 || table_of(m, cj, RF_RKTHRST_TID, &r->thrust, dg)) break;
+    for (size_t j = 0; j < m->nrk; j++) {
+        const rf_rkcard *c = &m->rk[j];
+        switch (c->kind) {
+        case RF_RK_THRST: {
+            long a = grid_of(m, c, "G1", c->g, dg), b = grid_of(m, c, "G2", c->g2, dg);
+            if (a < 0 || b < 0 || table_of(m, c, "TID", c->tid, &r->thrust, dg)) break;
             r->g1 = (int32_t)a, r->g2 = (int32_t)b;
-            r->tscale = rf_card_real(c, RF_RKTHRST_SCALE);
+            r->tscale = c->scale;
             r->have_thrust = 1;
             break;
         }
-        case RF_C_RKMISAL:
-            r->mis = rf_card_real(c, RF_RKMISAL_ANGLE);
-            r->miso = rf_card_real(c, RF_RKMISAL_OFFSET);
-            dir_of(c, RF_RKMISAL_N1, r->misn);
+        case RF_RK_MISAL:
+            r->mis = c->angle;
+            r->miso = c->offset;
+            dir_of(c, r->misn);
             break;
-        case RF_C_RKSPIN:
-            if (table_of(m, cj, RF_RKSPIN_TID, &r->spin, dg)) break;
-            r->wscale = rf_card_real(c, RF_RKSPIN_SCALE);
+        case RF_RK_SPIN:
+            if (table_of(m, c, "TID", c->tid, &r->spin, dg)) break;
+            r->wscale = c->scale;
             r->have_spin = 1;
-            if (rf_card_kind(c, RF_RKSPIN_AXISG) == RF_INT) {
-                long g = grid_of(m, cj, RF_RKSPIN_AXISG, dg);
+            if (c->g) {
+                long g = grid_of(m, c, "AXISG", c->g, dg);
                 if (g >= 0) r->axis_g = (int32_t)g;
             }
             break;
-        case RF_C_RKIMBAL: {
-            long g = grid_of(m, cj, RF_RKIMBAL_G, dg);
+        case RF_RK_IMBAL: {
+            long g = grid_of(m, c, "G", c->g, dg);
             if (g < 0) break;
             imbal *e = &r->ib[r->nib++];
             e->g = (int32_t)g;
-            e->mr =
-                rf_card_real(c, RF_RKIMBAL_MASS) * m->wtmass * rf_card_real(c, RF_RKIMBAL_RADIUS);
-            dir_of(c, RF_RKIMBAL_N1, e->n);
+            e->mr = c->mass * m->wtmass * c->radius;
+            dir_of(c, e->n);
             break;
         }
-        case RF_C_RKFLITE:
-            if (table_of(m, cj, RF_RKFLITE_TV, &r->speed, dg)) break;
-            if (rf_card_kind(c, RF_RKFLITE_TH) == RF_INT) {
-                if (table_of(m, cj, RF_RKFLITE_TH, &r->alt, dg)) break;
+        case RF_RK_FLITE:
+            if (table_of(m, c, "TV", c->tid, &r->speed, dg)) break;
+            if (c->tid2) {
+                if (table_of(m, c, "TH", c->tid2, &r->alt, dg)) break;
                 r->have_alt = 1;
             }
-            r->aref = rf_card_real(c, RF_RKFLITE_AREF);
-            r->rho = rf_card_real(c, RF_RKFLITE_RHO);
-            r->asound = rf_card_real(c, RF_RKFLITE_ASOUND);
-            r->qsteady = (int)rf_card_int(c, RF_RKFLITE_QSTEADY);
+            r->aref = c->aref;
+            r->rho = c->rho;
+            r->asound = c->asound;
+            r->qsteady = c->qsteady;
             r->have_flight = 1;
             break;
-        case RF_C_RKAERO: {
-            long g = grid_of(m, cj, RF_RKAERO_G, dg);
+        case RF_RK_AERO: {
+            long g = grid_of(m, c, "G", c->g, dg);
             if (g < 0) break;
             for (size_t q = 0; q < r->nae; q++)
                 if (r->ae[q].g == g) {
                     uint32_t line;
-                    const char *file = rf_model_where(m, cj, &line);
+                    const char *file = rf_model_where(m, c->card, &line);
                     rf_diag_add(dg, RF_ERROR, file, line,
                                 "RKAERO field G: grid %d has an RKAERO already", m->grids[g].id);
                     g = -1;
@@ -290,42 +266,36 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
             if (g < 0) break;
             aero *e = &r->ae[r->nae];
             e->g = (int32_t)g;
-            if (table_of(m, cj, RF_RKAERO_TID, &e->cna, dg)) break;
+            if (table_of(m, c, "TID", c->tid, &e->cna, dg)) break;
             r->nae++;
             if (aero_card < 0) aero_card = (int32_t)j;
             break;
         }
-        case RF_C_RKDRAG:
-            if (table_of(m, cj, RF_RKDRAG_TID, &r->cd, dg)) break;
+        case RF_RK_DRAG:
+            if (table_of(m, c, "TID", c->tid, &r->cd, dg)) break;
             r->have_drag = 1;
             if (aero_card < 0) aero_card = (int32_t)j;
             break;
-        case RF_C_RKMONIT: {
-            long g = grid_of(m, cj, RF_RKMONIT_G, dg);
+        case RF_RK_MONIT: {
+            long g = grid_of(m, c, "G", c->g, dg);
             if (g < 0) break;
-            int64_t id = rf_card_int(c, RF_RKMONIT_ID);
             monit *e = &r->mo[r->nmo++];
             e->g = (int32_t)g;
-            e->limit = rf_card_real(c, RF_RKMONIT_LIMIT);
-            char nm[9];
-            rf_card_str(c, RF_RKMONIT_NAME, nm);
-            if (nm[0])
-                snprintf(e->name, sizeof e->name, "%s", nm);
+            e->limit = c->limit;
+            if (c->name[0])
+                snprintf(e->name, sizeof e->name, "%s", c->name);
             else
                 snprintf(e->name, sizeof e->name, "G%d", m->grids[g].id);
             for (size_t q = 0; q + 1 < r->nmo; q++)
                 if (!strcmp(r->mo[q].name, e->name)) {
                     uint32_t line;
-                    const char *file = rf_model_where(m, cj, &line);
+                    const char *file = rf_model_where(m, c->card, &line);
                     rf_diag_add(dg, RF_ERROR, file, line,
                                 "RKMONIT %lld field NAME: monitor name %s is used twice (it "
                                 "names a column of DECK.aoa.csv)",
-                                (long long)id, e->name);
+                                (long long)c->id, e->name);
                 }
-            int blank = 1;
-            for (int i = 0; i < 3; i++)
-                blank &= rf_card_kind(c, RF_RKMONIT_N1 + (uint32_t)i) == RF_BLANK;
-            if (!blank) dir_of(c, RF_RKMONIT_N1, e->n);
+            if (!c->n_blank) dir_of(c, e->n);
             break;
         }
         default:
@@ -335,11 +305,12 @@ int rf_rocket_build(const rf_model *m, const double *gm, const double *gc, rf_di
     if (dg->nerr > nerr0) goto fail;
     if (aero_card >= 0 && !r->have_flight) {
         uint32_t line;
-        const char *file = rf_model_where(m, (uint32_t)aero_card, &line);
+        const rf_rkcard *c = &m->rk[aero_card];
+        const char *file = rf_model_where(m, c->card, &line);
         rf_diag_add(dg, RF_ERROR, file, line,
                     "%s needs the flight condition: an RKFLITE card (speed, altitude, "
                     "reference area)",
-                    rf_card_name(d->cards[aero_card].type));
+                    rf_rkcard_name[c->kind]);
         goto fail;
     }
     if (r->mis != 0.0 && !r->have_thrust) {
@@ -508,7 +479,7 @@ typedef struct line {
     double c[3], e[3], b[3];
 } line;
 
-static void fit(const rf_rocket *r, const double tf[3], const double *x, const double *R,
+static void fit(rf_rocket *r, const double tf[3], const double *x, const double *R,
                 const double *v, line *L)
 {
     double g[3] = {0}, vb[3] = {0}, c[3] = {0}; /* sums in locals, not through L */
@@ -601,7 +572,7 @@ static void add6(double *restrict f, int32_t g, int k, const double v[3])
 
 /* The flight and the coefficients at t, from the cache when t is the last
  * time asked for */
-static struct rkcache *flight_at(const rf_rocket *r, double t)
+static struct rkcache *flight_at(rf_rocket *r, double t)
 {
     struct rkcache *cc = r->cc;
     /* the same time to round-off (a step's end reached by t0 + h or by k DT) */
@@ -650,7 +621,7 @@ static void monitors(const rf_rocket *r, const rf_flight *fl, const double tf[3]
     }
 }
 
-void rf_rocket_loads(const rf_rocket *r, double t, const double *Rf, const double *x,
+void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
                      void *ctx)
 {
@@ -669,7 +640,7 @@ size_t rf_rocket_point_grids(const rf_rocket *r, int32_t *g)
     return n;
 }
 
-void rf_rocket_loads_of(const rf_rocket *r, int parts, double t, const double *Rf, const double *x,
+void rf_rocket_loads_of(rf_rocket *r, int parts, double t, const double *Rf, const double *x,
                         const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
                         void *ctx)
 {
@@ -882,7 +853,7 @@ const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit)
     return r->mo[k].name;
 }
 
-void rf_rocket_alpha(const rf_rocket *r, double t, const double *Rf, const double *x,
+void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x,
                      const double *R, const double *v, double *alpha)
 {
     const rf_flight fl = flight_at(r, t)->fl;

@@ -407,6 +407,7 @@ static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const
     e->id = (int32_t)rf_card_int(c, 0);
     e->card = card;
     int conrod = c->type == RF_C_CONROD;
+    e->conrod = conrod;
     long ga = elem_grid(b, card, conrod ? RF_CONROD_G1 : RF_CROD_G1, "G1");
     long gb = elem_grid(b, card, conrod ? RF_CONROD_G2 : RF_CROD_G2, "G2");
     if (ga < 0 || gb < 0) return -1;

@@ -91,7 +91,8 @@ static int build_grids(rf_build *b)
                 }
                 for (int64_t id = lo; id <= hi; id++)
                     m->grids[m->ngrids++] =
-                        (rf_grid){.id = (int32_t)id, .scalar = 1, .card = (uint32_t)j};
+                        (rf_grid){.id = (int32_t)id, .scalar = 1,
+                                  .epoint = c->type == RF_C_EPOINT, .card = (uint32_t)j};
             }
         }
     }
@@ -430,6 +431,7 @@ int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_mode
     if (!m) return -1;
     rf_build b = {.deck = deck, .diags = diags, .m = m};
     m->deck = deck;
+    m->file = deck->nfiles ? deck->files[0] : NULL;
     const rf_subcase *sc = subcase < deck->cc.nsub ? &deck->cc.sub[subcase] : NULL;
     m->subcase = sc ? sc->id : 0;
     int rc = -1;
@@ -439,6 +441,7 @@ int rf_model_build(const rf_deck *deck, size_t subcase, rf_diags *diags, rf_mode
     if (rf_build_elements(&b)) goto done;
     if (build_spc(&b, sc ? sc->sel[RF_SEL_SPC] : 0)) goto done;
     if (build_mpc(&b, sc ? sc->sel[RF_SEL_MPC] : 0)) goto done;
+    if (rf_build_records(&b, sc)) goto done;
     rc = b.nerr ? -2 : 0;
 done:
     free(b.cs);
@@ -469,6 +472,7 @@ void rf_model_destroy(rf_model **pm)
     free(m->mstart);
     free(m->mdof);
     free(m->mcoef);
+    rf_records_free(m);
     free(m);
     *pm = NULL;
 }

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "../util/mat3.h"
+#include "rflex/deck.h"
 #include "rflex/model.h"
 
 typedef struct rf_csys {
@@ -36,6 +37,12 @@ int rf_build_coords(rf_build *b);
 const rf_csys *rf_csys_find(const rf_build *b, int32_t id);
 void rf_csys_to_basic(const rf_csys *cs, const double xl[3], double xb[3]);
 int rf_build_elements(rf_build *b);
+/* records.c: the typed records of the cards past the model, and the
+   subcase's case control (sc may be NULL); 0 or -1 (memory) */
+int rf_build_records(rf_build *b, const rf_subcase *sc);
+void rf_records_free(rf_model *m);
+/* A TABLED1..4 card the reader accepted into t; 0, or -1 (memory). */
+int rf_table_build(const rf_card *c, rf_table *t);
 
 static inline double rf_vnorm(double v[3])
 {

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rflex/model.h"
+#include "model_impl.h"
 
 int rf_table_build(const rf_card *c, rf_table *t)
 {

@@ -154,12 +154,12 @@ long rf_gpsp_run(rf_model *m, double epzero, int constrain, rf_diags *dg, rf_gps
             gof[m->grids[g].dof + c] = (int32_t)g;
     blocks ctx = {m, gof, b};
     rf_elem_each(m, block_add, &ctx);
-    const char *top = m->deck->nfiles ? m->deck->files[0] : NULL;
+    const char *top = m->file;
     long nmsg = 0;
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
         /* extra points are not structural: the transfer functions give them their dynamics */
-        if (gr->scalar && m->deck->cards[gr->card].type == RF_C_EPOINT) continue;
+        if (gr->epoint) continue;
         int nb = gr->scalar ? 1 : 2, w = gr->scalar ? 1 : 3;
         for (int blk = 0; blk < nb; blk++) {
             const double *B = b + 18 * g + 9 * (size_t)blk;

@@ -268,7 +268,7 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
 int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_modes *out)
 {
     memset(out, 0, sizeof *out);
-    const char *top = m->deck->nfiles ? m->deck->files[0] : NULL;
+    const char *top = m->file;
     size_t n = m->ndof, nf = 0;
     int32_t *map = malloc((n ? n : 1) * sizeof *map);
     rf_csc K = {0}, M = {0}, A = {0};

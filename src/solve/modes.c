@@ -6,31 +6,6 @@
 
 #include "rflex/solve.h"
 
-int rf_eigopts_of(const rf_deck *d, int32_t method, rf_diags *diags, rf_eigopts *o)
-{
-    memset(o, 0, sizeof *o);
-    o->f2 = -1.0;
-    for (size_t j = 0; j < d->ncards; j++) {
-        const rf_card *c = &d->cards[j];
-        if ((c->type != RF_C_EIGRL && c->type != RF_C_EIGR) || rf_card_int(c, 0) != method)
-            continue;
-        if (c->type == RF_C_EIGRL) {
-            o->f1 = rf_card_real(c, RF_EIGRL_V1);
-            o->f2 = rf_card_kind(c, RF_EIGRL_V2) == RF_REAL ? rf_card_real(c, RF_EIGRL_V2) : -1.0;
-            o->nd = (int)rf_card_int(c, RF_EIGRL_ND);
-        } else {
-            o->f1 = rf_card_real(c, RF_EIGR_F1);
-            o->f2 = rf_card_kind(c, RF_EIGR_F2) == RF_REAL ? rf_card_real(c, RF_EIGR_F2) : -1.0;
-            o->nd = (int)(rf_card_kind(c, RF_EIGR_ND) == RF_INT ? rf_card_int(c, RF_EIGR_ND)
-                                                                : rf_card_int(c, RF_EIGR_NE));
-        }
-        return 0;
-    }
-    rf_diag_add(diags, RF_ERROR, d->nfiles ? d->files[0] : NULL, 0,
-                "METHOD = %d: no EIGRL or EIGR with that SID", method);
-    return -1;
-}
-
 void rf_modes_free(rf_modes *md)
 {
     free(md->lambda);
@@ -72,7 +47,7 @@ static int sol103_dense(const rf_model *m, const double *K, const double *M, con
 {
     memset(out, 0, sizeof *out);
     size_t n = m->ndof, nf = 0;
-    const char *top = m->deck->nfiles ? m->deck->files[0] : NULL;
+    const char *top = m->file;
     size_t *f = malloc((n ? n : 1) * sizeof *f);
     if (!f) return -1;
     for (size_t k = 0; k < n; k++)

@@ -94,6 +94,7 @@ static inline void rf_nl_body_inertia(const body *b, const double Rot[9], const 
 
 typedef struct nl {
     const rf_model *m;
+    rf_nlopts opt; /* the run's options */
     rf_nlctl ctl;
     rf_hht s;
     int statics; /* SOL 106: no inertia, no damping; "time" is the load factor */
@@ -190,7 +191,7 @@ typedef struct nl_stepinfo {
  * *want set when a fresh tangent is due (both paths' rule). */
 int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, double rold,
                       int fresh, int *ndiv, int *want, nl_stepinfo *si);
-int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg);
+int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg);
 int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);
 double rf_nlm_damping_work(const nl *s); /* the step's, of the modal damping */

@@ -1434,16 +1434,9 @@ int rf_nlm_start(nl *s, double t, rf_diags *dg)
 static int fail(nl *s, rf_diags *dg, const char *what)
 {
     const rf_model *m = s->m;
-    const rf_deck *d = m->deck;
     uint32_t line = 0;
-    char name[9];
     const char *file = rf_nl_top(m);
-    for (size_t j = 0; j < d->ncards; j++)
-        if (d->cards[j].type == RF_C_PARAM &&
-            !strcmp(rf_card_str(&d->cards[j], RF_PARAM_N, name), "RFMODAL")) {
-            file = rf_model_where(m, (uint32_t)j, &line);
-            break;
-        }
+    if (m->rfmodal_card != UINT32_MAX) file = rf_model_where(m, m->rfmodal_card, &line);
     rf_diag_add(dg, RF_ERROR, file, line, "PARAM,RFMODAL: %s", what);
     return -1;
 }
@@ -1473,7 +1466,7 @@ static void relieved_static(const double *Bf, const double *MPr, const double *P
     LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'L', (lapack_int)nf, 1, Bf, (lapack_int)nf, f, (lapack_int)nf);
 }
 
-int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
+int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
 {
     const rf_model *m = s->m;
     (void)sc;
@@ -1857,9 +1850,9 @@ int rf_nlm_setup(nl *s, const rf_subcase *sc, rf_diags *dg)
     /* the step's work, HHT's start term and the state kept here, unless the
        direct path's grid bodies need the g-set state every step */
     s->md->own = s->no_bodies;
-    /* the inertia from the shapes' integrals (RF_GRID_INERTIA=1: grid by grid,
+    /* the inertia from the shapes' integrals (rf_nlopts grid_inertia: grid by grid,
        for checks) */
-    if (s->no_bodies && !getenv("RF_GRID_INERTIA")) {
+    if (s->no_bodies && !s->opt.grid_inertia) {
         if (inertia_setup(s) < 0) goto done;
     }
     {

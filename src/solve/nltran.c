@@ -23,61 +23,7 @@
 
 static const char *top(const rf_model *m)
 {
-    return m->deck->nfiles ? m->deck->files[0] : "deck";
-}
-
-/* ---- TSTEPNL ---------------------------------------------------------------- */
-
-int rf_nlctl_of(const rf_model *m, int32_t id, rf_diags *dg, rf_nlctl *o)
-{
-    const rf_deck *d = m->deck;
-    const rf_card *c = NULL;
-    uint32_t j;
-    for (j = 0; j < d->ncards; j++)
-        if (d->cards[j].type == RF_C_TSTEPNL && rf_card_int(&d->cards[j], 0) == id) {
-            c = &d->cards[j];
-            break;
-        }
-    if (!c) return -1;
-    memset(o, 0, sizeof *o);
-    o->id = id;
-    o->card = j;
-    o->ndt = (size_t)rf_card_int(c, RF_TSTEPNL_NDT);
-    o->dt = rf_card_real(c, RF_TSTEPNL_DT);
-    o->no = (int)rf_card_int(c, RF_TSTEPNL_NO);
-    char s[9];
-    rf_card_str(c, RF_TSTEPNL_METHOD, s);
-    o->method = !strcmp(s, "AUTO") ? RF_NL_AUTO : !strcmp(s, "TSTEP") ? RF_NL_TSTEP : RF_NL_ADAPT;
-    o->kstep = (int)rf_card_int(c, RF_TSTEPNL_KSTEP);
-    o->maxiter = (int)rf_card_int(c, RF_TSTEPNL_MAXITER);
-    rf_card_str(c, RF_TSTEPNL_CONV, s);
-    for (int k = 0; s[k]; k++)
-        o->conv |= s[k] == 'U' ? RF_CONV_U : s[k] == 'P' ? RF_CONV_P : s[k] == 'W' ? RF_CONV_W : 0;
-    o->epsu = fabs(rf_card_real(c, RF_TSTEPNL_EPSU));
-    o->epsp = rf_card_real(c, RF_TSTEPNL_EPSP);
-    o->epsw = rf_card_real(c, RF_TSTEPNL_EPSW);
-    o->maxdiv = (int)rf_card_int(c, RF_TSTEPNL_MAXDIV);
-    o->maxqn = (int)rf_card_int(c, RF_TSTEPNL_MAXQN);
-    o->maxls = (int)rf_card_int(c, RF_TSTEPNL_MAXLS);
-    o->lstol = 0.5; /* TSTEPNL has no LSTOL field: NLPARM's default */
-    o->maxbis = abs((int)rf_card_int(c, RF_TSTEPNL_MAXBIS));
-    o->adjust = (int)rf_card_int(c, RF_TSTEPNL_ADJUST);
-    o->rtolb = rf_card_real(c, RF_TSTEPNL_RTOLB);
-    o->miniter = (int)rf_card_int(c, RF_TSTEPNL_MINITER);
-    /* the fields rflex reads but does not act on, said when they differ from
-       NASTRAN's defaults */
-    uint32_t line;
-    const char *file = rf_model_where(m, j, &line);
-    if (rf_card_real(c, RF_TSTEPNL_FSTRESS) != 0.2)
-        rf_diag_add(dg, RF_WARNING, file, line,
-                    "TSTEPNL %d field FSTRESS is not used: rflex's materials are elastic", id);
-    if (rf_card_kind(c, RF_TSTEPNL_MSTEP) == RF_INT || rf_card_real(c, RF_TSTEPNL_RB) != 0.6 ||
-        rf_card_real(c, RF_TSTEPNL_MAXR) != 32.0 || rf_card_real(c, RF_TSTEPNL_UTOL) != 0.1)
-        rf_diag_add(dg, RF_WARNING, file, line,
-                    "TSTEPNL %d fields MSTEP, RB, MAXR, UTOL are not used: rflex bisects a "
-                    "step that fails and returns to DT, but never lengthens it beyond DT",
-                    id);
-    return 0;
+    return m->file ? m->file : "deck";
 }
 
 /* ---- the model in motion ------------------------------------------------------ */
@@ -749,14 +695,14 @@ static void body_add_conm(body *b, const double M[36])
 /* A NOLIN's DOF from its grid/point id and component, with NASTRAN's codes:
  * 1-6 a grid's displacement, 11-16 its velocity, 0 (blank) or 10 a scalar or
  * extra point's. -1 with a located error when it is not a free DOF. */
-static int32_t nolin_dof(const rf_model *m, uint32_t card, int64_t id, int64_t code, int *vel,
+static int32_t nolin_dof(const rf_model *m, const rf_nolcard *c, int64_t id, int64_t code, int *vel,
                          const char *what, rf_diags *dg)
 {
-    const rf_card *c = &m->deck->cards[card];
     uint32_t line;
-    const char *file = rf_model_where(m, card, &line);
-    const char *name = rf_card_name(c->type);
-    int32_t sid = (int32_t)rf_card_int(c, RF_NOLIN_SID);
+    const char *file = rf_model_where(m, c->card, &line);
+    char name[8];
+    snprintf(name, sizeof name, "NOLIN%d", c->kind);
+    int32_t sid = c->sid;
     long g = rf_model_grid(m, (int32_t)id);
     *vel = code >= 10;
     int comp = (int)(code % 10);
@@ -789,14 +735,10 @@ static int32_t nolin_dof(const rf_model *m, uint32_t card, int64_t id, int64_t c
 
 static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
 {
-    const rf_deck *d = m->deck;
     size_t cap = 0;
-    for (size_t j = 0; j < d->ncards; j++) {
-        const rf_card *c = &d->cards[j];
-        int t = c->type;
-        if ((t != RF_C_NOLIN1 && t != RF_C_NOLIN2 && t != RF_C_NOLIN3 && t != RF_C_NOLIN4) ||
-            rf_card_int(c, RF_NOLIN_SID) != sid)
-            continue;
+    for (size_t j = 0; j < m->nnolins; j++) {
+        const rf_nolcard *c = &m->nolins[j];
+        if (c->sid != sid) continue;
         if (s->nnol == cap) {
             cap = cap ? 2 * cap : 16;
             nolin *v = realloc(s->nol, cap * sizeof *v);
@@ -805,41 +747,30 @@ static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
         }
         nolin *e = &s->nol[s->nnol];
         memset(e, 0, sizeof *e);
-        e->kind = t == RF_C_NOLIN1 ? 1 : t == RF_C_NOLIN2 ? 2 : t == RF_C_NOLIN3 ? 3 : 4;
-        e->card = (uint32_t)j;
-        e->S = rf_card_real(c, RF_NOLIN_S);
+        e->kind = c->kind;
+        e->card = c->card;
+        e->S = c->s;
         e->k = -1;
         int vi;
-        e->i = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_GI), rf_card_int(c, RF_NOLIN_CI),
-                         &vi, "GI", dg);
-        e->j = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_GJ), rf_card_int(c, RF_NOLIN_CJ),
-                         &e->vj, "GJ", dg);
+        e->i = nolin_dof(m, c, c->gi, c->ci, &vi, "GI", dg);
+        e->j = nolin_dof(m, c, c->gj, c->cj, &e->vj, "GJ", dg);
         if (e->i < 0 || e->j < 0) return -1;
         if (e->kind == 2) {
             /* a blank GK is GJ-CJ again (the reader fills it: docs/cards.md) */
-            e->k = nolin_dof(m, (uint32_t)j, rf_card_int(c, RF_NOLIN_T),
-                             rf_card_int(c, RF_NOLIN_CK), &e->vk, "GK", dg);
+            e->k = nolin_dof(m, c, c->t, c->ck, &e->vk, "GK", dg);
             if (e->k < 0) return -1;
         } else if (e->kind == 1) {
-            int32_t tid = (int32_t)rf_card_int(c, RF_NOLIN_T);
-            const rf_card *tc = NULL;
-            for (size_t q = 0; q < d->ncards && !tc; q++) {
-                int tt = d->cards[q].type;
-                if ((tt == RF_C_TABLED1 || tt == RF_C_TABLED2 || tt == RF_C_TABLED3 ||
-                     tt == RF_C_TABLED4) &&
-                    rf_card_int(&d->cards[q], 0) == tid)
-                    tc = &d->cards[q];
-            }
-            if (!tc) {
+            const rf_table *tb = rf_model_table(m, (int32_t)c->t);
+            if (!tb) {
                 uint32_t line;
-                const char *file = rf_model_where(m, (uint32_t)j, &line);
+                const char *file = rf_model_where(m, c->card, &line);
                 rf_diag_add(dg, RF_ERROR, file, line, "NOLIN1 %d: TABLEDi %d is not defined", sid,
-                            tid);
+                            (int32_t)c->t);
                 return -1;
             }
-            if (rf_table_build(tc, &e->tab)) return -1;
+            if (rf_table_copy(tb, &e->tab)) return -1;
         } else {
-            e->A = rf_card_real(c, RF_NOLIN_T);
+            e->A = c->a;
         }
         s->nnol++;
     }
@@ -851,12 +782,12 @@ static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
 }
 
 /* A TF DOF (grid or point id, component 0-6); -1 with a located error. */
-static int32_t tf_dof(const rf_model *m, uint32_t card, int64_t id, int64_t comp, int dep,
+static int32_t tf_dof(const rf_model *m, const rf_tfcard *c, int64_t id, int64_t comp, int dep,
                       rf_diags *dg)
 {
     uint32_t line;
-    const char *file = rf_model_where(m, card, &line);
-    int32_t sid = (int32_t)rf_card_int(&m->deck->cards[card], 0);
+    const char *file = rf_model_where(m, c->card, &line);
+    int32_t sid = c->sid;
     long g = rf_model_grid(m, (int32_t)id);
     if (g < 0) {
         rf_diag_add(dg, RF_ERROR, file, line, "TF %d: point %lld is not defined", sid,
@@ -883,25 +814,23 @@ static int32_t tf_dof(const rf_model *m, uint32_t card, int64_t id, int64_t comp
 }
 
 /* The TF cards of the subcase's TFL sets into s->tf */
-static int tf_build(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
+static int tf_build(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
-    const rf_deck *d = m->deck;
     size_t cap = 0;
     for (size_t q = 0; q < sc->ntfl; q++) {
         int found = 0;
-        for (size_t j = 0; j < d->ncards; j++) {
-            const rf_card *c = &d->cards[j];
-            if (c->type != RF_C_TF || rf_card_int(c, 0) != sc->tfl[q]) continue;
+        for (size_t j = 0; j < m->ntfs; j++) {
+            const rf_tfcard *c = &m->tfs[j];
+            if (c->sid != sc->tfl[q]) continue;
             found = 1;
-            int32_t dd = tf_dof(m, (uint32_t)j, rf_card_int(c, 1), rf_card_int(c, 2), 1, dg);
+            const rf_tfterm *row = &m->tf_terms[c->at];
+            int32_t dd = tf_dof(m, c, row->g, row->c, 1, dg);
             if (dd < 0) return -1;
-            for (uint32_t base = 0; base < c->n; base += 8) {
+            for (size_t k = 0; k < c->n; k++) {
+                const rf_tfterm *tt = &m->tf_terms[c->at + k];
                 int32_t i = dd;
-                uint32_t a0 = base ? base + 2 : 3; /* line 1: B0 B1 B2 at slots 3-5 */
-                if (base) {
-                    if (rf_card_kind(c, base) == RF_BLANK) continue;
-                    i = tf_dof(m, (uint32_t)j, rf_card_int(c, base), rf_card_int(c, base + 1), 0,
-                               dg);
+                if (k) {
+                    i = tf_dof(m, c, tt->g, tt->c, 0, dg);
                     if (i < 0) return -1;
                 }
                 if (s->ntf == cap) {
@@ -912,8 +841,8 @@ static int tf_build(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg
                 }
                 struct tfterm *t = &s->tf[s->ntf++];
                 t->d = dd, t->i = i;
-                for (int k = 0; k < 3; k++)
-                    t->a[k] = a0 + (uint32_t)k < c->n ? rf_card_real(c, a0 + (uint32_t)k) : 0.0;
+                for (int r = 0; r < 3; r++)
+                    t->a[r] = tt->a[r];
             }
         }
         if (!found) {
@@ -927,9 +856,9 @@ static int tf_build(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg
 
 /* SOL 106: the load goes from the previous subcase's set to this one's as the
  * load factor runs from 0 to 1: two TLOAD1s with F = 1 - lambda and lambda. */
-static int static_loads(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
+static int static_loads(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
-    int32_t sets[2] = {s->prev_load, sc->sel[RF_SEL_LOAD]};
+    int32_t sets[2] = {s->prev_load, sc->load};
     s->dl.ndof = m->ndof;
     s->dl.t = calloc(2, sizeof *s->dl.t);
     if (!s->dl.t) return -1;
@@ -953,12 +882,9 @@ static int static_loads(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags
 }
 
 /* The RK cards' loads (SOL 129 under LGDISP 1): built on the grids' bodies. */
-static int rocket_setup(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags *dg)
+static int rocket_setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
-    size_t nrk = 0;
-    for (size_t j = 0; j < m->deck->ncards; j++)
-        nrk += m->deck->cards[j].type >= RF_C_RKTHRST && m->deck->cards[j].type <= RF_C_RKMONIT;
-    if (!nrk) return 0;
+    if (!m->nrk) return 0;
     if (s->statics) { /* the flight is a history in time */
         rf_diag_add(dg, RF_WARNING, top(m), sc->line,
                     "SUBCASE %d: the RK cards act in SOL 129 only; SOL 106 leaves them out",
@@ -985,6 +911,8 @@ static int rocket_setup(nl *s, const rf_model *m, const rf_subcase *sc, rf_diags
     int rc = rf_rocket_build(m, gm, gc, dg, &s->rk);
     free(gm), free(gc);
     if (rc || !s->rk) return rc;
+    if (s->opt.vscale > 0) /* a run's speed scale, on top of PARAM,RKVSCALE */
+        rf_rocket_set_vscale(s->rk, (m->rkvscale > 0 ? m->rkvscale : 1.0) * s->opt.vscale);
     s->rkx = calloc(3 * ng, sizeof *s->rkx);
     s->rkv = calloc(6 * ng, sizeof *s->rkv);
     s->rkf = calloc(6 * ng, sizeof *s->rkf);
@@ -1100,7 +1028,7 @@ static void dummy_rods(nl *s, const rf_model *m, rf_diags *dg)
                         "not far above the %.4g Hz = 1 / (10 DT) that the time step follows: "
                         "its displacement will lag and ring about its signal (leave the signal "
                         "grid massless, which rflex solves exactly, or stiffen the rod)",
-                        rf_card_name(m->deck->cards[e->card].type), e->id, m->grids[g].id, f,
+                        e->conrod ? "CONROD" : "CROD", e->id, m->grids[g].id, f,
                         fstep);
         }
     }
@@ -1144,8 +1072,9 @@ static void bodies(nl *s)
     }
 }
 
-static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *dg)
+static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
+    const rf_hht *scheme = s->opt.scheme;
     s->m = m;
     s->n = m->ndof;
     size_t n = s->n, nb = n ? n : 1;
@@ -1207,14 +1136,14 @@ static int setup(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
     /* dynamic loads: follower cards kept apart under LGDISP = 1 */
     if (s->statics) {
         if (static_loads(s, m, sc, dg)) return -1;
-    } else if (sc->sel[RF_SEL_DLOAD]) {
-        int rc = s->follow ? rf_dload_build_follow(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl)
-                           : rf_dload_build(m, sc->sel[RF_SEL_DLOAD], dg, &s->dl);
+    } else if (sc->dload) {
+        int rc = s->follow ? rf_dload_build_follow(m, sc->dload, dg, &s->dl)
+                           : rf_dload_build(m, sc->dload, dg, &s->dl);
         if (rc) return -1;
         s->have_dl = 1;
     }
-    if (!s->statics && sc->sel[RF_SEL_NONLINEAR] &&
-        nolin_build(s, m, sc->sel[RF_SEL_NONLINEAR], dg))
+    if (!s->statics && sc->nonlinear &&
+        nolin_build(s, m, sc->nonlinear, dg))
         return -1;
     if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     if (s->lg) bodies(s);
@@ -1784,23 +1713,25 @@ static const double *elem_forces(nl *s)
 
 /* ---- the run --------------------------------------------------------------------- */
 
-static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme,
-                 rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
                  void *lctx);
 
-int rf_sol129(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_nlrun *run,
-              rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+int rf_sol129(const rf_model *m, const rf_nlopts *opt, rf_nlrun *run, rf_diags *dg,
+              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
-    int32_t id = sc->sel[RF_SEL_TSTEPNL] ? sc->sel[RF_SEL_TSTEPNL] : sc->sel[RF_SEL_TSTEP];
+    const rf_modsub *sc = &m->sub;
+    int32_t id = sc->tstepnl ? sc->tstepnl : sc->tstep;
     nl S = {0}, *s = &S;
-    if (!id || rf_nlctl_of(m, id, dg, &s->ctl)) {
+    if (opt) s->opt = *opt;
+    if (!id || !m->have_tstepnl) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     id ? "SUBCASE %d: TSTEPNL %d is not defined"
                        : "SUBCASE %d: SOL 129 needs TSTEPNL = n selecting a TSTEPNL",
                     sc->id, id);
         return -1;
     }
-    return solve(s, m, sc, scheme, run, dg, out, octx, log, lctx);
+    s->ctl = m->tstepnl;
+    return solve(s, m, sc, run, dg, out, octx, log, lctx);
 }
 
 /* -dP/du and -dP/dv of the rocket loads at the current state (positions,
@@ -1884,13 +1815,14 @@ static void densify(const nl *s, double *A)
             A[j * nf + (size_t)s->S.i[q]] += s->S.x[q];
 }
 
-int rf_sol129_linearize(const rf_model *m, const rf_subcase *sc, double t, double vscale,
-                        rf_linear *out, rf_diags *dg)
+int rf_sol129_linearize(const rf_model *m, double t, double vscale, rf_linear *out,
+                        rf_diags *dg)
 {
+    const rf_modsub *sc = &m->sub;
     memset(out, 0, sizeof *out);
     nl S = {0}, *s = &S;
     int rc = -1;
-    if (setup(s, m, sc, NULL, dg)) goto done;
+    if (setup(s, m, sc, dg)) goto done;
     if (!s->lg) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     "SUBCASE %d: the linearised flight needs PARAM,LGDISP,1", sc->id);
@@ -1948,83 +1880,37 @@ void rf_linear_free(rf_linear *l)
     memset(l, 0, sizeof *l);
 }
 
-int rf_sol106(const rf_model *m, const rf_subcase *sc, rf_nlrun *run, rf_diags *dg,
-              rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx,
+              rf_nlstep_fn log, void *lctx)
 {
-    const rf_deck *d = m->deck;
-    int32_t id = sc->sel[RF_SEL_NLPARM];
-    const rf_card *c = NULL;
-    uint32_t j;
-    for (j = 0; j < d->ncards && id; j++)
-        if (d->cards[j].type == RF_C_NLPARM && rf_card_int(&d->cards[j], 0) == id) {
-            c = &d->cards[j];
-            break;
-        }
-    if (!c) {
+    const rf_modsub *sc = &m->sub;
+    int32_t id = sc->nlparm;
+    if (!m->have_nlparm) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     id ? "SUBCASE %d: NLPARM %d is not defined"
                        : "SUBCASE %d: SOL 106 needs NLPARM = n selecting an NLPARM",
                     sc->id, id);
         return -1;
     }
-    if (!sc->sel[RF_SEL_LOAD]) {
+    if (!sc->load) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line, "SUBCASE %d: SOL 106 needs LOAD = n", sc->id);
         return -1;
     }
     nl S = {0}, *s = &S;
-    rf_nlctl *o = &s->ctl;
+    s->ctl = m->nlparm;
     s->statics = 1;
     s->prev_load = run ? run->load : 0;
     s->lam0 = run ? run->t : 0.0;
-    o->id = id;
-    o->card = j;
-    o->ndt = (size_t)rf_card_int(c, RF_NLPARM_NINC);
-    o->dt = 1.0 / (double)o->ndt; /* load factor per increment */
-    char v[9];
-    rf_card_str(c, RF_NLPARM_INTOUT, v);
-    o->no = strcmp(v, "NO") ? 1 : (int)o->ndt;
-    rf_card_str(c, RF_NLPARM_KMETHOD, v);
-    o->method = !strcmp(v, "ITER") ? RF_NL_TSTEP : RF_NL_ADAPT; /* ITER: every KSTEP */
-    o->kstep = (int)rf_card_int(c, RF_NLPARM_KSTEP);
-    o->maxiter = abs((int)rf_card_int(c, RF_NLPARM_MAXITER));
-    rf_card_str(c, RF_NLPARM_CONV, v);
-    for (int k = 0; v[k]; k++)
-        o->conv |= v[k] == 'U' ? RF_CONV_U : v[k] == 'P' ? RF_CONV_P : v[k] == 'W' ? RF_CONV_W : 0;
-    o->epsu = rf_card_real(c, RF_NLPARM_EPSU);
-    o->epsp = rf_card_real(c, RF_NLPARM_EPSP);
-    o->epsw = rf_card_real(c, RF_NLPARM_EPSW);
-    o->maxdiv = abs((int)rf_card_int(c, RF_NLPARM_MAXDIV));
-    if (o->maxdiv < 1) o->maxdiv = 1;
-    o->maxqn = (int)rf_card_int(c, RF_NLPARM_MAXQN);
-    o->maxls = (int)rf_card_int(c, RF_NLPARM_MAXLS);
-    o->lstol = rf_card_real(c, RF_NLPARM_LSTOL);
-    o->maxbis = abs((int)rf_card_int(c, RF_NLPARM_MAXBIS));
-    o->adjust = 1;
-    o->rtolb = rf_card_real(c, RF_NLPARM_RTOLB);
-    o->miniter = 1;
-    /* the fields rflex reads but does not act on, said when they differ from
-       NASTRAN's defaults */
-    {
-        uint32_t line;
-        const char *file = rf_model_where(m, j, &line);
-        if (rf_card_real(c, RF_NLPARM_FSTRESS) != 0.2 || rf_card_real(c, RF_NLPARM_MAXR) != 20.0 ||
-            rf_card_real(c, RF_NLPARM_DT) != 0.0)
-            rf_diag_add(dg, RF_WARNING, file, line,
-                        "NLPARM %d fields FSTRESS, MAXR, DT are not used: elastic materials, "
-                        "and increments of 1/NINC bisected when they fail",
-                        id);
-    }
-    int rc = solve(s, m, sc, NULL, run, dg, out, octx, log, lctx);
-    if (run && !rc) run->load = sc->sel[RF_SEL_LOAD];
+    int rc = solve(s, m, sc, run, dg, out, octx, log, lctx);
+    if (run && !rc) run->load = sc->load;
     return rc;
 }
 
-static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *scheme,
-                 rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
                  void *lctx)
 {
     int rc = -1;
-    if (setup(s, m, sc, scheme, dg)) goto done;
+    if (setup(s, m, sc, dg)) goto done;
     if (m->rfmodal > 0 && !s->statics) {
         if (run && run->u) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
@@ -2054,7 +1940,7 @@ static int solve(nl *s, const rf_model *m, const rf_subcase *sc, const rf_hht *s
             memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
         }
     } else if (!s->statics) {
-        if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, s->u, s->v)) goto done;
+        if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) goto done;
         for (size_t g = 0; g < m->ngrids && s->lg; g++) {
             const rf_grid *gr = &m->grids[g];
             if (gr->scalar) continue;

@@ -6,7 +6,7 @@
 
 static const char *top(const rf_model *m)
 {
-    return m->deck->nfiles ? m->deck->files[0] : NULL;
+    return m->file;
 }
 
 typedef struct run {
@@ -67,24 +67,24 @@ static int state(void *vc, size_t step, double t, const double *u, const double 
 int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *v0)
 {
     int found = 0;
-    for (size_t j = 0; j < m->deck->ncards; j++) {
-        const rf_card *c = &m->deck->cards[j];
-        if (c->type != RF_C_TIC || rf_card_int(c, 0) != sid) continue;
+    for (size_t j = 0; j < m->ntic; j++) {
+        const rf_dofval *c = &m->tic[j];
+        if (c->sid != sid) continue;
         found = 1;
-        long g = rf_model_grid(m, (int32_t)rf_card_int(c, 1));
+        long g = rf_model_grid(m, c->g);
         uint32_t line;
-        const char *file = rf_model_where(m, (uint32_t)j, &line);
+        const char *file = rf_model_where(m, c->card, &line);
         if (g < 0) {
             rf_diag_add(dg, RF_ERROR, file, line, "TIC %d: grid %lld is not defined", sid,
-                        (long long)rf_card_int(c, 1));
+                        (long long)c->g);
             return -1;
         }
         const rf_grid *gr = &m->grids[g];
-        int64_t comp = rf_card_int(c, 2);
+        int64_t comp = c->comp;
         for (int64_t cc = gr->scalar || comp == 0 ? 1 : comp; cc > 0; cc /= 10) {
             size_t k = (size_t)gr->dof + (gr->scalar ? 0 : (size_t)(cc % 10) - 1);
-            u0[k] = rf_card_real(c, 3);
-            v0[k] = rf_card_real(c, 4);
+            u0[k] = c->v;
+            v0[k] = c->v2;
             if (gr->scalar) break;
         }
     }
@@ -95,16 +95,14 @@ int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *
     return 0;
 }
 
-int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_diags *dg,
-              rf_tstate_fn out, void *octx)
+int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_fn out,
+              void *octx)
 {
-    const rf_deck *d = m->deck;
-    int32_t ts = sc->sel[RF_SEL_TSTEP];
-    const rf_card *tstep = NULL;
-    uint32_t tj = 0;
-    for (size_t j = 0; j < d->ncards && ts; j++)
-        if (d->cards[j].type == RF_C_TSTEP && rf_card_int(&d->cards[j], 0) == ts)
-            tstep = &d->cards[j], tj = (uint32_t)j;
+    const rf_modsub *sc = &m->sub;
+    int32_t ts = sc->tstep;
+    const rf_tstepcard *tstep = NULL;
+    for (size_t j = 0; j < m->ntsteps && ts; j++) /* the last of that id, as before */
+        if (m->tsteps[j].id == ts) tstep = &m->tsteps[j];
     if (!tstep) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     ts ? "SUBCASE %d: TSTEP %d is not defined"
@@ -112,7 +110,7 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_
                     sc->id, ts);
         return -1;
     }
-    if (sc->ntfl || sc->sel[RF_SEL_NONLINEAR]) {
+    if (sc->ntfl || sc->nonlinear) {
         rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                     "SUBCASE %d: %s is not supported in SOL 109 yet; SOL 129 runs it (the same "
                     "deck with SOL 129 and a TSTEPNL)",
@@ -175,34 +173,31 @@ int rf_sol109(const rf_model *m, const rf_subcase *sc, const rf_hht *scheme, rf_
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
                     m->g);
     double *u0 = r.ug, *v0 = r.vg; /* g-set initial values, gathered below */
-    if (sc->sel[RF_SEL_IC] && rf_tic_of(m, sc->sel[RF_SEL_IC], dg, u0, v0)) goto done;
+    if (sc->ic && rf_tic_of(m, sc->ic, dg, u0, v0)) goto done;
     for (size_t k = 0; k < n; k++)
         if (map[k] >= 0) r.uf[map[k]] = u0[k], r.vf[map[k]] = v0[k];
-    if (sc->sel[RF_SEL_DLOAD]) {
-        if (rf_dload_build(m, sc->sel[RF_SEL_DLOAD], dg, &r.dl)) goto done;
+    if (sc->dload) {
+        if (rf_dload_build(m, sc->dload, dg, &r.dl)) goto done;
         r.have_dl = 1;
     }
-    /* the segments: N DT NO on line 1 (slots 1-3), then slots 8k+1.. */
+    /* the segments of N steps of DT */
     double *uu = malloc((nf ? nf : 1) * sizeof *uu), *vv = malloc((nf ? nf : 1) * sizeof *vv);
     if (!uu || !vv) {
         free(uu), free(vv);
         goto done;
     }
     rc = 0;
-    for (uint32_t base = 0; base + 1 < tstep->n && !rc && !r.stopped; base += 8) {
-        uint32_t sN = base + 1, sD = base + 2, sO = base + 3;
-        if (rf_card_kind(tstep, sN) != RF_INT) continue;
-        size_t ns = (size_t)rf_card_int(tstep, sN);
-        double dt = rf_card_real(tstep, sD);
-        r.no = rf_card_kind(tstep, sO) == RF_INT && rf_card_int(tstep, sO) > 0
-                   ? (size_t)rf_card_int(tstep, sO)
-                   : 1;
+    for (size_t q = tstep->at; q < tstep->at + tstep->n && !rc && !r.stopped; q++) {
+        const rf_tstepseg *seg = &m->tstep_seg[q];
+        size_t ns = seg->n;
+        double dt = seg->dt;
+        r.no = seg->no;
         memcpy(uu, r.uf, nf * sizeof *uu);
         memcpy(vv, r.vf, nf * sizeof *vv);
         if (rf_transient_linear(&K, have_c ? &C : NULL, &M, s, dt, ns, uu, vv, force, &r, state, &r,
                                 dg)) {
             uint32_t line;
-            const char *file = rf_model_where(m, tj, &line);
+            const char *file = rf_model_where(m, tstep->card, &line);
             rf_diag_add(dg, RF_ERROR, file, line, "TSTEP %d: the transient stopped (see above)",
                         ts);
             rc = -1;

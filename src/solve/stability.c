@@ -163,11 +163,11 @@ static void stab_free(stab *s)
 
 /* One flight condition: the linearised model at scale k, its static and
  * dynamic margins. */
-static int point(const rf_model *m, const rf_subcase *sc, double t, double k, stab *st,
+static int point(const rf_model *m, const rf_modsub *sc, double t, double k, stab *st,
                  rf_stabpoint *p, rf_diags *dg)
 {
     rf_linear L;
-    if (rf_sol129_linearize(m, sc, t, k, &L, dg)) return -1;
+    if (rf_sol129_linearize(m, t, k, &L, dg)) return -1;
     size_t nf = L.nf, nm = st->nm;
     if (!st->phi) { /* the modal basis, once: it does not depend on the flight */
         st->nf = nf;
@@ -188,7 +188,7 @@ static int point(const rf_model *m, const rf_subcase *sc, double t, double k, st
         int nb = got > 0 ? basis_of(m, &L, modes, (size_t)got, st->phi, nm + 4) : -1;
         free(modes);
         if (nb < 1) {
-            rf_diag_add(dg, RF_ERROR, m->deck->files[0], sc->line,
+            rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                         "SUBCASE %d: the free-free modes of the model could not be found "
                         "(no mass?)",
                         sc->id);
@@ -277,7 +277,7 @@ static int kind_of(const rf_stabpoint *p)
 }
 
 /* The analysis on nm free-free modes */
-static int divergence_on(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, int nm,
+static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopts *o, int nm,
                          rf_divres *out, rf_diags *dg)
 {
     memset(out, 0, sizeof *out);
@@ -286,12 +286,12 @@ static int divergence_on(const rf_model *m, const rf_subcase *sc, const rf_divop
     double t = o->t;
     if (t < 0) {
         rf_linear L;
-        if (rf_sol129_linearize(m, sc, 0.0, 1.0, &L, dg)) return -1;
+        if (rf_sol129_linearize(m, 0.0, 1.0, &L, dg)) return -1;
         t = L.t_vmax;
         int have = L.rocket;
         rf_linear_free(&L);
         if (!have) {
-            rf_diag_add(dg, RF_ERROR, m->deck->files[0], sc->line,
+            rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                         "SUBCASE %d: rflex divergence needs the rocket cards' flight (RKFLITE)",
                         sc->id);
             return -1;
@@ -369,9 +369,9 @@ done:
  * 1e-3 (a basis too small for the loads can put a spurious root anywhere;
  * GR-1 C3 with 10 or 14 modes is "unstable at every speed", with 20 and 30
  * it diverges at 0.8044 of its burnout speed); a warning when they never do. */
-int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, rf_divres *out,
-                  rf_diags *dg)
+int rf_divergence(const rf_model *m, const rf_divopts *o, rf_divres *out, rf_diags *dg)
 {
+    const rf_modsub *sc = &m->sub;
     if (o->nmodes > 0) return divergence_on(m, sc, o, o->nmodes, out, dg);
     char list[128] = ""; /* the factors found, for the warning (-1: stable) */
     int settled = 0;
@@ -392,7 +392,7 @@ int rf_divergence(const rf_model *m, const rf_subcase *sc, const rf_divopts *o, 
         *out = cur;
     }
     if (!settled)
-        rf_diag_add(dg, RF_WARNING, m->deck->files[0], sc->line,
+        rf_diag_add(dg, RF_WARNING, m->file, sc->line,
                     "SUBCASE %d: the divergence safety factor has not settled in the number of "
                     "free-free modes (20 to 60 by 10: %s; -1 stable); give --modes to choose",
                     sc->id, list);

@@ -522,12 +522,12 @@ int rf_case_run_rec(const rf_study *st, size_t k, rf_caseres *out, rf_hist *rec,
             ok = 0;
             break;
         }
-        m->rkvscale *= vscale;
-        if (rf_sol129(m, &d->cc.sub[j], NULL, &nr, &run, NULL, NULL, track_step, &t)) ok = 0;
+        rf_nlopts opt = {.vscale = vscale};
+        if (rf_sol129(m, &opt, &nr, &run, NULL, NULL, track_step, &t)) ok = 0;
         if (ok && j == 0 && st->divergence) {
             rf_divopts o = {.t = -1.0};
             rf_divres dv;
-            if (!rf_divergence(m, &d->cc.sub[0], &o, &dv, &run)) {
+            if (!rf_divergence(m, &o, &dv, &run)) {
                 out->div_found = dv.found;
                 out->v_div = dv.found ? dv.fl.V : NAN;
                 out->div_factor = dv.found ? dv.factor : NAN;

@@ -19,6 +19,8 @@ void rf_diags_free(rf_diags *d)
     memset(d, 0, sizeof *d);
 }
 
+static void store(rf_diags *d, rf_severity sev, uint32_t line, char *text);
+
 static const char *sev_prefix(rf_severity sev)
 {
     switch (sev) {
@@ -55,7 +57,12 @@ void rf_diag_vadd(rf_diags *d, rf_severity sev, const char *file, uint32_t line,
     char *text = malloc(len);
     if (!text) return; /* out of memory: the count above still records it */
     snprintf(text, len, "%s%s%s", loc, sev_prefix(sev), body);
+    store(d, sev, line, text);
+}
 
+/* keep text (owned) as the next message */
+static void store(rf_diags *d, rf_severity sev, uint32_t line, char *text)
+{
     if (d->n == d->cap) {
         size_t cap = d->cap ? 2 * d->cap : 16;
         rf_diag *v = realloc(d->v, cap * sizeof *v);
@@ -67,6 +74,26 @@ void rf_diag_vadd(rf_diags *d, rf_severity sev, const char *file, uint32_t line,
         d->cap = cap;
     }
     d->v[d->n++] = (rf_diag){.sev = sev, .line = line, .text = text};
+}
+
+void rf_diags_merge(rf_diags *to, const rf_diags *from)
+{
+    for (size_t i = 0; i < from->n; i++) {
+        const rf_diag *m = &from->v[i];
+        int seen = 0;
+        for (size_t q = 0; q < to->n && !seen; q++)
+            seen = to->v[q].sev == m->sev && strcmp(to->v[q].text, m->text) == 0;
+        if (seen) continue;
+        if (m->sev == RF_ERROR)
+            to->nerr++;
+        else if (m->sev == RF_WARNING)
+            to->nwarn++;
+        else
+            to->nnote++;
+        if (m->sev == RF_ERROR && to->max_errors && to->nerr > to->max_errors) continue;
+        char *text = strdup(m->text);
+        if (text) store(to, m->sev, m->line, text);
+    }
 }
 
 void rf_diag_add(rf_diags *d, rf_severity sev, const char *file, uint32_t line, const char *fmt,
