@@ -54,6 +54,8 @@ void rf_beam_station_forces(const rf_model *m, const rf_beam *e, int k, const do
 #define RF_BEAM_NSTS 7
 int rf_beam_station_stresses(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
                              double out[RF_BEAM_NSTS]);
+/* Whether station k (1..n) has stress output (its PBEAM SO field is not NO). */
+int rf_beam_station_has_stresses(const rf_model *m, const rf_beam *e, int k);
 /* The element forces (rf_beam_forces' order and signs) of the local
  * deformations d7 = (stretch, end rotations) of a corotational beam: its
  * linear element on them, in its current frame. */
@@ -62,6 +64,34 @@ void rf_beam_local_forces(const rf_model *m, const rf_beam *e, const double d7[7
 
 /* Rod: axial force (tension positive) and torque. */
 void rf_rod_forces(const rf_model *m, const rf_rod *e, const double *u, double out[2]);
+
+/* ---- element results at a state (src/elem/recover.c) ------------------------
+ * What the FORCE and STRESS output prints of beam j (m->beams[j]) and rod j
+ * (m->rods[j]): from the global displacements u by the linear elements, or,
+ * when the solution kept its element forces ef (not NULL; RF_BEAM_NF per
+ * beam, then axial force and torque per rod: rf_tstate's ef), from those. */
+/* The end forces, rf_beam_forces' order and signs. */
+void rf_beam_recover_forces(const rf_model *m, size_t j, const double *u, const double *ef,
+                            double f[RF_BEAM_NF]);
+/* The stresses of rf_beam_stresses_of from those end forces. */
+void rf_beam_recover_stresses(const rf_model *m, size_t j, const double *u, const double *ef,
+                              double s[RF_BEAM_NS]);
+/* Axial force and torque. */
+void rf_rod_recover_forces(const rf_model *m, size_t j, const double *u, const double *ef,
+                           double v[2]);
+/* Axial stress F / A and torsional stress C T / J (PROD/CONROD C); 0 where A
+ * or J is not positive. */
+void rf_rod_recover_stresses(const rf_model *m, size_t j, const double *u, const double *ef,
+                             double v[2]);
+/* A tapered CBEAM's values at station st from its end forces f: st 0 is end
+ * A, 1..n the intermediate stations (rf_beam_nstations), n + 1 end B; at the
+ * ends X/XB 0 or 1 and the end's own values. Forces: X/XB, M1, M2, V1, V2,
+ * axial force, torque; returns 1. Stresses: X/XB, S at C, D, E, F, SMAX,
+ * SMIN; returns 0 (v untouched) at a station without stress output, else 1. */
+int rf_beam_station_recover_forces(const rf_model *m, const rf_beam *e, int st,
+                                   const double f[RF_BEAM_NF], double v[RF_BEAM_NSTF]);
+int rf_beam_station_recover_stresses(const rf_model *m, const rf_beam *e, int st,
+                                     const double f[RF_BEAM_NF], double v[RF_BEAM_NSTS]);
 
 /* 12x12 of a rod (axial and torsion; mass on translations). */
 void rf_rod_matrices(const rf_model *m, const rf_rod *e, double K[144], double M[144]);

@@ -624,12 +624,17 @@ void rf_beam_station_forces(const rf_model *m, const rf_beam *e, int k, const do
         out[q - 1] = f[q];
 }
 
+int rf_beam_station_has_stresses(const rf_model *m, const rf_beam *e, int k)
+{
+    return m->stsp[(e->st + (size_t)k) * RF_STSP_N] != 0.0; /* its SO flag */
+}
+
 int rf_beam_station_stresses(const rf_model *m, const rf_beam *e, int k, const double f[RF_BEAM_NF],
                              double out[RF_BEAM_NSTS])
 {
     const double *v = m->stations + (e->st + (size_t)k) * RF_STATION_N;
     const double *ss = m->stsp + (e->st + (size_t)k) * RF_STSP_N;
-    if (ss[0] == 0.0) return 0;
+    if (!rf_beam_station_has_stresses(m, e, k)) return 0;
     double sf[RF_BEAM_NSTF], sec[4] = {v[1], v[2], v[3], v[7]}, hi, lo;
     rf_beam_station_forces(m, e, k, f, sf);
     out[0] = v[0];

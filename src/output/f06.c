@@ -391,7 +391,8 @@ static FILE *row_csv(rf_out *o, const rf_model *m, const rf_outreq *r, const cha
 
 /* Element results of one kind, for the selected beams and rods: an .f06
  * table each and a row of DECK.<kind>.csv with columns <eid>.<name>, the
- * columns fixed by the first subcase's request. */
+ * columns fixed by the first subcase's request. The values are the
+ * element library's (src/elem/recover.c). */
 typedef struct elem_kind {
     int req;         /* RF_OUT_FORCE or RF_OUT_STRESS */
     const char *csv; /* "force", "stress" */
@@ -399,6 +400,10 @@ typedef struct elem_kind {
     int nb; /* values per beam */
     const char *const *bname;
     const char *const *rname; /* two values per rod */
+    void (*beam)(const rf_model *m, size_t j, const double *u, const double *ef, double *v);
+    void (*rod)(const rf_model *m, size_t j, const double *u, const double *ef, double v[2]);
+    int (*station)(const rf_model *m, const rf_beam *e, int st, const double f[RF_BEAM_NF],
+                   double *v);
 } elem_kind;
 
 static const char *const force_b[] = {"M1A", "M2A", "M1B", "M2B", "V1", "V2", "F", "T"};
@@ -415,7 +420,8 @@ static const elem_kind kinds[2] = {
      "C O N R O D )",
      "  ELEMENT    BEND-MOMENT A PLANE 1, 2      BEND-MOMENT B PLANE 1, 2        SHEAR PLANE 1, 2  "
      "        AXIAL FORCE, TORQUE",
-     "  ELEMENT     AXIAL FORCE         TORQUE", RF_BEAM_NF, force_b, force_r},
+     "  ELEMENT     AXIAL FORCE         TORQUE", RF_BEAM_NF, force_b, force_r,
+     rf_beam_recover_forces, rf_rod_recover_forces, rf_beam_station_recover_forces},
     {RF_OUT_STRESS, "stress",
      "                               S T R E S S E S   I N   B A R   E L E M E N T S       ( C B A "
      "R / C B E A M )",
@@ -423,72 +429,9 @@ static const elem_kind kinds[2] = {
      "C O N R O D )",
      "  ELEMENT   SA1-SA4, SB1-SB4 (points C, D, E, F at ends A and B), AXIAL, SA-MAX, SA-MIN, "
      "SB-MAX, SB-MIN",
-     "  ELEMENT    AXIAL STRESS   TORSIONAL STRESS", RF_BEAM_NS, stress_b, stress_r},
+     "  ELEMENT    AXIAL STRESS   TORSIONAL STRESS", RF_BEAM_NS, stress_b, stress_r,
+     rf_beam_recover_stresses, rf_rod_recover_stresses, rf_beam_station_recover_stresses},
 };
-
-/* beam j's end forces: from u, or from the solution's forces ef */
-static void beam_ends(const rf_model *m, size_t j, const double *u, const double *ef,
-                      double f[RF_BEAM_NF])
-{
-    if (ef)
-        memcpy(f, ef + RF_BEAM_NF * j, RF_BEAM_NF * sizeof *f);
-    else
-        rf_beam_forces(m, &m->beams[j], u, f);
-}
-
-/* beam j's forces or stresses */
-static void beam_values(const elem_kind *k, const rf_model *m, size_t j, const double *u,
-                        const double *ef, double *v)
-{
-    const rf_beam *e = &m->beams[j];
-    double f[RF_BEAM_NF];
-    beam_ends(m, j, u, ef, f);
-    if (k->req == RF_OUT_FORCE)
-        memcpy(v, f, sizeof f);
-    else
-        rf_beam_stresses_of(m, e, f, v);
-}
-
-/* rod stresses: axial F/A, torsional C T / J (PROD/CONROD C) */
-static void rod_values(const elem_kind *k, const rf_model *m, size_t j, const double *u,
-                       const double *ef, double *v)
-{
-    const rf_rod *e = &m->rods[j];
-    if (ef)
-        v[0] = ef[RF_BEAM_NF * m->nbeams + 2 * j], v[1] = ef[RF_BEAM_NF * m->nbeams + 2 * j + 1];
-    else
-        rf_rod_forces(m, e, u, v);
-    if (k->req == RF_OUT_STRESS) {
-        v[0] = e->A > 0 ? v[0] / e->A : 0.0;
-        v[1] = e->J > 0 ? e->C * v[1] / e->J : 0.0;
-    }
-}
-
-/* Station k (0 end A, n + 1 end B, else intermediate) of a tapered CBEAM:
- * forces X/XB M1 M2 V1 V2 F T, or stresses X/XB S(C..F) SMAX SMIN; 0 when the
- * station has no stress output */
-static int station_values(const elem_kind *k, const rf_model *m, const rf_beam *e, int st,
-                          const double f[RF_BEAM_NF], double *v)
-{
-    int n = rf_beam_nstations(e);
-    if (st > 0 && st <= n)
-        return k->req == RF_OUT_FORCE ? (rf_beam_station_forces(m, e, st, f, v), 1)
-                                      : rf_beam_station_stresses(m, e, st, f, v);
-    int b = st > 0;
-    v[0] = b;
-    if (k->req == RF_OUT_FORCE) {
-        v[1] = f[2 * b], v[2] = f[2 * b + 1];
-        for (int q = 4; q < RF_BEAM_NF; q++)
-            v[q - 1] = f[q];
-        return 1;
-    }
-    double s[RF_BEAM_NS];
-    rf_beam_stresses_of(m, e, f, s);
-    for (int q = 0; q < 4; q++)
-        v[1 + q] = s[4 * b + q];
-    v[5] = s[9 + 2 * b], v[6] = s[10 + 2 * b];
-    return 1;
-}
 
 static const char *const stf_name[] = {"XB", "M1", "M2", "V1", "V2", "F", "T"};
 static const char *const sts_name[] = {"XB", "S1", "S2", "S3", "S4", "SMAX", "SMIN"};
@@ -519,7 +462,7 @@ static void station_table(FILE *fp, const elem_kind *k, const rf_model *m, const
                           "      SXF            S-MAX          S-MIN\n"
                           "                      LENGTH");
         double f[RF_BEAM_NF], v[RF_BEAM_NSTF];
-        beam_ends(m, j, u, ef, f);
+        rf_beam_recover_forces(m, j, u, ef, f);
         for (int st = 0; st <= n + 1; st++) {
             int32_t g = st == 0 ? m->grids[e->ga].id : st == n + 1 ? m->grids[e->gb].id : 0;
             if (st == 0)
@@ -530,7 +473,7 @@ static void station_table(FILE *fp, const elem_kind *k, const rf_model *m, const
                 fprintf(fp, "%8d", g);
             else
                 fprintf(fp, "%8s", "");
-            if (!station_values(k, m, e, st, f, v)) {
+            if (!k->station(m, e, st, f, v)) {
                 fprintf(fp, "     %7.3f   (SO = NO: no stress output)\n",
                         m->stations[(e->st + (size_t)st) * RF_STATION_N]);
                 continue;
@@ -558,7 +501,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fprintf(fp, "\n%s\n%s\n", k->beam_title, k->beam_head);
         for (size_t j = 0; j < m->nbeams; j++) {
             if (!selected(m->deck, r, m->beams[j].id)) continue;
-            beam_values(k, m, j, u, ef, v);
+            k->beam(m, j, u, ef, v);
             fprintf(fp, "%10d", m->beams[j].id);
             for (int q = 0; q < k->nb; q++)
                 fprintf(fp, "%s %13.6E", q && q % 8 == 0 ? "\n          " : "", v[q]);
@@ -570,7 +513,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fprintf(fp, "\n%s\n%s\n", k->rod_title, k->rod_head);
         for (size_t j = 0; j < m->nrods; j++) {
             if (!selected(m->deck, r, m->rods[j].id)) continue;
-            rod_values(k, m, j, u, ef, v);
+            k->rod(m, j, u, ef, v);
             fprintf(fp, "%10d  %14.6E  %14.6E\n", m->rods[j].id, v[0], v[1]);
         }
     }
@@ -592,8 +535,7 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
             const rf_beam *e = &m->beams[j];
             if (!selected(m->deck, r, e->id)) continue;
             for (int st = 1; st <= rf_beam_nstations(e); st++) {
-                if (k->req == RF_OUT_STRESS && m->stsp[(e->st + (size_t)st) * RF_STSP_N] == 0.0)
-                    continue;
+                if (k->req == RF_OUT_STRESS && !rf_beam_station_has_stresses(m, e, st)) continue;
                 for (int q = 0; q < RF_BEAM_NSTF; q++)
                     fprintf(*keep, ",%d.ST%d.%s", e->id, st,
                             k->req == RF_OUT_FORCE ? stf_name[q] : sts_name[q]);
@@ -608,22 +550,22 @@ static void element_results(rf_out *o, const rf_model *m, const rf_subcase *sc, 
         fprintf(c, "%d", sc->id);
     for (size_t j = 0; j < m->nbeams; j++)
         if (selected(m->deck, cols, m->beams[j].id)) {
-            beam_values(k, m, j, u, ef, v);
+            k->beam(m, j, u, ef, v);
             for (int q = 0; q < k->nb; q++)
                 fprintf(c, ",%.16e", v[q]);
         }
     for (size_t j = 0; j < m->nrods; j++)
         if (selected(m->deck, cols, m->rods[j].id)) {
-            rod_values(k, m, j, u, ef, v);
+            k->rod(m, j, u, ef, v);
             fprintf(c, ",%.16e,%.16e", v[0], v[1]);
         }
     for (size_t j = 0; j < m->nbeams; j++) {
         const rf_beam *e = &m->beams[j];
         if (!rf_beam_nstations(e) || !selected(m->deck, cols, e->id)) continue;
         double f[RF_BEAM_NF];
-        beam_ends(m, j, u, ef, f);
+        rf_beam_recover_forces(m, j, u, ef, f);
         for (int st = 1; st <= rf_beam_nstations(e); st++)
-            if (station_values(k, m, e, st, f, v))
+            if (k->station(m, e, st, f, v))
                 for (int q = 0; q < RF_BEAM_NSTF; q++)
                     fprintf(c, ",%.16e", v[q]);
     }
