@@ -11,20 +11,6 @@
 #include "rflex/model.h"
 #include "rflex/solve.h"
 
-/* The angle-of-attack record of a SOL 129 run with RKMONIT monitors: the
- * first time a monitor's |alpha| reaches its limit (interpolated between
- * steps) and the flight then; the largest |alpha| / limit reached. */
-typedef struct rf_aoasum {
-    int have, exceeded;
-    double t_exc, v_exc, mach_exc; /* at the first exceedance */
-    char mon_exc[16];
-    double max_alpha, t_max, limit_max; /* the largest |alpha| relative to its limit */
-    char mon_max[16];
-    double tprev; /* the last step's time and |alpha| - limit of each monitor */
-    double *gap;
-    size_t nmon;
-} rf_aoasum;
-
 typedef struct rf_out {
     char *base; /* owned: path prefix, "dir/deck" */
     FILE *f06;
@@ -44,7 +30,7 @@ typedef struct rf_out {
     FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
     FILE *csv_aoa; /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
     double flushed; /* when the per-step logs were last flushed (monotonic seconds) */
-    rf_aoasum aoa;
+    int aoa_head;   /* DECK.aoa.csv was opened (or tried) */
     int nl_head;         /* the .f06 convergence table header is written */
     struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the
                             subcase ends (rf_out_transient_end) */
@@ -84,21 +70,18 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
 void rf_out_transient_end(rf_out *o, const rf_model *m, const rf_subcase *sc, rf_diags *diags);
 /* SOL 129: one step's convergence and energy, a line of the .f06 table
  * (every step) and a row of DECK.nlstep.csv; with RKMONIT monitors a row of
- * DECK.aoa.csv (time, speed, Mach, q, then each monitor's alpha [deg]) and
- * the record of o->aoa. */
+ * DECK.aoa.csv (time, speed, Mach, q, then each monitor's alpha [deg]). The
+ * caller keeps the monitors' record (rf_aoa_track, include/rflex/study.h). */
 void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);
-/* The angle-of-attack summary of o->aoa in the .f06 (nothing without
- * monitors). */
-void rf_out_aoa_summary(rf_out *o);
-/* The record of one step's monitors added to a (no file written); 0 or -1
- * (memory). */
-int rf_aoa_track(rf_aoasum *a, const rf_nlstep *s);
-void rf_aoasum_free(rf_aoasum *a);
+/* The angle-of-attack summary of the run's record a (rf_aoa_track) in the
+ * .f06 (nothing without monitors). */
+struct rf_aoasum;
+void rf_out_aoa_summary(rf_out *o, const struct rf_aoasum *a);
 /* DECK.cutoff.csv from a: one row, exceeded (1/0), time, speed, mach and
  * monitor of the first exceedance (blank when none; the monitor then is the
  * one closest to its limit), max_alpha_deg, time_of_max, and the speed scale
  * of the run (1, or that rflex cutoff --search found). 0 or -1. */
-int rf_out_cutoff(rf_out *o, const rf_aoasum *a, double scale, rf_diags *diags);
+int rf_out_cutoff(rf_out *o, const struct rf_aoasum *a, double scale, rf_diags *diags);
 /* DECK.divergence.csv of rflex divergence: one row per speed scale of the
  * sweep (docs/output.md). 0 or -1. */
 int rf_out_divergence(const char *deckpath, const char *outdir, const rf_divres *d,

@@ -8,6 +8,30 @@
 
 #include "rflex/diag.h"
 
+/* ---- the cut-off tracker (src/study/cutoff.c) ------------------------------ */
+
+/* The angle-of-attack record of a SOL 129 run with RKMONIT monitors: the
+ * first time a monitor's |alpha| reaches its limit (interpolated between
+ * steps) and the flight then; the largest |alpha| / limit reached. Zero it
+ * before the first step; rf_aoasum_free frees it. */
+typedef struct rf_aoasum {
+    int have, exceeded;            /* a step with monitors was tracked; a limit was reached */
+    double t_exc, v_exc, mach_exc; /* at the first exceedance */
+    char mon_exc[16];
+    double max_alpha, t_max, limit_max; /* the largest |alpha| relative to its limit [deg] */
+    char mon_max[16];
+    double tprev; /* the last step's time and |alpha| - limit of each monitor */
+    double *gap;  /* owned, nmon */
+    size_t nmon;
+} rf_aoasum;
+
+/* The record of one step's monitors (s->rk and s->alpha not NULL) added to
+ * a; 0 or -1 (memory). */
+struct rf_nlstep;
+int rf_aoa_track(rf_aoasum *a, const struct rf_nlstep *s);
+/* Free a's arrays and zero it. */
+void rf_aoasum_free(rf_aoasum *a);
+
 /* ---- sweeps (src/study/sweep.c) --------------------------------------------- */
 
 #define RF_STUDY_MAXPARAM 16

@@ -254,6 +254,7 @@ done:
 
 typedef struct nl_ctx {
     tr_ctx tr;
+    rf_aoasum *aoa; /* the run's angle-of-attack record, across its subcases */
     size_t nsteps, iters, factors, cuts, searches;
 } nl_ctx;
 
@@ -261,6 +262,7 @@ static void nl_log(void *vc, const rf_nlstep *s)
 {
     nl_ctx *c = vc;
     rf_out_nlstep(c->tr.out, s, c->tr.dg);
+    if (s->rk && s->alpha) rf_aoa_track(c->aoa, s);
     c->nsteps++;
     c->iters += (size_t)s->iters;
     c->factors += (size_t)s->factors;
@@ -269,15 +271,15 @@ static void nl_log(void *vc, const rf_nlstep *s)
 }
 
 /* One SOL 129 (or SOL 106) subcase, continuing from the state the previous one
-   left. */
+   left; its monitors added to the record aoa. */
 static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
-                           const rf_hht *scheme, rf_nlrun *run)
+                           const rf_hht *scheme, rf_nlrun *run, rf_aoasum *aoa)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
-    nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
+    nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}, .aoa = aoa};
     rc = deck->sol == 106 ? rf_sol106(m, sc, run, dg, tr_state, &c.tr, nl_log, &c)
                           : rf_sol129(m, sc, scheme, run, dg, tr_state, &c.tr, nl_log, &c);
     rf_out_transient_end(out, m, sc, dg);
@@ -471,15 +473,17 @@ static int cmd_run(int argc, char **argv, int cutoff)
     }
     int gpwg_done = 0;
     rf_nlrun run = {0};
+    rf_aoasum aoa = {0};
     for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
         rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
              : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 109 ? run_transient(deck, k, &out, &dg, &gpwg_done, scheme)
-                                : run_nltransient(deck, k, &out, &dg, &gpwg_done, scheme, &run);
+             : deck->sol == 109
+                 ? run_transient(deck, k, &out, &dg, &gpwg_done, scheme)
+                 : run_nltransient(deck, k, &out, &dg, &gpwg_done, scheme, &run, &aoa);
     rf_nlrun_free(&run);
-    rf_out_aoa_summary(&out);
+    rf_out_aoa_summary(&out, &aoa);
     if (cutoff) {
-        const rf_aoasum *a = &out.aoa;
+        const rf_aoasum *a = &aoa;
         if (!a->have) {
             rf_diag_add(&dg, RF_ERROR, path, 0,
                         "rflex cutoff needs a SOL 129 deck with RKMONIT angle-of-attack "
@@ -522,6 +526,7 @@ static int cmd_run(int argc, char **argv, int cutoff)
     rf_diags_print(&dg, stderr, RF_WARNING);
     rf_out_diags(&out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");
+    rf_aoasum_free(&aoa);
     rf_diags_free(&dg);
     rf_deck_destroy(&deck);
     return rc ? 1 : 0;

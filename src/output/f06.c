@@ -11,6 +11,7 @@
 #include "rflex/elem.h"
 #include "rflex/loads.h"
 #include "rflex/output.h"
+#include "rflex/study.h"
 
 #define RF_VERSION "0.1.0"
 
@@ -736,50 +737,11 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
     if (o->csv_aoa) fflush(o->csv_aoa);
 }
 
-int rf_aoa_track(rf_aoasum *a, const rf_nlstep *s)
-{
-    size_t nm = rf_rocket_nmonitors(s->rk);
-    if (!a->have) {
-        a->gap = calloc(nm + 1, sizeof *a->gap);
-        if (!a->gap) return -1;
-        a->have = 1, a->nmon = nm;
-        a->max_alpha = -1.0;
-    }
-    for (size_t k = 0; k < nm; k++) {
-        double lim, al = fabs(s->alpha[k]);
-        const char *name = rf_rocket_monitor(s->rk, k, &lim);
-        double gap = al - lim;
-        if (!a->exceeded && gap >= 0) {
-            /* the crossing, linear between this step and the last */
-            double tc = s->t;
-            if (s->step > 0 && a->gap[k] < 0)
-                tc = a->tprev + (s->t - a->tprev) * (-a->gap[k]) / (gap - a->gap[k]);
-            rf_flight fc;
-            rf_rocket_flight(s->rk, tc, &fc);
-            a->exceeded = 1;
-            a->t_exc = tc, a->v_exc = fc.V, a->mach_exc = fc.mach;
-            snprintf(a->mon_exc, sizeof a->mon_exc, "%s", name);
-        }
-        if (a->max_alpha < 0 || al / lim > a->max_alpha / a->limit_max) {
-            a->max_alpha = al, a->limit_max = lim, a->t_max = s->t;
-            snprintf(a->mon_max, sizeof a->mon_max, "%s", name);
-        }
-        a->gap[k] = gap;
-    }
-    a->tprev = s->t;
-    return 0;
-}
-
-void rf_aoasum_free(rf_aoasum *a)
-{
-    free(a->gap);
-    memset(a, 0, sizeof *a);
-}
-
 static void aoa_row(rf_out *o, const rf_nlstep *s, rf_diags *diags)
 {
     size_t nm = rf_rocket_nmonitors(s->rk);
-    if (!o->aoa.have) {
+    if (!o->aoa_head) {
+        o->aoa_head = 1;
         o->csv_aoa = csv_open(o, "aoa", diags);
         if (o->csv_aoa) {
             fprintf(o->csv_aoa, "time,speed,mach,q");
@@ -796,7 +758,6 @@ static void aoa_row(rf_out *o, const rf_nlstep *s, rf_diags *diags)
             fprintf(o->csv_aoa, ",%.16e", s->alpha[k]);
         fprintf(o->csv_aoa, "\n");
     }
-    rf_aoa_track(&o->aoa, s);
 }
 
 void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags)
@@ -848,9 +809,8 @@ int rf_out_cutoff(rf_out *o, const rf_aoasum *a, double scale, rf_diags *diags)
     return fclose(c) ? -1 : 0;
 }
 
-void rf_out_aoa_summary(rf_out *o)
+void rf_out_aoa_summary(rf_out *o, const rf_aoasum *a)
 {
-    const rf_aoasum *a = &o->aoa;
     if (!a->have || !o->f06) return;
     fprintf(o->f06, "\n   A N G L E   O F   A T T A C K   S U M M A R Y\n\n");
     if (a->exceeded)
@@ -871,7 +831,6 @@ void rf_out_close(rf_out *o, int status, const char *summary)
 {
     if (o->csv_nl) fclose(o->csv_nl);
     if (o->csv_aoa) fclose(o->csv_aoa);
-    rf_aoasum_free(&o->aoa);
     if (o->csv_velo) fclose(o->csv_velo);
     if (o->csv_accel) fclose(o->csv_accel);
     if (o->csv_oload) fclose(o->csv_oload);

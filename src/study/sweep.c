@@ -15,7 +15,6 @@
 
 #include "rflex/deck.h"
 #include "rflex/model.h"
-#include "rflex/output.h"
 #include "rflex/solve.h"
 #include "rflex/study.h"
 
