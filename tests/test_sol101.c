@@ -495,9 +495,9 @@ static void test_beam_stations(void **st)
     /* the same through the writers: the .f06 station table and the CSV columns */
     char dir[] = "/tmp/rflex-stations-XXXXXX";
     assert_non_null(mkdtemp(dir));
-    rf_out o;
+    rf_out *o;
     assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
-    rf_out_statics(&o, r.m, &r.d->cc.sub[0], &r.st, &r.dg);
+    rf_out_statics(o, r.m, &r.d->cc.sub[0], &r.st, &r.dg);
     rf_out_close(&o, 0, "all subcases solved");
     char path[256], buf[1 << 14];
     double x;
@@ -649,9 +649,9 @@ static void test_autospc_skewed(void **st)
     /* the .f06 table: a row per direction, the skewed one as its unit vector */
     char dir[] = "/tmp/rflex-gpsp-XXXXXX", path[256], buf[8192];
     assert_non_null(mkdtemp(dir));
-    rf_out o;
+    rf_out *o;
     assert_int_equal(rf_out_open(&o, r.d, "t.bdf", dir, &r.dg), 0);
-    rf_out_gpsp(&o, &r.d->cc.sub[0], &tab);
+    rf_out_gpsp(o, &r.d->cc.sub[0], &tab);
     rf_out_close(&o, 0, "table written");
     snprintf(path, sizeof path, "%s/t.f06", dir);
     FILE *fp = fopen(path, "r");

@@ -11,38 +11,14 @@
 #include "rflex/model.h"
 #include "rflex/solve.h"
 
-typedef struct rf_out {
-    char *base; /* owned: path prefix, "dir/deck" */
-    FILE *f06;
-    int page;
-    const rf_deck *deck;
-    const char *title;
-    FILE *csv_disp; /* SOL 101: one row per subcase, opened at the first */
-    FILE *csv_spcf;
-    rf_outreq disp_cols; /* the request whose grids are the columns */
-    rf_outreq spcf_cols;
-    FILE *csv_force; /* element forces, one row per subcase */
-    rf_outreq force_cols;
-    FILE *csv_stress; /* element stresses, one row per subcase */
-    rf_outreq stress_cols;
-    FILE *csv_velo, *csv_accel, *csv_oload, *csv_nlload; /* transient: a row per output time */
-    rf_outreq velo_cols, accel_cols, oload_cols, nlload_cols;
-    FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
-    FILE *csv_aoa; /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
-    double flushed; /* when the per-step logs were last flushed (monotonic seconds) */
-    int aoa_head;   /* DECK.aoa.csv was opened (or tried) */
-    int nl_head;         /* the .f06 convergence table header is written */
-    struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the
-                            subcase ends (rf_out_transient_end) */
-        size_t n, cap, ndof;
-        double *t, *v; /* owned: n times, n g-set vectors */
-    } ph[5];           /* DISPLACEMENT, VELOCITY, ACCELERATION, OLOAD, NLLOAD */
-    FILE *pch;         /* DECK.pch, opened at the first PUNCH request */
-    long pch_line;     /* punch line counter (columns 73-80) */
-} rf_out;
+/* The output files of one run (src/output/out_impl.h holds its parts). */
+typedef struct rf_out rf_out;
 
-/* Open DECK.f06; 0 or -1 with a message in diags. */
-int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char *outdir,
+/* The output of a run of deck, read from deckpath: DECK.f06 opened and its
+ * first page written (the other files are opened at their first results).
+ * *out gets it (the caller closes it with rf_out_close); 0, or -1 with a
+ * message in diags and *out NULL. The deck must outlive it. */
+int rf_out_open(rf_out **out, const rf_deck *deck, const char *deckpath, const char *outdir,
                 rf_diags *diags);
 /* Write the messages of the run into the .f06 (warnings and errors). */
 void rf_out_diags(rf_out *o, const rf_diags *d);
@@ -86,7 +62,8 @@ int rf_out_cutoff(rf_out *o, const struct rf_aoasum *a, double scale, rf_diags *
  * sweep (docs/output.md). 0 or -1. */
 int rf_out_divergence(const char *deckpath, const char *outdir, const rf_divres *d,
                       rf_diags *diags);
-/* Close with the closing summary (status 0 = completed). */
-void rf_out_close(rf_out *o, int status, const char *summary);
+/* Close every file, the .f06 with the closing summary (status 0 =
+ * completed), and free *o and set it NULL; accepts NULL. */
+void rf_out_close(rf_out **o, int status, const char *summary);
 
 #endif

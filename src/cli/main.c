@@ -456,14 +456,14 @@ static int cmd_run(int argc, char **argv, int cutoff)
     }
     rf_diags dg;
     rf_diags_init(&dg, RF_DIAG_MAX_ERRORS);
-    rf_out out;
+    rf_out *out;
     if (rf_out_open(&out, deck, path, outdir, &dg)) {
         rf_diags_print(&dg, stderr, RF_WARNING);
         rf_diags_free(&dg);
         rf_deck_destroy(&deck);
         return 1;
     }
-    rf_out_diags(&out, &deck->diags);
+    rf_out_diags(out, &deck->diags);
     rc = 0;
     if (deck->sol != 101 && deck->sol != 103 && deck->sol != 106 && deck->sol != 109 &&
         deck->sol != 129) {
@@ -474,14 +474,18 @@ static int cmd_run(int argc, char **argv, int cutoff)
     int gpwg_done = 0;
     rf_nlrun run = {0};
     rf_aoasum aoa = {0};
-    for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
-        rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 109
-                 ? run_transient(deck, k, &out, &dg, &gpwg_done, scheme)
-                 : run_nltransient(deck, k, &out, &dg, &gpwg_done, scheme, &run, &aoa);
+    for (size_t k = 0; k < deck->cc.nsub && !rc; k++) {
+        if (deck->sol == 101)
+            rc = run_statics(deck, k, out, &dg, &gpwg_done);
+        else if (deck->sol == 103)
+            rc = run_modes(deck, k, out, &dg, &gpwg_done);
+        else if (deck->sol == 109)
+            rc = run_transient(deck, k, out, &dg, &gpwg_done, scheme);
+        else
+            rc = run_nltransient(deck, k, out, &dg, &gpwg_done, scheme, &run, &aoa);
+    }
     rf_nlrun_free(&run);
-    rf_out_aoa_summary(&out, &aoa);
+    rf_out_aoa_summary(out, &aoa);
     if (cutoff) {
         const rf_aoasum *a = &aoa;
         if (!a->have) {
@@ -502,16 +506,16 @@ static int cmd_run(int argc, char **argv, int cutoff)
                 printf("no cut-off up to %.4g times the speed: the largest angle of attack at "
                        "the nominal speed is %.4g deg (monitor %s, limit %.4g deg)\n",
                        kmax, a->max_alpha, a->mon_max, a->limit_max);
-                if (rf_out_cutoff(&out, a, 1.0, &dg)) rc = -1;
+                if (rf_out_cutoff(out, a, 1.0, &dg)) rc = -1;
             } else {
                 printf("cut-off at %.5g times the speed: monitor %s reaches its limit at t = "
                        "%.6g s, speed %.6g, Mach %.4g\n",
                        k, r.mon_exc, r.t_exc, r.v_exc, r.mach_exc);
-                if (rf_out_cutoff(&out, &r, k, &dg)) rc = -1;
+                if (rf_out_cutoff(out, &r, k, &dg)) rc = -1;
             }
             rf_aoasum_free(&r);
         } else {
-            if (rf_out_cutoff(&out, a, 1.0, &dg)) rc = -1;
+            if (rf_out_cutoff(out, a, 1.0, &dg)) rc = -1;
             if (a->exceeded)
                 printf("cut-off: monitor %s reached its limit at t = %.6g s, speed %.6g, Mach "
                        "%.4g\n",
@@ -524,7 +528,7 @@ static int cmd_run(int argc, char **argv, int cutoff)
         }
     }
     rf_diags_print(&dg, stderr, RF_WARNING);
-    rf_out_diags(&out, &dg);
+    rf_out_diags(out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");
     rf_aoasum_free(&aoa);
     rf_diags_free(&dg);

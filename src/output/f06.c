@@ -8,9 +8,9 @@
 #include <time.h>
 
 #include "../util/fs.h"
+#include "out_impl.h"
 #include "rflex/elem.h"
 #include "rflex/loads.h"
-#include "rflex/output.h"
 #include "rflex/study.h"
 
 #define RF_VERSION "0.1.0"
@@ -77,29 +77,27 @@ int rf_out_divergence(const char *deckpath, const char *outdir, const rf_divres 
     return fclose(c) ? -1 : 0;
 }
 
-int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char *outdir,
+int rf_out_open(rf_out **out, const rf_deck *deck, const char *deckpath, const char *outdir,
                 rf_diags *diags)
 {
-    memset(o, 0, sizeof *o);
-    o->deck = deck;
+    *out = NULL;
     if (outdir && rf_mkdirs(outdir)) {
         rf_diag_add(diags, RF_ERROR, outdir, 0, "cannot make the output directory: %s",
                     strerror(errno));
         return -1;
     }
+    rf_out *o = calloc(1, sizeof *o);
+    if (!o) return -1;
+    o->deck = deck;
     o->base = base_of(deckpath, outdir);
-    if (!o->base) return -1;
-    size_t n = strlen(o->base) + 5;
-    char *path = malloc(n);
-    if (!path) return -1;
+    size_t n = o->base ? strlen(o->base) + 5 : 0;
+    char *path = o->base ? malloc(n) : NULL;
+    if (!path) goto fail;
     snprintf(path, n, "%s.f06", o->base);
     o->f06 = fopen(path, "w");
-    if (!o->f06) {
-        rf_diag_add(diags, RF_ERROR, path, 0, "cannot write the listing");
-        free(path);
-        return -1;
-    }
+    if (!o->f06) rf_diag_add(diags, RF_ERROR, path, 0, "cannot write the listing");
     free(path);
+    if (!o->f06) goto fail;
     page(o, "rflex: nonlinear transient and linear solutions for flexible rockets");
     fprintf(o->f06, "     deck %s, SOL %d, %zu bulk card(s), %zu subcase(s)\n\n", deckpath,
             deck->sol, deck->ncards, deck->cc.nsub);
@@ -109,7 +107,12 @@ int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char
         rf_deck_write_bulk(deck, o->f06);
     }
     fflush(o->f06);
+    *out = o;
     return 0;
+fail:
+    free(o->base);
+    free(o);
+    return -1;
 }
 
 void rf_out_diags(rf_out *o, const rf_diags *d)
@@ -827,8 +830,10 @@ void rf_out_aoa_summary(rf_out *o, const rf_aoasum *a)
             a->limit_max > 0 ? 100.0 * a->max_alpha / a->limit_max : 0.0, a->t_max);
 }
 
-void rf_out_close(rf_out *o, int status, const char *summary)
+void rf_out_close(rf_out **out, int status, const char *summary)
 {
+    rf_out *o = *out;
+    if (!o) return;
     if (o->csv_nl) fclose(o->csv_nl);
     if (o->csv_aoa) fclose(o->csv_aoa);
     if (o->csv_velo) fclose(o->csv_velo);
@@ -847,5 +852,6 @@ void rf_out_close(rf_out *o, int status, const char *summary)
         fclose(o->f06);
     }
     free(o->base);
-    memset(o, 0, sizeof *o);
+    free(o);
+    *out = NULL;
 }
