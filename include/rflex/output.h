@@ -1,11 +1,12 @@
-/* rflex output: the .f06 listing and the CSV files of docs/output.md, each
- * written as results are computed and flushed, so that a run that stops
- * keeps what it had. Files are DECK.f06 and DECK.<kind>.csv beside the deck,
- * or in the --out directory. */
+/* rflex output: the .f06 listing (src/output/f06.c), the NASTRAN punch file
+ * (pch.c) and the CSV files of docs/output.md (csv.c), each written as
+ * results are computed and flushed, so that a run that stops keeps what it
+ * had. Files are DECK.f06, DECK.pch and DECK.<kind>.csv beside the deck, or
+ * in the --out directory. The element forces and stresses are the element
+ * library's (rf_beam_recover_forces and the others, include/rflex/elem.h);
+ * the writers only lay them out. */
 #ifndef RFLEX_OUTPUT_H
 #define RFLEX_OUTPUT_H
-
-#include <stdio.h>
 
 #include "rflex/deck.h"
 #include "rflex/model.h"
@@ -29,15 +30,17 @@ void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
 void rf_out_gpsp(rf_out *o, const rf_subcase *sc, const rf_gpsp *t);
 void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
                   rf_diags *diags);
-/* SOL 101 results of one subcase: DISPLACEMENT, SPCFORCES and OLOAD tables
- * as requested, and rows of DECK.disp.csv and DECK.spcf.csv. */
+/* SOL 101 results of one subcase: DISPLACEMENT, OLOAD, SPCFORCES, FORCE and
+ * STRESS tables as requested, rows of DECK.disp.csv, DECK.spcf.csv,
+ * DECK.force.csv and DECK.stress.csv, and the PUNCH requests' blocks. */
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
                     rf_diags *diags);
 /* Transient (SOL 106, 109, 129) results at one output time: DISPLACEMENT,
- * VELOCITY, ACCELERATION, OLOAD and NLLOAD tables (SORT1, one block per time)
- * as requested, and a row of DECK.disp.csv, DECK.velo.csv, DECK.accel.csv,
- * DECK.oload.csv, DECK.nlload.csv (first column time), each flushed as
- * written. */
+ * VELOCITY, ACCELERATION, OLOAD, NLLOAD, FORCE and STRESS tables (SORT1, one
+ * block per time) as requested, and a row of DECK.disp.csv, DECK.velo.csv,
+ * DECK.accel.csv, DECK.oload.csv, DECK.nlload.csv, DECK.force.csv,
+ * DECK.stress.csv (first column time), each flushed as written; PUNCH
+ * requests a SORT1 block now or a row of the SORT2 history. */
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
                       rf_diags *diags);
 /* The end of a transient subcase (also one that stopped): the SORT2 punch

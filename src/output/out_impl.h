@@ -1,38 +1,125 @@
-/* What the writers of src/output share: the parts of an rf_out. */
+/* What the writers of src/output share: the parts of an rf_out, and what
+ * each format's file (f06.c, csv.c, pch.c) offers the results of each
+ * solution (out.c), which hand every table to the formats its request asks
+ * for. */
 #ifndef RFLEX_OUT_IMPL_H
 #define RFLEX_OUT_IMPL_H
 
 #include <stdio.h>
 
+#include "rflex/elem.h"
 #include "rflex/output.h"
+
+/* The g-set vectors of the results. The first OUT_NTRANS are a transient's,
+ * each a CSV row and a punch history per output time. */
+enum { OUT_DISP, OUT_VELO, OUT_ACCEL, OUT_OLOAD, OUT_NLLOAD, OUT_SPCF, OUT_NVEC };
+#define OUT_NTRANS 5
+/* The case-control request of each (RF_OUT_DISPLACEMENT, ...). */
+extern const int out_vec_req[OUT_NVEC];
+
+/* Element results of one kind, OUT_FORCE or OUT_STRESS: the request and the
+ * element library's functions that give them (src/elem/recover.c); each
+ * format has its own names and titles for them. */
+enum { OUT_FORCE, OUT_STRESS, OUT_NELEM };
+typedef struct out_elem {
+    int req; /* RF_OUT_FORCE or RF_OUT_STRESS */
+    int nb;  /* values per beam (two per rod; RF_BEAM_NSTF per station) */
+    void (*beam)(const rf_model *m, size_t j, const double *u, const double *ef, double *v);
+    void (*rod)(const rf_model *m, size_t j, const double *u, const double *ef, double v[2]);
+    int (*station)(const rf_model *m, const rf_beam *e, int st, const double f[RF_BEAM_NF],
+                   double *v);
+} out_elem;
+extern const out_elem out_elems[OUT_NELEM];
+
+/* The punch history of one transient vector: its values at every output
+ * time of the subcase, for the SORT2 blocks at its end. */
+typedef struct out_hist {
+    size_t n, cap, ndof;
+    double *t, *v; /* owned: n times, n g-set vectors */
+} out_hist;
 
 struct rf_out {
     char *base; /* owned: path prefix, "dir/deck" */
-    FILE *f06;
-    int page;
     const rf_deck *deck;
-    FILE *csv_disp; /* SOL 101: one row per subcase, opened at the first */
-    FILE *csv_spcf;
-    rf_outreq disp_cols; /* the request whose grids are the columns */
-    rf_outreq spcf_cols;
-    FILE *csv_force; /* element forces, one row per subcase */
-    rf_outreq force_cols;
-    FILE *csv_stress; /* element stresses, one row per subcase */
-    rf_outreq stress_cols;
-    FILE *csv_velo, *csv_accel, *csv_oload, *csv_nlload; /* transient: a row per output time */
-    rf_outreq velo_cols, accel_cols, oload_cols, nlload_cols;
-    FILE *csv_nl;        /* SOL 129: DECK.nlstep.csv, one row per step */
-    FILE *csv_aoa;       /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
-    double flushed;      /* when the per-step logs were last flushed (monotonic seconds) */
-    int aoa_head;        /* DECK.aoa.csv was opened (or tried) */
-    int nl_head;         /* the .f06 convergence table header is written */
-    struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the
-                            subcase ends (rf_out_transient_end) */
-        size_t n, cap, ndof;
-        double *t, *v; /* owned: n times, n g-set vectors */
-    } ph[5];           /* DISPLACEMENT, VELOCITY, ACCELERATION, OLOAD, NLLOAD */
-    FILE *pch;         /* DECK.pch, opened at the first PUNCH request */
-    long pch_line;     /* punch line counter (columns 73-80) */
+    FILE *f06;   /* DECK.f06, open from rf_out_open to rf_out_close */
+    int page;    /* its last page number */
+    int nl_head; /* its SOL 129 step table's header is written */
+    /* DECK.disp.csv, ... (OUT_*): a row per subcase (SOL 101) or output time,
+       opened at the first, the columns those of that first request */
+    FILE *csv[OUT_NVEC];
+    rf_outreq cols[OUT_NVEC];
+    FILE *csv_elem[OUT_NELEM]; /* DECK.force.csv, DECK.stress.csv, the same way */
+    rf_outreq elem_cols[OUT_NELEM];
+    FILE *csv_nl;            /* SOL 129: DECK.nlstep.csv, one row per step */
+    FILE *csv_aoa;           /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
+    int aoa_head;            /* DECK.aoa.csv was opened (or tried) */
+    double flushed;          /* when the per-step logs were last flushed (monotonic seconds) */
+    out_hist ph[OUT_NTRANS]; /* transient PUNCH requests, SORT2: the history until the
+                                subcase ends (rf_out_transient_end) */
+    FILE *pch;               /* DECK.pch, opened at the first PUNCH request */
+    long pch_line;           /* punch line counter (columns 73-80) */
 };
+
+/* ---- out.c: what the formats share ---- */
+/* Whether request r selects point or element id (its SET, or ALL). */
+int out_selected(const rf_deck *d, const rf_outreq *r, int32_t id);
+/* "dir/deck": the deck's path without its extension, in outdir when given,
+ * which is made when missing; NULL (outdir not made: an error in diags) or
+ * owned by the caller. */
+char *out_base(const char *deckpath, const char *outdir, rf_diags *diags);
+
+/* ---- f06.c: the .f06 listing ---- */
+/* Open DECK.f06 and write its first page; 0 or -1 (an error in diags). */
+int f06_open(rf_out *o, const char *deckpath, rf_diags *diags);
+/* The closing line (status 0: END OF JOB, else RUN STOPPED) and close. */
+void f06_close(rf_out *o, int status, const char *summary);
+/* A new page headed by the run's title and subtitle and sub. */
+void f06_page(rf_out *o, const char *sub);
+/* A SOL 101 subcase's page and heading. */
+void f06_subcase(rf_out *o, const rf_subcase *sc);
+/* The heading of a transient's output time. */
+void f06_time(rf_out *o, const rf_subcase *sc, const rf_tstate *s);
+/* Vector OUT_* v as a table of the points r selects. */
+void f06_vector(rf_out *o, const rf_model *m, const rf_outreq *r, int vec, const double *v);
+void f06_gpwg(rf_out *o, const rf_gpwg *g);
+void f06_eigen(rf_out *o, const rf_subcase *sc, const rf_modes *md);
+/* The element tables of kind OUT_FORCE or OUT_STRESS at the state u (ef:
+ * the solution's element forces, or NULL) for the elements r selects. */
+void f06_elements(rf_out *o, const rf_model *m, const rf_outreq *r, int kind, const double *u,
+                  const double *ef);
+/* A line of the SOL 129 step table (its header before the first). */
+void f06_nlstep(rf_out *o, const rf_nlstep *s);
+
+/* ---- csv.c: the CSV files of docs/output.md ---- */
+/* Open DECK.<kind>.csv for writing; NULL with an error in diags. */
+FILE *csv_open(rf_out *o, const char *kind, rf_diags *diags);
+void csv_close(rf_out *o);
+void csv_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
+/* DECK.eig.csv, and DECK.disp.csv of the mode shapes when asked. */
+void csv_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
+               rf_diags *diags);
+/* A row of vector OUT_* v: first column the subcase (s NULL) or the time of
+ * the transient state s. */
+void csv_vector(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s, int vec,
+                const double *v, rf_diags *diags);
+/* A row of DECK.force.csv or DECK.stress.csv (kind OUT_FORCE, OUT_STRESS) at
+ * the state u, first column as csv_vector's. */
+void csv_elements(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s, int kind,
+                  const double *u, rf_diags *diags);
+/* A row of DECK.nlstep.csv; -1 when it cannot be written. */
+int csv_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);
+/* A row of DECK.aoa.csv (s->rk and s->alpha not NULL). */
+void csv_aoa(rf_out *o, const rf_nlstep *s, rf_diags *diags);
+
+/* ---- pch.c: the NASTRAN punch file ---- */
+/* A SORT1 block of vector OUT_* v for the points r selects, when r asks for
+ * PUNCH; extra (or NULL) is a line after the block's head. */
+void pch_block(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_outreq *r, int vec,
+               const char *extra, const double *v, rf_diags *diags);
+/* A transient's vector OUT_* v at time t: a SORT1 block now, or a row of
+ * the SORT2 history written at the subcase's end, as r asks. */
+void pch_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_outreq *r, int vec,
+                   double t, const double *v, rf_diags *diags);
+void pch_close(rf_out *o);
 
 #endif
