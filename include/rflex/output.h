@@ -1,62 +1,25 @@
-/* rflex output: the .f06 listing and the CSV files of docs/output.md, each
- * written as results are computed and flushed, so that a run that stops
- * keeps what it had. Files are DECK.f06 and DECK.<kind>.csv beside the deck,
- * or in the --out directory. */
+/* rflex output: the .f06 listing (src/output/f06.c), the NASTRAN punch file
+ * (pch.c) and the CSV files of docs/output.md (csv.c), each written as
+ * results are computed and flushed, so that a run that stops keeps what it
+ * had. Files are DECK.f06, DECK.pch and DECK.<kind>.csv beside the deck, or
+ * in the --out directory. The element forces and stresses are the element
+ * library's (rf_beam_recover_forces and the others, include/rflex/elem.h);
+ * the writers only lay them out. */
 #ifndef RFLEX_OUTPUT_H
 #define RFLEX_OUTPUT_H
-
-#include <stdio.h>
 
 #include "rflex/deck.h"
 #include "rflex/model.h"
 #include "rflex/solve.h"
 
-/* The angle-of-attack record of a SOL 129 run with RKMONIT monitors: the
- * first time a monitor's |alpha| reaches its limit (interpolated between
- * steps) and the flight then; the largest |alpha| / limit reached. */
-typedef struct rf_aoasum {
-    int have, exceeded;
-    double t_exc, v_exc, mach_exc; /* at the first exceedance */
-    char mon_exc[16];
-    double max_alpha, t_max, limit_max; /* the largest |alpha| relative to its limit */
-    char mon_max[16];
-    double tprev; /* the last step's time and |alpha| - limit of each monitor */
-    double *gap;
-    size_t nmon;
-} rf_aoasum;
+/* The output files of one run (src/output/out_impl.h holds its parts). */
+typedef struct rf_out rf_out;
 
-typedef struct rf_out {
-    char *base; /* owned: path prefix, "dir/deck" */
-    FILE *f06;
-    int page;
-    const rf_deck *deck;
-    const char *title;
-    FILE *csv_disp; /* SOL 101: one row per subcase, opened at the first */
-    FILE *csv_spcf;
-    rf_outreq disp_cols; /* the request whose grids are the columns */
-    rf_outreq spcf_cols;
-    FILE *csv_force; /* element forces, one row per subcase */
-    rf_outreq force_cols;
-    FILE *csv_stress; /* element stresses, one row per subcase */
-    rf_outreq stress_cols;
-    FILE *csv_velo, *csv_accel, *csv_oload, *csv_nlload; /* transient: a row per output time */
-    rf_outreq velo_cols, accel_cols, oload_cols, nlload_cols;
-    FILE *csv_nl;  /* SOL 129: DECK.nlstep.csv, one row per step */
-    FILE *csv_aoa; /* SOL 129 with RKMONIT: DECK.aoa.csv, one row per step */
-    double flushed; /* when the per-step logs were last flushed (monotonic seconds) */
-    rf_aoasum aoa;
-    int nl_head;         /* the .f06 convergence table header is written */
-    struct rf_pch_hist { /* transient PUNCH requests, SORT2: the history until the
-                            subcase ends (rf_out_transient_end) */
-        size_t n, cap, ndof;
-        double *t, *v; /* owned: n times, n g-set vectors */
-    } ph[5];           /* DISPLACEMENT, VELOCITY, ACCELERATION, OLOAD, NLLOAD */
-    FILE *pch;         /* DECK.pch, opened at the first PUNCH request */
-    long pch_line;     /* punch line counter (columns 73-80) */
-} rf_out;
-
-/* Open DECK.f06; 0 or -1 with a message in diags. */
-int rf_out_open(rf_out *o, const rf_deck *deck, const char *deckpath, const char *outdir,
+/* The output of a run of deck, read from deckpath: DECK.f06 opened and its
+ * first page written (the other files are opened at their first results).
+ * *out gets it (the caller closes it with rf_out_close); 0, or -1 with a
+ * message in diags and *out NULL. The deck must outlive it. */
+int rf_out_open(rf_out **out, const rf_deck *deck, const char *deckpath, const char *outdir,
                 rf_diags *diags);
 /* Write the messages of the run into the .f06 (warnings and errors). */
 void rf_out_diags(rf_out *o, const rf_diags *d);
@@ -67,15 +30,17 @@ void rf_out_gpwg(rf_out *o, const rf_gpwg *g, rf_diags *diags);
 void rf_out_gpsp(rf_out *o, const rf_subcase *sc, const rf_gpsp *t);
 void rf_out_modes(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_modes *md,
                   rf_diags *diags);
-/* SOL 101 results of one subcase: DISPLACEMENT, SPCFORCES and OLOAD tables
- * as requested, and rows of DECK.disp.csv and DECK.spcf.csv. */
+/* SOL 101 results of one subcase: DISPLACEMENT, OLOAD, SPCFORCES, FORCE and
+ * STRESS tables as requested, rows of DECK.disp.csv, DECK.spcf.csv,
+ * DECK.force.csv and DECK.stress.csv, and the PUNCH requests' blocks. */
 void rf_out_statics(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_statics *st,
                     rf_diags *diags);
 /* Transient (SOL 106, 109, 129) results at one output time: DISPLACEMENT,
- * VELOCITY, ACCELERATION, OLOAD and NLLOAD tables (SORT1, one block per time)
- * as requested, and a row of DECK.disp.csv, DECK.velo.csv, DECK.accel.csv,
- * DECK.oload.csv, DECK.nlload.csv (first column time), each flushed as
- * written. */
+ * VELOCITY, ACCELERATION, OLOAD, NLLOAD, FORCE and STRESS tables (SORT1, one
+ * block per time) as requested, and a row of DECK.disp.csv, DECK.velo.csv,
+ * DECK.accel.csv, DECK.oload.csv, DECK.nlload.csv, DECK.force.csv,
+ * DECK.stress.csv (first column time), each flushed as written; PUNCH
+ * requests a SORT1 block now or a row of the SORT2 history. */
 void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const rf_tstate *s,
                       rf_diags *diags);
 /* The end of a transient subcase (also one that stopped): the SORT2 punch
@@ -84,26 +49,24 @@ void rf_out_transient(rf_out *o, const rf_model *m, const rf_subcase *sc, const 
 void rf_out_transient_end(rf_out *o, const rf_model *m, const rf_subcase *sc, rf_diags *diags);
 /* SOL 129: one step's convergence and energy, a line of the .f06 table
  * (every step) and a row of DECK.nlstep.csv; with RKMONIT monitors a row of
- * DECK.aoa.csv (time, speed, Mach, q, then each monitor's alpha [deg]) and
- * the record of o->aoa. */
+ * DECK.aoa.csv (time, speed, Mach, q, then each monitor's alpha [deg]). The
+ * caller keeps the monitors' record (rf_aoa_track, include/rflex/study.h). */
 void rf_out_nlstep(rf_out *o, const rf_nlstep *s, rf_diags *diags);
-/* The angle-of-attack summary of o->aoa in the .f06 (nothing without
- * monitors). */
-void rf_out_aoa_summary(rf_out *o);
-/* The record of one step's monitors added to a (no file written); 0 or -1
- * (memory). */
-int rf_aoa_track(rf_aoasum *a, const rf_nlstep *s);
-void rf_aoasum_free(rf_aoasum *a);
+/* The angle-of-attack summary of the run's record a (rf_aoa_track) in the
+ * .f06 (nothing without monitors). */
+struct rf_aoasum;
+void rf_out_aoa_summary(rf_out *o, const struct rf_aoasum *a);
 /* DECK.cutoff.csv from a: one row, exceeded (1/0), time, speed, mach and
  * monitor of the first exceedance (blank when none; the monitor then is the
  * one closest to its limit), max_alpha_deg, time_of_max, and the speed scale
  * of the run (1, or that rflex cutoff --search found). 0 or -1. */
-int rf_out_cutoff(rf_out *o, const rf_aoasum *a, double scale, rf_diags *diags);
+int rf_out_cutoff(rf_out *o, const struct rf_aoasum *a, double scale, rf_diags *diags);
 /* DECK.divergence.csv of rflex divergence: one row per speed scale of the
  * sweep (docs/output.md). 0 or -1. */
 int rf_out_divergence(const char *deckpath, const char *outdir, const rf_divres *d,
                       rf_diags *diags);
-/* Close with the closing summary (status 0 = completed). */
-void rf_out_close(rf_out *o, int status, const char *summary);
+/* Close every file, the .f06 with the closing summary (status 0 =
+ * completed), and free *o and set it NULL; accepts NULL. */
+void rf_out_close(rf_out **o, int status, const char *summary);
 
 #endif

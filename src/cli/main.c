@@ -274,6 +274,7 @@ done:
 
 typedef struct nl_ctx {
     tr_ctx tr;
+    rf_aoasum *aoa; /* the run's angle-of-attack record, across its subcases */
     size_t nsteps, iters, factors, cuts, searches;
 } nl_ctx;
 
@@ -281,6 +282,7 @@ static void nl_log(void *vc, const rf_nlstep *s)
 {
     nl_ctx *c = vc;
     rf_out_nlstep(c->tr.out, s, c->tr.dg);
+    if (s->rk && s->alpha) rf_aoa_track(c->aoa, s);
     c->nsteps++;
     c->iters += (size_t)s->iters;
     c->factors += (size_t)s->factors;
@@ -289,15 +291,15 @@ static void nl_log(void *vc, const rf_nlstep *s)
 }
 
 /* One SOL 129 (or SOL 106) subcase, continuing from the state the previous one
-   left. */
+   left; its monitors added to the record aoa. */
 static int run_nltransient(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, int *gpwg_done,
-                           const rf_hht *scheme, rf_nlrun *run)
+                           const rf_hht *scheme, rf_nlrun *run, rf_aoasum *aoa)
 {
     const rf_subcase *sc = &deck->cc.sub[k];
     rf_model *m = NULL;
     int rc = model_of(deck, k, out, dg, gpwg_done, &m);
     if (rc) goto done;
-    nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}};
+    nl_ctx c = {.tr = {.out = out, .m = m, .sc = sc, .dg = dg}, .aoa = aoa};
     rf_nlopts opt = {.scheme = scheme};
     rc = deck->sol == 106 ? rf_sol106(m, run, dg, tr_state, &c.tr, nl_log, &c)
                           : rf_sol129(m, &opt, run, dg, tr_state, &c.tr, nl_log, &c);
@@ -475,14 +477,14 @@ static int cmd_run(int argc, char **argv, int cutoff)
     }
     rf_diags dg;
     rf_diags_init(&dg, RF_DIAG_MAX_ERRORS);
-    rf_out out;
+    rf_out *out;
     if (rf_out_open(&out, deck, path, outdir, &dg)) {
         rf_diags_print(&dg, stderr, RF_WARNING);
         rf_diags_free(&dg);
         rf_deck_destroy(&deck);
         return 1;
     }
-    rf_out_diags(&out, &deck->diags);
+    rf_out_diags(out, &deck->diags);
     rc = 0;
     if (deck->sol != 101 && deck->sol != 103 && deck->sol != 106 && deck->sol != 109 &&
         deck->sol != 129) {
@@ -492,15 +494,21 @@ static int cmd_run(int argc, char **argv, int cutoff)
     }
     int gpwg_done = 0;
     rf_nlrun run = {0};
-    for (size_t k = 0; k < deck->cc.nsub && !rc; k++)
-        rc = deck->sol == 101   ? run_statics(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 103 ? run_modes(deck, k, &out, &dg, &gpwg_done)
-             : deck->sol == 109 ? run_transient(deck, k, &out, &dg, &gpwg_done, scheme)
-                                : run_nltransient(deck, k, &out, &dg, &gpwg_done, scheme, &run);
+    rf_aoasum aoa = {0};
+    for (size_t k = 0; k < deck->cc.nsub && !rc; k++) {
+        if (deck->sol == 101)
+            rc = run_statics(deck, k, out, &dg, &gpwg_done);
+        else if (deck->sol == 103)
+            rc = run_modes(deck, k, out, &dg, &gpwg_done);
+        else if (deck->sol == 109)
+            rc = run_transient(deck, k, out, &dg, &gpwg_done, scheme);
+        else
+            rc = run_nltransient(deck, k, out, &dg, &gpwg_done, scheme, &run, &aoa);
+    }
     rf_nlrun_free(&run);
-    rf_out_aoa_summary(&out);
+    rf_out_aoa_summary(out, &aoa);
     if (cutoff) {
-        const rf_aoasum *a = &out.aoa;
+        const rf_aoasum *a = &aoa;
         if (!a->have) {
             rf_diag_add(&dg, RF_ERROR, path, 0,
                         "rflex cutoff needs a SOL 129 deck with RKMONIT angle-of-attack "
@@ -519,16 +527,16 @@ static int cmd_run(int argc, char **argv, int cutoff)
                 printf("no cut-off up to %.4g times the speed: the largest angle of attack at "
                        "the nominal speed is %.4g deg (monitor %s, limit %.4g deg)\n",
                        kmax, a->max_alpha, a->mon_max, a->limit_max);
-                if (rf_out_cutoff(&out, a, 1.0, &dg)) rc = -1;
+                if (rf_out_cutoff(out, a, 1.0, &dg)) rc = -1;
             } else {
                 printf("cut-off at %.5g times the speed: monitor %s reaches its limit at t = "
                        "%.6g s, speed %.6g, Mach %.4g\n",
                        k, r.mon_exc, r.t_exc, r.v_exc, r.mach_exc);
-                if (rf_out_cutoff(&out, &r, k, &dg)) rc = -1;
+                if (rf_out_cutoff(out, &r, k, &dg)) rc = -1;
             }
             rf_aoasum_free(&r);
         } else {
-            if (rf_out_cutoff(&out, a, 1.0, &dg)) rc = -1;
+            if (rf_out_cutoff(out, a, 1.0, &dg)) rc = -1;
             if (a->exceeded)
                 printf("cut-off: monitor %s reached its limit at t = %.6g s, speed %.6g, Mach "
                        "%.4g\n",
@@ -541,8 +549,9 @@ static int cmd_run(int argc, char **argv, int cutoff)
         }
     }
     rf_diags_print(&dg, stderr, RF_WARNING);
-    rf_out_diags(&out, &dg);
+    rf_out_diags(out, &dg);
     rf_out_close(&out, rc, rc ? "see the messages above" : "all subcases solved");
+    rf_aoasum_free(&aoa);
     rf_diags_free(&dg);
     rf_deck_destroy(&deck);
     return rc ? 1 : 0;
