@@ -280,7 +280,8 @@ int rf_in_get(rf_cardin *c, uint32_t slot, const rf_fspec *fs)
             rf_in_warn(c, slot, "expected a real, got the integer \"%.*s\"; read as %lld.", (int)n,
                        t, (long long)v.i);
             kind = RF_REAL;
-            v.r = (double)v.i;
+            const double r = (double)v.i; /* read i, then write r: not both in one assignment */
+            v.r = r;
         } else if (kind != RF_REAL) {
             rf_in_err(c, slot, "expected a real, got \"%.*s\"", (int)n, t);
             return -1;

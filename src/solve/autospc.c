@@ -94,6 +94,7 @@ static int block_singular(const double *B, int w, const int *fc, int f, double e
         for (int k = s; k < r; k++)
             for (int i = 0; i < f; i++)
                 if (!used[i] && fabs(W[k][i]) > big) big = fabs(W[k][i]), pr = k, pc = i;
+        if (pc < 0) return -1; /* only NaNs left in W: dsyev gave no usable basis */
         double tmp[3];
         memcpy(tmp, W[s], sizeof tmp);
         memcpy(W[s], W[pr], sizeof tmp);

@@ -419,6 +419,7 @@ static int pch_row(pch *P, char *s, uint32_t ln)
     int n = 0;
     for (char *p = strtok_r(s, " \t", &save); p && n < 8; p = strtok_r(NULL, " \t", &save))
         tok[n++] = p;
+    if (!n) return 0; /* a row of blanks: nothing to read */
     double v[3], key;
     if (!strcmp(tok[0], "-CONT-")) {
         if (!P->cont) {
