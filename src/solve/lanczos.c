@@ -296,6 +296,13 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     a_int nev = (o->nd > 0 ? o->nd : 20) - (a_int)nr;
     if (nev < 1) nev = 1;
     if ((size_t)nev + nr >= nf) nev = (a_int)(nf - nr) - 1;
+    if (nev < 1) { /* nf <= nr + 1: the rigid-body modes leave Lanczos nothing to find */
+        rf_diag_add(dg, RF_ERROR, top, 0,
+                    "SOL 103: %zu free DOFs and %zu rigid-body modes: no room for an elastic mode",
+                    nf, nr);
+        rc = -2;
+        goto done;
+    }
     d = calloc((size_t)nev, sizeof *d);
     z = calloc((size_t)nev * nf, sizeof *z);
     if (!d || !z || rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
