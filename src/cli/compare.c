@@ -319,7 +319,9 @@ static void plot_path(char *buf, size_t cap, const char *dir, const char *name)
     for (const char *c = name; *c && k >= 0 && (size_t)k + 5 < cap; c++) {
         int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
                  strchr(".-_+", *c);
-        buf[k++] = ok ? *c : '_';
+        char ch = *c;
+        if (!ok) ch = '_';
+        buf[k++] = ch;
     }
     if (k >= 0 && (size_t)k + 5 <= cap) memcpy(buf + k, ".png", 5);
 }
@@ -365,6 +367,7 @@ static void plots(const char *dir, const rf_hist *run, const rf_hist *ref, const
         fprintf(stderr, "rflex compare: %s: cannot create: %s; no plots\n", dir, strerror(errno));
         return;
     }
+    /* NOLINTNEXTLINE(cert-env33-c): a fixed command, no user text in it */
     if (system("command -v gnuplot >/dev/null 2>&1") != 0) {
         fprintf(stderr, "rflex compare: gnuplot is not installed (Debian: apt-get install "
                         "gnuplot-nox); no plots\n");
@@ -372,7 +375,7 @@ static void plots(const char *dir, const rf_hist *run, const rf_hist *ref, const
     }
     fflush(stdout);
     void (*old)(int) = signal(SIGPIPE, SIG_IGN); /* gnuplot stopping early must not stop us */
-    FILE *g = popen("gnuplot", "w");
+    FILE *g = popen("gnuplot", "w"); /* NOLINT(cert-env33-c): a fixed command */
     if (!g) {
         fprintf(stderr, "rflex compare: cannot start gnuplot: %s; no plots\n", strerror(errno));
         signal(SIGPIPE, old);
@@ -455,7 +458,7 @@ int rf_cli_compare(int argc, char **argv)
     int bad_in = rf_hist_read(o.run, o.kind, &dg, &run);
     bad_in |= rf_hist_read(o.ref, o.kind, &dg, &ref);
     rf_diags_print(&dg, stderr, RF_NOTE);
-    if (bad_in || (rc = select_channels(run, ref, o.channels, &p, &n))) {
+    if (bad_in || select_channels(run, ref, o.channels, &p, &n)) {
         rc = 1;
         goto done;
     }

@@ -367,7 +367,7 @@ static void real_text(double x, int w, char *out)
         while (nd > 1 && dig[nd - 1] == '0')
             nd--;
         dig[nd] = 0;
-        e = atoi(strchr(buf, 'e') + 1);
+        e = (int)strtol(strchr(buf, 'e') + 1, NULL, 10);
         const char *sg = x < 0 ? "-" : "";
         char z[24] = ""; /* the zeros of the fixed form (capped: longer never fits) */
         for (int k = 0; k < (e >= 0 ? e + 1 - nd : -e - 1) && k < 23; k++)

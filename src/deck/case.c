@@ -134,8 +134,8 @@ static void set_parse(rf_reader *r, const char *s, uint16_t file, uint32_t line)
         while (*p == ',')
             p = skipb(p + 1);
         if (!*p) break;
-        char w[16];
         if (isalpha((unsigned char)*p)) {
+            char w[16];
             size_t k = word(p, w, sizeof w);
             if (strcmp(w, "EXCEPT") == 0 && ex.lo <= ex.hi) {
                 except = 1;
@@ -293,8 +293,9 @@ static void out_parse(rf_reader *r, int kind, const char *cmd, const char *p, ui
                 o.media |= RF_OUT_PUNCH;
             else if (strcmp(w, "PLOT") == 0)
                 o.media |= RF_OUT_PLOT;
-            else if (strcmp(w, "REAL") && strcmp(w, "IMAG") && strcmp(w, "PHASE") &&
-                     strcmp(w, "CENTER") && strcmp(w, "BILIN") && strcmp(w, "NOZPRINT"))
+            else if (strcmp(w, "REAL") != 0 && strcmp(w, "IMAG") != 0 && strcmp(w, "PHASE") != 0 &&
+                     strcmp(w, "CENTER") != 0 && strcmp(w, "BILIN") != 0 &&
+                     strcmp(w, "NOZPRINT") != 0)
                 cc_err(r, RF_WARNING, file, line, "%s: option %s ignored", cmd, w);
             p += k;
         }
@@ -306,10 +307,10 @@ static void out_parse(rf_reader *r, int kind, const char *cmd, const char *p, ui
         return;
     }
     p = skipb(p + 1);
-    char w[16];
     int64_t v;
     const char *q;
     if (isalpha((unsigned char)*p)) {
+        char w[16];
         word(p, w, sizeof w);
         if (strcmp(w, "ALL") == 0)
             o.set = RF_OUT_ALL;

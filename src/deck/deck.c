@@ -296,9 +296,7 @@ int rf_deck_set_real(rf_deck *d, size_t card, uint32_t slot, double x)
     rf_kind k = rf_card_kind(c, slot);
     if (k != RF_REAL && k != RF_BLANK) return -1;
     /* the values live in the deck's pool, owned by it: const for readers only */
-    rf_val *v = (rf_val *)(uintptr_t)c->v;
-    uint8_t *kinds = (uint8_t *)(v + c->n);
-    v[slot].r = x;
-    kinds[slot] = RF_REAL;
+    vals(c)[slot].r = x;
+    kinds(c)[slot] = RF_REAL;
     return 0;
 }

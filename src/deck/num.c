@@ -138,7 +138,7 @@ static void digits_of(double x, int p, char *dig, int *nd, int *e10)
         j--; /* trailing zeros carry no information */
     dig[j] = 0;
     *nd = j;
-    *e10 = atoi(strchr(buf, 'e') + 1);
+    *e10 = (int)strtol(strchr(buf, 'e') + 1, NULL, 10);
 }
 
 int rf_num_format(double x, char *out, int width)
@@ -168,7 +168,7 @@ int rf_num_format(double x, char *out, int width)
         char *f = fixed + snprintf(fixed, sizeof fixed, "%s", sign);
         for (int i = 0; i <= e10 || i < nd; i++) {
             if (i == e10 + 1) *f++ = '.';
-            *f++ = i < nd ? dig[i] : '0';
+            *f++ = (char)(i < nd ? dig[i] : '0');
         }
         if (e10 + 1 >= nd) *f++ = '.';
         *f = 0;

@@ -56,7 +56,7 @@ static void transform(const rf_grid *A, const rf_grid *B, const double wa[3], co
     for (int end = 0; end < 2; end++) {
         const rf_grid *g = end ? B : A;
         const double *w = end ? wb : wa;
-        double W[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
+        const double W[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
         double RT[9], RWT[9];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++) {
@@ -348,7 +348,7 @@ static void mass_add(void *vc, double xi, const double *v, double w)
 {
     mass_ctx *c = vc;
     double L = c->L, mw = v[5] * w, jw = v[6] * w;
-    double lin[2] = {1.0 - xi, xi};
+    const double lin[2] = {1.0 - xi, xi};
     if (!c->coupled) {
         for (int i = 0; i < 3; i++)
             c->Ml[13 * i] += mw * lin[0], c->Ml[13 * (6 + i)] += mw * lin[1];
@@ -357,7 +357,7 @@ static void mass_add(void *vc, double xi, const double *v, double w)
     }
     /* Hermite cubics: N1 = 1-3s^2+2s^3, N2 = L(s-2s^2+s^3), N3 = 3s^2-2s^3, N4 = L(-s^2+s^3) */
     double s2 = xi * xi, s3 = s2 * xi;
-    double N[4] = {1 - 3 * s2 + 2 * s3, L * (xi - 2 * s2 + s3), 3 * s2 - 2 * s3, L * (s3 - s2)};
+    const double N[4] = {1 - 3 * s2 + 2 * s3, L * (xi - 2 * s2 + s3), 3 * s2 - 2 * s3, L * (s3 - s2)};
     static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
     static const double sgn2[4] = {1, -1, 1, -1}; /* plane 2 rotations are -dw/dx */
     for (int a = 0; a < 4; a++)
@@ -365,7 +365,7 @@ static void mass_add(void *vc, double xi, const double *v, double w)
             c->Ml[12 * p1[a] + p1[b]] += mw * N[a] * N[b];
             c->Ml[12 * p2[a] + p2[b]] += mw * sgn2[a] * sgn2[b] * N[a] * N[b];
         }
-    int ax[2] = {0, 6}, tx[2] = {3, 9};
+    static const int ax[2] = {0, 6}, tx[2] = {3, 9};
     for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) {
             c->Ml[12 * ax[a] + ax[b]] += mw * lin[a] * lin[b];

@@ -89,8 +89,8 @@ void rf_corot_damp(const rf_corot *c, const rf_corot_local *loc, const double v[
        rates (stretch; each end's spin less the chord's, (0, -(w_b - w_a),
        v_b - v_a) / l0; a common twist K7 annihilates itself) */
     double il = 1.0 / c->l0, wcy = -(vl[8] - vl[2]) * il, wcz = (vl[7] - vl[1]) * il;
-    double d7[7] = {vl[6] - vl[0], vl[3],        vl[4] - wcy, vl[5] - wcz,
-                    vl[9],         vl[10] - wcy, vl[11] - wcz};
+    const double d7[7] = {vl[6] - vl[0], vl[3],        vl[4] - wcy, vl[5] - wcz,
+                          vl[9],         vl[10] - wcy, vl[11] - wcz};
     double g[7];
     for (int i = 0; i < 7; i++) {
         const double *k = c->K7 + 7 * i;
@@ -216,7 +216,8 @@ int rf_corot_eval(const rf_corot *c, const double xa[3], const double Ra[9], con
     /* f_loc = B^T (N, m_a, m_b), B = [r; P], P = [I_a; I_b] - [G^T; G^T]: the
        stretch's -N e1 and N e1 at the ends, each end's moment, less
        G (m_a + m_b); G^T's nonzero entries written out */
-    double ms[3] = {mb[0] + mb[3], mb[1] + mb[4], mb[2] + mb[5]}, floc[12];
+    const double ms[3] = {mb[0] + mb[3], mb[1] + mb[4], mb[2] + mb[5]};
+    double floc[12];
     double g2 = (eta * ms[0] + ms[1]) * il;
     floc[0] = -N, floc[1] = ms[2] * il, floc[2] = -g2;
     floc[3] = mb[0] - 0.5 * e12 * ms[0], floc[4] = mb[1] + 0.5 * e11 * ms[0], floc[5] = mb[2];

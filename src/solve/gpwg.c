@@ -19,9 +19,7 @@ static void cross3(const double a[3], const double b[3], double c[3])
 static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
 {
     double ub[6] = {0};
-    if (k < 3) {
-        ub[k] = 1.0;
-    } else {
+    if (k >= 3) {
         double w[3] = {0}, r[3], u[3];
         w[k - 3] = 1.0;
         for (int i = 0; i < 3; i++)
@@ -29,8 +27,8 @@ static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
         cross3(w, r, u); /* u = omega x (x - ref) */
         for (int i = 0; i < 3; i++)
             ub[i] = u[i];
-        ub[k] = 1.0;
     }
+    ub[k] = 1.0;
     /* into CD: T^T */
     for (int i = 0; i < 3; i++) {
         out[i] = g->T[i] * ub[0] + g->T[3 + i] * ub[1] + g->T[6 + i] * ub[2];
@@ -39,7 +37,6 @@ static void rigid(const rf_grid *g, const double ref[3], int k, double out[6])
 }
 
 typedef struct gp_ctx {
-    const rf_model *m;
     const double *D; /* ndof x 6 rigid-body motions */
     double *MO;
 } gp_ctx;
@@ -82,13 +79,13 @@ void rf_gpwg_compute(const rf_model *m, rf_gpwg *o)
                 D[((size_t)m->grids[g].dof + (size_t)i) * 6 + (size_t)k] = r[i];
         }
     }
-    gp_ctx c = {m, D, o->MO};
+    gp_ctx c = {D, o->MO};
     rf_elem_each_g(m, gp_add, &c);
     free(D);
     o->mass = o->MO[0];
     if (o->mass > 0) {
         /* C = MO translation-rotation block = -m [r]x: r1 = C12/m, r2 = -C02/m, r3 = C01/m */
-        double r[3] = {o->MO[6 * 1 + 5] / o->mass, -o->MO[6 * 0 + 5] / o->mass,
+        const double r[3] = {o->MO[6 * 1 + 5] / o->mass, -o->MO[6 * 0 + 5] / o->mass,
                        o->MO[6 * 0 + 4] / o->mass};
         for (int i = 0; i < 3; i++)
             o->cg[i] = o->ref[i] + r[i];

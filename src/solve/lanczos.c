@@ -144,17 +144,15 @@ static void symv_abs(const rf_csc *A, const double *x, double *y)
 static double rigid_at(const rf_grid *gr, int k, int i)
 {
     double ub[6] = {0};
-    if (k < 3)
-        ub[k] = 1.0;
-    else {
+    if (k >= 3) {
         double w[3] = {0};
         const double *x = gr->x;
         w[k - 3] = 1.0;
         ub[0] = w[1] * x[2] - w[2] * x[1];
         ub[1] = w[2] * x[0] - w[0] * x[2];
         ub[2] = w[0] * x[1] - w[1] * x[0];
-        ub[k] = 1.0;
     }
+    ub[k] = 1.0; /* the translation k, or the rotation k - 3 itself */
     int b = i < 3 ? 0 : 3, c = i % 3;
     return gr->T[c] * ub[b] + gr->T[3 + c] * ub[b + 1] + gr->T[6 + c] * ub[b + 2];
 }

@@ -32,8 +32,8 @@ static int same_pattern(const rf_csc *A, const rf_csc *B)
 {
     if (!B) return 1;
     if (A->n != B->n || A->upper != B->upper || !A->upper) return 0;
-    if (memcmp(A->p, B->p, (A->n + 1) * sizeof *A->p)) return 0;
-    return !memcmp(A->i, B->i, (size_t)A->p[A->n] * sizeof *A->i);
+    if (memcmp(A->p, B->p, (A->n + 1) * sizeof *A->p) != 0) return 0;
+    return memcmp(A->i, B->i, (size_t)A->p[A->n] * sizeof *A->i) == 0;
 }
 
 int rf_transient_linear(const rf_csc *K, const rf_csc *C, const rf_csc *M, rf_hht s, double dt,

@@ -110,7 +110,7 @@ static int next_line(lines *L)
     if (L->p >= L->end) return 0;
     const char *e = memchr(L->p, '\n', (size_t)(L->end - L->p));
     size_t n = e ? (size_t)(e - L->p) : (size_t)(L->end - L->p);
-    if (n + 1 > L->cap) {
+    if (!L->buf || n + 1 > L->cap) {
         char *b = realloc(L->buf, n + 1);
         if (!b) return -1;
         L->buf = b;
@@ -449,7 +449,7 @@ static int pch_row(pch *P, char *s, uint32_t ln)
     long id = P->mode == 2 ? P->point : (long)key;
     double t = P->mode == 2 ? key : P->time;
     int scalar = !strcmp(tok[1], "S");
-    if (!scalar && strcmp(tok[1], "G")) {
+    if (!scalar && strcmp(tok[1], "G") != 0) {
         rf_diag_add(P->dg, RF_ERROR, P->name, ln, "point type \"%s\": expected G or S", tok[1]);
         return 0;
     }
@@ -943,7 +943,7 @@ static int band_item(rf_band *bd, char *item, const char *loc, uint32_t line, co
     *eq = 0;
     char *key = rf_trim(item), *val = rf_trim(eq + 1);
     int m = 0;
-    while (m < RF_TOL_NMETRIC && strcmp(key, metric_name[m]))
+    while (m < RF_TOL_NMETRIC && strcmp(key, metric_name[m]) != 0)
         m++;
     double v;
     if (m == RF_TOL_NMETRIC) {
@@ -1081,7 +1081,7 @@ size_t rf_bands_check(rf_bands *b, const char *channel, const rf_cmp *r, rf_diag
     for (int m = 0; m < RF_TOL_NMETRIC; m++) {
         const rf_band *from;
         double lim = rf_bands_limit(b, channel, (rf_tol_metric)m, &from);
-        if (isnan(lim)) continue;
+        if (isnan(lim) || !from) continue; /* a limit comes with its band */
         double v = rf_cmp_value(r, (rf_tol_metric)m);
         if (m == RF_TOL_XCORR ? v >= lim : fabs(v) <= lim) continue;
         const char *how = m == RF_TOL_XCORR     ? "below"

@@ -15,9 +15,7 @@ typedef struct ev {
     const rf_study *st;
     rf_study one; /* the study with one case: the point evaluated */
     FILE *log;
-    int n, phase, nmon, failed;
-    char mon[RF_STUDY_MAXMON][16];
-    double *lo, *hi;
+    int n, phase, failed;
     rf_diags *dg;
 } ev;
 

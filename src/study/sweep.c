@@ -28,7 +28,9 @@
 static int split(char *line, char **tok)
 {
     int n = 0;
-    for (char *p = strtok(line, " \t\r\n"); p && n < MAXTOK; p = strtok(NULL, " \t\r\n"))
+    char *save = NULL;
+    for (char *p = strtok_r(line, " \t\r\n", &save); p && n < MAXTOK;
+         p = strtok_r(NULL, " \t\r\n", &save))
         tok[n++] = p;
     return n;
 }
@@ -143,7 +145,8 @@ static int param_line(char **tok, int n, rf_study *st, const char *file, uint32_
             }
             if (!colon) p->id1 = p->id0;
         }
-        for (char *f = strtok(tok[4], ","); f; f = strtok(NULL, ",")) {
+        char *save = NULL;
+        for (char *f = strtok_r(tok[4], ",", &save); f; f = strtok_r(NULL, ",", &save)) {
             if (p->nfield == 4) {
                 rf_diag_add(dg, RF_ERROR, file, line, "param %s: at most 4 fields", p->name);
                 return -1;
@@ -157,7 +160,7 @@ static int param_line(char **tok, int n, rf_study *st, const char *file, uint32_
         }
         at = 5;
     }
-    if (at >= n || (strcmp(tok[at], "value") && strcmp(tok[at], "scale"))) {
+    if (at >= n || (strcmp(tok[at], "value") != 0 && strcmp(tok[at], "scale") != 0)) {
         rf_diag_add(dg, RF_ERROR, file, line, "param %s: expected value or scale, got %s", p->name,
                     at < n ? tok[at] : "nothing");
         return -1;
@@ -327,7 +330,7 @@ int rf_study_read(const char *path, rf_study *st, rf_diags *dg)
             for (int i = 1; i < n; i++)
                 if (!strcmp(tok[i], "divergence"))
                     st->divergence = 1;
-                else if (strcmp(tok[i], "cutoff"))
+                else if (strcmp(tok[i], "cutoff") != 0)
                     rf_diag_add(dg, RF_ERROR, path, line,
                                 "analysis: expected cutoff and/or divergence, got %s", tok[i]);
         } else {
@@ -366,7 +369,7 @@ int rf_study_apply(const rf_study *st, size_t k, rf_deck *d, double *vscale, rf_
             for (size_t j = 0; j < d->ncards; j++) {
                 const rf_card *c = &d->cards[j];
                 char nm[9];
-                if (c->type != RF_C_PARAM || strcmp(rf_card_str(c, 0, nm), p->field[0])) continue;
+                if (c->type != RF_C_PARAM || strcmp(rf_card_str(c, 0, nm), p->field[0]) != 0) continue;
                 double cur = rf_card_kind(c, 1) == RF_REAL ? c->v[1].r : 0.0;
                 if (rf_deck_set_real(d, j, 1, p->scale ? cur * x : x)) {
                     rf_diag_add(dg, RF_ERROR, st->path, p->line,
@@ -637,7 +640,7 @@ static int done_cases(const char *csv, const char *want, unsigned char *done, si
         return -1;
     }
     int rc = 0;
-    if (!fgets(buf, (int)cap, fp) || strcmp(buf, want)) {
+    if (!fgets(buf, (int)cap, fp) || strcmp(buf, want) != 0) {
         rf_diag_add(dg, RF_ERROR, csv, 1,
                     "the results file is another study's (its header differs): remove it, or "
                     "write the results elsewhere (--out)");
