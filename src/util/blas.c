@@ -1,9 +1,9 @@
-/* One BLAS thread for rflex's runs (see include/rflex/solve.h). */
+/* One BLAS thread for rflex's runs (see blas.h). */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <dlfcn.h>
 #include <stdlib.h>
 
-#include "rflex/solve.h"
+#include "blas.h"
 
 int rf_blas_serial(void)
 {
