@@ -7,6 +7,7 @@
 #   make fuzz       the deck-reader fuzzer (clang libFuzzer), FUZZ_SECONDS long
 #   make mpi        optional: build/rflex-mpi, rflex sweep over MPI ranks (OpenMPI)
 #   make check-mpi  the MPI sweep on 2 ranks against the forked sweep
+#   make lint       cppcheck and clang-tidy over src/ and include/: fails on any finding
 # Missing Debian -dev packages are installed with apt-get (sudo when not root).
 
 CC      ?= cc
@@ -26,7 +27,7 @@ TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 OBJ      := $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 SAN_OBJ  := $(patsubst src/%.c,build/san/%.o,$(LIB_SRC))
 
-.PHONY: all check demo validate bench fuzz deps clean decks mpi check-mpi
+.PHONY: all check demo validate bench fuzz deps clean decks mpi check-mpi lint
 all: build/rflex
 
 # ---- dependencies ---------------------------------------------------------
@@ -98,6 +99,25 @@ build/tests/%: tests/%.c tests/testutil.h tests/nlhist.h build/librflex-san.a
 
 check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
 	@RFLEX=build/rflex-san ASAN_OPTIONS=detect_leaks=1 sh tests/run.sh $(TESTS)
+
+# ---- static analysis ----------------------------------------------------------
+# cppcheck over src/ (the headers of include/ through their includes) and
+# clang-tidy on each source, two at a time, with the build's flags; any finding
+# fails. The checks: the options below and .clang-tidy. False positives, each
+# with its reason: .cppcheck-suppress and .clang-tidy-suppress. clang-tidy
+# leaves out $(MPI_SRC): it needs OpenMPI's headers, which the default build
+# does not install (cppcheck reads it).
+LINT_PKGS := cppcheck clang-tidy
+CPPCHECK  := cppcheck -q -j2 --std=c11 --library=posix --enable=warning,style,portability,performance \
+	--inline-suppr --suppressions-list=.cppcheck-suppress --error-exitcode=1
+build/.lintdeps:
+	@$(call apt_install,$(LINT_PKGS))
+	@mkdir -p build && touch $@
+
+lint: build/.lintdeps
+	$(CPPCHECK) $(CPPFLAGS) src
+	@echo "clang-tidy: $(words $(LIB_SRC) $(CLI_SRC)) files"
+	@printf '%s\n' $(LIB_SRC) $(CLI_SRC) | xargs -P2 -I{} sh tests/tidy.sh {} $(CPPFLAGS) -std=c11
 
 # ---- the main job -----------------------------------------------------------
 demo: build/rflex build/.plotdeps
