@@ -106,7 +106,8 @@ check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
 # fails. The checks: the options below and .clang-tidy. False positives, each
 # with its reason: .cppcheck-suppress and .clang-tidy-suppress. clang-tidy
 # leaves out $(MPI_SRC): it needs OpenMPI's headers, which the default build
-# does not install (cppcheck reads it).
+# does not install (cppcheck reads it). The C libraries' headers (build/.deps)
+# are needed to parse the sources.
 LINT_PKGS := cppcheck clang-tidy
 CPPCHECK  := cppcheck -q -j2 --std=c11 --library=posix --enable=warning,style,portability,performance \
 	--inline-suppr --suppressions-list=.cppcheck-suppress --error-exitcode=1
@@ -114,7 +115,7 @@ build/.lintdeps:
 	@$(call apt_install,$(LINT_PKGS))
 	@mkdir -p build && touch $@
 
-lint: build/.lintdeps
+lint: build/.deps build/.lintdeps
 	$(CPPCHECK) $(CPPFLAGS) src
 	@echo "clang-tidy: $(words $(LIB_SRC) $(CLI_SRC)) files"
 	@printf '%s\n' $(LIB_SRC) $(CLI_SRC) | xargs -P2 -I{} sh tests/tidy.sh {} $(CPPFLAGS) -std=c11
