@@ -101,9 +101,8 @@ static void test_nlload(void **st)
     (void)st;
     last l;
     rf_diags dg;
-    assert_int_equal(run("NOLIN3,9,1,1,-0.5,1,1,3.\nNOLIN4,9,1,1,-0.5,1,1,3.\n", 0.01, 200, &l,
-                         &dg),
-                     0);
+    assert_int_equal(
+        run("NOLIN3,9,1,1,-0.5,1,1,3.\nNOLIN4,9,1,1,-0.5,1,1,3.\n", 0.01, 200, &l, &dg), 0);
     fprintf(stderr, "NLLOAD: %.6g at u = %.6g, largest error %.3g\n", l.pnl, l.u, l.pnl_err);
     assert_true(l.n > 1);
     assert_true(fabs(l.pnl) > 1e-3); /* a load there is, at every output time... */

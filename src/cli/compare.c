@@ -375,7 +375,8 @@ static void plots(const char *dir, const rf_hist *run, const rf_hist *ref, const
     }
     fflush(stdout);
     void (*old)(int) = signal(SIGPIPE, SIG_IGN); /* gnuplot stopping early must not stop us */
-    FILE *g = popen("gnuplot", "w"); /* NOLINT(cert-env33-c): a fixed command */
+    /* NOLINTNEXTLINE(cert-env33-c): a fixed command */
+    FILE *g = popen("gnuplot", "w");
     if (!g) {
         fprintf(stderr, "rflex compare: cannot start gnuplot: %s; no plots\n", strerror(errno));
         signal(SIGPIPE, old);

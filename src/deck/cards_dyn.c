@@ -549,7 +549,7 @@ static const struct {
     {"G", FT_REAL, FF_NNEG},       {"WTMASS", FT_REAL, FF_POS},  {"COUPMASS", FT_INT, 0},
     {"GRDPNT", FT_INT, 0},         {"POST", FT_INT, 0},          {"NDAMP", FT_REAL, FF_NNEG},
     {"TSTATIC", FT_INT, 0},        {"AUTOSPC", FT_STR, 0},       {"FOLLOWK", FT_STR, 0},
-    {"RKVSCALE", FT_REAL, FF_POS}, {"EPZERO", FT_REAL, FF_NNEG},   {"RFMODAL", FT_INT, FF_NNEG},
+    {"RKVSCALE", FT_REAL, FF_POS}, {"EPZERO", FT_REAL, FF_NNEG}, {"RFMODAL", FT_INT, FF_NNEG},
 };
 
 static int param_parse(rf_cardin *c)

@@ -69,7 +69,7 @@ typedef struct rf_fspec {
     {                                                                                              \
         n, FT_STR, RF_STR, (fl),                                                                   \
         {                                                                                          \
-            .s = d /* NOLINT(bugprone-macro-parentheses): a char[8] takes a bare literal */ \
+            .s = d /* NOLINT(bugprone-macro-parentheses): a char[8] takes a bare literal */        \
         }                                                                                          \
     }
 #define F_SB(n, fl)                                                                                \

@@ -357,7 +357,8 @@ static void mass_add(void *vc, double xi, const double *v, double w)
     }
     /* Hermite cubics: N1 = 1-3s^2+2s^3, N2 = L(s-2s^2+s^3), N3 = 3s^2-2s^3, N4 = L(-s^2+s^3) */
     double s2 = xi * xi, s3 = s2 * xi;
-    const double N[4] = {1 - 3 * s2 + 2 * s3, L * (xi - 2 * s2 + s3), 3 * s2 - 2 * s3, L * (s3 - s2)};
+    const double N[4] = {1 - 3 * s2 + 2 * s3, L * (xi - 2 * s2 + s3), 3 * s2 - 2 * s3,
+                         L * (s3 - s2)};
     static const int p1[4] = {1, 5, 7, 11}, p2[4] = {2, 4, 8, 10};
     static const double sgn2[4] = {1, -1, 1, -1}; /* plane 2 rotations are -dw/dx */
     for (int a = 0; a < 4; a++)

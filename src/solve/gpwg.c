@@ -86,7 +86,7 @@ void rf_gpwg_compute(const rf_model *m, rf_gpwg *o)
     if (o->mass > 0) {
         /* C = MO translation-rotation block = -m [r]x: r1 = C12/m, r2 = -C02/m, r3 = C01/m */
         const double r[3] = {o->MO[6 * 1 + 5] / o->mass, -o->MO[6 * 0 + 5] / o->mass,
-                       o->MO[6 * 0 + 4] / o->mass};
+                             o->MO[6 * 0 + 4] / o->mass};
         for (int i = 0; i < 3; i++)
             o->cg[i] = o->ref[i] + r[i];
         double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];

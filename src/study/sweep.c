@@ -369,7 +369,8 @@ int rf_study_apply(const rf_study *st, size_t k, rf_deck *d, double *vscale, rf_
             for (size_t j = 0; j < d->ncards; j++) {
                 const rf_card *c = &d->cards[j];
                 char nm[9];
-                if (c->type != RF_C_PARAM || strcmp(rf_card_str(c, 0, nm), p->field[0]) != 0) continue;
+                if (c->type != RF_C_PARAM || strcmp(rf_card_str(c, 0, nm), p->field[0]) != 0)
+                    continue;
                 double cur = rf_card_kind(c, 1) == RF_REAL ? c->v[1].r : 0.0;
                 if (rf_deck_set_real(d, j, 1, p->scale ? cur * x : x)) {
                     rf_diag_add(dg, RF_ERROR, st->path, p->line,
