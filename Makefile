@@ -1,6 +1,7 @@
 # rflex: one build.
 #   make            build/rflex
-#   make check      unit and regression tests, under AddressSanitizer and UBSan
+#   make check      the layering check, then unit and regression tests under AddressSanitizer and UBSan
+#   make layering   the modules' dependency graph against docs/layering.md
 #   make demo       the main job on the GR-1 example
 #   make validate   validation cases -> validation/REPORT.md
 #   make bench      benchmarks (times, rates, memory)
@@ -27,7 +28,7 @@ TESTS   := $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 OBJ      := $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 SAN_OBJ  := $(patsubst src/%.c,build/san/%.o,$(LIB_SRC))
 
-.PHONY: all check demo validate bench fuzz deps clean decks mpi check-mpi lint
+.PHONY: all check demo validate bench fuzz deps clean decks mpi check-mpi lint layering
 all: build/rflex
 
 # ---- dependencies ---------------------------------------------------------
@@ -97,7 +98,13 @@ build/tests/%: tests/%.c tests/testutil.h tests/nlhist.h build/librflex-san.a
 	@mkdir -p build/tests
 	$(CC) $(CPPFLAGS) -Itests $(WARN) -O1 -g $(SAN) $< build/librflex-san.a -lcmocka $(LDLIBS) -o $@
 
-check: build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
+# the modules' layering (docs/layering.md), from build/obj's symbols and the
+# sources' includes; the edges it tolerates today are in tests/layering.allow
+layering: build/librflex.a
+	@sh tests/layering.sh
+
+check: build/librflex.a build/rflex build/rflex-san $(addprefix build/tests/,$(TESTS))
+	@sh tests/layering.sh
 	@RFLEX=build/rflex-san ASAN_OPTIONS=detect_leaks=1 sh tests/run.sh $(TESTS)
 
 # ---- static analysis ----------------------------------------------------------
