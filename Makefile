@@ -126,6 +126,7 @@ lint: build/.deps build/.lintdeps
 	$(CPPCHECK) $(CPPFLAGS) src
 	@echo "clang-tidy: $(words $(LIB_SRC) $(CLI_SRC)) files"
 	@printf '%s\n' $(LIB_SRC) $(CLI_SRC) | xargs -P2 -I{} sh tests/tidy.sh {} $(CPPFLAGS) -std=c11
+	@echo "lint: no findings"
 
 # ---- the main job -----------------------------------------------------------
 demo: build/rflex build/.plotdeps
