@@ -144,17 +144,15 @@ static void symv_abs(const rf_csc *A, const double *x, double *y)
 static double rigid_at(const rf_grid *gr, int k, int i)
 {
     double ub[6] = {0};
-    if (k < 3)
-        ub[k] = 1.0;
-    else {
+    if (k >= 3) {
         double w[3] = {0};
         const double *x = gr->x;
         w[k - 3] = 1.0;
         ub[0] = w[1] * x[2] - w[2] * x[1];
         ub[1] = w[2] * x[0] - w[0] * x[2];
         ub[2] = w[0] * x[1] - w[1] * x[0];
-        ub[k] = 1.0;
     }
+    ub[k] = 1.0; /* the translation k, or the rotation k - 3 itself */
     int b = i < 3 ? 0 : 3, c = i % 3;
     return gr->T[c] * ub[b] + gr->T[3 + c] * ub[b + 1] + gr->T[6 + c] * ub[b + 2];
 }
@@ -296,6 +294,13 @@ int rf_sol103_sparse(const rf_model *m, const rf_eigopts *o, rf_diags *dg, rf_mo
     a_int nev = (o->nd > 0 ? o->nd : 20) - (a_int)nr;
     if (nev < 1) nev = 1;
     if ((size_t)nev + nr >= nf) nev = (a_int)(nf - nr) - 1;
+    if (nev < 1) { /* nf <= nr + 1: the rigid-body modes leave Lanczos nothing to find */
+        rf_diag_add(dg, RF_ERROR, top, 0,
+                    "SOL 103: %zu free DOFs and %zu rigid-body modes: no room for an elastic mode",
+                    nf, nr);
+        rc = -2;
+        goto done;
+    }
     d = calloc((size_t)nev, sizeof *d);
     z = calloc((size_t)nev * nf, sizeof *z);
     if (!d || !z || rf_linsys_create(RF_LS_CHOLMOD, &ls)) goto done;
