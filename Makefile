@@ -116,7 +116,9 @@ check: build/librflex.a build/rflex build/rflex-san $(addprefix build/tests/,$(T
 # leaves out $(MPI_SRC): it needs OpenMPI's headers, which the default build
 # does not install (cppcheck reads it). The C libraries' headers (build/.deps)
 # are needed to parse the sources.
-LINT_PKGS := cppcheck clang-tidy
+LINT_PKGS := cppcheck clang-tidy clang-format
+# the C the project formats by .clang-format (lint fails on a file that differs)
+FMT_SRC   := $(wildcard src/*/*.c src/*/*.h include/rflex/*.h tests/*.c tests/*.h bench/*.c tools/*.c fuzz/*.c)
 CPPCHECK  := cppcheck -q -j2 --std=c11 --library=posix --enable=warning,style,portability,performance \
 	--inline-suppr --suppressions-list=.cppcheck-suppress --error-exitcode=1
 build/.lintdeps:
@@ -127,6 +129,7 @@ lint: build/.deps build/.lintdeps
 	$(CPPCHECK) $(CPPFLAGS) src
 	@echo "clang-tidy: $(words $(LIB_SRC) $(CLI_SRC)) files"
 	@printf '%s\n' $(LIB_SRC) $(CLI_SRC) | xargs -P2 -I{} sh tests/tidy.sh {} $(CPPFLAGS) -std=c11
+	clang-format --dry-run -Werror $(FMT_SRC)
 	@echo "lint: no findings"
 
 # ---- the main job -----------------------------------------------------------

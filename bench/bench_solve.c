@@ -207,8 +207,7 @@ static double nl_best(rf_model *m, rf_deck *d, rf_diags *dg, int keep, nl_count 
     for (int k = 0; k < NRUN; k++) {
         *c = c0;
         double t0 = now();
-        *rc = rf_sol129(m, NULL, NULL, dg, keep ? nl_keep_u : NULL, c, nl_count_step,
-                        c);
+        *rc = rf_sol129(m, NULL, NULL, dg, keep ? nl_keep_u : NULL, c, nl_count_step, c);
         best = fmin(best, now() - t0);
         if (*rc) break;
     }

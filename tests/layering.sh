@@ -62,8 +62,8 @@ done >"$tmp/incs"
 
 awk -v allowfile="$allow" '
 BEGIN {
-    n = split("util deck model elem loads solve output study cli", mods, " ")
-    split("0 1 2 3 3 4 5 5 6", lv, " ")
+    n = split("util deck model elem loads solve study output cli", mods, " ")
+    split("0 1 2 3 3 4 5 6 7", lv, " ")
     for (i = 1; i <= n; i++) level[mods[i]] = lv[i]
     # the allow-list: "from -> to  # reason"
     while ((getline l < allowfile) > 0) {

@@ -54,8 +54,7 @@ static inline void logstep(void *vc, const rf_nlstep *s)
 /* Run the deck's first subcase by HHT's alpha (0: the trapezoidal rule),
    with the floating frame's grid-by-grid inertia when grid_inertia is set;
    returns rf_sol129's status. */
-static inline int run_with(const char *text, double alpha, int grid_inertia, hist *h,
-                           rf_diags *dg)
+static inline int run_with(const char *text, double alpha, int grid_inertia, hist *h, rf_diags *dg)
 {
     rf_deck *d = whole(text);
     rf_model *m = model_ok(d, dg);

@@ -253,10 +253,13 @@ static void test_out_dir(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_exit_status),     cmocka_unit_test(test_echo),
+        cmocka_unit_test(test_exit_status),
+        cmocka_unit_test(test_echo),
         cmocka_unit_test(test_check_cross_reference),
-        cmocka_unit_test(test_punch),           cmocka_unit_test(test_punch_sort2),
-        cmocka_unit_test(test_rocket_commands), cmocka_unit_test(test_out_dir),
+        cmocka_unit_test(test_punch),
+        cmocka_unit_test(test_punch_sort2),
+        cmocka_unit_test(test_rocket_commands),
+        cmocka_unit_test(test_out_dir),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -441,7 +441,8 @@ static void test_mpc(void **state)
                  sqrt(12.0 / 4.0)};
         rf_hht newmark;
         rf_hht_of(0.0, &newmark);
-        int rc = rf_sol129(m, &(rf_nlopts){.scheme = &newmark}, NULL, &dg, keep_two, &p, NULL, NULL);
+        int rc =
+            rf_sol129(m, &(rf_nlopts){.scheme = &newmark}, NULL, &dg, keep_two, &p, NULL, NULL);
         if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
         assert_int_equal(rc, 0);
         fprintf(stderr, "MPC (LGDISP %d): error %.3e against the discrete solution, tie %.3e\n", lg,
@@ -500,7 +501,8 @@ static void test_linear_matches_sol109(void **state)
             rf_model *m = model_ok(d, &dg);
             p.which = w;
             int rc = w ? rf_sol109(m, &sch[q], &dg, keep_pair, &p)
-                       : rf_sol129(m, &(rf_nlopts){.scheme = &sch[q]}, NULL, &dg, keep_pair, &p, NULL, NULL);
+                       : rf_sol129(m, &(rf_nlopts){.scheme = &sch[q]}, NULL, &dg, keep_pair, &p,
+                                   NULL, NULL);
             if (rc) rf_diags_print(&dg, stderr, RF_NOTE);
             assert_int_equal(rc, 0);
             rf_model_destroy(&m);

@@ -43,26 +43,18 @@ typedef union rf_val {
 
 /* Every bulk-data card rflex reads: NASTRAN's, then rflex's own rocket cards
  * (RK..., docs/cards.md). */
-#define RF_CARD_LIST(X)                                                                            \
-    X(GRID)                                                                                        \
-    X(GRDSET)                                                                                      \
-    X(CORD1R)                                                                                      \
-    X(CORD2R)                                                                                      \
-    X(SPOINT)                                                                                      \
-    X(EPOINT)                                                                                      \
-    X(CBEAM)                                                                                       \
-    X(BEAMOR)                                                                                      \
-    X(PBEAM)                                                                                       \
-    X(PBEAML)                                                                                      \
-    X(CBAR)                                                                                        \
-    X(BAROR) X(PBAR) X(PBARL) X(CROD) X(PROD) X(CONROD) X(CONM2) X(CONM1) X(CMASS1) X(CMASS2)      \
-        X(PMASS) X(CELAS1) X(CELAS2) X(PELAS) X(CDAMP1) X(CDAMP2) X(PDAMP) X(MAT1) X(SPC) X(SPC1)  \
-            X(SPCADD) X(SPCD) X(MPC) X(TF) X(NOLIN1) X(NOLIN2) X(NOLIN3) X(NOLIN4) X(TLOAD1)       \
-                X(TLOAD2) X(DAREA) X(DLOAD) X(DELAY) X(TABLED1) X(TABLED2) X(TABLED3) X(TABLED4)   \
-                    X(FORCE) X(FORCE1) X(FORCE2) X(MOMENT) X(MOMENT1) X(MOMENT2) X(LOAD) X(GRAV)   \
-                        X(RFORCE) X(TSTEPNL) X(TSTEP) X(TIC) X(NLPARM) X(EIGRL) X(EIGR) X(PARAM)   \
-                            X(RKTHRST) X(RKMISAL) X(RKSPIN) X(RKIMBAL) X(RKFLITE) X(RKAERO) X(RKDRAG) \
-                                X(RKMONIT)
+/* clang-format off */
+#define RF_CARD_LIST(X) \
+    X(GRID) X(GRDSET) X(CORD1R) X(CORD2R) X(SPOINT) X(EPOINT) \
+    X(CBEAM) X(BEAMOR) X(PBEAM) X(PBEAML) X(CBAR) X(BAROR) X(PBAR) X(PBARL) \
+    X(CROD) X(PROD) X(CONROD) X(CONM2) X(CONM1) X(CMASS1) X(CMASS2) X(PMASS) \
+    X(CELAS1) X(CELAS2) X(PELAS) X(CDAMP1) X(CDAMP2) X(PDAMP) X(MAT1) \
+    X(SPC) X(SPC1) X(SPCADD) X(SPCD) X(MPC) X(TF) X(NOLIN1) X(NOLIN2) X(NOLIN3) X(NOLIN4) \
+    X(TLOAD1) X(TLOAD2) X(DAREA) X(DLOAD) X(DELAY) X(TABLED1) X(TABLED2) X(TABLED3) X(TABLED4) \
+    X(FORCE) X(FORCE1) X(FORCE2) X(MOMENT) X(MOMENT1) X(MOMENT2) X(LOAD) X(GRAV) X(RFORCE) \
+    X(TSTEPNL) X(TSTEP) X(TIC) X(NLPARM) X(EIGRL) X(EIGR) X(PARAM) \
+    X(RKTHRST) X(RKMISAL) X(RKSPIN) X(RKIMBAL) X(RKFLITE) X(RKAERO) X(RKDRAG) X(RKMONIT)
+/* clang-format on */
 
 typedef enum rf_card_type {
 #define RF_X_ENUM(name) RF_C_##name,

@@ -199,8 +199,8 @@ typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, c
  * the same axes. r keeps the flight and coefficients of the last time asked
  * for (Newton evaluates one time several times a step) and the monitors'
  * angles: the loads and rf_rocket_alpha write it. */
-void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x,
-                     const double *R, const double *v, double *f, rf_rkadd_fn add, void *ctx);
+void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x, const double *R,
+                     const double *v, double *f, rf_rkadd_fn add, void *ctx);
 
 /* The same, of the parts named: RF_RK_POINT the loads at a grid or two
  * (thrust, its misalignment, the imbalances), RF_RK_SPREAD those over every
@@ -226,8 +226,8 @@ size_t rf_rocket_pairs(const rf_rocket *r, int32_t *pairs);
  * rf_rocket_loads). */
 size_t rf_rocket_nmonitors(const rf_rocket *r);
 const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit);
-void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x,
-                     const double *R, const double *v, double *alpha);
+void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x, const double *R,
+                     const double *v, double *alpha);
 /* The same at the time and state of the last rf_rocket_loads. */
 void rf_rocket_alpha_last(const rf_rocket *r, double *alpha);
 

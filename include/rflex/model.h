@@ -60,8 +60,8 @@ typedef struct rf_rod {
     uint32_t card;
     int32_t ga, gb;
     double E, G, A, J, m;
-    double ge; /* MAT1 GE */
-    double C;  /* torsional stress coefficient (PROD, CONROD C) */
+    double ge;  /* MAT1 GE */
+    double C;   /* torsional stress coefficient (PROD, CONROD C) */
     int conrod; /* 1 for a CONROD, 0 for a CROD */
 } rf_rod;
 
@@ -241,18 +241,26 @@ typedef struct rf_eigopts {
 enum { RF_EIG_AUTO, RF_EIG_DENSE, RF_EIG_SPARSE };
 
 /* The rocket cards (docs/cards.md), field by field. */
-enum { RF_RK_THRST, RF_RK_MISAL, RF_RK_SPIN, RF_RK_IMBAL, RF_RK_FLITE, RF_RK_AERO, RF_RK_DRAG,
-       RF_RK_MONIT };
+enum {
+    RF_RK_THRST,
+    RF_RK_MISAL,
+    RF_RK_SPIN,
+    RF_RK_IMBAL,
+    RF_RK_FLITE,
+    RF_RK_AERO,
+    RF_RK_DRAG,
+    RF_RK_MONIT
+};
 extern const char *const rf_rkcard_name[]; /* "RKTHRST", ... by RF_RK_* */
 typedef struct rf_rkcard {
     int kind; /* RF_RK_* */
     uint32_t card;
-    int32_t g;         /* RKTHRST G1; RKIMBAL, RKAERO, RKMONIT G; RKSPIN AXISG (0: blank) */
-    int32_t g2;        /* RKTHRST G2 */
-    int32_t tid, tid2; /* RKTHRST, RKSPIN, RKAERO, RKDRAG TID; RKFLITE TV and TH (0: blank) */
-    double scale;      /* RKTHRST, RKSPIN SCALE */
-    double angle, offset;     /* RKMISAL */
-    double mass, radius;      /* RKIMBAL */
+    int32_t g;            /* RKTHRST G1; RKIMBAL, RKAERO, RKMONIT G; RKSPIN AXISG (0: blank) */
+    int32_t g2;           /* RKTHRST G2 */
+    int32_t tid, tid2;    /* RKTHRST, RKSPIN, RKAERO, RKDRAG TID; RKFLITE TV and TH (0: blank) */
+    double scale;         /* RKTHRST, RKSPIN SCALE */
+    double angle, offset; /* RKMISAL */
+    double mass, radius;  /* RKIMBAL */
     double aref, rho, asound; /* RKFLITE */
     int qsteady;              /* RKFLITE */
     int32_t id;               /* RKMONIT */
@@ -267,7 +275,7 @@ typedef struct rf_model {
     const char *file;           /* the deck's top file, for messages without a card */
     int32_t subcase;            /* the subcase it was built for */
     rf_modsub sub;              /* its case control */
-    rf_coord *coords; /* owned: basic (id 0) and every resolved CORD2R/CORD1R */
+    rf_coord *coords;           /* owned: basic (id 0) and every resolved CORD2R/CORD1R */
     size_t ncoords;
     rf_grid *grids; /* owned, sorted by id */
     size_t ngrids;
@@ -383,7 +391,6 @@ const char *rf_model_where(const rf_model *m, uint32_t card, uint32_t *line);
 int rf_eigopts_of(const struct rf_deck *d, int32_t method, rf_diags *diags, rf_eigopts *o);
 
 /* ---- tables: TABLED1-4 ----------------------------------------------------- */
-
 
 /* The table of that id (TABLED1 first, then TABLED2, 3, 4), or NULL. */
 const rf_table *rf_model_table(const rf_model *m, int32_t id);

@@ -99,7 +99,6 @@ typedef struct rf_statics {
     double t_pattern, t_assemble, t_factor, t_solve; /* seconds per phase (wall) */
 } rf_statics;
 
-
 /* Linear statics K u = P with the subcase's SPCs (enforced values too),
  * CHOLMOD; a singular model is reported by grid and component. */
 int rf_sol101(const rf_model *m, rf_diags *diags, rf_statics *out);
@@ -108,7 +107,6 @@ void rf_statics_free(rf_statics *s);
 /* Dense LAPACK up to this many unconstrained DOFs, sparse Lanczos above. */
 #define RF_EIG_DENSE_MAX 2000
 /* rf_eigopts (rflex/model.h): the EIGR/EIGRL of a METHOD, path RF_EIG_*. */
-
 
 typedef struct rf_modes {
     size_t n;       /* modes found */
@@ -129,7 +127,6 @@ int rf_sol103(const rf_model *m, const rf_eigopts *o, rf_diags *diags, rf_modes 
 void rf_modes_free(rf_modes *md);
 
 /* The static and dynamic loads (rf_load_vector, rf_dload_build) are in rflex/loads.h. */
-
 
 /* ---- linear transient: Newmark / HHT-alpha --------------------------------- */
 

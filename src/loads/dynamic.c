@@ -33,8 +33,8 @@ static int at_dofs(const rf_model *m, int32_t id, int64_t comp, double v, double
 
 /* DAREA or DELAY entries of a SID into x; the number of cards found, or -1
  * on a missing grid. */
-static int triples(const rf_model *m, const rf_dofval *v, size_t nv, const char *name,
-                   int32_t sid, rf_diags *dg, double *x)
+static int triples(const rf_model *m, const rf_dofval *v, size_t nv, const char *name, int32_t sid,
+                   rf_diags *dg, double *x)
 {
     int found = 0;
     uint32_t last = UINT32_MAX;
@@ -177,8 +177,7 @@ static int build(const rf_model *m, int32_t sid, int follow, rf_diags *dg, rf_dl
             int n = tloads(out, m, li, S * m->comb_s[k], follow, dg);
             if (n < 0) rc = -1;
             if (n == 0) {
-                card_err(m, dg, c->card, "DLOAD %d: load set %d has no TLOAD1 or TLOAD2", sid,
-                         li);
+                card_err(m, dg, c->card, "DLOAD %d: load set %d has no TLOAD1 or TLOAD2", sid, li);
                 rc = -1;
             }
         }

@@ -479,8 +479,8 @@ typedef struct line {
     double c[3], e[3], b[3];
 } line;
 
-static void fit(rf_rocket *r, const double tf[3], const double *x, const double *R,
-                const double *v, line *L)
+static void fit(rf_rocket *r, const double tf[3], const double *x, const double *R, const double *v,
+                line *L)
 {
     double g[3] = {0}, vb[3] = {0}, c[3] = {0}; /* sums in locals, not through L */
     memset(L, 0, sizeof *L);
@@ -621,9 +621,8 @@ static void monitors(const rf_rocket *r, const rf_flight *fl, const double tf[3]
     }
 }
 
-void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x,
-                     const double *R, const double *v, double *restrict f, rf_rkadd_fn add,
-                     void *ctx)
+void rf_rocket_loads(rf_rocket *r, double t, const double *Rf, const double *x, const double *R,
+                     const double *v, double *restrict f, rf_rkadd_fn add, void *ctx)
 {
     rf_rocket_loads_of(r, RF_RK_POINT | RF_RK_SPREAD, t, Rf, x, R, v, f, add, ctx);
 }
@@ -651,7 +650,7 @@ void rf_rocket_loads_of(rf_rocket *r, int parts, double t, const double *Rf, con
     int point = parts & RF_RK_POINT, spread = parts & RF_RK_SPREAD;
     line L;
     if (spread) fit(r, tf, x, R, v, &L);
-    double K[9], C[9], S1[9], S2[9];
+    double K[9], S1[9];
     /* thrust along G1 -> G2, tilted by the misalignment towards N (which turns
        with G1), its line moved OFFSET along the tilt */
     if (point && r->have_thrust && fl.thrust != 0.0) {
@@ -794,6 +793,7 @@ void rf_rocket_loads_of(rf_rocket *r, int parts, double t, const double *Rf, con
             rf_skew(tt, St);
             rf_m3m(A, St, K);
             if (r->qsteady && lw > 0) { /* dF/dv = -Q P_t (I - w w^T) P_0 / |w| */
+                double C[9], S2[9];
                 for (int i = 0; i < 3; i++)
                     for (int j = 0; j < 3; j++) {
                         S1[3 * i + j] = (i == j) - tt[i] * tt[j];
@@ -853,8 +853,8 @@ const char *rf_rocket_monitor(const rf_rocket *r, size_t k, double *limit)
     return r->mo[k].name;
 }
 
-void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x,
-                     const double *R, const double *v, double *alpha)
+void rf_rocket_alpha(rf_rocket *r, double t, const double *Rf, const double *x, const double *R,
+                     const double *v, double *alpha)
 {
     const rf_flight fl = flight_at(r, t)->fl;
     double tf[3];

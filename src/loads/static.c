@@ -8,8 +8,8 @@
 #include "rflex/loads.h"
 
 /* "FORCE 2: <what> <id> <tail>", located at the load card */
-static void where_err(const rf_model *m, rf_diags *dg, const rf_sload *c, const char *what,
-                      long id, const char *tail)
+static void where_err(const rf_model *m, rf_diags *dg, const rf_sload *c, const char *what, long id,
+                      const char *tail)
 {
     uint32_t line;
     const char *file = rf_model_where(m, c->card, &line);
@@ -129,8 +129,8 @@ static int simple_set(const rf_model *m, int32_t sid, double s, rf_diags *dg, do
                 continue;
             }
             if (two) {
-                double c3[3] = {n[1] * n2[2] - n[2] * n2[1], n[2] * n2[0] - n[0] * n2[2],
-                                n[0] * n2[1] - n[1] * n2[0]};
+                const double c3[3] = {n[1] * n2[2] - n[2] * n2[1], n[2] * n2[0] - n[0] * n2[2],
+                                      n[0] * n2[1] - n[1] * n2[0]};
                 double l = sqrt(c3[0] * c3[0] + c3[1] * c3[1] + c3[2] * c3[2]);
                 if (l == 0) {
                     where_err(m, dg, c, "at grid", (long)m->grids[g].id,
@@ -206,7 +206,6 @@ int rf_load_vector_follow(const rf_model *m, int32_t sid, rf_diags *dg, double *
     }
     return 0;
 }
-
 
 int rf_load_set_has(const rf_model *m, int32_t sid)
 {

@@ -478,8 +478,8 @@ static int conm2_of(rf_build *b, uint32_t card, rf_conm *e)
                 I[3 * i + j] = s;
             }
     }
-    double R[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0},
-           rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    const double R[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
+    double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
             e->M[6 * i + j] = i == j ? m : 0.0;

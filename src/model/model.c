@@ -90,9 +90,10 @@ static int build_grids(rf_build *b)
                     s += 2;
                 }
                 for (int64_t id = lo; id <= hi; id++)
-                    m->grids[m->ngrids++] =
-                        (rf_grid){.id = (int32_t)id, .scalar = 1,
-                                  .epoint = c->type == RF_C_EPOINT, .card = (uint32_t)j};
+                    m->grids[m->ngrids++] = (rf_grid){.id = (int32_t)id,
+                                                      .scalar = 1,
+                                                      .epoint = c->type == RF_C_EPOINT,
+                                                      .card = (uint32_t)j};
             }
         }
     }
@@ -143,7 +144,7 @@ static void build_params(rf_build *b)
     if ((p = param(b->deck, "RFNOLIN"))) {
         rf_card_str(p, RF_PARAM_V1, v);
         m->nolin_lag = !strcmp(v, "LAGGED");
-        if (!m->nolin_lag && strcmp(v, "IMPLICIT"))
+        if (!m->nolin_lag && strcmp(v, "IMPLICIT") != 0)
             rf_build_err(b, (uint32_t)(p - b->deck->cards),
                          "PARAM RFNOLIN: expected IMPLICIT or LAGGED, got \"%.8s\"", v);
     }
@@ -339,7 +340,7 @@ static int build_mpc(rf_build *b, int32_t sid)
         int64_t dep_comp = 0;
         double a1 = 0;
         for (uint32_t L = 0; 8 * L < c->n; L++) {
-            uint32_t starts[2] = {L ? 8 * L + 1 : 1, L ? 8 * L + 4 : 4};
+            const uint32_t starts[2] = {L ? 8 * L + 1 : 1, L ? 8 * L + 4 : 4};
             for (int q = 0; q < 2; q++) {
                 uint32_t s0 = starts[q];
                 if (s0 + 2 >= c->n + 1 || rf_card_kind(c, s0) != RF_INT) continue;

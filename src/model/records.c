@@ -43,14 +43,22 @@ int rf_table_copy(const rf_table *src, rf_table *t)
 static int sload_kind(int type)
 {
     switch (type) {
-    case RF_C_FORCE: return RF_SL_FORCE;
-    case RF_C_MOMENT: return RF_SL_MOMENT;
-    case RF_C_FORCE1: return RF_SL_FORCE1;
-    case RF_C_FORCE2: return RF_SL_FORCE2;
-    case RF_C_MOMENT1: return RF_SL_MOMENT1;
-    case RF_C_MOMENT2: return RF_SL_MOMENT2;
-    case RF_C_GRAV: return RF_SL_GRAV;
-    default: return -1;
+    case RF_C_FORCE:
+        return RF_SL_FORCE;
+    case RF_C_MOMENT:
+        return RF_SL_MOMENT;
+    case RF_C_FORCE1:
+        return RF_SL_FORCE1;
+    case RF_C_FORCE2:
+        return RF_SL_FORCE2;
+    case RF_C_MOMENT1:
+        return RF_SL_MOMENT1;
+    case RF_C_MOMENT2:
+        return RF_SL_MOMENT2;
+    case RF_C_GRAV:
+        return RF_SL_GRAV;
+    default:
+        return -1;
     }
 }
 
@@ -198,9 +206,8 @@ static void tstep_of(rf_model *m, const rf_card *c, uint32_t j, size_t *nseg, rf
         rf_tstepseg *g = &m->tstep_seg[(*nseg)++];
         g->n = (size_t)rf_card_int(c, sN);
         g->dt = rf_card_real(c, sD);
-        g->no = rf_card_kind(c, sO) == RF_INT && rf_card_int(c, sO) > 0
-                    ? (size_t)rf_card_int(c, sO)
-                    : 1;
+        g->no = rf_card_kind(c, sO) == RF_INT && rf_card_int(c, sO) > 0 ? (size_t)rf_card_int(c, sO)
+                                                                        : 1;
         e->n++;
     }
 }
@@ -214,6 +221,16 @@ static void rk_dir(const rf_card *c, uint32_t s, rf_rkcard *e)
         e->n_blank &= rf_card_kind(c, s + (uint32_t)i) == RF_BLANK;
     }
 }
+
+/* the RK cards' kinds in the card table's order */
+_Static_assert(RF_C_RKMISAL - RF_C_RKTHRST == RF_RK_MISAL &&
+                   RF_C_RKSPIN - RF_C_RKTHRST == RF_RK_SPIN &&
+                   RF_C_RKIMBAL - RF_C_RKTHRST == RF_RK_IMBAL &&
+                   RF_C_RKFLITE - RF_C_RKTHRST == RF_RK_FLITE &&
+                   RF_C_RKAERO - RF_C_RKTHRST == RF_RK_AERO &&
+                   RF_C_RKDRAG - RF_C_RKTHRST == RF_RK_DRAG &&
+                   RF_C_RKMONIT - RF_C_RKTHRST == RF_RK_MONIT,
+               "RF_RK_* follow RF_C_RKTHRST..RF_C_RKMONIT");
 
 static void rk_of(const rf_model *m, const rf_card *c, uint32_t j, rf_rkcard *e)
 {
@@ -258,7 +275,9 @@ static void rk_of(const rf_model *m, const rf_card *c, uint32_t j, rf_rkcard *e)
         e->g = (int32_t)rf_card_int(c, RF_RKAERO_G);
         e->tid = (int32_t)rf_card_int(c, RF_RKAERO_TID);
         break;
-    case RF_C_RKDRAG: e->tid = (int32_t)rf_card_int(c, RF_RKDRAG_TID); break;
+    case RF_C_RKDRAG:
+        e->tid = (int32_t)rf_card_int(c, RF_RKDRAG_TID);
+        break;
     case RF_C_RKMONIT:
         e->id = (int32_t)rf_card_int(c, RF_RKMONIT_ID);
         e->g = (int32_t)rf_card_int(c, RF_RKMONIT_G);
@@ -266,7 +285,8 @@ static void rk_of(const rf_model *m, const rf_card *c, uint32_t j, rf_rkcard *e)
         rf_card_str(c, RF_RKMONIT_NAME, e->name);
         rk_dir(c, RF_RKMONIT_N1, e);
         break;
-    default: break;
+    default:
+        break;
     }
 }
 
@@ -446,21 +466,43 @@ int rf_build_records(rf_build *b, const rf_subcase *sc)
         case RF_C_TABLED1:
         case RF_C_TABLED2:
         case RF_C_TABLED3:
-        case RF_C_TABLED4: nt++; break;
-        case RF_C_LOAD: nlc++, nterm += c->n / 2; break;
-        case RF_C_DLOAD: ndc++, nterm += c->n / 2; break;
-        case RF_C_DAREA: nda += 2; break;
-        case RF_C_DELAY: nde += 2; break;
-        case RF_C_SPCD: nsp += 2; break;
-        case RF_C_TIC: ntic++; break;
+        case RF_C_TABLED4:
+            nt++;
+            break;
+        case RF_C_LOAD:
+            nlc++, nterm += c->n / 2;
+            break;
+        case RF_C_DLOAD:
+            ndc++, nterm += c->n / 2;
+            break;
+        case RF_C_DAREA:
+            nda += 2;
+            break;
+        case RF_C_DELAY:
+            nde += 2;
+            break;
+        case RF_C_SPCD:
+            nsp += 2;
+            break;
+        case RF_C_TIC:
+            ntic++;
+            break;
         case RF_C_TLOAD1:
-        case RF_C_TLOAD2: ntl++; break;
+        case RF_C_TLOAD2:
+            ntl++;
+            break;
         case RF_C_NOLIN1:
         case RF_C_NOLIN2:
         case RF_C_NOLIN3:
-        case RF_C_NOLIN4: nnol++; break;
-        case RF_C_TF: ntf++, ntfterm += c->n / 8 + 1; break;
-        case RF_C_TSTEP: nts++, nseg += c->n / 8 + 1; break;
+        case RF_C_NOLIN4:
+            nnol++;
+            break;
+        case RF_C_TF:
+            ntf++, ntfterm += c->n / 8 + 1;
+            break;
+        case RF_C_TSTEP:
+            nts++, nseg += c->n / 8 + 1;
+            break;
         default:
             if (sload_kind(c->type) >= 0) nsl++;
             if (c->type >= RF_C_RKTHRST && c->type <= RF_C_RKMONIT) nrk++;
@@ -497,11 +539,21 @@ int rf_build_records(rf_build *b, const rf_subcase *sc)
             if (rf_table_build(c, &m->tables[m->ntables])) return -1;
             m->ntables++;
             break;
-        case RF_C_LOAD: combo_of(m, c, cj, &kcomb, &m->loadc[m->nloadc++]); break;
-        case RF_C_DLOAD: combo_of(m, c, cj, &kcomb, &m->dloadc[m->ndloadc++]); break;
-        case RF_C_DAREA: triples_of(c, cj, m->darea, &m->ndarea); break;
-        case RF_C_DELAY: triples_of(c, cj, m->delay, &m->ndelay); break;
-        case RF_C_SPCD: triples_of(c, cj, m->spcd, &m->nspcd); break;
+        case RF_C_LOAD:
+            combo_of(m, c, cj, &kcomb, &m->loadc[m->nloadc++]);
+            break;
+        case RF_C_DLOAD:
+            combo_of(m, c, cj, &kcomb, &m->dloadc[m->ndloadc++]);
+            break;
+        case RF_C_DAREA:
+            triples_of(c, cj, m->darea, &m->ndarea);
+            break;
+        case RF_C_DELAY:
+            triples_of(c, cj, m->delay, &m->ndelay);
+            break;
+        case RF_C_SPCD:
+            triples_of(c, cj, m->spcd, &m->nspcd);
+            break;
         case RF_C_TIC: {
             rf_dofval *e = &m->tic[m->ntic++];
             e->sid = (int32_t)rf_card_int(c, 0);
@@ -514,14 +566,23 @@ int rf_build_records(rf_build *b, const rf_subcase *sc)
             break;
         }
         case RF_C_TLOAD1:
-        case RF_C_TLOAD2: tload_of(c, cj, &m->tloads[m->ntloads++]); break;
+        case RF_C_TLOAD2:
+            tload_of(c, cj, &m->tloads[m->ntloads++]);
+            break;
         case RF_C_NOLIN1:
         case RF_C_NOLIN2:
         case RF_C_NOLIN3:
-        case RF_C_NOLIN4: nolin_of(c, cj, &m->nolins[m->nnolins++]); break;
-        case RF_C_TF: tf_of(m, c, cj, &kterm, &m->tfs[m->ntfs++]); break;
-        case RF_C_TSTEP: tstep_of(m, c, cj, &kseg, &m->tsteps[m->ntsteps++]); break;
-        default: break;
+        case RF_C_NOLIN4:
+            nolin_of(c, cj, &m->nolins[m->nnolins++]);
+            break;
+        case RF_C_TF:
+            tf_of(m, c, cj, &kterm, &m->tfs[m->ntfs++]);
+            break;
+        case RF_C_TSTEP:
+            tstep_of(m, c, cj, &kseg, &m->tsteps[m->ntsteps++]);
+            break;
+        default:
+            break;
         }
     }
     /* the subcase's solution control: TSTEPNL = n (or TSTEP = n naming a

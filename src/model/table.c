@@ -13,8 +13,8 @@ int rf_table_build(const rf_card *c, rf_table *t)
               : c->type == RF_C_TABLED2 ? 2
               : c->type == RF_C_TABLED3 ? 3
                                         : 4;
-    char s[9];
     if (t->kind == 1) {
+        char s[9];
         t->xlog = !strcmp(rf_card_str(c, 1, s), "LOG");
         t->ylog = !strcmp(rf_card_str(c, 2, s), "LOG");
     } else {
@@ -43,6 +43,7 @@ int rf_table_build(const rf_card *c, rf_table *t)
         t->x[t->n] = rf_card_real(c, q);
         t->y[t->n++] = rf_card_real(c, q + 1);
     }
+    /* NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult): x[0..n) are set above */
     if (t->kind != 4 && t->n >= 2 && t->x[t->n - 1] < t->x[0])
         for (size_t a = 0, b = t->n - 1; a < b; a++, b--) {
             double tx = t->x[a], ty = t->y[a];

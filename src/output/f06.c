@@ -170,6 +170,7 @@ static const char *const vec_title[OUT_NVEC] = {
     "                                             A C C E L E R A T I O N   V E C T O R",
     "                                               L O A D   V E C T O R",
     "                                 N O N - L I N E A R - F O R C E   V E C T O R",
+    /* NOLINTNEXTLINE(bugprone-suspicious-missing-comma): one title, split */
     "                               F O R C E S   O F   S I N G L E - P O I N T   "
     "C O N S T R A I N T"};
 

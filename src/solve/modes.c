@@ -105,7 +105,7 @@ static int sol103_dense(const rf_model *m, const double *K, const double *M, con
     out->lambda = malloc((nf ? nf : 1) * sizeof *out->lambda);
     out->kgen = malloc((nf ? nf : 1) * sizeof *out->kgen);
     out->mgen = malloc((nf ? nf : 1) * sizeof *out->mgen);
-    out->phi = calloc((nf ? nf : 1) * n, sizeof *out->phi);
+    out->phi = calloc((nf ? nf : 1) * (n ? n : 1), sizeof *out->phi);
     if (!out->lambda || !out->kgen || !out->mgen || !out->phi) goto done;
     double *z = malloc((nf ? nf : 1) * sizeof *z);
     if (!z) goto done;

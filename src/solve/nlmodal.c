@@ -263,7 +263,7 @@ static void map(nl *s, int full, int rocket)
         if (!gset && !rkg && (!own || md->iv)) continue;
         const rf_grid *gr = &m->grids[g];
         const double *ue = md->ue + 6 * g, *ve = md->ve + 6 * g, *ae = md->ae + 6 * g;
-        double r[3], t1[3], t2[3], wr[3], w[3];
+        double r[3], t1[3], t2[3], wr[3];
         for (int i = 0; i < 3; i++)
             r[i] = gr->x[i] - xc[i] + ue[i];
         rf_cross(Om, r, wr); /* Om x r, in the velocity and the acceleration */
@@ -301,7 +301,7 @@ static void map(nl *s, int full, int rocket)
         for (int i = 0; i < 3; i++)
             Ami[i] = ea[i] + t1[i] + ae[3 + i];
         if (acc) {
-            double ab[3], aa[3];
+            double ab[3], aa[3], w[3];
             memcpy(s->Am + 3 * g, Ami, sizeof Ami);
             rf_m3v(R, t1b, ab);
             for (int i = 0; i < 3; i++)
@@ -322,7 +322,7 @@ static void map(nl *s, int full, int rocket)
         rf_nl_body_inertia(b, E, Omi, Ami, ab2, fI, fI + 3, JO, ce);
         /* the kinetic energy, as the direct path's kinetic() in these axes:
            the grid's velocity w_b = R^T v */
-        double wb[3] = {vfb[0] + t1v[0], vfb[1] + t1v[1], vfb[2] + t1v[2]};
+        const double wb[3] = {vfb[0] + t1v[0], vfb[1] + t1v[1], vfb[2] + t1v[2]};
         T += 0.5 * b->m * (wb[0] * wb[0] + wb[1] * wb[1] + wb[2] * wb[2]) +
              0.5 * (Omi[0] * JO[0] + Omi[1] * JO[1] + Omi[2] * JO[2]);
         if (b->c[0] != 0 || b->c[1] != 0 || b->c[2] != 0) {
@@ -787,7 +787,7 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
            below (lagg is within active: the full evaluations rewrite fb) */
         if (visit && !visit[g]) continue;
         const rf_grid *gr = &m->grids[g];
-        double rg[6], rs[6], F[3], M[3], c[3];
+        double rs[6], F[3], M[3], c[3];
         double pa[6] = {0}; /* the applied loads, frame axes */
         if (s->have_dl) {   /* the g-set loads of this evaluation */
             tob(gr, s->p + gr->dof, F);
@@ -798,6 +798,7 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
         if (md->own) { /* HHT's start term on z, below */
             memset(fb, 0, 6 * sizeof *fb);
         } else { /* HHT's start term and the direct path's grid bodies, on the g-set */
+            double rg[6];
             for (int i = 0; i < 6; i++) {
                 size_t k = (size_t)gr->dof + (size_t)i;
                 rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
@@ -1036,7 +1037,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
     nlmodal *md = s->md;
     const rf_nlctl *c = &s->ctl;
     size_t nz = md->nz;
-    double t = t0 + s->h, rn = 0, refn = 0;
+    double t = t0 + s->h, rn = 0;
     int ndiv = 0, fresh = 0;
     memset(si, 0, sizeof *si);
     predict(s);
@@ -1080,7 +1081,7 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
         /* (a growth is measured from a full evaluation's residual) */
         double rold = it && (it > 1 || full0) ? rn : INFINITY;
         rn = sqrt(dot(md->r, md->r, nz));
-        refn = sqrt(dot(md->ref, md->ref, nz));
+        double refn = sqrt(dot(md->ref, md->ref, nz));
 
         /* a fresh tangent also when the applied loads changed by a tenth since
            the last one: its follower, aerodynamic and geometric stiffness grow
@@ -1143,7 +1144,6 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
                 return 1;
             }
             rn = sqrt(dot(md->r, md->r, nz));
-            refn = sqrt(dot(md->ref, md->ref, nz));
             full0 = 1;
         }
         if (want) {
@@ -1287,7 +1287,7 @@ static int project(nl *s, const double *y, const double *pr, double w6[6], doubl
         return -1;
     }
     double Mr[36] = {0}, br[6] = {0};
-    lapack_int na = 0, ax[6], piv[6];
+    lapack_int na = 0, ax[6] = {0}, piv[6];
     for (int i = 0; i < 6; i++)
         if (md->allow[i]) ax[na++] = i;
     gemv(md->Md, nf, y, My);
@@ -1415,9 +1415,9 @@ int rf_nlm_start(nl *s, double t, rf_diags *dg)
     md->factored = 0;
     s->s = keep;
     if (!rc) rc = eval(s, t, md->r, NULL, 0); /* the g-set arrays and fe at the start */
-    if (!rc) geo_forces(md);
-    if (!rc) publish(s);
     if (!rc) { /* the applied loads at the start, for the first step's work */
+        geo_forces(md);
+        publish(s);
         memcpy(md->x0, md->x, sizeof md->x);
         memcpy(md->q0, md->q, nq * sizeof *md->q);
         memset(md->dth, 0, sizeof md->dth);
@@ -1488,8 +1488,8 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
     size_t nf = s->n, nfs = s->nf, ng = m->ngrids; /* g-set shapes; f-set matrices */
     int nmw = m->rfmodal;
     nlmodal *md = calloc(1, sizeof *md);
-    double *K = malloc(nf * nf * sizeof *K), *C = malloc(nf * nf * sizeof *C);
-    double *M = malloc(nf * nf * sizeof *M), *B = malloc(nf * nf * sizeof *B);
+    double *K = calloc(nf * nf + 1, sizeof *K), *C = calloc(nf * nf + 1, sizeof *C);
+    double *M = calloc(nf * nf + 1, sizeof *M), *B = malloc(nf * nf * sizeof *B);
     double *Pr = calloc(6 * nf, sizeof *Pr), *MPr = calloc(6 * nf, sizeof *MPr);
     size_t nwant = (size_t)nmw + 6 > nf ? nf : (size_t)nmw + 6;
     double *mu = malloc(nf * sizeof *mu), *Z = malloc(nf * nwant * sizeof *Z);
@@ -1510,8 +1510,10 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
         if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, K);
         s->lin_c = 1.0;
         if (!fr) fr = rf_nl_forces(s, 0.0, 1, 0);
-        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, C);
-        if (!fr) fr = rf_nl_forces(s, 0.0, 1, 1);
+        if (!fr) {
+            rf_nl_densify(s, Tf), to_gset(s, Tf, C);
+            fr = rf_nl_forces(s, 0.0, 1, 1);
+        }
         if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, M);
         s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
         if (fr) goto done;
@@ -1631,12 +1633,13 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
         for (size_t k = 0; k < tl->fol.n; k++) {
             const rf_follower *fo = &tl->fol.v[k];
             const rf_grid *gr = &m->grids[fo->g];
-            double a[3], b[3], cv[3];
+            double a[3], cv[3];
             const double *x0 = m->grids[fo->gg[0]].x, *x1 = m->grids[fo->gg[1]].x;
             for (int i = 0; i < 3; i++)
                 a[i] = x1[i] - x0[i];
             if (fo->two) {
                 const double *x2 = m->grids[fo->gg[2]].x, *x3 = m->grids[fo->gg[3]].x;
+                double b[3];
                 for (int i = 0; i < 3; i++)
                     b[i] = x3[i] - x2[i];
                 rf_cross(a, b, cv);

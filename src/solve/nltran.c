@@ -212,8 +212,9 @@ static void predict(nl *s)
     for (size_t g = 0; g < m->ngrids; g++) {
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar || s->rfix[g]) continue;
-        double th[3], E[9], w[3];
+        double th[3], E[9];
         if (s->hp > 0 || s->statics) {
+            double w[3];
             for (int i = 0; i < 3; i++)
                 w[i] = x * s->dup[gr->dof + 3 + i];
             tob(gr, w, th);
@@ -283,7 +284,8 @@ static void followers(nl *s, double t, double *p, int tangent, double c)
             }
             double l = sqrt(dot(cv, cv, 3));
             if (!(l > 0)) continue; /* reported when the loads were built */
-            double n[3] = {cv[0] / l, cv[1] / l, cv[2] / l}, vb[3], vc[3];
+            const double n[3] = {cv[0] / l, cv[1] / l, cv[2] / l};
+            double vb[3], vc[3];
             for (int i = 0; i < 3; i++)
                 vb[i] = F * n[i];
             int k0 = fo->moment ? 3 : 0;
@@ -486,8 +488,8 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
     if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
     if (tangent) {
-        double cf[3] = {cK, c1 * cC, cI};
-        int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
+        const double cf[3] = {cK, c1 * cC, cI};
+        const int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
         for (int q = 0; q < 3; q++) {
             if (!have[q] || cf[q] == 0.0) continue;
             for (size_t r = 0; r < s->nct[q]; r++)
@@ -585,7 +587,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         rf_m3v(R, JO, Jw);
         double Sr[9], Bk[9], cm = cI + (mass_only ? 0.0 : c1 * cC * a1);
         rf_skew(r, Sr);
-        double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         for (int i = 0; i < 9; i++)
             Bk[i] = b->m * cm * I3[i];
         scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
@@ -683,7 +685,7 @@ static void body_add_conm(body *b, const double M[36])
     /* M12 = -m S(r) for the CG offset r, S(r)_21 = r0, S(r)_02 = r1, S(r)_10 = r2:
        r = -(M[6*2+4], M[6*0+5], M[6*1+3]) / m */
     if (m != 0) {
-        double r[3] = {-M[6 * 2 + 4] / m, -M[6 * 0 + 5] / m, -M[6 * 1 + 3] / m};
+        const double r[3] = {-M[6 * 2 + 4] / m, -M[6 * 0 + 5] / m, -M[6 * 1 + 3] / m};
         for (int i = 0; i < 3; i++)
             b->c[i] += m * r[i]; /* first moment, divided by the total mass below */
     }
@@ -1028,8 +1030,7 @@ static void dummy_rods(nl *s, const rf_model *m, rf_diags *dg)
                         "not far above the %.4g Hz = 1 / (10 DT) that the time step follows: "
                         "its displacement will lag and ring about its signal (leave the signal "
                         "grid massless, which rflex solves exactly, or stiffen the rod)",
-                        e->conrod ? "CONROD" : "CROD", e->id, m->grids[g].id, f,
-                        fstep);
+                        e->conrod ? "CONROD" : "CROD", e->id, m->grids[g].id, f, fstep);
         }
     }
     free(nconn);
@@ -1142,9 +1143,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (rc) return -1;
         s->have_dl = 1;
     }
-    if (!s->statics && sc->nonlinear &&
-        nolin_build(s, m, sc->nonlinear, dg))
-        return -1;
+    if (!s->statics && sc->nonlinear && nolin_build(s, m, sc->nonlinear, dg)) return -1;
     if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     if (s->lg) bodies(s);
     if (rocket_setup(s, m, sc, dg)) return -1;
@@ -1377,7 +1376,8 @@ static void teardown(nl *s)
                        &s->gI0, &s->fi,  &s->fd, &s->fI,  &s->p,  &s->rg, &s->ref, &s->R,   &s->R0,
                        &s->Om,  &s->Om0, &s->Am, &s->Am0, &s->rf, &s->df, &s->Df,  &s->pnl, &s->dc};
     for (size_t q = 0; q < sizeof vecs / sizeof *vecs; q++)
-        free(*vecs[q]);
+        free(*vecs[q]); // cppcheck-suppress shadowVariable ; no declaration here: vecs is the array
+                        // above
     free(s->map), free(s->el), free(s->bd), free(s->up), free(s->isrot), free(s->pred),
         free(s->rfix), free(s->axk);
     free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
@@ -1713,8 +1713,8 @@ static const double *elem_forces(nl *s)
 
 /* ---- the run --------------------------------------------------------------------- */
 
-static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
-                 void *lctx);
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
+                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx);
 
 int rf_sol129(const rf_model *m, const rf_nlopts *opt, rf_nlrun *run, rf_diags *dg,
               rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
@@ -1815,8 +1815,7 @@ static void densify(const nl *s, double *A)
             A[j * nf + (size_t)s->S.i[q]] += s->S.x[q];
 }
 
-int rf_sol129_linearize(const rf_model *m, double t, double vscale, rf_linear *out,
-                        rf_diags *dg)
+int rf_sol129_linearize(const rf_model *m, double t, double vscale, rf_linear *out, rf_diags *dg)
 {
     const rf_modsub *sc = &m->sub;
     memset(out, 0, sizeof *out);
@@ -1906,8 +1905,8 @@ int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, 
     return rc;
 }
 
-static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, void *octx, rf_nlstep_fn log,
-                 void *lctx)
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
+                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     int rc = -1;
     if (setup(s, m, sc, dg)) goto done;
@@ -2034,8 +2033,7 @@ static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, r
     double hprev = 0;
     rc = 0;
     for (size_t k = 1; k <= c->ndt && !rc; k++) {
-        double tend = t + c->dt; /* t of step k: t0 + k DT, reached exactly below */
-        tend = (run ? run->t : 0.0) + (double)k * c->dt;
+        double tend = (run ? run->t : 0.0) + (double)k * c->dt; /* t0 + k DT, reached exactly */
         rf_nlstep r = {.step = step0 + k};
         while (t < tend - 1e-9 * c->dt) {
             /* DT / 2^level exactly (a new length means a new tangent), the

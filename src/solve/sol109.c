@@ -95,8 +95,7 @@ int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *
     return 0;
 }
 
-int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_fn out,
-              void *octx)
+int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_fn out, void *octx)
 {
     const rf_modsub *sc = &m->sub;
     int32_t ts = sc->tstep;

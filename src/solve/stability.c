@@ -303,7 +303,9 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
     double kmax = o->kmax > 1 ? o->kmax : 5.0, dk = o->dk > 0 ? o->dk : 0.05;
     double klo = 0, khi = 0;
     int kind = 0; /* 1 static, 2 dynamic */
-    for (double k = 1.0; k <= kmax + 1e-12; k += dk) {
+    /* k = 1, 1 + dk, ... by the running sum (the grid of the sweep's points) */
+    double k = 1.0;
+    while (k <= kmax + 1e-12) {
         rf_stabpoint p = {.k = k};
         if (point(m, sc, t, k, &st, &p, dg)) goto done;
         if (out->n == cap) {
@@ -318,6 +320,7 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
             break;
         }
         klo = k;
+        k += dk;
     }
     out->nmodes = (int)st.nm;
     out->v_burnout = out->n ? out->pts[0].fl.V : 0.0;
@@ -328,7 +331,8 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
     }
     if (khi == 1.0) { /* unstable at the nominal flight already: down to where it is not */
         klo = 0.0;
-        for (double k = 1.0 - dk; k > 0.5 * dk; k -= dk) {
+        k = 1.0 - dk;
+        while (k > 0.5 * dk) {
             rf_stabpoint p = {.k = k};
             if (point(m, sc, t, k, &st, &p, dg)) goto done;
             if (p.static_ok && p.dynamic_ok) {
@@ -336,6 +340,7 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
                 break;
             }
             khi = k, kind = kind_of(&p);
+            k -= dk;
         }
         if (klo == 0.0) { /* unstable at every speed: no margin at all */
             out->found = kind, out->k = 0.0, out->factor = 0.0;
@@ -345,7 +350,7 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
         }
     }
     for (int it = 0; it < 40 && khi - klo > 1e-5 * khi; it++) {
-        double k = 0.5 * (klo + khi);
+        k = 0.5 * (klo + khi);
         rf_stabpoint p = {.k = k};
         if (point(m, sc, t, k, &st, &p, dg)) goto done;
         if (p.static_ok && p.dynamic_ok)
@@ -361,6 +366,7 @@ static int divergence_on(const rf_model *m, const rf_modsub *sc, const rf_divopt
     rc = 0;
 done:
     stab_free(&st);
+    if (rc) rf_divres_free(out);
     return rc;
 }
 
