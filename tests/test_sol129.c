@@ -160,6 +160,30 @@ static void test_divergence_reported(void **state)
     hist_free(&h);
 }
 
+/* A load so large that the residual's norm overflows (1e200 N: |r|^2 is
+ * infinite, E_U, E_P and E_W not numbers) is not a converged step: the run
+ * stops at the first step, where the old test took inf <= 1e-13 inf for the
+ * round-off floor and reported every step converged. */
+static void test_nonfinite_norms(void **state)
+{
+    (void)state;
+    static char deck[8192];
+    snprintf(deck, sizeof deck,
+             "SOL 129\nCEND\nTSTEPNL = 1\nDLOAD = 1\nSPC = 1\nBEGIN BULK\n"
+             "TSTEPNL,1,20,1.-3,1\nSPC1,1,123456,1\nFORCE,5,11,,1.+200,0.,1.,0.\n"
+             "TLOAD1,1,5,,,7\nTABLED1,7\n,0.,1.,100.,1.,ENDT\n");
+    beam_cards(deck, sizeof deck, 10, 0.0, 10.0);
+    strcat(deck, "ENDDATA\n");
+    hist h;
+    rf_diags dg;
+    rf_diags_init(&dg, 100);
+    assert_int_equal(run(deck, &h, &dg), -1);
+    assert_true(rf_diags_find(&dg, "did not converge"));
+    assert_int_equal(h.n, 1); /* t = 0 only */
+    rf_diags_free(&dg);
+    hist_free(&h);
+}
+
 static void test_sol106_rollup(void **state)
 {
     (void)state;
@@ -528,6 +552,7 @@ int main(void)
         cmocka_unit_test(test_follower_thrust),
         cmocka_unit_test(test_spin_energy),
         cmocka_unit_test(test_divergence_reported),
+        cmocka_unit_test(test_nonfinite_norms),
         cmocka_unit_test(test_sol106_rollup),
         cmocka_unit_test(test_line_search_bfgs),
         cmocka_unit_test(test_conm2_offset),

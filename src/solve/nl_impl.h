@@ -186,6 +186,18 @@ typedef struct nl_stepinfo {
     double eu, ep, ew;
     char why[160];
 } nl_stepinfo;
+/* The norms of one Newton iteration: the last correction d and the step's
+ * increment D (|d|, |D|), the residual and the forces' magnitudes (|r|,
+ * |forces|), the correction's work |d . r| and the increment's sum |D_k f_k|,
+ * the residual before (rold), and the largest entry of d against the
+ * coordinates' size. */
+typedef struct nl_norms {
+    double dn, Dn, rn, ref, wd, wD, rold, dmax, xsize;
+} nl_norms;
+/* 1 when the step has converged by TSTEPNL's CONV tests or at the round-off
+ * floor, with si's E_U, E_P, E_W set; never on a norm that is not finite
+ * (newton.c). */
+int rf_nl_converged(const rf_nlctl *c, const nl_norms *n, nl_stepinfo *si);
 /* Newton's next move after iteration it (residual rn, before it rold; fresh:
  * its tangent was new): 1 when the step fails (si->why says why), else 0 with
  * *want set when a fresh tangent is due (both paths' rule). */

@@ -1097,22 +1097,14 @@ int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si)
         int want = it == 0 ? refresh || !md->factored || stale : 0;
         if (it > 0) {
             double dn = sqrt(dot(md->dz, md->dz, nz)), Dn = sqrt(dot(md->Dz, md->Dz, nz));
-            si->eu = Dn > 0 ? dn / Dn : 0.0;
-            si->ep = refn > 0 ? rn / refn : 0.0;
             double wd = fabs(dot(md->dz, md->r, nz)), wD = 0;
             for (size_t k = 0; k < nz; k++)
                 wD += fabs(md->Dz[k] * md->ref[k]);
-            si->ew = wD > 0 ? wd / wD : 0.0;
-            int ok = (!(c->conv & RF_CONV_U) || si->eu <= c->epsu) &&
-                     (!(c->conv & RF_CONV_P) || si->ep <= c->epsp) &&
-                     (!(c->conv & RF_CONV_W) || si->ew <= c->epsw);
-            if (rn == 0.0 || rn <= 1e-13 * refn) ok = 1;
-            /* at the floor of double precision: a correction at the round-off of
-               the coordinates that no longer reduces the residual */
             double dmax = 0;
             for (size_t k = 0; k < nz; k++)
                 dmax = fmax(dmax, fabs(md->dz[k]));
-            if (rn > 0.5 * rold && dmax <= 1e-13 * md->lref) ok = 1;
+            nl_norms nn = {dn, Dn, rn, refn, wd, wD, rold, dmax, md->lref};
+            int ok = rf_nl_converged(c, &nn, si);
             if (ok && it >= c->miniter) {
                 si->iters = it;
                 if (s->s.alpha != 0.0) geo_forces(md);

@@ -1608,19 +1608,11 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         int want = it == 0 ? refresh : 0;
         if (it > 0) {
             double dn = sqrt(dot(s->df, s->df, s->nf)), Dn = sqrt(dot(s->Df, s->Df, s->nf));
-            si->eu = Dn > 0 ? dn / Dn : 0.0;
-            si->ep = ref > 0 ? rn / ref : 0.0;
             double wd = fabs(dot(s->df, s->rf, s->nf)), wD = 0;
             for (size_t k = 0; k < s->n; k++)
                 if (s->map[k] >= 0) wD += fabs(s->Df[s->map[k]] * s->ref[k]);
-            si->ew = wD > 0 ? wd / wD : 0.0;
-            int ok = (!(c->conv & RF_CONV_U) || si->eu <= c->epsu) &&
-                     (!(c->conv & RF_CONV_P) || si->ep <= c->epsp) &&
-                     (!(c->conv & RF_CONV_W) || si->ew <= c->epsw);
-            if (rn == 0.0 || rn <= 1e-13 * ref) ok = 1; /* at round-off */
-            /* at the floor of double precision: the correction is round-off of the
-               coordinates and the residual no longer falls */
-            if (rn > 0.5 * rold && s->dmax <= 1e-13 * s->xscale) ok = 1;
+            nl_norms nn = {dn, Dn, rn, ref, wd, wD, rold, s->dmax, s->xscale};
+            int ok = rf_nl_converged(c, &nn, si);
             if (ok && it >= c->miniter) {
                 si->iters = it;
                 return 0;
@@ -2179,35 +2171,6 @@ void rf_nlrun_free(rf_nlrun *r)
 }
 
 /* ---- for the floating-frame modal path (nlmodal.c) ------------------------------- */
-
-int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, double rold,
-                      int fresh, int *ndiv, int *want, nl_stepinfo *si)
-{
-    /* a residual that grew: a divergence when the tangent was fresh (MAXDIV of
-       them stop the step), else first a fresh tangent */
-    if (rn > rold) {
-        if (fresh || !lg) {
-            if (++*ndiv >= c->maxdiv) {
-                snprintf(si->why, sizeof si->why, "the residual grew in %d iterations", *ndiv);
-                si->iters = it;
-                return 1;
-            }
-        } else {
-            *want = 1;
-        }
-    }
-    if (it >= maxit) {
-        snprintf(si->why, sizeof si->why, "no convergence in %d iterations", maxit);
-        si->iters = it;
-        return 1;
-    }
-    /* AUTO and ADAPT: a fresh tangent when the residual falls slowly, by less
-       than half, or by less than 10x from the third iteration on (TSTEP keeps
-       its tangent through the step unless it diverges) */
-    double rate = rn / rold;
-    if (lg && c->method != RF_NL_TSTEP && (rate > 0.5 || (it >= 3 && rate > 0.1))) *want = 1;
-    return 0;
-}
 
 const char *rf_nl_top(const rf_model *m)
 {
