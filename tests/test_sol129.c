@@ -549,16 +549,11 @@ static void test_linear_matches_sol109(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_follower_thrust),
-        cmocka_unit_test(test_spin_energy),
-        cmocka_unit_test(test_divergence_reported),
-        cmocka_unit_test(test_nonfinite_norms),
-        cmocka_unit_test(test_sol106_rollup),
-        cmocka_unit_test(test_line_search_bfgs),
-        cmocka_unit_test(test_conm2_offset),
-        cmocka_unit_test(test_dummy_rod),
-        cmocka_unit_test(test_linear_matches_sol109),
-        cmocka_unit_test(test_mpc),
+        cmocka_unit_test(test_follower_thrust),       cmocka_unit_test(test_spin_energy),
+        cmocka_unit_test(test_divergence_reported),   cmocka_unit_test(test_nonfinite_norms),
+        cmocka_unit_test(test_sol106_rollup),         cmocka_unit_test(test_line_search_bfgs),
+        cmocka_unit_test(test_conm2_offset),          cmocka_unit_test(test_dummy_rod),
+        cmocka_unit_test(test_linear_matches_sol109), cmocka_unit_test(test_mpc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
