@@ -10,6 +10,32 @@
 #include "rflex/diag.h"
 #include "rflex/model.h"
 
+/* ---- the state-dependent loads' tangent: one sink ---------------------------
+ * A load that depends on the state (a follower, a NOLIN, the rocket's) adds its
+ * force to a vector and its derivative to a sink, which the solution owns and
+ * turns into its own tangent (the direct path's sparse matrix, the floating
+ * frame's unknowns). Blocks: rows the force (ki = 0) or moment (3) of grid gi,
+ * columns the translation (kj = 0) or the spatial rotation (3) of grid gj;
+ * K = dF/dq, C = dF/dv (NULL when zero), 3x3 row-major, basic. Entries: the
+ * load on g-set DOF i against DOF j, dp/dx times dx/du (the NOLINs'), given
+ * apart so that the sink forms their product in its own order. */
+typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, const double K[9],
+                            const double C[9]);
+typedef void (*rf_ldof_fn)(void *ctx, int32_t i, int32_t j, double dpdx, double dxdu);
+typedef struct rf_lsink {
+    rf_rkadd_fn block; /* grid blocks, or NULL */
+    rf_ldof_fn dof;    /* g-set entries, or NULL */
+    void *ctx;
+} rf_lsink;
+
+/* The g-set state the state-dependent loads read (CD components): u, its
+ * increment du over the step of length h from u0, and the last step's
+ * increment dup over hp (a NOLIN's lagged velocity). */
+typedef struct rf_lstate {
+    const double *u, *u0, *du, *dup;
+    double h, hp;
+} rf_lstate;
+
 /* ---- NASTRAN's static loads ------------------------------------------------ */
 
 /* The load vector of a LOAD selection: a LOAD combination or a set of
@@ -78,6 +104,45 @@ int rf_dload_build_follow(const rf_model *m, int32_t sid, rf_diags *diags, rf_dl
  * a DELAY card) */
 double rf_tload_factor(const rf_tload *t, double time, size_t k);
 void rf_dload_free(rf_dload *d);
+
+/* ---- follower loads: FORCE1/2 and MOMENT1/2 under PARAM,LGDISP,1 ---------- */
+
+/* The follower loads of d's TLOADs (rf_dload_build_follow) at time t and the
+ * g-set displacement u, added to p: each along G1->G2 (or (G1->G2) x
+ * (G3->G4)) at the grids' current positions, times its TLOAD's factor; with
+ * k, their derivative dF/dx = F (I - n n^T) / |c| with respect to the
+ * direction grids' translations, as blocks. */
+void rf_followers_eval(const rf_model *m, const rf_dload *d, double t, const double *u, double *p,
+                       const rf_lsink *k);
+
+/* ---- NOLIN1-4 ---------------------------------------------------------------- */
+
+/* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
+ * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
+ * backward-difference velocity (u - u(n)) / dt, as NASTRAN defines it. */
+typedef struct rf_nolin {
+    int kind; /* 1..4 */
+    uint32_t card;
+    int32_t i, j, k; /* g-set DOFs (k: NOLIN2 only, else -1) */
+    int vj, vk;      /* 1: the velocity of j (k) */
+    double S, A;
+    rf_table tab; /* NOLIN1 */
+} rf_nolin;
+typedef struct rf_nolins {
+    rf_nolin *v; /* owned */
+    size_t n, cap;
+} rf_nolins;
+
+/* The NOLIN1-4 of set sid (NONLINEAR = sid) into out; 0, or -1 with a located
+ * error (no NOLIN of that SID, a DOF not defined, constrained or
+ * MPC-dependent, a TABLEDi not defined). */
+int rf_nolins_build(const rf_model *m, int32_t sid, rf_diags *dg, rf_nolins *out);
+/* Their loads at the state x added to p and, with k, their derivative as
+ * g-set entries. Under PARAM,RFNOLIN,LAGGED they read the state at the
+ * step's start and have no derivative, as NASTRAN's. */
+void rf_nolins_eval(const rf_model *m, const rf_nolins *nl, const rf_lstate *x, double *p,
+                    const rf_lsink *k);
+void rf_nolins_free(rf_nolins *nl);
 
 /* ---- US Standard Atmosphere 1976 ------------------------------------------ */
 
@@ -182,11 +247,7 @@ double rf_rocket_vmax_time(const rf_rocket *r);
  * reference centre of mass, basic. */
 void rf_rocket_axis(const rf_rocket *r, double t0[3], double c0[3]);
 
-/* A block of the loads' derivative: rows the force (ki = 0) or moment (3) of
- * grid gi, columns the translation (kj = 0) or the spatial rotation (3) of
- * grid gj; K = dF/dq, C = dF/dv (NULL when zero), 3x3 row-major, basic. */
-typedef void (*rf_rkadd_fn)(void *ctx, int32_t gi, int ki, int32_t gj, int kj, const double K[9],
-                            const double C[9]);
+/* The rocket loads' tangent goes to an rf_rkadd_fn (the sink's blocks, above). */
 
 /* The loads at time t and state (per grid: position x, 3; rotation R, 9;
  * velocity and spatial angular velocity v, 6, of which only the velocity is

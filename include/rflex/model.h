@@ -359,6 +359,31 @@ void rf_model_destroy(rf_model **m);
 /* The grid (or scalar point) id and component (1-6, 0 for a scalar) of DOF k. */
 void rf_model_dof_name(const rf_model *m, size_t k, int32_t *id, int *comp);
 
+/* A grid's vector from its CD components to basic (y = T x) and back
+ * (y = T^T x); a grid in the basic system (CD 0) copies. */
+static inline void rf_grid_to_basic(const rf_grid *gr, const double *x, double *y)
+{
+    const double x0 = x[0], x1 = x[1], x2 = x[2], *T = gr->T; /* y may be x */
+    if (gr->cd == 0) {
+        y[0] = x0, y[1] = x1, y[2] = x2;
+        return;
+    }
+    y[0] = T[0] * x0 + T[1] * x1 + T[2] * x2;
+    y[1] = T[3] * x0 + T[4] * x1 + T[5] * x2;
+    y[2] = T[6] * x0 + T[7] * x1 + T[8] * x2;
+}
+static inline void rf_grid_to_cd(const rf_grid *gr, const double *x, double *y)
+{
+    const double x0 = x[0], x1 = x[1], x2 = x[2], *T = gr->T;
+    if (gr->cd == 0) {
+        y[0] = x0, y[1] = x1, y[2] = x2;
+        return;
+    }
+    y[0] = T[0] * x0 + T[3] * x1 + T[6] * x2;
+    y[1] = T[1] * x0 + T[4] * x1 + T[7] * x2;
+    y[2] = T[2] * x0 + T[5] * x1 + T[8] * x2;
+}
+
 /* 1 when DOF k is solved for: neither constrained nor MPC-dependent. */
 static inline int rf_model_free_dof(const rf_model *m, size_t k)
 {

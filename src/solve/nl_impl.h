@@ -21,35 +21,17 @@ static inline double dot(const double *a, const double *b, size_t n)
     return s;
 }
 
-/* A grid's vector from its CD components to basic (tob) and back (tocd); a
- * grid in the basic system (CD 0) copies. */
+/* A grid's vector from its CD components to basic (tob) and back (tocd):
+ * the model's rf_grid_to_basic and rf_grid_to_cd. */
 static inline void tob(const rf_grid *gr, const double *x, double *y)
 {
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3v(gr->T, x, y);
+    rf_grid_to_basic(gr, x, y);
 }
 
 static inline void tocd(const rf_grid *gr, const double *x, double *y)
 {
-    if (gr->cd == 0)
-        y[0] = x[0], y[1] = x[1], y[2] = x[2];
-    else
-        rf_m3tv(gr->T, x, y);
+    rf_grid_to_cd(gr, x, y);
 }
-
-/* A NOLINk load on DOF i driven by DOF j (and k): S T(x_j), S x_j x_k,
- * S x_j^A (x_j > 0), -S (-x_j)^A (x_j < 0), x a displacement or, flagged, the
- * backward-difference velocity (u - u(n)) / dt, as NASTRAN defines it. */
-typedef struct nolin {
-    int kind; /* 1..4 */
-    uint32_t card;
-    int32_t i, j, k; /* g-set DOFs (k: NOLIN2 only, else -1) */
-    int vj, vk;      /* 1: the velocity of j (k) */
-    double S, A;
-    rf_table tab; /* NOLIN1 */
-} nolin;
 
 /* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
  * about the grid, in the reference configuration (basic). */
@@ -116,8 +98,7 @@ typedef struct nl {
     rf_linsys *ls;
     rf_dload dl;
     int have_dl;
-    nolin *nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
-    size_t nnol;
+    rf_nolins nol; /* NONLINEAR = n: the NOLIN1-4 of that set */
     /* TFL: transfer-function terms, row d, column i: (K, C, M) += (a0, a1, a2) */
     struct tfterm {
         int32_t d, i;

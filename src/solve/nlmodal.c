@@ -1466,7 +1466,7 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
     if (m->nmpc) return fail(s, dg, "MPCs are not supported (the shapes are the grids' own)");
     for (size_t g = 0; g < m->ngrids; g++)
         if (m->grids[g].scalar) return fail(s, dg, "scalar points are not supported");
-    if (s->nnol || s->ntf)
+    if (s->nol.n || s->ntf)
         return fail(s, dg, "NOLIN loads and transfer functions are not supported");
     if (s->have_ml) return fail(s, dg, "scalar masses (CMASS) are not supported");
     if (s->n > RF_EIG_DENSE_MAX) { /* K, C, M and the pencil are dense n x n here */

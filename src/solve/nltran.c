@@ -160,7 +160,7 @@ static void kinematics(nl *s)
         /* the g-set rotation entries: rotation vector (only where a spring reads
            it; rotvec() fills them for the output), spatial angular velocity and
            acceleration, in CD */
-        if (s->have_kl || s->nnol) {
+        if (s->have_kl || s->nol.n) {
             double tv[3];
             rf_rot_log(R, tv);
             tocd(gr, tv, s->u + gr->dof + 3);
@@ -252,122 +252,27 @@ static void apply(nl *s, const double *d, double scale)
 
 /* ---- forces and tangent ---------------------------------------------------------- */
 
-/* Follower loads at time t: into p (g-set) and, with S, their stiffness
- * times -c (c = 1 + alpha). */
-static void followers(nl *s, double t, double *p, int tangent, double c)
+/* The tangent sink of the state-dependent loads (rf_lsink): a block in
+ * basic (a follower's), or an entry between two g-set DOFs (a NOLIN's),
+ * times -c into S. */
+typedef struct lsink_ctx {
+    nl *s;
+    double c;
+} lsink_ctx;
+
+static void lsink_block(void *vc, int32_t gi, int ki, int32_t gj, int kj, const double K[9],
+                        const double C[9])
 {
-    const rf_model *m = s->m;
-    for (size_t q = 0; q < s->dl.n; q++) {
-        const rf_tload *tl = &s->dl.t[q];
-        for (size_t k = 0; k < tl->fol.n; k++) {
-            const rf_follower *fo = &tl->fol.v[k];
-            const rf_grid *gr = &m->grids[fo->g];
-            double F = fo->f * rf_tload_factor(tl, t, (size_t)gr->dof);
-            if (F == 0.0) continue;
-            double x[4][3];
-            for (int e = 0; e < (fo->two ? 4 : 2); e++) {
-                const rf_grid *ge = &m->grids[fo->gg[e]];
-                double d[3];
-                disp_b(ge, s->u, d);
-                for (int i = 0; i < 3; i++)
-                    x[e][i] = ge->x[i] + d[i];
-            }
-            double a[3], b[3], cv[3], D[4][9];
-            for (int i = 0; i < 3; i++)
-                a[i] = x[1][i] - x[0][i];
-            if (fo->two) {
-                for (int i = 0; i < 3; i++)
-                    b[i] = x[3][i] - x[2][i];
-                rf_cross(a, b, cv);
-            } else {
-                memcpy(cv, a, sizeof cv);
-            }
-            double l = sqrt(dot(cv, cv, 3));
-            if (!(l > 0)) continue; /* reported when the loads were built */
-            const double n[3] = {cv[0] / l, cv[1] / l, cv[2] / l};
-            double vb[3], vc[3];
-            for (int i = 0; i < 3; i++)
-                vb[i] = F * n[i];
-            int k0 = fo->moment ? 3 : 0;
-            tocd(gr, vb, vc);
-            for (int i = 0; i < 3; i++)
-                p[gr->dof + k0 + i] += vc[i];
-            if (!tangent || !s->followk) continue;
-            /* dF/dc = F (I - n n^T) / l; c = a (FORCE1) or a x b (FORCE2) */
-            double P[9];
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++)
-                    P[3 * i + j] = F * ((i == j) - n[i] * n[j]) / l;
-            if (!fo->two) {
-                memcpy(D[1], P, sizeof P);
-            } else {
-                double Sb[9], Sa[9];
-                rf_skew(b, Sb);
-                rf_skew(a, Sa);
-                rf_m3m(P, Sb, D[1]);
-                for (int i = 0; i < 9; i++)
-                    D[1][i] = -D[1][i]; /* dc/da = -S(b) */
-                rf_m3m(P, Sa, D[3]);    /* dc/db = S(a) */
-                for (int i = 0; i < 9; i++)
-                    D[2][i] = -D[3][i];
-            }
-            for (int i = 0; i < 9; i++)
-                D[0][i] = -D[1][i];
-            for (int e = 0; e < (fo->two ? 4 : 2); e++)
-                scatter3(s, fo->g, k0, fo->gg[e], 0, D[e], -c);
-        }
-    }
+    (void)C; /* the followers' and NOLINs' loads do not depend on the velocities */
+    const lsink_ctx *x = vc;
+    scatter3(x->s, gi, ki, gj, kj, K, -x->c);
 }
 
-/* x of a NOLIN DOF and dx/du */
-static double nolin_x(const nl *s, int32_t d, int vel, double *dx)
+static void lsink_dof(void *vc, int32_t i, int32_t j, double dpdx, double dxdu)
 {
-    if (s->m->nolin_lag) { /* NASTRAN's: the state at the step's start, no tangent */
-        *dx = 0.0;
-        return vel ? (s->hp > 0 ? s->dup[d] / s->hp : 0.0) : s->u0[d];
-    }
-    if (!vel) {
-        *dx = 1.0;
-        return s->u[d];
-    }
-    *dx = 1.0 / s->h;
-    return s->du[d] / s->h;
-}
-
-/* NOLIN loads into p, and with the tangent their -dP/du times c = 1 + alpha */
-static void nolins(nl *s, double *p, int tangent, double c)
-{
-    for (size_t q = 0; q < s->nnol; q++) {
-        const nolin *e = &s->nol[q];
-        double dxj, dxk = 0, xj = nolin_x(s, e->j, e->vj, &dxj), P = 0, dPj = 0, dPk = 0;
-        switch (e->kind) {
-        case 1: {
-            P = e->S * rf_table_eval(&e->tab, xj);
-            double hx = 1e-7 * fmax(1.0, fabs(xj)); /* the table's slope: exact on a segment */
-            dPj = e->S * (rf_table_eval(&e->tab, xj + hx) - rf_table_eval(&e->tab, xj - hx)) /
-                  (2 * hx);
-            break;
-        }
-        case 2: {
-            double xk = nolin_x(s, e->k, e->vk, &dxk);
-            P = e->S * xj * xk;
-            dPj = e->S * xk, dPk = e->S * xj;
-            break;
-        }
-        case 3:
-            if (xj > 0) P = e->S * pow(xj, e->A), dPj = e->S * e->A * pow(xj, e->A - 1);
-            break;
-        default:
-            if (xj < 0) P = -e->S * pow(-xj, e->A), dPj = e->S * e->A * pow(-xj, e->A - 1);
-            break;
-        }
-        p[e->i] += P;
-        if (!tangent) continue;
-        int32_t fi = s->map[e->i], fj = s->map[e->j];
-        if (fi >= 0 && fj >= 0 && dPj != 0) rf_csc_add(&s->S, fi, fj, -c * dPj * dxj);
-        if (e->kind == 2 && fi >= 0 && s->map[e->k] >= 0 && dPk != 0)
-            rf_csc_add(&s->S, fi, s->map[e->k], -c * dPk * dxk);
-    }
+    const lsink_ctx *x = vc;
+    int32_t fi = x->s->map[i], fj = x->s->map[j];
+    if (fi >= 0 && fj >= 0) rf_csc_add(&x->s->S, fi, fj, -x->c * dpdx * dxdu);
 }
 
 static void rocket_loads(nl *s, double t, int tangent, double c1, double cC);
@@ -610,17 +515,23 @@ static int forces(nl *s, double t, int tangent, int mass_only)
         scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
     }
     /* applied loads */
+    lsink_ctx lx = {s, c1};
+    const rf_lsink sink = {lsink_block, lsink_dof, &lx};
+    const rf_lsink *ks = tangent && !mass_only ? &sink : NULL; /* the tangent, when asked */
     if (s->have_dl) {
         rf_dload_eval(&s->dl, t, s->p);
-        if (s->follow) followers(s, t, s->p, tangent && !mass_only, c1);
+        if (s->follow) rf_followers_eval(m, &s->dl, t, s->u, s->p, s->followk ? ks : NULL);
     } else {
         memset(s->p, 0, n * sizeof *s->p);
     }
     /* the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards (the
        floating frame evaluates the rocket's in its own axes) */
-    if (s->nnol || (s->rk && !s->md)) {
+    if (s->nol.n || (s->rk && !s->md)) {
         memset(s->pnl, 0, n * sizeof *s->pnl);
-        if (s->nnol) nolins(s, s->pnl, tangent && !mass_only, c1);
+        if (s->nol.n) {
+            const rf_lstate x = {s->u, s->u0, s->du, s->dup, s->h, s->hp};
+            rf_nolins_eval(m, &s->nol, &x, s->pnl, ks);
+        }
         if (s->rk) rocket_loads(s, t, tangent && !mass_only, c1, cC);
         for (size_t k = 0; k < n; k++)
             s->p[k] += s->pnl[k];
@@ -692,95 +603,6 @@ static void body_add_conm(body *b, const double M[36])
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             b->J[3 * i + j] += M[6 * (3 + i) + 3 + j];
-}
-
-/* A NOLIN's DOF from its grid/point id and component, with NASTRAN's codes:
- * 1-6 a grid's displacement, 11-16 its velocity, 0 (blank) or 10 a scalar or
- * extra point's. -1 with a located error when it is not a free DOF. */
-static int32_t nolin_dof(const rf_model *m, const rf_nolcard *c, int64_t id, int64_t code, int *vel,
-                         const char *what, rf_diags *dg)
-{
-    uint32_t line;
-    const char *file = rf_model_where(m, c->card, &line);
-    char name[8];
-    snprintf(name, sizeof name, "NOLIN%d", c->kind);
-    int32_t sid = c->sid;
-    long g = rf_model_grid(m, (int32_t)id);
-    *vel = code >= 10;
-    int comp = (int)(code % 10);
-    if (g < 0) {
-        rf_diag_add(dg, RF_ERROR, file, line, "%s %d: %s %lld is not defined", name, sid, what,
-                    (long long)id);
-        return -1;
-    }
-    const rf_grid *gr = &m->grids[g];
-    if (gr->scalar ? comp != 0 : (comp < 1 || comp > 6)) {
-        rf_diag_add(dg, RF_ERROR, file, line,
-                    "%s %d: %s %lld is a %s: its component is %s, got %lld", name, sid, what,
-                    (long long)id, gr->scalar ? "scalar point" : "grid",
-                    gr->scalar ? "0 (or 10 for its velocity)" : "1-6 (or 11-16 for a velocity)",
-                    (long long)code);
-        return -1;
-    }
-    int32_t d = gr->dof + (gr->scalar ? 0 : comp - 1);
-    if (m->mdep[d] >= 0 || m->spc[d]) {
-        rf_diag_add(dg, RF_ERROR, file, line,
-                    "%s %d: %s %lld component %d is %s: a NOLIN may refer only to DOFs that are "
-                    "solved for (as in NASTRAN; a transfer function can stand for an MPC "
-                    "equation)",
-                    name, sid, what, (long long)id, comp,
-                    m->mdep[d] >= 0 ? "MPC-dependent" : "constrained");
-        return -1;
-    }
-    return d;
-}
-
-static int nolin_build(nl *s, const rf_model *m, int32_t sid, rf_diags *dg)
-{
-    size_t cap = 0;
-    for (size_t j = 0; j < m->nnolins; j++) {
-        const rf_nolcard *c = &m->nolins[j];
-        if (c->sid != sid) continue;
-        if (s->nnol == cap) {
-            cap = cap ? 2 * cap : 16;
-            nolin *v = realloc(s->nol, cap * sizeof *v);
-            if (!v) return -1;
-            s->nol = v;
-        }
-        nolin *e = &s->nol[s->nnol];
-        memset(e, 0, sizeof *e);
-        e->kind = c->kind;
-        e->card = c->card;
-        e->S = c->s;
-        e->k = -1;
-        int vi;
-        e->i = nolin_dof(m, c, c->gi, c->ci, &vi, "GI", dg);
-        e->j = nolin_dof(m, c, c->gj, c->cj, &e->vj, "GJ", dg);
-        if (e->i < 0 || e->j < 0) return -1;
-        if (e->kind == 2) {
-            /* a blank GK is GJ-CJ again (the reader fills it: docs/cards.md) */
-            e->k = nolin_dof(m, c, c->t, c->ck, &e->vk, "GK", dg);
-            if (e->k < 0) return -1;
-        } else if (e->kind == 1) {
-            const rf_table *tb = rf_model_table(m, (int32_t)c->t);
-            if (!tb) {
-                uint32_t line;
-                const char *file = rf_model_where(m, c->card, &line);
-                rf_diag_add(dg, RF_ERROR, file, line, "NOLIN1 %d: TABLEDi %d is not defined", sid,
-                            (int32_t)c->t);
-                return -1;
-            }
-            if (rf_table_copy(tb, &e->tab)) return -1;
-        } else {
-            e->A = c->a;
-        }
-        s->nnol++;
-    }
-    if (!s->nnol) {
-        rf_diag_add(dg, RF_ERROR, top(m), 0, "NONLINEAR = %d: no NOLIN1-4 with that SID", sid);
-        return -1;
-    }
-    return 0;
 }
 
 /* A TF DOF (grid or point id, component 0-6); -1 with a located error. */
@@ -1143,7 +965,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (rc) return -1;
         s->have_dl = 1;
     }
-    if (!s->statics && sc->nonlinear && nolin_build(s, m, sc->nonlinear, dg)) return -1;
+    if (!s->statics && sc->nonlinear && rf_nolins_build(m, sc->nonlinear, dg, &s->nol)) return -1;
     if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     if (s->lg) bodies(s);
     if (rocket_setup(s, m, sc, dg)) return -1;
@@ -1153,7 +975,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     for (size_t q = 0; q < s->dl.n; q++)
         nx += 4 * s->dl.t[q].fol.n;
     size_t nrk = s->rk ? rf_rocket_pairs(s->rk, NULL) : 0;
-    int32_t *extra = malloc((nx + 2 * s->nnol + s->ntf + nrk + 1) * 2 * sizeof *extra);
+    int32_t *extra = malloc((nx + 2 * s->nol.n + s->ntf + nrk + 1) * 2 * sizeof *extra);
     if (!extra) return -1;
     nx = 0;
     if (nrk) nx = rf_rocket_pairs(s->rk, extra);
@@ -1164,8 +986,8 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                 extra[2 * nx] = fo->g, extra[2 * nx + 1] = fo->gg[e], nx++;
         }
     size_t nfol = nx - nrk;
-    for (size_t q = 0; q < s->nnol; q++) {
-        const nolin *e = &s->nol[q];
+    for (size_t q = 0; q < s->nol.n; q++) {
+        const rf_nolin *e = &s->nol.v[q];
         extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
                   extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, e->j), nx++;
         if (e->k >= 0)
@@ -1181,7 +1003,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     int32_t *tfx = extra + 2 * ntfx;
     size_t ntfp = nx - ntfx;
     if (prc) return -1;
-    s->sym = !(s->follow && nfol && s->followk) && !s->nnol && !s->ntf && !s->rk;
+    s->sym = !(s->follow && nfol && s->followk) && !s->nol.n && !s->ntf && !s->rk;
     /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
     if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &s->ls)) return -1;
     if (s->sym) {
@@ -1382,9 +1204,8 @@ static void teardown(nl *s)
         free(s->rfix), free(s->axk);
     free(s->dup), free(s->dupp), free(s->du), free(s->ef), free(s->ec);
     free(s->qv), free(s->qw), free(s->rprev), free(s->qt);
-    for (size_t q = 0; q < s->nnol; q++)
-        rf_table_free(&s->nol[q].tab);
-    free(s->nol), free(s->tf), free(s->pairs);
+    rf_nolins_free(&s->nol);
+    free(s->tf), free(s->pairs);
     rf_csc_free(&s->Kl), rf_csc_free(&s->Ml), rf_csc_free(&s->Cl);
     rf_csc_free(&s->S), rf_csc_free(&s->Su);
     rf_linsys_destroy(&s->ls);
@@ -1672,7 +1493,7 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
 /* the nonlinear loads for the output (NLLOAD), or NULL when there are none */
 static const double *nl_loads(const nl *s)
 {
-    return s->nnol || s->rk ? s->pnl : NULL;
+    return s->nol.n || s->rk ? s->pnl : NULL;
 }
 
 /* Under LGDISP, the element forces of the current state for the output:
