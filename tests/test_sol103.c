@@ -379,14 +379,53 @@ static void test_cross_reference(void **st)
     rf_deck_destroy(&d);
 }
 
+/* Scalar elements to the ground written as NASTRAN documents them, Gi = 0
+ * (pyNastran writes them so), and as a blank: the same two-DOF chain, a
+ * spring-mass on a spring to the ground, whose frequencies are those of the
+ * closed form, for m1 = m2 = 2, k1 = k2 = 8: omega^2 = (k / m) (3 -+ sqrt 5) / 2. */
+static void test_scalar_ground(void **state)
+{
+    (void)state;
+    const char *forms[2] = {"CMASS2,1,2.,1,0,0\nCMASS2,2,2.,2,0,0\nCELAS2,3,8.,1,0,0,0\n"
+                            "CELAS2,4,8.,1,0,2,0\n",
+                            "CMASS2,1,2.,1,0\nCMASS2,2,2.,,,2,0\nCELAS2,3,8.,,,1,0\n"
+                            "CELAS2,4,8.,1,0,2,0\n"};
+    for (int f = 0; f < 2; f++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,2\nSPOINT,1,2\n%sENDDATA\n",
+                 forms[f]);
+        run r;
+        solve(&r, text);
+        assert_int_equal(r.md.n, 2);
+        for (int k = 0; k < 2; k++) {
+            double want = 4.0 * (3.0 + (k ? 1 : -1) * sqrt(5.0)) / 2.0;
+            /* a 2x2 eigenproblem: LAPACK's round-off */
+            assert_true(fabs(r.md.lambda[k] - want) <= 1e-12 * want);
+        }
+        done(&r);
+    }
+    /* both ends the ground: the element connects nothing */
+    rf_deck *d = whole("SOL 103\nCEND\nBEGIN BULK\nSPOINT,1\nCELAS2,5,1.,0,0,0,0\nENDDATA\n");
+    assert_non_null(
+        rf_diags_find(&d->diags, "CELAS2 5 field 4 (G1): G1 and G2 are both blank or 0"));
+    rf_deck_destroy(&d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_free_free_beam),     cmocka_unit_test(test_sparse_matches_dense),
-        cmocka_unit_test(test_sparse_fine_meshes), cmocka_unit_test(test_cantilever_convergence),
-        cmocka_unit_test(test_lumped_lower),       cmocka_unit_test(test_gpwg),
-        cmocka_unit_test(test_singular),           cmocka_unit_test(test_spring_mass),
-        cmocka_unit_test(test_mpc_mass),           cmocka_unit_test(test_mpc_chain),
+        cmocka_unit_test(test_scalar_ground),
+        cmocka_unit_test(test_free_free_beam),
+        cmocka_unit_test(test_sparse_matches_dense),
+        cmocka_unit_test(test_sparse_fine_meshes),
+        cmocka_unit_test(test_cantilever_convergence),
+        cmocka_unit_test(test_lumped_lower),
+        cmocka_unit_test(test_gpwg),
+        cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_spring_mass),
+        cmocka_unit_test(test_mpc_mass),
+        cmocka_unit_test(test_mpc_chain),
         cmocka_unit_test(test_cross_reference),
     };
     return cmocka_run_group_tests_name("sol103", tests, NULL, NULL);

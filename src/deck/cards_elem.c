@@ -242,8 +242,8 @@ const rf_cardspec rf_spec_CONM1 = {
 
 /* Scalar elements: EID P G1 C1 G2 C2 (GE S); P is a PID (CxxxxS1) or the value. */
 #define SCAL_CONN                                                                                  \
-    [RF_SCAL_G1] = F_IB("G1", FF_POS), [RF_SCAL_C1] = F_I("C1", FF_NNEG, 0),                       \
-    [RF_SCAL_G2] = F_IB("G2", FF_POS), [RF_SCAL_C2] = F_I("C2", FF_NNEG, 0)
+    [RF_SCAL_G1] = F_IB("G1", FF_NNEG), [RF_SCAL_C1] = F_I("C1", FF_NNEG, 0),                      \
+    [RF_SCAL_G2] = F_IB("G2", FF_NNEG), [RF_SCAL_C2] = F_I("C2", FF_NNEG, 0)
 
 static const rf_fspec scal1_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0),
                                    [RF_SCAL_P] = F_I("PID", FF_DEFID, 0),
@@ -258,14 +258,22 @@ static const rf_fspec celas2_f[] = {[RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 
 static const rf_fspec cdamp2_f[] = {
     [RF_SCAL_EID] = F_I("EID", FF_REQ | FF_POS, 0), [RF_SCAL_P] = F_R("B", FF_REQ, 0.0), SCAL_CONN};
 
+/* G1, G2: a grid or scalar point, or 0 or blank for the ground (NASTRAN's
+ * Gi >= 0) */
+static int grounded(const rf_cardin *c, uint32_t s)
+{
+    return c->k[s] == RF_BLANK || (c->k[s] == RF_INT && c->v[s].i == 0);
+}
+
 int rf_cards_scalar_conn(rf_cardin *c)
 {
-    if (c->k[RF_SCAL_G1] == RF_BLANK && c->k[RF_SCAL_G2] == RF_BLANK)
-        rf_in_err(c, RF_SCAL_G1, "G1 and G2 are both blank: the element connects nothing");
+    if (grounded(c, RF_SCAL_G1) && grounded(c, RF_SCAL_G2))
+        rf_in_err(c, RF_SCAL_G1,
+                  "G1 and G2 are both blank or 0 (the ground): the element connects nothing");
     for (uint32_t s = RF_SCAL_C1; s <= RF_SCAL_C2; s += 2)
         if (c->v[s].i > 6)
             rf_in_err(c, s, "expected one component 0-6, got %lld", (long long)c->v[s].i);
-    if (c->k[RF_SCAL_G1] == RF_INT && c->k[RF_SCAL_G2] == RF_INT &&
+    if (!grounded(c, RF_SCAL_G1) && !grounded(c, RF_SCAL_G2) &&
         c->v[RF_SCAL_G1].i == c->v[RF_SCAL_G2].i && c->v[RF_SCAL_C1].i == c->v[RF_SCAL_C2].i)
         rf_in_err(c, RF_SCAL_G2, "connects DOF %lld-%lld to itself", (long long)c->v[RF_SCAL_G2].i,
                   (long long)c->v[RF_SCAL_C2].i);
@@ -278,7 +286,7 @@ const rf_cardspec rf_spec_CMASS1 = {
     .nf = NF_N(scal1_f),
     .f = scal1_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar mass between two DOFs, property PMASS",
+    .doc = "scalar mass between two DOFs (G 0 or blank: the ground), property PMASS",
 };
 const rf_cardspec rf_spec_CMASS2 = {
     .name = "CMASS2",
@@ -286,7 +294,7 @@ const rf_cardspec rf_spec_CMASS2 = {
     .nf = NF_N(cmass2_f),
     .f = cmass2_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar mass between two DOFs, value on the card",
+    .doc = "scalar mass between two DOFs (G 0 or blank: the ground), value on the card",
 };
 const rf_cardspec rf_spec_CELAS1 = {
     .name = "CELAS1",
@@ -294,7 +302,7 @@ const rf_cardspec rf_spec_CELAS1 = {
     .nf = NF_N(scal1_f),
     .f = scal1_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar spring between two DOFs, property PELAS",
+    .doc = "scalar spring between two DOFs (G 0 or blank: the ground), property PELAS",
 };
 const rf_cardspec rf_spec_CELAS2 = {
     .name = "CELAS2",
@@ -302,7 +310,7 @@ const rf_cardspec rf_spec_CELAS2 = {
     .nf = NF_N(celas2_f),
     .f = celas2_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar spring between two DOFs, K, GE and S on the card",
+    .doc = "scalar spring between two DOFs (G 0 or blank: the ground), K, GE and S on the card",
 };
 const rf_cardspec rf_spec_CDAMP1 = {
     .name = "CDAMP1",
@@ -310,7 +318,7 @@ const rf_cardspec rf_spec_CDAMP1 = {
     .nf = NF_N(scal1_f),
     .f = scal1_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar damper between two DOFs, property PDAMP",
+    .doc = "scalar damper between two DOFs (G 0 or blank: the ground), property PDAMP",
 };
 const rf_cardspec rf_spec_CDAMP2 = {
     .name = "CDAMP2",
@@ -318,5 +326,5 @@ const rf_cardspec rf_spec_CDAMP2 = {
     .nf = NF_N(cdamp2_f),
     .f = cdamp2_f,
     .check = rf_cards_scalar_conn,
-    .doc = "scalar damper between two DOFs, B on the card",
+    .doc = "scalar damper between two DOFs (G 0 or blank: the ground), B on the card",
 };

@@ -551,11 +551,11 @@ static int scalar_of(rf_build *b, uint32_t card, const idx *sprops, size_t nsp, 
     e->dof[0] = e->dof[1] = -1;
     for (int k = 0; k < 2; k++) {
         uint32_t sg = k ? RF_SCAL_G2 : RF_SCAL_G1;
-        if (rf_card_kind(c, sg) != RF_INT) continue;
+        if (rf_card_kind(c, sg) != RF_INT || rf_card_int(c, sg) == 0) continue; /* ground */
         e->dof[k] = scalar_dof(b, card, rf_card_int(c, sg), rf_card_int(c, sg + 1));
         if (e->dof[k] < 0) return -1;
     }
-    if (e->dof[0] < 0) e->dof[0] = e->dof[1], e->dof[1] = -1; /* G1 blank: grounded at G2 */
+    if (e->dof[0] < 0) e->dof[0] = e->dof[1], e->dof[1] = -1; /* G1 ground: grounded at G2 */
     return 0;
 }
 
