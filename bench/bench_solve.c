@@ -200,7 +200,7 @@ static int nl_keep_u(void *vc, const rf_tstate *ts)
  * 30 % from run to run, another program's work among the causes), the run's
  * status into rc. With keep, each output's displacements into c->u. */
 enum { NRUN = 3 };
-static double nl_best(rf_model *m, rf_deck *d, rf_diags *dg, int keep, nl_count *c, int *rc)
+static double nl_best(rf_model *m, rf_diags *dg, int keep, nl_count *c, int *rc)
 {
     double best = INFINITY;
     nl_count c0 = *c;
@@ -231,7 +231,7 @@ static void nl_bench(rf_diags *dg)
         m->rfmodal = modal ? 10 : 0;
         nl_count c = {.cut = -1, .n = m->ndof, .u = u[modal]};
         int rc;
-        double tb = nl_best(m, d, dg, 1, &c, &rc);
+        double tb = nl_best(m, dg, 1, &c, &rc);
         size_t ns = c.steps > 1 ? c.steps - 1 : 1; /* the log has t = 0 too */
         printf("SOL 129 (LGDISP 1, follower thrust), free-free 72 CBEAM, %zu DOFs, %s, %zu steps: "
                "%.3f s (best of %d), %.0f steps/s, %.2f Newton iterations and %.4f factorizations "
@@ -273,7 +273,7 @@ static void gr1_bench(rf_diags *dg)
         m->rfmodal = modal ? 10 : 0;
         nl_count c = {.cut = -1};
         int rc;
-        double tb = nl_best(m, d, dg, 0, &c, &rc);
+        double tb = nl_best(m, dg, 0, &c, &rc);
         size_t ns = c.steps > 1 ? c.steps - 1 : 1;
         cut[modal] = c.cut;
         printf("GR-1 C2 flight (rocket cards), %zu grids, %zu DOFs, %s, %zu steps of 2e-4 s: "
