@@ -404,11 +404,6 @@ static int ctrips(nl *s)
     return 0;
 }
 
-/* Forces at the current state and time t: fi (internal), fd (damping), fI
- * (inertia), p (applied), all g-set CD; the tangent into S when asked (the
- * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
- * with mass_only, the mass alone. Returns 0, or -1 when an element has
- * collapsed. */
 /* out += F at grid B's translations and -F at A's (F basic, out in CD) */
 static void add_pair(const rf_grid *A, const rf_grid *B, const double F[3], double *out)
 {
@@ -460,9 +455,208 @@ static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], d
     scatter12(s, c->ga, c->gb, K, cK);
 }
 
-static int forces(nl *s, double t, int tangent, int mass_only)
+/* The constant matrices' forces by their nonzero entries, K u into fi (and
+ * its strain energy), C v into fd, M a into fI, and with tangent their
+ * share of S, cK K + cD C + cI M. elastic: K and C act (under PARAM,RFMODAL
+ * their stiffness and damping are in the modes, with the elements'). */
+static void const_forces(nl *s, int tangent, int elastic, double cK, double cD, double cI)
+{
+    size_t n = s->n;
+    if (s->have_kl && elastic) {
+        ctrip_gemv(s, 0, s->u, s->fi);
+        s->estrain += 0.5 * dot(s->u, s->fi, n);
+    }
+    if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
+    if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
+    if (tangent) {
+        const double cf[3] = {cK, cD, cI};
+        const int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
+        for (int q = 0; q < 3; q++) {
+            if (!have[q] || cf[q] == 0.0) continue;
+            for (size_t r = 0; r < s->nct[q]; r++)
+                if (s->ct[q][r].slot >= 0) s->S.x[s->ct[q][r].slot] += cf[q] * s->ct[q][r].x;
+        }
+    }
+}
+
+/* Corotational element e at the current state: its internal force into fi
+ * and its strain energy, its damping c K v_e (rf_corot_damp) into fd, with
+ * needK its tangent cK (K + cC Cd) into S. 0, or -1 when it has collapsed. */
+static int corot_force(nl *s, size_t e, int needK, double cC, double cK)
 {
     const rf_model *m = s->m;
+    const rf_corot *c = &s->el[e];
+    const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
+    double xa[3], xb[3], da[3], db[3], f[12], K[144];
+    rf_corot_local loc;
+    disp_b(A, s->u, da);
+    disp_b(B, s->u, db);
+    for (int i = 0; i < 3; i++)
+        xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
+    double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
+    if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
+        axial_rod(s, e, da, db, ce, needK, cC, cK);
+        return 0;
+    }
+    if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
+        return -1;
+    s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
+    const rf_grid *g2[2] = {A, B};
+    for (int end = 0; end < 2; end++)
+        for (int k = 0; k < 2; k++) {
+            double vc[3];
+            tocd(g2[end], f + 6 * end + 3 * k, vc);
+            for (int i = 0; i < 3; i++)
+                s->fi[g2[end]->dof + 3 * k + i] += vc[i];
+        }
+    double Cd[144];
+    if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
+        double ve[12], fdv[12];
+        for (int end = 0; end < 2; end++)
+            for (int k = 0; k < 2; k++)
+                tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+        rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
+        for (int end = 0; end < 2; end++)
+            for (int k = 0; k < 2; k++) {
+                double vc[3];
+                tocd(g2[end], fdv + 6 * end + 3 * k, vc);
+                for (int i = 0; i < 3; i++)
+                    s->fd[g2[end]->dof + 3 * k + i] += vc[i];
+            }
+    }
+    if (needK) {
+        if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
+            for (int i = 0; i < 144; i++)
+                K[i] += cC * Cd[i];
+        scatter12(s, c->ga, c->gb, K, cK);
+    }
+    return 0;
+}
+
+/* Grid g's rigid body: its inertia force and moment into fI, in the body
+ * frame (Om, Am and the offset c are the body's), then turned by R
+ * (rf_nl_body_inertia); with Rayleigh ALPHA1 its mass on its velocities
+ * into fd. Also r = R c and JO = J Om, for the tangent. */
+static void body_force(nl *s, size_t g, double r[3], double JO[3])
+{
+    const rf_model *m = s->m;
+    const body *b = &s->bd[g];
+    const rf_grid *gr = &m->grids[g];
+    const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
+    double acc[3], F[3], Mo[3];
+    tob(gr, s->a + gr->dof, acc);
+    rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
+    double Fc[3], Mc[3];
+    tocd(gr, F, Fc);
+    tocd(gr, Mo, Mc);
+    for (int i = 0; i < 3; i++)
+        s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
+    double a1 = m->alpha1;
+    if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
+        double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
+        tob(gr, s->v + gr->dof, vb);
+        rf_m3v(R, Om, w);
+        rf_cross(w, r, wr);
+        rf_cross(r, vb, rv);
+        rf_m3v(R, JO, Jwv); /* Js w = R J Om */
+        for (int i = 0; i < 3; i++)
+            Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
+        tocd(gr, Fd, Fc);
+        tocd(gr, Md, Mc);
+        for (int i = 0; i < 3; i++)
+            s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
+    }
+}
+
+/* Grid g's rigid body in the tangent S: its mass and the spatial inertia
+ * Js = R J R^T, times cm, on the translations and rotations (r = R c, JO =
+ * J Om from body_force), and unless mass_only or a symmetric tangent the
+ * gyroscopic term, times cC. */
+static void body_tangent(nl *s, size_t g, const double r[3], const double JO[3], double cm,
+                         int mass_only, double cC)
+{
+    const body *b = &s->bd[g];
+    const double *R = s->R + 9 * g, *Om = s->Om + 3 * g;
+    double Js[9], X[9], w[3], Jw[3];
+    rf_m3m(R, b->J, X);
+    for (int i = 0; i < 3; i++) /* Js = R J R^T */
+        for (int j = 0; j < 3; j++)
+            Js[3 * i + j] =
+                X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
+    rf_m3v(R, Om, w);
+    rf_m3v(R, JO, Jw);
+    double Sr[9], Bk[9];
+    rf_skew(r, Sr);
+    static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (int i = 0; i < 9; i++)
+        Bk[i] = b->m * cm * I3[i];
+    scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = -b->m * cm * Sr[i];
+    scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = b->m * cm * Sr[i];
+    scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = cm * Js[i];
+    if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
+        double Sw[9], SJw[9], SwJ[9];
+        rf_skew(w, Sw);
+        rf_skew(Jw, SJw);
+        rf_m3m(Sw, Js, SwJ);
+        for (int i = 0; i < 9; i++)
+            Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
+    }
+    scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
+}
+
+/* The grid rigid bodies' inertia (and ALPHA1 damping) forces, with tangent
+ * their share of S: mass times cI, plus c1 cC ALPHA1 unless mass_only */
+static void body_forces(nl *s, int tangent, int mass_only, double cI, double cC, double c1)
+{
+    const rf_model *m = s->m;
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics && !s->no_bodies; g++) {
+        const body *b = &s->bd[g];
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
+        double r[3], JO[3];
+        body_force(s, g, r, JO);
+        if (!tangent) continue;
+        double cm = cI + (mass_only ? 0.0 : c1 * cC * m->alpha1);
+        body_tangent(s, g, r, JO, cm, mass_only, cC);
+    }
+}
+
+/* The applied loads at time t into p: the dynamic loads (and the followers'
+ * turn), then the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards
+ * (the floating frame evaluates the rocket's in its own axes), also kept in
+ * pnl; with tangent their derivatives into S (times c1, the rocket's
+ * velocity terms times cC). */
+static void applied_loads(nl *s, double t, int tangent, double c1, double cC)
+{
+    size_t n = s->n;
+    if (s->have_dl) {
+        rf_dload_eval(&s->dl, t, s->p);
+        if (s->follow) followers(s, t, s->p, tangent, c1);
+    } else {
+        memset(s->p, 0, n * sizeof *s->p);
+    }
+    if (s->nnol || (s->rk && !s->md)) {
+        memset(s->pnl, 0, n * sizeof *s->pnl);
+        if (s->nnol) nolins(s, s->pnl, tangent, c1);
+        if (s->rk) rocket_loads(s, t, tangent, c1, cC);
+        for (size_t k = 0; k < n; k++)
+            s->p[k] += s->pnl[k];
+    }
+}
+
+/* Forces at the current state and time t: fi (internal), fd (damping), fI
+ * (inertia), p (applied), all g-set CD; the tangent into S when asked (the
+ * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
+ * with mass_only, the mass alone. Returns 0, or -1 when an element has
+ * collapsed. */
+static int forces(nl *s, double t, int tangent, int mass_only)
+{
     size_t n = s->n;
     double h = s->h, be = s->s.beta, ga = s->s.gamma, c1 = 1 + s->s.alpha;
     double cI = mass_only ? 1.0 : 1.0 / (be * h * h), cC = mass_only ? 0.0 : ga / (be * h);
@@ -478,153 +672,13 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     }
     if (tangent) memset(s->S.x, 0, s->S.nnz * sizeof *s->S.x);
     s->estrain = 0;
-    /* constant matrices, by their nonzero entries (under PARAM,RFMODAL their
-       stiffness and damping are in the modes, with the elements') */
     int elastic = !s->md;
-    if (s->have_kl && elastic) {
-        ctrip_gemv(s, 0, s->u, s->fi);
-        s->estrain += 0.5 * dot(s->u, s->fi, n);
-    }
-    if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
-    if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
-    if (tangent) {
-        const double cf[3] = {cK, c1 * cC, cI};
-        const int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
-        for (int q = 0; q < 3; q++) {
-            if (!have[q] || cf[q] == 0.0) continue;
-            for (size_t r = 0; r < s->nct[q]; r++)
-                if (s->ct[q][r].slot >= 0) s->S.x[s->ct[q][r].slot] += cf[q] * s->ct[q][r].x;
-        }
-    }
-    /* corotational elements */
-    for (size_t e = 0; e < s->nel && s->lg && elastic; e++) {
-        const rf_corot *c = &s->el[e];
-        const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
-        double xa[3], xb[3], da[3], db[3], f[12], K[144];
-        rf_corot_local loc;
-        disp_b(A, s->u, da);
-        disp_b(B, s->u, db);
-        for (int i = 0; i < 3; i++)
-            xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-        double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
-        int needK = tangent && !mass_only;
-        if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
-            axial_rod(s, e, da, db, ce, needK, cC, cK);
-            continue;
-        }
-        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
-            return -1;
-        s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
-        const rf_grid *g2[2] = {A, B};
-        for (int end = 0; end < 2; end++)
-            for (int k = 0; k < 2; k++) {
-                double vc[3];
-                tocd(g2[end], f + 6 * end + 3 * k, vc);
-                for (int i = 0; i < 3; i++)
-                    s->fi[g2[end]->dof + 3 * k + i] += vc[i];
-            }
-        double Cd[144];
-        if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
-            double ve[12], fdv[12];
-            for (int end = 0; end < 2; end++)
-                for (int k = 0; k < 2; k++)
-                    tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
-            rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
-            for (int end = 0; end < 2; end++)
-                for (int k = 0; k < 2; k++) {
-                    double vc[3];
-                    tocd(g2[end], fdv + 6 * end + 3 * k, vc);
-                    for (int i = 0; i < 3; i++)
-                        s->fd[g2[end]->dof + 3 * k + i] += vc[i];
-                }
-        }
-        if (needK) {
-            if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
-                for (int i = 0; i < 144; i++)
-                    K[i] += cC * Cd[i];
-            scatter12(s, c->ga, c->gb, K, cK);
-        }
-    }
-    /* grid rigid bodies */
-    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics && !s->no_bodies; g++) {
-        const body *b = &s->bd[g];
-        const rf_grid *gr = &m->grids[g];
-        if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
-        /* in the body frame (Om, Am and the offset c are the body's), then turned
-           by R (rf_nl_body_inertia) */
-        const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
-        double r[3], acc[3], JO[3], F[3], Mo[3];
-        tob(gr, s->a + gr->dof, acc);
-        rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
-        double Fc[3], Mc[3];
-        tocd(gr, F, Fc);
-        tocd(gr, Mo, Mc);
-        for (int i = 0; i < 3; i++)
-            s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
-        double a1 = m->alpha1;
-        if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
-            double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
-            tob(gr, s->v + gr->dof, vb);
-            rf_m3v(R, Om, w);
-            rf_cross(w, r, wr);
-            rf_cross(r, vb, rv);
-            rf_m3v(R, JO, Jwv); /* Js w = R J Om */
-            for (int i = 0; i < 3; i++)
-                Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
-            tocd(gr, Fd, Fc);
-            tocd(gr, Md, Mc);
-            for (int i = 0; i < 3; i++)
-                s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
-        }
-        if (!tangent) continue;
-        double Js[9], X[9], w[3], Jw[3];
-        rf_m3m(R, b->J, X);
-        for (int i = 0; i < 3; i++) /* Js = R J R^T */
-            for (int j = 0; j < 3; j++)
-                Js[3 * i + j] =
-                    X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
-        rf_m3v(R, Om, w);
-        rf_m3v(R, JO, Jw);
-        double Sr[9], Bk[9], cm = cI + (mass_only ? 0.0 : c1 * cC * a1);
-        rf_skew(r, Sr);
-        static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-        for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cm * I3[i];
-        scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = -b->m * cm * Sr[i];
-        scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cm * Sr[i];
-        scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = cm * Js[i];
-        if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
-            double Sw[9], SJw[9], SwJ[9];
-            rf_skew(w, Sw);
-            rf_skew(Jw, SJw);
-            rf_m3m(Sw, Js, SwJ);
-            for (int i = 0; i < 9; i++)
-                Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
-        }
-        scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
-    }
-    /* applied loads */
-    if (s->have_dl) {
-        rf_dload_eval(&s->dl, t, s->p);
-        if (s->follow) followers(s, t, s->p, tangent && !mass_only, c1);
-    } else {
-        memset(s->p, 0, n * sizeof *s->p);
-    }
-    /* the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards (the
-       floating frame evaluates the rocket's in its own axes) */
-    if (s->nnol || (s->rk && !s->md)) {
-        memset(s->pnl, 0, n * sizeof *s->pnl);
-        if (s->nnol) nolins(s, s->pnl, tangent && !mass_only, c1);
-        if (s->rk) rocket_loads(s, t, tangent && !mass_only, c1, cC);
-        for (size_t k = 0; k < n; k++)
-            s->p[k] += s->pnl[k];
-    }
+    const_forces(s, tangent, elastic, cK, c1 * cC, cI);
+    int needK = tangent && !mass_only;
+    for (size_t e = 0; e < s->nel && s->lg && elastic; e++)
+        if (corot_force(s, e, needK, cC, cK)) return -1;
+    body_forces(s, tangent, mass_only, cI, cC, c1);
+    applied_loads(s, t, tangent && !mass_only, c1, cC);
     return 0;
 }
 
