@@ -1127,12 +1127,12 @@ static void bodies(nl *s)
     }
 }
 
-static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+/* The integration scheme (TSTEPNL's, else HHT alpha = -NDAMP; SOL 106
+ * none) and the large-displacement flags; -1 with a located error for a
+ * PARAM,NDAMP or an enforced motion SOL 129 does not take. */
+static int setup_scheme(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
     const rf_hht *scheme = s->opt.scheme;
-    s->m = m;
-    s->n = m->ndof;
-    size_t n = s->n, nb = n ? n : 1;
     if (scheme) {
         s->s = *scheme;
     } else if (rf_hht_of(-m->ndamp, &s->s)) { /* NASTRAN's numerical damping of SOL 129 */
@@ -1146,7 +1146,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     s->lg = m->lgdisp >= 1;
     s->follow = m->lgdisp == 1;
     s->followk = m->followk;
-    for (size_t k = 0; k < n; k++)
+    for (size_t k = 0; k < s->n; k++)
         if (m->spc[k] && m->spcval[k] != 0.0) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                         "SUBCASE %d: enforced SPC values (enforced motion) are not supported in "
@@ -1154,6 +1154,16 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                         sc->id);
             return -1;
         }
+    return 0;
+}
+
+/* The state: the g-set vectors, the grids' rotations (the identity) and
+ * angular rates, the grid bodies; the f-set map and its work vectors, the
+ * quasi-Newton pairs (MAXQN) and which f-set DOFs are rotations. 0, or -1
+ * out of memory (teardown frees what was made). */
+static int state_arrays(nl *s, const rf_model *m)
+{
+    size_t n = s->n, nb = n ? n : 1;
     s->map = malloc(nb * sizeof *s->map);
     double **vecs[] = {&s->u,   &s->v,  &s->a,  &s->u0, &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
                        &s->gI0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref, &s->pnl, &s->dc};
@@ -1187,8 +1197,15 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         rf_model_dof_name(m, k, &id, &comp);
         if (s->map[k] >= 0) s->isrot[s->map[k]] = comp >= 4;
     }
+    return 0;
+}
 
-    /* dynamic loads: follower cards kept apart under LGDISP = 1 */
+/* The subcase's loads: the dynamic ones, follower cards kept apart under
+ * LGDISP = 1 (SOL 106: the static LOAD set); NONLINEAR's NOLIN cards; the
+ * transfer functions; the grid bodies; the rocket cards. 0, or -1 (a located
+ * error, or out of memory). */
+static int setup_loads(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+{
     if (s->statics) {
         if (static_loads(s, m, sc, dg)) return -1;
     } else if (sc->dload) {
@@ -1201,15 +1218,18 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     if (s->lg) bodies(s);
     if (rocket_setup(s, m, sc, dg)) return -1;
-    /* the pattern: elements, MPCs, the grids a follower load's direction
-       depends on, and those a NOLIN load depends on */
+    return 0;
+}
+
+/* The grid pairs the tangent's pattern adds to the elements' and MPCs'
+ * (into extra, two indices a pair, nrk of them the rocket loads'): the
+ * rocket's, the grids a follower load's direction depends on (*nfol pairs),
+ * those a NOLIN load depends on, then from pair *ntfx on the transfer
+ * functions'. Returns the number of pairs. */
+static size_t pattern_pairs(const nl *s, const rf_model *m, int32_t *extra, size_t nrk,
+                            size_t *nfol, size_t *ntfx)
+{
     size_t nx = 0;
-    for (size_t q = 0; q < s->dl.n; q++)
-        nx += 4 * s->dl.t[q].fol.n;
-    size_t nrk = s->rk ? rf_rocket_pairs(s->rk, NULL) : 0;
-    int32_t *extra = malloc((nx + 2 * s->nnol + s->ntf + nrk + 1) * 2 * sizeof *extra);
-    if (!extra) return -1;
-    nx = 0;
     if (nrk) nx = rf_rocket_pairs(s->rk, extra);
     for (size_t q = 0; q < s->dl.n; q++)
         for (size_t k = 0; k < s->dl.t[q].fol.n; k++) {
@@ -1217,7 +1237,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             for (int e = 0; e < (fo->two ? 4 : 2); e++)
                 extra[2 * nx] = fo->g, extra[2 * nx + 1] = fo->gg[e], nx++;
         }
-    size_t nfol = nx - nrk;
+    *nfol = nx - nrk;
     for (size_t q = 0; q < s->nnol; q++) {
         const nolin *e = &s->nol[q];
         extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
@@ -1226,14 +1246,32 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
                       extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, e->k), nx++;
     }
-    size_t ntfx = nx;
+    *ntfx = nx;
     for (size_t q = 0; q < s->ntf; q++)
         extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].d),
                   extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].i), nx++;
+    return nx;
+}
+
+/* The tangent S's pattern (f-set, with pattern_pairs' pairs), whether it is
+ * symmetric, its linear solver, and with a symmetric one the upper pattern
+ * Su and each entry's slot in it. The pairs are kept in s->pairs (teardown
+ * frees them): *tfx, the transfer functions' ntfp, make the g-set pattern of
+ * the constant matrices. 0, or -1 out of memory. */
+static int setup_pattern(nl *s, const rf_model *m, int32_t **tfx, size_t *ntfp)
+{
+    size_t nx = 0;
+    for (size_t q = 0; q < s->dl.n; q++)
+        nx += 4 * s->dl.t[q].fol.n;
+    size_t nrk = s->rk ? rf_rocket_pairs(s->rk, NULL) : 0;
+    int32_t *extra = malloc((nx + 2 * s->nnol + s->ntf + nrk + 1) * 2 * sizeof *extra);
+    if (!extra) return -1;
+    size_t nfol, ntfx;
+    nx = pattern_pairs(s, m, extra, nrk, &nfol, &ntfx);
     int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
-    s->pairs = extra; /* its TF pairs make the g-set pattern below */
-    int32_t *tfx = extra + 2 * ntfx;
-    size_t ntfp = nx - ntfx;
+    s->pairs = extra; /* its TF pairs make the g-set pattern of the constant matrices */
+    *tfx = extra + 2 * ntfx;
+    *ntfp = nx - ntfx;
     if (prc) return -1;
     s->sym = !(s->follow && nfol && s->followk) && !s->nnol && !s->ntf && !s->rk;
     /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
@@ -1248,77 +1286,58 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                 s->up[q] = rf_csc_slot(&s->Su, lo, hi); /* entry (lo, hi) of the upper pattern */
             }
     }
-    /* constant matrices over the g-set: with linear elements everything; under
-       LGDISP the scalar springs, dampers and masses, and a coupled beam mass */
-    int32_t *gmap = malloc(nb * sizeof *gmap);
-    if (!gmap) return -1;
-    for (size_t k = 0; k < n; k++)
-        gmap[k] = (int32_t)k;
-    if (rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Kl) ||
-        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Ml) ||
-        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Cl)) {
-        free(gmap);
-        return -1;
+    return 0;
+}
+
+/* Under LGDISP: the scalar springs and masses on the constant matrices (the
+ * beams and rods lump their mass) and the corotational elements, beams
+ * then rods, with the output's element forces. 0, or -1 out of memory. */
+static int lgdisp_elements(nl *s, const rf_model *m, rf_diags *dg)
+{
+    /* scalar elements only, on the g-set */
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->kind == RF_SCALAR_DAMPER) continue;
+        rf_csc *A = e->kind == RF_SCALAR_SPRING ? &s->Kl : &s->Ml;
+        int32_t a = e->dof[0], b = e->dof[1];
+        rf_csc_add(A, a, a, e->value);
+        if (b >= 0) {
+            rf_csc_add(A, b, b, e->value);
+            rf_csc_add(A, a, b, -e->value);
+            rf_csc_add(A, b, a, -e->value);
+        }
+        if (e->kind == RF_SCALAR_SPRING)
+            s->have_kl = 1;
+        else
+            s->have_ml = 1;
     }
-    if (!s->lg) {
-        rf_assemble_fset(m, gmap, &s->Kl, &s->Ml);
-        s->have_kl = s->have_ml = 1;
-    } else {
-        /* scalar elements only, on the g-set */
-        for (size_t j = 0; j < m->nscalars; j++) {
-            const rf_scalar *e = &m->scalars[j];
-            if (e->kind == RF_SCALAR_DAMPER) continue;
-            rf_csc *A = e->kind == RF_SCALAR_SPRING ? &s->Kl : &s->Ml;
-            int32_t a = e->dof[0], b = e->dof[1];
-            rf_csc_add(A, a, a, e->value);
-            if (b >= 0) {
-                rf_csc_add(A, b, b, e->value);
-                rf_csc_add(A, a, b, -e->value);
-                rf_csc_add(A, b, a, -e->value);
-            }
-            if (e->kind == RF_SCALAR_SPRING)
-                s->have_kl = 1;
-            else
-                s->have_ml = 1;
-        }
-        /* A coupled mass matrix held in its reference orientation would load a
-           turning structure wrongly (a missile turned by phi would see its axial
-           acceleration through the transverse consistent mass): under LGDISP the
-           beams and rods lump their mass, as NASTRAN does by default. */
-        if (m->coupmass > 0)
-            rf_diag_add(dg, RF_WARNING, top(m), 0,
-                        "PARAM,COUPMASS is not used with LGDISP: the beam and rod masses are "
-                        "lumped at their grids");
-        /* the corotational elements */
-        s->el = calloc(m->nbeams + m->nrods + 1, sizeof *s->el);
-        if (!s->el) {
-            free(gmap);
-            return -1;
-        }
-        /* beams then rods, in the model's order (the element forces rely on it) */
-        for (size_t j = 0; j < m->nbeams; j++)
-            if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++])) {
-                free(gmap);
-                return -1; /* a zero length: the model rejects it first */
-            }
-        for (size_t j = 0; j < m->nrods; j++)
-            if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) {
-                free(gmap);
-                return -1;
-            }
-        s->ef = calloc(RF_BEAM_NF * m->nbeams + 2 * m->nrods + 1, sizeof *s->ef);
-        if (!s->ef) {
-            free(gmap);
-            return -1;
-        }
-    }
-    /* damping: with linear elements all of it on the constant matrices; under
-       LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
-       GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
-       ALPHA1 times each grid body's mass */
-    s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
-    /* a constant matrix that is all zeros (G / W3 on the scalar springs of a
-       model without any) costs a product per evaluation for nothing */
+    /* A coupled mass matrix held in its reference orientation would load a
+       turning structure wrongly (a missile turned by phi would see its axial
+       acceleration through the transverse consistent mass): under LGDISP the
+       beams and rods lump their mass, as NASTRAN does by default. */
+    if (m->coupmass > 0)
+        rf_diag_add(dg, RF_WARNING, top(m), 0,
+                    "PARAM,COUPMASS is not used with LGDISP: the beam and rod masses are "
+                    "lumped at their grids");
+    /* the corotational elements */
+    s->el = calloc(m->nbeams + m->nrods + 1, sizeof *s->el);
+    if (!s->el) return -1;
+    /* beams then rods, in the model's order (the element forces rely on it) */
+    for (size_t j = 0; j < m->nbeams; j++)
+        if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++]))
+            return -1; /* a zero length: the model rejects it first */
+    for (size_t j = 0; j < m->nrods; j++)
+        if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) return -1;
+    s->ef = calloc(RF_BEAM_NF * m->nbeams + 2 * m->nrods + 1, sizeof *s->ef);
+    if (!s->ef) return -1;
+    return 0;
+}
+
+/* A constant matrix that is all zeros (G / W3 on the scalar springs of a
+ * model without any) costs a product per evaluation for nothing: its flag
+ * is cleared. */
+static void drop_zero_matrices(nl *s)
+{
     const rf_csc *cm[3] = {&s->Kl, &s->Cl, &s->Ml};
     int *ch[3] = {&s->have_kl, &s->have_cl, &s->have_ml};
     for (int q = 0; q < 3; q++) {
@@ -1327,8 +1346,12 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             any = cm[q]->x[r] != 0.0;
         if (!any) *ch[q] = 0;
     }
-    /* the transfer functions' rows (after the damping, which they are not part of): (B0, B1, B2)
-     * and (A0, A1, A2) into K, C, M */
+}
+
+/* The transfer functions' rows (after the damping, which they are not part
+ * of): (B0, B1, B2) and (A0, A1, A2) into K, C, M */
+static void tf_rows(nl *s)
+{
     for (size_t q = 0; q < s->ntf; q++) {
         const struct tfterm *t = &s->tf[q];
         rf_csc *mats[3] = {&s->Kl, &s->Cl, &s->Ml};
@@ -1336,23 +1359,53 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         for (int k = 0; k < 3; k++)
             if (t->a[k] != 0.0) rf_csc_add(mats[k], t->d, t->i, t->a[k]), *have[k] = 1;
     }
-    if (ctrips(s)) {
-        free(gmap);
+}
+
+/* Under LGDISP each corotational element's damping coefficient, G / W3 +
+ * ALPHA2 + GE / W4 (times its stiffness, rf_corot_damp). 0, or -1 out of
+ * memory. */
+static int elem_damping(nl *s, const rf_model *m)
+{
+    s->ec = calloc(s->nel + 1, sizeof *s->ec);
+    if (!s->ec) return -1;
+    double c0 = (m->w3 > 0.0 ? m->g / m->w3 : 0.0) + m->alpha2;
+    for (size_t e = 0; e < s->nel; e++) {
+        double ge = e < m->nbeams ? m->beams[e].ge : m->rods[e - m->nbeams].ge;
+        s->ec[e] = c0 + (m->w4 > 0.0 ? ge / m->w4 : 0.0);
+        if (s->ec[e] != 0.0) s->gk = 1;
+    }
+    return 0;
+}
+
+/* The constant matrices K, M, C over the g-set (gmap: the identity; tfx:
+ * the transfer functions' ntfp grid pairs): with linear elements everything;
+ * under LGDISP the scalar springs, dampers and masses, and a coupled beam
+ * mass, the elements corotational. Then their nonzero entries (ctrips), the
+ * elements' damping, and the warnings on the damping parameters. 0, or -1
+ * out of memory. */
+static int const_matrices(nl *s, const rf_model *m, const int32_t *gmap, const int32_t *tfx,
+                          size_t ntfp, rf_diags *dg)
+{
+    size_t n = s->n;
+    if (rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Kl) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Ml) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Cl))
+        return -1;
+    if (!s->lg) {
+        rf_assemble_fset(m, gmap, &s->Kl, &s->Ml);
+        s->have_kl = s->have_ml = 1;
+    } else if (lgdisp_elements(s, m, dg)) {
         return -1;
     }
-    if (s->lg) {
-        s->ec = calloc(s->nel + 1, sizeof *s->ec);
-        if (!s->ec) {
-            free(gmap);
-            return -1;
-        }
-        double c0 = (m->w3 > 0.0 ? m->g / m->w3 : 0.0) + m->alpha2;
-        for (size_t e = 0; e < s->nel; e++) {
-            double ge = e < m->nbeams ? m->beams[e].ge : m->rods[e - m->nbeams].ge;
-            s->ec[e] = c0 + (m->w4 > 0.0 ? ge / m->w4 : 0.0);
-            if (s->ec[e] != 0.0) s->gk = 1;
-        }
-    }
+    /* damping: with linear elements all of it on the constant matrices; under
+       LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
+       GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
+       ALPHA1 times each grid body's mass */
+    s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
+    drop_zero_matrices(s);
+    tf_rows(s);
+    if (ctrips(s)) return -1;
+    if (s->lg && elem_damping(s, m)) return -1;
     if (m->g != 0.0 && !(m->w3 > 0.0))
         rf_diag_add(dg, RF_WARNING, top(m), 0,
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
@@ -1362,13 +1415,15 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                     "PARAM,ALPHA1 = %g damps the rigid-body motion too: a free body loses its "
                     "speed",
                     m->alpha1);
-    free(gmap);
-    if (!s->statics) dummy_rods(s, m, dg);
-    s->xscale = 1.0;
-    for (size_t g = 0; g < m->ngrids; g++)
-        for (int i = 0; i < 3; i++)
-            s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
-    /* the predictor of each DOF: Newmark's with mass, else extrapolated */
+    return 0;
+}
+
+/* The predictor of each DOF: Newmark's with mass, else extrapolated; under
+ * LGDISP the rotations repeat the last increment. With the increments it
+ * extrapolates from. 0, or -1 out of memory. */
+static int predictors(nl *s, const rf_model *m)
+{
+    size_t n = s->n, nb = n ? n : 1;
     s->pred = malloc(nb);
     s->dup = calloc(nb, sizeof *s->dup), s->dupp = calloc(nb, sizeof *s->dupp);
     s->du = calloc(nb, sizeof *s->du);
@@ -1382,8 +1437,22 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (!m->grids[g].scalar && s->bd[g].m > 0)
             for (int i = 0; i < 3; i++)
                 s->pred[m->grids[g].dof + i] = PRED_NEWMARK;
-    /* grids whose rotations SPCs hold (the dummy rods' grids of a NOLIN deck):
-       their rotation stays as it is, without spin, and its updates are skipped */
+    for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
+        if (!m->grids[g].scalar && s->lg)
+            for (int i = 3; i < 6; i++)
+                s->pred[m->grids[g].dof + i] = PRED_REPEAT;
+    return 0;
+}
+
+/* Grids whose rotations SPCs hold (the dummy rods' grids of a NOLIN deck):
+ * their rotation stays as it is, without spin, and its updates are skipped.
+ * Rods whose grids can only move along the rod (every translation the SPCs
+ * leave lies along it, the rotations held): the seed's dummy rods. Their
+ * length is l0 + (u_b - u_a) . e0 exactly, so E A (l - l0) / l0 is linear:
+ * they are evaluated as the linear rod they are (axk). 0, or -1 out of
+ * memory. */
+static int bound_rods(nl *s, const rf_model *m)
+{
     s->rfix = calloc(m->ngrids ? m->ngrids : 1, 1);
     if (!s->rfix) return -1;
     for (size_t g = 0; g < m->ngrids; g++) {
@@ -1391,10 +1460,6 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (!gr->scalar)
             s->rfix[g] = m->spc[gr->dof + 3] && m->spc[gr->dof + 4] && m->spc[gr->dof + 5];
     }
-    /* rods whose grids can only move along the rod (every translation the SPCs
-       leave lies along it, the rotations held): the seed's dummy rods. Their
-       length is l0 + (u_b - u_a) . e0 exactly, so E A (l - l0) / l0 is linear:
-       they are evaluated as the linear rod they are */
     s->axk = calloc(s->nel + 1, sizeof *s->axk);
     if (!s->axk) return -1;
     for (size_t e = m->nbeams; e < s->nel && s->lg; e++) {
@@ -1412,10 +1477,34 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         }
         if (bound) s->axk[e] = c->K7[0];
     }
-    for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
-        if (!m->grids[g].scalar && s->lg)
-            for (int i = 3; i < 6; i++)
-                s->pred[m->grids[g].dof + i] = PRED_REPEAT;
+    return 0;
+}
+
+/* The run's set-up for subcase sc: the scheme, the state, the loads, the
+ * tangent's pattern and solver, the constant matrices, the predictors. 0,
+ * or -1 (a located error, or out of memory); teardown frees it either way. */
+static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+{
+    s->m = m;
+    s->n = m->ndof;
+    size_t n = s->n, nb = n ? n : 1;
+    if (setup_scheme(s, m, sc, dg) || state_arrays(s, m) || setup_loads(s, m, sc, dg)) return -1;
+    int32_t *tfx;
+    size_t ntfp;
+    if (setup_pattern(s, m, &tfx, &ntfp)) return -1;
+    int32_t *gmap = malloc(nb * sizeof *gmap);
+    if (!gmap) return -1;
+    for (size_t k = 0; k < n; k++)
+        gmap[k] = (int32_t)k;
+    int rc = const_matrices(s, m, gmap, tfx, ntfp, dg);
+    free(gmap);
+    if (rc) return -1;
+    if (!s->statics) dummy_rods(s, m, dg);
+    s->xscale = 1.0;
+    for (size_t g = 0; g < m->ngrids; g++)
+        for (int i = 0; i < 3; i++)
+            s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
+    if (predictors(s, m) || bound_rods(s, m)) return -1;
     return 0;
 }
 
