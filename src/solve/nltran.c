@@ -2040,267 +2040,386 @@ int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, 
     return rc;
 }
 
-static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
-                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+/* PARAM,RFMODAL: the floating frame's set-up, in SOL 129 and on a first
+ * subcase only; SOL 106 warns and takes every DOF. 0, or -1 with a located
+ * error. */
+static int modal_setup(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlrun *run,
+                       rf_diags *dg)
 {
-    int rc = -1;
-    if (setup(s, m, sc, dg)) goto done;
     if (m->rfmodal > 0 && !s->statics) {
         if (run && run->u) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                         "SUBCASE %d: PARAM,RFMODAL runs one subcase; this one would continue "
                         "the last",
                         sc->id);
-            goto done;
+            return -1;
         }
-        if (rf_nlm_setup(s, sc, dg)) goto done;
+        if (rf_nlm_setup(s, sc, dg)) return -1;
     } else if (m->rfmodal > 0) {
         rf_diag_add(dg, RF_WARNING, top(m), sc->line,
                     "SUBCASE %d: PARAM,RFMODAL is not used in SOL 106 (statics take every DOF)",
                     sc->id);
     }
+    return 0;
+}
+
+/* The state the previous subcase ended on (run) */
+static void carry_state(nl *s, const rf_model *m, const rf_nlrun *run)
+{
+    size_t n = s->n;
+    memcpy(s->u, run->u, n * sizeof *s->u);
+    memcpy(s->v, run->v, n * sizeof *s->v);
+    memcpy(s->a, run->a, n * sizeof *s->a);
+    if (s->lg && run->R) {
+        memcpy(s->R, run->R, 9 * m->ngrids * sizeof *s->R);
+        memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
+        memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
+    }
+}
+
+/* Under LGDISP the grids' rotations R = exp(theta) and material angular
+ * velocities Om = R^T w of the initial rotations theta and rates w in u, v
+ * (TIC) */
+static void tic_rotations(nl *s, const rf_model *m)
+{
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double th[3], w[3];
+        tob(gr, s->u + gr->dof + 3, th);
+        rf_rot_exp(th, s->R + 9 * g);
+        tob(gr, s->v + gr->dof + 3, w);
+        rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
+    }
+}
+
+/* The massless rows of the mass tangent in S (a zero or no diagonal) made
+ * the identity with a zero right-hand side in rf: a = 0 there */
+static void massless_rows(nl *s)
+{
+    for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
+        int dq = -1;
+        for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+            if ((size_t)s->S.i[q] == j) dq = q;
+        if (dq < 0 || s->S.x[dq] == 0.0) {
+            for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+                s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
+            s->rf[j] = 0;
+        }
+    }
+}
+
+/* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
+ * DOFs with mass; zero on the massless ones; under LGDISP the grids'
+ * material angular accelerations Am = R^T a. 0, or -1 (a located error when
+ * the mass is singular). */
+static int initial_accel(nl *s, const rf_model *m, const rf_modsub *sc, double t, rf_diags *dg)
+{
+    size_t n = s->n;
+    memset(s->a, 0, n * sizeof *s->a);
+    memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
+    if (forces(s, t, 1, 1)) return -1;
+    double rn;
+    memset(s->gn0, 0, n * sizeof *s->gn0);
+    /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
+    rf_hht keep = s->s;
+    s->s.alpha = 0, s->s.alpha_m = 0;
+    residual(s, &rn);
+    s->s = keep;
+    massless_rows(s);
+    /* rows cleared above may leave entries in other rows of column j: the
+       massless DOF has a = 0, so its column does not matter there */
+    rf_linsys *l0 = NULL;
+    long bad;
+    if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) return -1;
+    int fr = factor(s, l0, &bad);
+    if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
+    rf_linsys_destroy(&l0);
+    if (fr) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
+                    "initial acceleration is undefined",
+                    sc->id);
+        return -1;
+    }
+    expand(s, s->df, s->a);
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double al[3];
+        tob(gr, s->a + gr->dof + 3, al);
+        rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+    }
+    return 0;
+}
+
+/* The start at time t: the state carried from the previous subcase (run),
+ * or the first's TIC with its initial acceleration (the floating frame's
+ * own, rf_nlm_start), then the forces at the start, for HHT and the energy
+ * balance. 0, or -1. */
+static int run_start(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlrun *run, double t,
+                     rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    size_t n = s->n;
+    if (run && run->u) {
+        carry_state(s, m, run);
+    } else if (!s->statics) {
+        if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) return -1;
+        tic_rotations(s, m);
+        s->h = c->dt;
+        if (s->md) {
+            if (rf_nlm_start(s, t, dg)) return -1;
+        } else if (initial_accel(s, m, sc, t, dg)) {
+            return -1;
+        }
+    }
+    s->h = c->dt;
+    if (forces(s, t, 0, 0)) return -1;
+    for (size_t k = 0; k < n; k++)
+        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
+    return 0;
+}
+
+/* The time loop's running values, kept across the DT steps and their
+ * bisections (solve, dt_step) */
+typedef struct march {
+    double t;             /* the time reached (SOL 106: the load factor) */
+    double wext, wdamp;   /* the work of the applied and of the damping forces */
+    double *pold, *fdold; /* g-set: p and fd at the last step's end (solve frees them) */
+    double hprev;         /* the step length of the factored tangent (0: none) */
+    int level;            /* bisections: the step is DT / 2^level */
+    int good;             /* steps converged since the level changed (ADAPT) */
+    int steps_since;      /* steps since the last factorization (KSTEP) */
+    int slow;             /* the last step converged slowly (AUTO, ADAPT) */
+    int fresh_iters;      /* the iterations of the last step on a fresh tangent */
+} march;
+
+/* The energies and the rocket's angles of attack at time t into r (its
+ * step, t, dt and counts are the caller's) */
+static void energies(nl *s, double t, const march *w, rf_nlstep *r)
+{
+    r->ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
+    r->estrain = s->estrain;
+    r->wext = w->wext, r->wdamp = w->wdamp;
+    r->rk = s->rk;
+    r->alpha = rocket_alpha(s, t);
+}
+
+/* The state at an output time to out: the rotations as vectors, under
+ * LGDISP the element forces, the nonlinear loads. What out returns (nonzero:
+ * stop), or 0 without out. */
+static int emit(nl *s, size_t step, double t, rf_tstate_fn out, void *octx)
+{
+    rotvec(s);
+    rf_tstate ts = {step, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
+    return out && out(octx, &ts);
+}
+
+/* A step that did not converge (si says why): the state back at its start
+ * and the next try half as long, or after MAXBIS bisections -1 with the
+ * error, naming the time and the reason */
+static int bisect(nl *s, march *w, const stepinfo *si, rf_nlstep *r, rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    keep_state(s, 0);
+    w->hprev = 0; /* the factor is that of a state abandoned */
+    if (w->level >= c->maxbis) {
+        uint32_t line;
+        const char *file = rf_model_where(s->m, c->card, &line);
+        rf_diag_add(dg, RF_ERROR, file, line,
+                    "%s %d: the %s from %s = %.6g did not converge after %d "
+                    "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
+                    "results up to %s = %.6g are kept",
+                    s->statics ? "NLPARM" : "TSTEPNL", c->id,
+                    s->statics ? "load increment" : "step", s->statics ? "load step" : "t", w->t,
+                    w->level, si->why, si->eu, si->ep, si->ew, s->statics ? "load step" : "t",
+                    w->t);
+        return -1;
+    }
+    w->level++;
+    r->cuts++;
+    w->good = 0;
+    return 0;
+}
+
+/* The energy bookkeeping of a converged step: the trapezoidal work of the
+ * applied and damping forces over the increment (rotations by their
+ * spatial increment, in CD), or the floating frame's on its unknowns; the
+ * predictor's history and HHT's start term of the next step */
+static void step_work(nl *s, march *w)
+{
+    size_t n = s->n;
+    if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
+        w->wext += rf_nlm_ext_work(s);
+        w->wdamp += rf_nlm_damping_work(s);
+        return;
+    }
+    const double *const fw[4] = {w->pold, s->p, w->fdold, s->fd};
+    increment(s, s->rg, fw);
+    if (!s->md) { /* the predictor's history (the frame's path has its own) */
+        memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
+        memcpy(s->dup, s->rg, n * sizeof *s->dup);
+    }
+    for (size_t q = 0; q < n; q++) {
+        w->wext += 0.5 * (w->pold[q] + s->p[q]) * s->rg[q];
+        w->wdamp += 0.5 * (w->fdold[q] + s->fd[q]) * s->rg[q];
+    }
+    if (s->md) w->wdamp += rf_nlm_damping_work(s);
+    memcpy(w->pold, s->p, n * sizeof *w->pold);
+    memcpy(w->fdold, s->fd, n * sizeof *w->fdold);
+    for (size_t q = 0; q < n; q++)
+        s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
+}
+
+/* A step converged (si; refresh: it started on a fresh tangent): the
+ * tangent's bookkeeping, the work, the time advanced, its norms into r,
+ * and under ADAPT the way back towards DT */
+static void step_done(nl *s, const rf_nlrun *run, march *w, const stepinfo *si, int refresh,
+                      rf_nlstep *r)
+{
+    const rf_nlctl *c = &s->ctl;
+    w->steps_since = si->refactors ? 1 : w->steps_since + 1;
+    /* AUTO and ADAPT: a step that needed more than two iterations, or more
+       than the last step that started on a fresh tangent (or any step
+       since), gets one. A tangent goes stale as the model moves. On the
+       72-beam benchmark a refresh (tangent and factorization) costs about
+       twenty iterations and keeps the next 200 steps or so at one
+       iteration each instead of two; a step that even a fresh tangent
+       takes two iterations to converge does not ask for one every step. */
+    if (refresh || si->iters < w->fresh_iters) w->fresh_iters = si->iters;
+    w->slow = si->iters > 2 || si->iters > w->fresh_iters;
+    s->hpp = s->hp, s->hp = s->h;
+    step_work(s, w);
+    w->t += s->h;
+    r->eu = si->eu, r->ep = si->ep, r->ew = si->ew;
+    /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
+       of the doubled step (t carries round-off: either side of it) */
+    if (w->level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++w->good >= c->adjust) {
+        double rem = fmod(w->t - (run ? run->t : 0.0), 2.0 * s->h);
+        if (rem < 1e-9 * s->h || 2.0 * s->h - rem < 1e-9 * s->h) w->level--, w->good = 0;
+    }
+}
+
+/* One DT step, from w->t to tend: steps of DT / 2^level, bisected when
+ * Newton fails, the counts into r. 0, or -1 (a located error, or out of
+ * memory). */
+static int dt_step(nl *s, const rf_nlrun *run, double tend, march *w, rf_nlstep *r, rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    while (w->t < tend - 1e-9 * c->dt) {
+        /* DT / 2^level exactly (a new length means a new tangent), the
+           remainder only to land on the step's end */
+        s->h = c->dt / (double)(1 << w->level);
+        if (tend - w->t < s->h * (1 - 1e-9)) s->h = tend - w->t;
+        keep_state(s, 1);
+        stepinfo si;
+        /* a new tangent at the step start: for a new step length; every
+           KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
+           ADAPT). Linear elements keep theirs. */
+        int refresh = s->h != w->hprev;
+        if (s->lg && c->method == RF_NL_TSTEP && w->steps_since >= c->kstep) refresh = 1;
+        if (s->lg && c->method != RF_NL_TSTEP && w->slow) refresh = 1;
+        int st = step(s, w->t, refresh, &si, dg);
+        r->iters += si.iters;
+        r->factors += si.refactors;
+        r->searches += si.searches;
+        if (si.refactors || refresh) w->hprev = s->h;
+        if (st < 0) return -1;
+        if (st > 0) {
+            if (bisect(s, w, &si, r, dg)) return -1;
+            continue;
+        }
+        step_done(s, run, w, &si, refresh, r);
+    }
+    return 0;
+}
+
+/* The end state into run, for the next subcase (its arrays made on the
+ * first); out of memory, run is released. */
+static void save_end(nl *s, const rf_model *m, rf_nlrun *run, const march *w, size_t step)
+{
+    size_t n = s->n, ng = m->ngrids ? m->ngrids : 1;
+    if (s->md) rf_nlm_output(s);
+    if (!run->u) {
+        run->u = malloc((n ? n : 1) * sizeof *run->u);
+        run->v = malloc((n ? n : 1) * sizeof *run->v);
+        run->a = malloc((n ? n : 1) * sizeof *run->a);
+        run->R = malloc(9 * ng * sizeof *run->R);
+        run->Om = malloc(3 * ng * sizeof *run->Om);
+        run->Am = malloc(3 * ng * sizeof *run->Am);
+        if (!run->u || !run->v || !run->a || !run->R || !run->Om || !run->Am) {
+            rf_nlrun_free(run);
+            return;
+        }
+    }
+    rotvec(s);
+    memcpy(run->u, s->u, n * sizeof *s->u);
+    memcpy(run->v, s->v, n * sizeof *s->v);
+    memcpy(run->a, s->a, n * sizeof *s->a);
+    memcpy(run->R, s->R, 9 * m->ngrids * sizeof *s->R);
+    memcpy(run->Om, s->Om, 3 * m->ngrids * sizeof *s->Om);
+    memcpy(run->Am, s->Am, 3 * m->ngrids * sizeof *s->Am);
+    run->t = w->t;
+    run->step = step;
+    run->wext = w->wext, run->wdamp = w->wdamp;
+}
+
+/* SOL 129 and SOL 106: the set-up, the start and its output, then the DT
+ * steps (NDT of them, each logged, the state to out every NO), and the end
+ * state into run. */
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
+                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+{
+    int rc = -1;
+    if (setup(s, m, sc, dg) || modal_setup(s, m, sc, run, dg)) goto done;
     const rf_nlctl *c = &s->ctl;
     size_t n = s->n;
     double t = run ? run->t : 0.0;
     size_t step0 = run ? run->step : 0;
     /* initial state: carried from the previous subcase, or TIC of the first */
-    if (run && run->u) {
-        memcpy(s->u, run->u, n * sizeof *s->u);
-        memcpy(s->v, run->v, n * sizeof *s->v);
-        memcpy(s->a, run->a, n * sizeof *s->a);
-        if (s->lg && run->R) {
-            memcpy(s->R, run->R, 9 * m->ngrids * sizeof *s->R);
-            memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
-            memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
-        }
-    } else if (!s->statics) {
-        if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) goto done;
-        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-            const rf_grid *gr = &m->grids[g];
-            if (gr->scalar) continue;
-            double th[3], w[3];
-            tob(gr, s->u + gr->dof + 3, th);
-            rf_rot_exp(th, s->R + 9 * g);
-            tob(gr, s->v + gr->dof + 3, w);
-            rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
-        }
-        s->h = c->dt;
-        if (s->md) {
-            if (rf_nlm_start(s, t, dg)) goto done;
-        } else {
-            /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
-               DOFs with mass; zero on the massless ones */
-            memset(s->a, 0, n * sizeof *s->a);
-            memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
-            if (forces(s, t, 1, 1)) goto done;
-            double rn;
-            memset(s->gn0, 0, n * sizeof *s->gn0);
-            /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
-            rf_hht keep = s->s;
-            s->s.alpha = 0, s->s.alpha_m = 0;
-            residual(s, &rn);
-            s->s = keep;
-            for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
-                int dq = -1;
-                for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                    if ((size_t)s->S.i[q] == j) dq = q;
-                if (dq < 0 || s->S.x[dq] == 0.0) {
-                    for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                        s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
-                    s->rf[j] = 0;
-                }
-            }
-            /* rows cleared above may leave entries in other rows of column j: the
-               massless DOF has a = 0, so its column does not matter there */
-            rf_linsys *l0 = NULL;
-            long bad;
-            if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
-            int fr = factor(s, l0, &bad);
-            if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
-            rf_linsys_destroy(&l0);
-            if (fr) {
-                rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                            "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
-                            "initial acceleration is undefined",
-                            sc->id);
-                goto done;
-            }
-            expand(s, s->df, s->a);
-            for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-                const rf_grid *gr = &m->grids[g];
-                if (gr->scalar) continue;
-                double al[3];
-                tob(gr, s->a + gr->dof + 3, al);
-                rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
-            }
-        }
-    }
-    /* the forces at the start, for HHT and the energy balance */
-    s->h = c->dt;
-    if (forces(s, t, 0, 0)) goto done;
-    for (size_t k = 0; k < n; k++)
-        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
-    double wext = run ? run->wext : 0.0, wdamp = run ? run->wdamp : 0.0;
+    if (run_start(s, m, sc, run, t, dg)) goto done;
+    march w = {.t = t,
+               .wext = run ? run->wext : 0.0,
+               .wdamp = run ? run->wdamp : 0.0,
+               .steps_since = 1 << 20,
+               .fresh_iters = 1};
     rf_nlstep rep = {.step = step0, .t = t, .dt = c->dt};
-    rep.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
-    rep.estrain = s->estrain;
-    rep.wext = wext, rep.wdamp = wdamp;
-    rep.rk = s->rk;
-    rep.alpha = rocket_alpha(s, t);
+    energies(s, t, &w, &rep);
     if (!run || !run->u) {
-        rotvec(s);
-        rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
-        if (out && out(octx, &ts)) {
+        if (emit(s, step0, t, out, octx)) {
             rc = 0;
             goto done;
         }
         if (log) log(lctx, &rep);
     }
     /* the steps: each DT step, bisected when Newton fails */
-    double *pold = malloc((n ? n : 1) * sizeof *pold), *fdold = malloc((n ? n : 1) * sizeof *fdold);
-    if (!pold || !fdold) {
-        free(pold), free(fdold);
+    w.pold = malloc((n ? n : 1) * sizeof *w.pold), w.fdold = malloc((n ? n : 1) * sizeof *w.fdold);
+    if (!w.pold || !w.fdold) {
+        free(w.pold), free(w.fdold);
         goto done;
     }
-    memcpy(pold, s->p, n * sizeof *pold);
-    memcpy(fdold, s->fd, n * sizeof *fdold);
-    int level = 0, good = 0, steps_since = 1 << 20, slow = 0, fresh_iters = 1;
-    double hprev = 0;
+    memcpy(w.pold, s->p, n * sizeof *w.pold);
+    memcpy(w.fdold, s->fd, n * sizeof *w.fdold);
     rc = 0;
     for (size_t k = 1; k <= c->ndt && !rc; k++) {
         double tend = (run ? run->t : 0.0) + (double)k * c->dt; /* t0 + k DT, reached exactly */
         rf_nlstep r = {.step = step0 + k};
-        while (t < tend - 1e-9 * c->dt) {
-            /* DT / 2^level exactly (a new length means a new tangent), the
-               remainder only to land on the step's end */
-            s->h = c->dt / (double)(1 << level);
-            if (tend - t < s->h * (1 - 1e-9)) s->h = tend - t;
-            keep_state(s, 1);
-            stepinfo si;
-            /* a new tangent at the step start: for a new step length; every
-               KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
-               ADAPT). Linear elements keep theirs. */
-            int refresh = s->h != hprev;
-            if (s->lg && c->method == RF_NL_TSTEP && steps_since >= c->kstep) refresh = 1;
-            if (s->lg && c->method != RF_NL_TSTEP && slow) refresh = 1;
-            int st = step(s, t, refresh, &si, dg);
-            r.iters += si.iters;
-            r.factors += si.refactors;
-            r.searches += si.searches;
-            if (si.refactors || refresh) hprev = s->h;
-            if (st < 0) {
-                rc = -1;
-                break;
-            }
-            if (st > 0) {
-                keep_state(s, 0);
-                hprev = 0; /* the factor is that of a state abandoned */
-                if (level >= c->maxbis) {
-                    uint32_t line;
-                    const char *file = rf_model_where(m, c->card, &line);
-                    rf_diag_add(dg, RF_ERROR, file, line,
-                                "%s %d: the %s from %s = %.6g did not converge after %d "
-                                "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
-                                "results up to %s = %.6g are kept",
-                                s->statics ? "NLPARM" : "TSTEPNL", c->id,
-                                s->statics ? "load increment" : "step",
-                                s->statics ? "load step" : "t", t, level, si.why, si.eu, si.ep,
-                                si.ew, s->statics ? "load step" : "t", t);
-                    rc = -1;
-                    break;
-                }
-                level++;
-                r.cuts++;
-                good = 0;
-                continue;
-            }
-            steps_since = si.refactors ? 1 : steps_since + 1;
-            /* AUTO and ADAPT: a step that needed more than two iterations, or more
-               than the last step that started on a fresh tangent (or any step
-               since), gets one. A tangent goes stale as the model moves. On the
-               72-beam benchmark a refresh (tangent and factorization) costs about
-               twenty iterations and keeps the next 200 steps or so at one
-               iteration each instead of two; a step that even a fresh tangent
-               takes two iterations to converge does not ask for one every step. */
-            if (refresh || si.iters < fresh_iters) fresh_iters = si.iters;
-            slow = si.iters > 2 || si.iters > fresh_iters;
-            s->hpp = s->hp, s->hp = s->h;
-            if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
-                wext += rf_nlm_ext_work(s);
-                wdamp += rf_nlm_damping_work(s);
-            } else {
-                /* energy: trapezoidal work of the applied and damping forces over
-                   the increment (rotations by their spatial increment, in CD) */
-                const double *const fw[4] = {pold, s->p, fdold, s->fd};
-                increment(s, s->rg, fw);
-                if (!s->md) { /* the predictor's history (the frame's path has its own) */
-                    memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
-                    memcpy(s->dup, s->rg, n * sizeof *s->dup);
-                }
-                for (size_t q = 0; q < n; q++) {
-                    wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
-                    wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
-                }
-                if (s->md) wdamp += rf_nlm_damping_work(s);
-                memcpy(pold, s->p, n * sizeof *pold);
-                memcpy(fdold, s->fd, n * sizeof *fdold);
-                for (size_t q = 0; q < n; q++)
-                    s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
-            }
-            t += s->h;
-            r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
-            /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
-               of the doubled step (t carries round-off: either side of it) */
-            if (level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++good >= c->adjust) {
-                double rem = fmod(t - (run ? run->t : 0.0), 2.0 * s->h);
-                if (rem < 1e-9 * s->h || 2.0 * s->h - rem < 1e-9 * s->h) level--, good = 0;
-            }
-        }
+        rc = dt_step(s, run, tend, &w, &r, dg);
         if (rc) break;
-        t = tend;
-        r.t = t;
+        w.t = tend;
+        r.t = w.t;
         r.dt = s->h;
-        r.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
-        r.estrain = s->estrain;
-        r.wext = wext, r.wdamp = wdamp;
-        r.rk = s->rk;
-        r.alpha = rocket_alpha(s, t);
+        energies(s, w.t, &w, &r);
         if (log) log(lctx, &r);
         if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
             if (s->md) rf_nlm_output(s);
-            rotvec(s);
-            rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
-            if (out(octx, &ts)) break;
+            if (emit(s, step0 + k, w.t, out, octx)) break;
         }
     }
-    free(pold), free(fdold);
+    free(w.pold), free(w.fdold);
     if (s->md) rf_nlm_report(s, dg);
-    if (run) { /* the end state, for the next subcase */
-        size_t ng = m->ngrids ? m->ngrids : 1;
-        if (s->md) rf_nlm_output(s);
-        if (!run->u) {
-            run->u = malloc((n ? n : 1) * sizeof *run->u);
-            run->v = malloc((n ? n : 1) * sizeof *run->v);
-            run->a = malloc((n ? n : 1) * sizeof *run->a);
-            run->R = malloc(9 * ng * sizeof *run->R);
-            run->Om = malloc(3 * ng * sizeof *run->Om);
-            run->Am = malloc(3 * ng * sizeof *run->Am);
-            if (!run->u || !run->v || !run->a || !run->R || !run->Om || !run->Am) {
-                rf_nlrun_free(run);
-                goto done;
-            }
-        }
-        rotvec(s);
-        memcpy(run->u, s->u, n * sizeof *s->u);
-        memcpy(run->v, s->v, n * sizeof *s->v);
-        memcpy(run->a, s->a, n * sizeof *s->a);
-        memcpy(run->R, s->R, 9 * m->ngrids * sizeof *s->R);
-        memcpy(run->Om, s->Om, 3 * m->ngrids * sizeof *s->Om);
-        memcpy(run->Am, s->Am, 3 * m->ngrids * sizeof *s->Am);
-        run->t = t;
-        run->step = step0 + c->ndt;
-        run->wext = wext, run->wdamp = wdamp;
-    }
+    if (run) save_end(s, m, run, &w, step0 + c->ndt);
 done:
     if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 129");
     teardown(s);
