@@ -1458,10 +1458,12 @@ static void relieved_static(const double *Bf, const double *MPr, const double *P
     LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'L', (lapack_int)nf, 1, Bf, (lapack_int)nf, f, (lapack_int)nf);
 }
 
-int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
+/* The model the floating frame takes: LGDISP, no MPCs, scalar points, NOLIN
+ * loads, transfer functions or scalar masses, at most RF_EIG_DENSE_MAX
+ * DOFs. 0, or -1 with the error. */
+static int setup_checks(nl *s, rf_diags *dg)
 {
     const rf_model *m = s->m;
-    (void)sc;
     if (!s->lg) return fail(s, dg, "needs PARAM,LGDISP,1 (the frame turns the structure)");
     if (m->nmpc) return fail(s, dg, "MPCs are not supported (the shapes are the grids' own)");
     for (size_t g = 0; g < m->ngrids; g++)
@@ -1477,45 +1479,82 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
                  s->n, RF_EIG_DENSE_MAX);
         return fail(s, dg, why);
     }
-    size_t nf = s->n, nfs = s->nf, ng = m->ngrids; /* g-set shapes; f-set matrices */
-    int nmw = m->rfmodal;
-    nlmodal *md = calloc(1, sizeof *md);
-    double *K = calloc(nf * nf + 1, sizeof *K), *C = calloc(nf * nf + 1, sizeof *C);
-    double *M = calloc(nf * nf + 1, sizeof *M), *B = malloc(nf * nf * sizeof *B);
-    double *Pr = calloc(6 * nf, sizeof *Pr), *MPr = calloc(6 * nf, sizeof *MPr);
+    return 0;
+}
+
+/* rf_nlm_setup's dense work over the g-set (nf DOFs, column-major), made
+ * by work_alloc and freed by work_free at rf_nlm_setup's exit (M is handed
+ * to the frame, nlmodal's Md): the structure's K, C, M at the reference;
+ * the pencil's B, left factored by the eigen-solution; the rigid motions
+ * Pr and M Pr (6 columns); the nwant eigenvalues mu and vectors Z (nfound
+ * of them) and LAPACK's ifail; a g-set vector w; an f-set matrix Tf. */
+typedef struct swork {
+    size_t nf, nwant;
+    double *K, *C, *M, *B, *Pr, *MPr, *mu, *Z, *w, *Tf;
+    lapack_int *ifail;
+    lapack_int nfound;
+} swork;
+
+/* W's arrays for nf g-set and nfs f-set DOFs and nmw modes wanted (the six
+ * rigid motions more, at most nf). 0, or -1 out of memory. */
+static int work_alloc(swork *W, size_t nf, size_t nfs, int nmw)
+{
+    W->nf = nf;
+    W->K = calloc(nf * nf + 1, sizeof *W->K), W->C = calloc(nf * nf + 1, sizeof *W->C);
+    W->M = calloc(nf * nf + 1, sizeof *W->M), W->B = malloc(nf * nf * sizeof *W->B);
+    W->Pr = calloc(6 * nf, sizeof *W->Pr), W->MPr = calloc(6 * nf, sizeof *W->MPr);
     size_t nwant = (size_t)nmw + 6 > nf ? nf : (size_t)nmw + 6;
-    double *mu = malloc(nf * sizeof *mu), *Z = malloc(nf * nwant * sizeof *Z);
-    lapack_int *ifail = malloc(nf * sizeof *ifail);
-    double *w = malloc(nf * sizeof *w), *Tf = malloc((nfs ? nfs * nfs : 1) * sizeof *Tf);
-    int rc = -1;
-    if (!md || !K || !C || !M || !B || !Pr || !MPr || !mu || !Z || !ifail || !w || !Tf) goto done;
-    md->ng = ng, md->nf = nf;
-    /* the structure's K, C and M at the reference, as the direct path's
-       tangent has them (elements alone: no loads) */
-    {
-        rf_rocket *rk = s->rk;
-        int hdl = s->have_dl;
-        rf_hht keep = s->s;
-        s->rk = NULL, s->have_dl = 0, s->lin = 1, s->lin_k = 1.0, s->lin_c = 0.0, s->h = 1.0;
-        s->s.alpha = s->s.alpha_m = 0.0;
-        int fr = rf_nl_forces(s, 0.0, 1, 0);
-        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, K);
-        s->lin_c = 1.0;
-        if (!fr) fr = rf_nl_forces(s, 0.0, 1, 0);
-        if (!fr) {
-            rf_nl_densify(s, Tf), to_gset(s, Tf, C);
-            fr = rf_nl_forces(s, 0.0, 1, 1);
-        }
-        if (!fr) rf_nl_densify(s, Tf), to_gset(s, Tf, M);
-        s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
-        if (fr) goto done;
-        for (size_t q = 0; q < nf * nf; q++)
-            C[q] -= K[q];
+    W->nwant = nwant;
+    W->mu = malloc(nf * sizeof *W->mu), W->Z = malloc(nf * nwant * sizeof *W->Z);
+    W->ifail = malloc(nf * sizeof *W->ifail);
+    W->w = malloc(nf * sizeof *W->w), W->Tf = malloc((nfs ? nfs * nfs : 1) * sizeof *W->Tf);
+    if (!W->K || !W->C || !W->M || !W->B || !W->Pr || !W->MPr || !W->mu || !W->Z || !W->ifail ||
+        !W->w || !W->Tf)
+        return -1;
+    return 0;
+}
+
+static void work_free(swork *W)
+{
+    free(W->K), free(W->C), free(W->M), free(W->B), free(W->Pr), free(W->MPr), free(W->mu),
+        free(W->Z), free(W->ifail), free(W->w), free(W->Tf);
+}
+
+/* The structure's K, C and M at the reference into W, as the direct
+ * path's tangent has them (elements alone: no loads). 0, or -1 when an
+ * element collapsed. */
+static int ref_matrices(nl *s, swork *W)
+{
+    size_t nf = W->nf;
+    rf_rocket *rk = s->rk;
+    int hdl = s->have_dl;
+    rf_hht keep = s->s;
+    s->rk = NULL, s->have_dl = 0, s->lin = 1, s->lin_k = 1.0, s->lin_c = 0.0, s->h = 1.0;
+    s->s.alpha = s->s.alpha_m = 0.0;
+    int fr = rf_nl_forces(s, 0.0, 1, 0);
+    if (!fr) rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->K);
+    s->lin_c = 1.0;
+    if (!fr) fr = rf_nl_forces(s, 0.0, 1, 0);
+    if (!fr) {
+        rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->C);
+        fr = rf_nl_forces(s, 0.0, 1, 1);
     }
-    /* the reference centre of mass and size */
+    if (!fr) rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->M);
+    s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
+    if (fr) return -1;
+    for (size_t q = 0; q < nf * nf; q++)
+        W->C[q] -= W->K[q];
+    return 0;
+}
+
+/* The reference centre of mass xc, the total mass and the structure's size
+ * lref (1 at least). 0, or -1 with the error when there is no mass. */
+static int centre_of_mass(nl *s, nlmodal *md, rf_diags *dg)
+{
+    const rf_model *m = s->m;
     double mt = 0, mx[3] = {0, 0, 0};
     md->lref = 1.0;
-    for (size_t g = 0; g < ng; g++) {
+    for (size_t g = 0; g < md->ng; g++) {
         const body *b = &s->bd[g];
         for (int i = 0; i < 3; i++) {
             mx[i] += b->m * (m->grids[g].x[i] + b->c[i]);
@@ -1523,16 +1562,21 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
         }
         mt += b->m;
     }
-    if (!(mt > 0)) {
-        rc = fail(s, dg, "the structure has no mass");
-        goto done;
-    }
+    if (!(mt > 0)) return fail(s, dg, "the structure has no mass");
     md->mtot = mt;
     for (int i = 0; i < 3; i++)
         md->xc[i] = mx[i] / mt;
-    /* the rigid motions the SPCs leave free (zero on every constrained DOF),
-       mass-orthonormal (Gram-Schmidt) */
-    rigid_axes(m, md->xc, Pr);
+    return 0;
+}
+
+/* The rigid motions the SPCs leave free (zero on every constrained DOF;
+ * md->allow), mass-orthonormal (Gram-Schmidt), into W's Pr and M Pr. 0, or
+ * -1 with the error when the mass does not resist one. */
+static int rigid_motions(nl *s, nlmodal *md, swork *W, rf_diags *dg)
+{
+    size_t nf = W->nf;
+    double *Pr = W->Pr, *MPr = W->MPr, mt = md->mtot;
+    rigid_axes(s->m, md->xc, Pr);
     for (int r = 0; r < 6; r++) {
         double *p = Pr + nf * (size_t)r, big = 0, held = 0;
         for (size_t k = 0; k < nf; k++)
@@ -1547,74 +1591,80 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
             for (size_t i = 0; i < nf; i++)
                 p[i] -= c * Pr[nf * (size_t)k + i];
         }
-        gemv(M, nf, p, MPr + nf * (size_t)r);
+        gemv(W->M, nf, p, MPr + nf * (size_t)r);
         double n2 = dot(p, MPr + nf * (size_t)r, nf);
-        if (!(n2 > 1e-12 * mt)) {
-            rc = fail(s, dg,
-                      "the structure's mass does not resist every rigid motion (no rotary "
-                      "inertia about an axis)");
-            goto done;
-        }
+        if (!(n2 > 1e-12 * mt))
+            return fail(s, dg,
+                        "the structure's mass does not resist every rigid motion (no rotary "
+                        "inertia about an axis)");
         double sc1 = 1.0 / sqrt(n2);
         for (size_t i = 0; i < nf; i++)
             p[i] *= sc1, MPr[nf * (size_t)r + i] *= sc1;
     }
-    /* M z = mu B z, B = K + (M Phi_r)(M Phi_r)^T: rigid motions at mu = 1,
-       elastic modes at 1 / omega^2, massless DOFs at 0 */
-    memcpy(B, K, nf * nf * sizeof *B);
+    return 0;
+}
+
+/* The free-free modes: M z = mu B z, B = K + (M Phi_r)(M Phi_r)^T: rigid
+ * motions at mu = 1, elastic modes at 1 / omega^2, massless DOFs at 0; the
+ * nwant largest mu into W (LAPACK dsygvx, which leaves B factored). 0, or
+ * -1 (the error, or out of memory). */
+static int free_modes(nl *s, swork *W, rf_diags *dg)
+{
+    size_t nf = W->nf, nwant = W->nwant;
+    double *B = W->B;
+    memcpy(B, W->K, nf * nf * sizeof *B);
     for (int r = 0; r < 6; r++)
         for (size_t j = 0; j < nf; j++)
             for (size_t i = 0; i < nf; i++)
-                B[j * nf + i] += MPr[nf * (size_t)r + i] * MPr[nf * (size_t)r + j];
+                B[j * nf + i] += W->MPr[nf * (size_t)r + i] * W->MPr[nf * (size_t)r + j];
     for (size_t k = 0; k < nf; k++) /* a constrained DOF: apart, without mass */
         if (s->map[k] < 0) B[k * nf + k] = 1.0;
     double *A = malloc(nf * nf * sizeof *A);
-    if (!A) goto done;
-    memcpy(A, M, nf * nf * sizeof *A);
-    lapack_int nfound = 0;
+    if (!A) return -1;
+    memcpy(A, W->M, nf * nf * sizeof *A);
+    W->nfound = 0;
     lapack_int info =
         LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', 'I', 'L', (lapack_int)nf, A, (lapack_int)nf, B,
                        (lapack_int)nf, 0.0, 0.0, (lapack_int)(nf - nwant + 1), (lapack_int)nf, 0.0,
-                       &nfound, mu, Z, (lapack_int)nf, ifail);
+                       &W->nfound, W->mu, W->Z, (lapack_int)nf, W->ifail);
     free(A);
-    if (info > (lapack_int)nf) {
-        rc = fail(s, dg,
-                  "the structure has a mechanism: its stiffness is singular beyond the "
-                  "six rigid motions");
-        goto done;
-    }
-    if (info != 0) {
-        rc = fail(s, dg, "the eigenvalue solution failed");
-        goto done;
-    }
-    /* the shapes, mass-normalised first: elastic modes by falling mu */
-    size_t cap = nwant + 8, nsh = 0;
-    for (size_t q = 0; q < s->dl.n; q++)
-        cap += 1 + s->dl.t[q].fol.n;
-    if (s->rk) cap += rf_rocket_axial_loads(s->rk, NULL);
-    double *sh = calloc(cap * nf, sizeof *sh);
-    md->lam = calloc(nwant + 1, sizeof *md->lam);
-    if (!sh || !md->lam) {
-        free(sh);
-        goto done;
-    }
-    for (lapack_int k = nfound - 1; k >= 0 && md->nmodes < (size_t)nmw; k--) {
-        double *z = Z + nf * (size_t)k;
-        gemv(M, nf, z, w);
-        double zm = dot(z, w, nf), rig = 0;
+    if (info > (lapack_int)nf)
+        return fail(s, dg,
+                    "the structure has a mechanism: its stiffness is singular beyond the "
+                    "six rigid motions");
+    if (info != 0) return fail(s, dg, "the eigenvalue solution failed");
+    return 0;
+}
+
+/* The elastic modes into sh, mass-normalised, by falling mu (rigid and
+ * massless ones skipped), at most nmw, their omega^2 into md->lam; returns
+ * how many. */
+static size_t elastic_modes(nlmodal *md, swork *W, double *sh, int nmw)
+{
+    size_t nf = W->nf, nsh = 0;
+    for (lapack_int k = W->nfound - 1; k >= 0 && md->nmodes < (size_t)nmw; k--) {
+        double *z = W->Z + nf * (size_t)k;
+        gemv(W->M, nf, z, W->w);
+        double zm = dot(z, W->w, nf), rig = 0;
         for (int r = 0; r < 6; r++) {
-            double c = dot(Pr + nf * (size_t)r, w, nf);
+            double c = dot(W->Pr + nf * (size_t)r, W->w, nf);
             rig += c * c;
         }
-        if (!(mu[k] > 0) || !(zm > 0) || rig > 0.5 * zm) continue; /* rigid or massless */
+        if (!(W->mu[k] > 0) || !(zm > 0) || rig > 0.5 * zm) continue; /* rigid or massless */
         double *p = sh + nf * nsh++;
         for (size_t i = 0; i < nf; i++)
             p[i] = z[i] / sqrt(zm);
-        md->lam[md->nmodes++] = 1.0 / mu[k];
+        md->lam[md->nmodes++] = 1.0 / W->mu[k];
     }
-    /* the axial load shapes: follower forces, the dynamic loads' spatial
-       vectors, the rocket's thrust and drag */
-    size_t nload0 = nsh;
+    return nsh;
+}
+
+/* The dynamic loads' shapes into sh (nf a column) from column nsh on: each
+ * one's spatial vector (unless zero), each follower force's unit direction
+ * at the reference (its moment's with fo->moment); returns the new count. */
+static size_t load_shapes(const nl *s, size_t nf, double *sh, size_t nsh)
+{
+    const rf_model *m = s->m;
     for (size_t q = 0; q < s->dl.n; q++) {
         const rf_tload *tl = &s->dl.t[q];
         double *p = sh + nf * nsh;
@@ -1647,103 +1697,159 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
             tocd(gr, cv, p + gr->dof + (fo->moment ? 3 : 0));
         }
     }
-    if (s->rk) {
-        size_t nr = rf_rocket_axial_loads(s->rk, NULL);
-        double *f = malloc((nr ? nr : 1) * 6 * ng * sizeof *f);
-        if (!f) {
-            free(sh);
-            goto done;
+    return nsh;
+}
+
+/* The rocket's axial loads (thrust, drag) as shapes into sh from column
+ * *nsh on (g-set, CD), *nsh counting them. 0, or -1 out of memory. */
+static int rocket_shapes(const nl *s, size_t nf, double *sh, size_t *nsh)
+{
+    const rf_model *m = s->m;
+    size_t ng = m->ngrids;
+    size_t nr = rf_rocket_axial_loads(s->rk, NULL);
+    double *f = malloc((nr ? nr : 1) * 6 * ng * sizeof *f);
+    if (!f) return -1;
+    rf_rocket_axial_loads(s->rk, f);
+    for (size_t k = 0; k < nr; k++) {
+        double *p = sh + nf * (*nsh)++;
+        memset(p, 0, nf * sizeof *p);
+        for (size_t g = 0; g < ng; g++) {
+            tocd(&m->grids[g], f + 6 * ng * k + 6 * g, p + m->grids[g].dof);
+            tocd(&m->grids[g], f + 6 * ng * k + 6 * g + 3, p + m->grids[g].dof + 3);
         }
-        rf_rocket_axial_loads(s->rk, f);
-        for (size_t k = 0; k < nr; k++) {
-            double *p = sh + nf * nsh++;
-            memset(p, 0, nf * sizeof *p);
-            for (size_t g = 0; g < ng; g++) {
-                tocd(&m->grids[g], f + 6 * ng * k + 6 * g, p + m->grids[g].dof);
-                tocd(&m->grids[g], f + 6 * ng * k + 6 * g + 3, p + m->grids[g].dof + 3);
-            }
-        }
-        free(f);
     }
-    /* each load shape solved statically with inertia relief, then made
-       mass-orthogonal to the shapes before it; one that adds nothing new
-       (below 1e-6 of itself) is dropped */
-    size_t nk = nload0;
+    free(f);
+    return 0;
+}
+
+/* Each load shape (columns nload0 to nsh of sh) solved statically with
+ * inertia relief, then made mass-orthogonal to the shapes before it; one
+ * that adds nothing new (below 1e-6 of itself) is dropped. Returns the
+ * number of shapes kept, the modes' included. */
+static size_t relieve_shapes(swork *W, double *sh, size_t nload0, size_t nsh)
+{
+    size_t nf = W->nf, nk = nload0;
+    double *w = W->w;
     for (size_t j = nload0; j < nsh; j++) {
         double *p = sh + nf * j;
-        relieved_static(B, MPr, Pr, nf, p);
-        gemv(M, nf, p, w);
+        relieved_static(W->B, W->MPr, W->Pr, nf, p);
+        gemv(W->M, nf, p, w);
         double n0 = dot(p, w, nf);
         for (size_t k = 0; k < nk; k++) {
             const double *o = sh + nf * k;
-            gemv(M, nf, o, w);
+            gemv(W->M, nf, o, w);
             double c = dot(w, p, nf);
             for (size_t i = 0; i < nf; i++)
                 p[i] -= c * o[i];
         }
-        gemv(M, nf, p, w);
+        gemv(W->M, nf, p, w);
         double n1 = dot(p, w, nf);
         if (!(n1 > 1e-12 * n0)) continue;
         double *o = sh + nf * nk++;
         for (size_t i = 0; i < nf; i++)
             o[i] = p[i] / sqrt(n1);
     }
-    md->nload = nk - nload0;
+    return nk;
+}
 
-    md->nq = nk, md->nz = 6 + nk;
-    if (md->nmodes < (size_t)nmw)
-        rf_diag_add(dg, RF_WARNING, rf_nl_top(m), 0,
-                    "PARAM,RFMODAL,%d: the structure has only %zu elastic modes with mass", nmw,
-                    md->nmodes);
-    /* each shape scaled to a unit largest translation (a rotation counts at
-       the structure's size): the reduced forces then compare with forces */
-    size_t nq = md->nq, nz = md->nz;
-    for (size_t k = 0; k < nq; k++) {
+/* Each shape scaled to a unit largest translation (a rotation counts at
+ * the structure's size): the reduced forces then compare with forces */
+static void scale_shapes(const nl *s, const nlmodal *md, double *sh)
+{
+    size_t nf = md->nf, ng = md->ng;
+    for (size_t k = 0; k < md->nq; k++) {
         double *p = sh + nf * k, big = 0;
         for (size_t g = 0; g < ng; g++) {
-            const rf_grid *gr = &m->grids[g];
+            const rf_grid *gr = &s->m->grids[g];
             big = fmax(big, sqrt(dot(p + gr->dof, p + gr->dof, 3)));
             big = fmax(big, md->lref * sqrt(dot(p + gr->dof + 3, p + gr->dof + 3, 3)));
         }
         for (size_t i = 0; i < nf && big > 0; i++)
             p[i] /= big;
     }
+}
+
+/* The shapes (g-set, nf a column) into *shp, which the caller frees even
+ * on failure: the elastic modes, mass-normalised first, then the axial
+ * load shapes (follower forces, the dynamic loads' spatial vectors, the
+ * rocket's thrust and drag) relieved and orthogonalised; their number
+ * (md->nq, nload, nz), each scaled. 0, or -1 out of memory. */
+static int make_shapes(nl *s, nlmodal *md, swork *W, double **shp, rf_diags *dg)
+{
+    const rf_model *m = s->m;
+    int nmw = m->rfmodal;
+    size_t nf = W->nf, cap = W->nwant + 8;
+    for (size_t q = 0; q < s->dl.n; q++)
+        cap += 1 + s->dl.t[q].fol.n;
+    if (s->rk) cap += rf_rocket_axial_loads(s->rk, NULL);
+    double *sh = *shp = calloc(cap * nf, sizeof *sh);
+    md->lam = calloc(W->nwant + 1, sizeof *md->lam);
+    if (!sh || !md->lam) return -1;
+    size_t nsh = elastic_modes(md, W, sh, nmw);
+    size_t nload0 = nsh;
+    nsh = load_shapes(s, nf, sh, nsh);
+    if (s->rk && rocket_shapes(s, nf, sh, &nsh)) return -1;
+    size_t nk = relieve_shapes(W, sh, nload0, nsh);
+    md->nload = nk - nload0;
+    md->nq = nk, md->nz = 6 + nk;
+    if (md->nmodes < (size_t)nmw)
+        rf_diag_add(dg, RF_WARNING, rf_nl_top(m), 0,
+                    "PARAM,RFMODAL,%d: the structure has only %zu elastic modes with mass", nmw,
+                    md->nmodes);
+    scale_shapes(s, md, sh);
+    return 0;
+}
+
+/* The reduced stiffness and damping Kq, Cq and the generalised masses mq of
+ * the shapes sh, and the shapes per grid in basic (phi) with their sizes
+ * (pn). 0, or -1 out of memory. */
+static int reduced(const nl *s, nlmodal *md, swork *W, const double *sh)
+{
+    size_t nf = W->nf, nq = md->nq, ng = md->ng;
     md->Kq = calloc(nq * nq + 1, sizeof *md->Kq), md->Cq = calloc(nq * nq + 1, sizeof *md->Cq);
     md->mq = calloc(nq + 1, sizeof *md->mq);
     md->phi = calloc(nq * 6 * ng + 1, sizeof *md->phi);
     md->pn = calloc(nq * 2 * ng + 1, sizeof *md->pn);
-    double *Kp = malloc(nf * sizeof *Kp);
+    double *Kp = malloc(nf * sizeof *Kp), *w = W->w;
     if (!md->Kq || !md->Cq || !md->mq || !md->phi || !md->pn || !Kp) {
-        free(sh), free(Kp);
-        goto done;
+        free(Kp);
+        return -1;
     }
     for (size_t k = 0; k < nq; k++) {
         const double *pk = sh + nf * k;
-        gemv(K, nf, pk, Kp);
-        gemv(C, nf, pk, w);
+        gemv(W->K, nf, pk, Kp);
+        gemv(W->C, nf, pk, w);
         for (size_t j = 0; j < nq; j++) {
             md->Kq[nq * j + k] = dot(sh + nf * j, Kp, nf);
             md->Cq[nq * j + k] = dot(sh + nf * j, w, nf);
         }
-        gemv(M, nf, pk, w);
+        gemv(W->M, nf, pk, w);
         md->mq[k] = dot(pk, w, nf);
         for (size_t g = 0; g < ng; g++) {
-            const rf_grid *gr = &m->grids[g];
+            const rf_grid *gr = &s->m->grids[g];
             tob(gr, pk + gr->dof, md->phi + 6 * ng * k + 6 * g);
             tob(gr, pk + gr->dof + 3, md->phi + 6 * ng * k + 6 * g + 3);
             md->pn[2 * ng * k + 2 * g] = sqrt(dot(pk + gr->dof, pk + gr->dof, 3));
             md->pn[2 * ng * k + 2 * g + 1] = sqrt(dot(pk + gr->dof + 3, pk + gr->dof + 3, 3));
         }
     }
-    free(sh), free(Kp);
-    /* the elements' geometric stiffness */
+    free(Kp);
+    return 0;
+}
+
+/* The elements' geometric stiffness: each one's axis, EA / l0^2 and its
+ * ends' levers, and per shape its chord's change (geB) and its ends'
+ * translations' difference (geD). 0, or -1 out of memory. */
+static int geo_setup(const nl *s, nlmodal *md)
+{
+    size_t nq = md->nq, ng = md->ng;
     md->ge = calloc(s->nel + 1, sizeof *md->ge);
     md->geB = calloc(3 * nq * s->nel + 1, sizeof *md->geB);
     md->geD = calloc(3 * nq * s->nel + 1, sizeof *md->geD);
     md->gdu = calloc(3 * s->nel + 1, sizeof *md->gdu),
     md->gf = calloc(3 * s->nel + 1, sizeof *md->gf);
     md->fgq = calloc(nq + 1, sizeof *md->fgq);
-    if (!md->ge || !md->geB || !md->geD || !md->gdu || !md->gf || !md->fgq) goto done;
+    if (!md->ge || !md->geB || !md->geD || !md->gdu || !md->gf || !md->fgq) return -1;
     for (size_t e = 0; e < s->nel; e++) {
         const rf_corot *c = &s->el[e];
         gel *G = &md->ge[md->nge++];
@@ -1764,14 +1870,23 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
             }
         }
     }
-    /* the state */
+    return 0;
+}
+
+/* The frame's state and work arrays: q and its rates (now and at the step
+ * start), the elastic forces, the Newton vectors and matrix, the grids'
+ * elastic state and forces, the applied loads, the monitors' angles. 0, or
+ * -1 out of memory (rf_nlm_free frees what was made). */
+static int state_setup(const nl *s, nlmodal *md)
+{
+    size_t nq = md->nq, nz = md->nz, ng = md->ng;
     double **vv[] = {&md->q,    &md->qd, &md->qdd, &md->q0, &md->qd0,
                      &md->qdd0, &md->fe, &md->fe0, &md->fc, &md->fc0};
     for (size_t k = 0; k < sizeof vv / sizeof *vv; k++)
-        if (!(*vv[k] = calloc(nq + 1, sizeof **vv[k]))) goto done;
+        if (!(*vv[k] = calloc(nq + 1, sizeof **vv[k]))) return -1;
     double **vz[] = {&md->r, &md->ref, &md->dz, &md->Dz, &md->r1};
     for (size_t k = 0; k < sizeof vz / sizeof *vz; k++)
-        if (!(*vz[k] = calloc(nz, sizeof **vz[k]))) goto done;
+        if (!(*vz[k] = calloc(nz, sizeof **vz[k]))) return -1;
     md->J = calloc(nz * nz, sizeof *md->J), md->ipiv = calloc(nz, sizeof *md->ipiv);
     md->ue = calloc(6 * ng + 1, sizeof *md->ue), md->ve = calloc(6 * ng + 1, sizeof *md->ve);
     md->ae = calloc(6 * ng + 1, sizeof *md->ae), md->fb = calloc(6 * ng + 1, sizeof *md->fb);
@@ -1786,25 +1901,41 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
     if (!md->J || !md->ipiv || !md->ue || !md->ve || !md->ae || !md->fb || !md->fg || !md->rs ||
         !md->fp || !md->fIb || !md->rs2 || !md->reads || !md->pa || !md->pa0 || !md->ue0 ||
         !md->monit || !md->pq || !md->pq0)
-        goto done;
-    if (s->rk) {
-        md->xb = calloc(3 * ng, sizeof *md->xb), md->Eb = calloc(9 * ng, sizeof *md->Eb);
-        md->vb = calloc(6 * ng, sizeof *md->vb), md->fr = calloc(6 * ng, sizeof *md->fr);
-        md->fs = calloc(6 * ng, sizeof *md->fs), md->gs = calloc(nz, sizeof *md->gs);
-        md->gs0 = calloc(nz, sizeof *md->gs0), md->gsm = calloc(nz, sizeof *md->gsm);
-        md->rkpt = calloc(ng, 1);
-        size_t npt = rf_rocket_point_grids(s->rk, NULL);
-        int32_t *pt = malloc((npt + 1) * sizeof *pt);
-        if (!md->xb || !md->Eb || !md->vb || !md->fr || !md->fs || !md->gs || !md->gs0 ||
-            !md->gsm || !md->rkpt || !pt) {
-            free(pt);
-            goto done;
-        }
-        rf_rocket_point_grids(s->rk, pt);
-        for (size_t k = 0; k < npt; k++)
-            md->rkpt[pt[k]] = 1;
+        return -1;
+    return 0;
+}
+
+/* With the rocket cards: the grids' state and loads in the frame's axes,
+ * the spread loads' sums on z, and which grids the point loads read. 0, or
+ * -1 out of memory. */
+static int rocket_arrays(const nl *s, nlmodal *md)
+{
+    size_t nz = md->nz, ng = md->ng;
+    md->xb = calloc(3 * ng, sizeof *md->xb), md->Eb = calloc(9 * ng, sizeof *md->Eb);
+    md->vb = calloc(6 * ng, sizeof *md->vb), md->fr = calloc(6 * ng, sizeof *md->fr);
+    md->fs = calloc(6 * ng, sizeof *md->fs), md->gs = calloc(nz, sizeof *md->gs);
+    md->gs0 = calloc(nz, sizeof *md->gs0), md->gsm = calloc(nz, sizeof *md->gsm);
+    md->rkpt = calloc(ng, 1);
+    size_t npt = rf_rocket_point_grids(s->rk, NULL);
+    int32_t *pt = malloc((npt + 1) * sizeof *pt);
+    if (!md->xb || !md->Eb || !md->vb || !md->fr || !md->fs || !md->gs || !md->gs0 || !md->gsm ||
+        !md->rkpt || !pt) {
         free(pt);
+        return -1;
     }
+    rf_rocket_point_grids(s->rk, pt);
+    for (size_t k = 0; k < npt; k++)
+        md->rkpt[pt[k]] = 1;
+    free(pt);
+    return 0;
+}
+
+/* The grids the direct path's loads read (the follower loads') and those a
+ * first correction evaluates: the followers', the dynamic loads', the
+ * rocket's point loads'. 0, or -1 out of memory. */
+static int load_grids(const nl *s, nlmodal *md)
+{
+    size_t ng = md->ng;
     for (size_t q = 0; q < s->dl.n; q++) /* the follower loads' grids */
         for (size_t k = 0; k < s->dl.t[q].fol.n; k++) {
             const rf_follower *fo = &s->dl.t[q].fol.v[k];
@@ -1814,28 +1945,41 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
         }
     for (size_t g = 0; g < ng; g++)
         md->nreads += md->reads[g];
-    /* the grids a first correction evaluates: the followers', the dynamic
-       loads', the rocket's point loads' */
-    if (!(md->lagg = calloc(ng + 1, 1))) goto done;
+    if (!(md->lagg = calloc(ng + 1, 1))) return -1;
     for (size_t g = 0; g < ng; g++)
         md->lagg[g] = md->reads[g] || (md->rkpt && md->rkpt[g]);
     mark_loaded(s, md->lagg);
+    return 0;
+}
+
+/* The frame at the reference: at the centre of mass, unturned, each grid's
+ * distance from it (lx). 0, or -1 out of memory. */
+static int frame_start(const nl *s, nlmodal *md)
+{
+    size_t ng = md->ng;
     md->t_big = -1.0;
     memcpy(md->x, md->xc, sizeof md->x);
-    if (!(md->lx = calloc(ng + 1, sizeof *md->lx))) goto done;
+    if (!(md->lx = calloc(ng + 1, sizeof *md->lx))) return -1;
     for (size_t g = 0; g < ng; g++) {
         double d[3];
         for (int i = 0; i < 3; i++)
-            d[i] = m->grids[g].x[i] - md->xc[i];
+            d[i] = s->m->grids[g].x[i] - md->xc[i];
         md->lx[g] = sqrt(dot(d, d, 3));
     }
     for (int i = 0; i < 9; i++)
         md->R[i] = md->R0[i] = i % 4 == 0;
-    md->Md = M, M = NULL;
-    s->md = md, md = NULL;
-    /* the grid bodies' inertia computed in the frame's axes (map), not by the
-       direct path's forces(), unless ALPHA1 damps them or generalised-alpha
-       weighs the inertia (both on the direct path's g-set forces) */
+    return 0;
+}
+
+/* Where the grid bodies' inertia is computed, once s->md is the frame's:
+ * in the frame's axes (map), not by the direct path's forces(), unless
+ * ALPHA1 damps them or generalised-alpha weighs the inertia (both on the
+ * direct path's g-set forces); then the frame keeps the step's work, HHT's
+ * start term and the state, and unless grid_inertia takes the inertia
+ * from the shapes' integrals (inertia_setup). 0, or -1 out of memory. */
+static int body_inertia_setup(nl *s)
+{
+    const rf_model *m = s->m;
     s->no_bodies = m->alpha1 == 0.0 && s->s.alpha_m == 0.0;
     if (s->no_bodies) { /* forces() no longer writes them */
         memset(s->fi, 0, s->n * sizeof *s->fi);
@@ -1848,27 +1992,56 @@ int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
     /* the inertia from the shapes' integrals (rf_nlopts grid_inertia: grid by grid,
        for checks) */
     if (s->no_bodies && !s->opt.grid_inertia) {
-        if (inertia_setup(s) < 0) goto done;
+        if (inertia_setup(s) < 0) return -1;
     }
-    {
-        nlmodal *d = s->md;
-        double f1 = d->nmodes ? sqrt(d->lam[0]) / (2 * M_PI) : 0.0;
-        double f2 = d->nmodes ? sqrt(d->lam[d->nmodes - 1]) / (2 * M_PI) : 0.0;
-        rf_diag_add(dg, RF_NOTE, rf_nl_top(m), 0,
-                    "PARAM,RFMODAL: a floating frame with %zu elastic modes (%.6g to %.6g Hz) "
-                    "and %zu axial load shapes: %zu unknowns for %zu DOFs; the grid bodies' "
-                    "inertia %s",
-                    d->nmodes, f1, f2, d->nload, d->nz, s->n,
-                    d->iv ? "from the shapes' inertia integrals" : "grid by grid");
-    }
+    return 0;
+}
+
+/* The note on the frame made: its modes' range, its unknowns, its inertia */
+static void setup_note(const nl *s, rf_diags *dg)
+{
+    const nlmodal *d = s->md;
+    double f1 = d->nmodes ? sqrt(d->lam[0]) / (2 * M_PI) : 0.0;
+    double f2 = d->nmodes ? sqrt(d->lam[d->nmodes - 1]) / (2 * M_PI) : 0.0;
+    rf_diag_add(dg, RF_NOTE, rf_nl_top(s->m), 0,
+                "PARAM,RFMODAL: a floating frame with %zu elastic modes (%.6g to %.6g Hz) "
+                "and %zu axial load shapes: %zu unknowns for %zu DOFs; the grid bodies' "
+                "inertia %s",
+                d->nmodes, f1, f2, d->nload, d->nz, s->n,
+                d->iv ? "from the shapes' inertia integrals" : "grid by grid");
+}
+
+int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg)
+{
+    const rf_model *m = s->m;
+    (void)sc;
+    if (setup_checks(s, dg)) return -1;
+    nlmodal *md = calloc(1, sizeof *md);
+    swork W = {0};
+    double *sh = NULL; /* the shapes, g-set, until the reduced matrices are made */
+    int rc = -1;
+    if (work_alloc(&W, s->n, s->nf, m->rfmodal) || !md) goto done;
+    md->ng = m->ngrids, md->nf = s->n;
+    if (ref_matrices(s, &W) || centre_of_mass(s, md, dg) || rigid_motions(s, md, &W, dg) ||
+        free_modes(s, &W, dg) || make_shapes(s, md, &W, &sh, dg))
+        goto done;
+    int red = reduced(s, md, &W, sh);
+    free(sh), sh = NULL;
+    if (red || geo_setup(s, md) || state_setup(s, md) || (s->rk && rocket_arrays(s, md)) ||
+        load_grids(s, md) || frame_start(s, md))
+        goto done;
+    md->Md = W.M, W.M = NULL;
+    s->md = md, md = NULL;
+    if (body_inertia_setup(s)) goto done;
+    setup_note(s, dg);
     rc = 0;
 done:
     if (md) {
         s->md = md;
         rf_nlm_free(s);
     }
-    free(K), free(C), free(M), free(B), free(Pr), free(MPr), free(mu), free(Z), free(ifail),
-        free(w), free(Tf);
+    work_free(&W);
+    free(sh);
     if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, rf_nl_top(m), 0, "out of memory in SOL 129");
     return rc;
 }
