@@ -741,123 +741,134 @@ static int inertia_setup(nl *s)
     return 0;
 }
 
-/* The reduced residual of the current z into r (6 + nq) and its reference
- * force sizes into ref (may be NULL); 0, or -1 when the loads failed. With
- * lag (a first correction: the rocket cards, rf_nlm_own, the integrals) the
- * rocket's spread loads are not evaluated but their sums on z extrapolated
- * from the last two step starts' (gs0, gsm), and the grids are visited only
- * where the other loads act (lagg). */
-static int eval(nl *s, double t, double *r, double *ref, int lag)
+/* The rocket's loads in the frame's axes into fr: its point loads, then
+ * unless lag the spread ones (also kept in fs) */
+static void rocket_frame_loads(nl *s, double t, int lag)
 {
     nlmodal *md = s->md;
-    const rf_model *m = s->m;
-    size_t ng = md->ng, nq = md->nq, nz = md->nz;
-    map(s, 0, lag ? 1 : 2);
-    if (rf_nl_forces(s, t, 0, 0)) return -1; /* the g-set loads: TLOADs, followers */
-    md->p_rk = 0;
-    if (s->rk) { /* the rocket's, in the frame's axes: its point loads, then the spread ones */
-        memset(md->fr, 0, 6 * ng * sizeof *md->fr);
-        rf_rocket_loads_of(s->rk, RF_RK_POINT, t, md->R, md->xb, md->Eb, md->vb, md->fr, NULL,
+    size_t ng = md->ng;
+    memset(md->fr, 0, 6 * ng * sizeof *md->fr);
+    rf_rocket_loads_of(s->rk, RF_RK_POINT, t, md->R, md->xb, md->Eb, md->vb, md->fr, NULL, NULL);
+    if (!lag) {
+        memset(md->fs, 0, 6 * ng * sizeof *md->fs);
+        rf_rocket_loads_of(s->rk, RF_RK_SPREAD, t, md->R, md->xb, md->Eb, md->vb, md->fs, NULL,
                            NULL);
-        if (!lag) {
-            memset(md->fs, 0, 6 * ng * sizeof *md->fs);
-            rf_rocket_loads_of(s->rk, RF_RK_SPREAD, t, md->R, md->xb, md->Eb, md->vb, md->fs, NULL,
-                               NULL);
-            for (size_t i = 0; i < 6 * ng; i++)
-                md->fr[i] += md->fs[i];
-        }
+        for (size_t i = 0; i < 6 * ng; i++)
+            md->fr[i] += md->fs[i];
     }
-    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m, pn2 = 0;
-    memset(r, 0, nz * sizeof *r);
-    memset(md->fp, 0, nq * sizeof *md->fp);
-    if (ref) memset(ref, 0, nz * sizeof *ref);
-    if (ref) memset(md->rs, 0, 2 * ng * sizeof *md->rs);
+}
+
+/* Grid g's residual force and moment fb in the frame's axes: (1 + alpha)
+ * times its applied loads pa (the g-set loads of this evaluation, the
+ * rocket's), with HHT's start term and, without rf_nlm_own, the direct
+ * path's grid bodies, less the frame path's own inertia (map); pa kept
+ * unless lag, |pa|^2 into pn2, and with sizes the reference sizes rs of
+ * the grid's forces. */
+static void grid_force(nl *s, size_t g, int lag, int sizes, double rs[6], double *pn2)
+{
+    nlmodal *md = s->md;
+    const rf_grid *gr = &s->m->grids[g];
+    double al = s->s.alpha, c1 = 1 + al, am = s->s.alpha_m;
     const double *R = md->R;
-    const uint8_t *visit = lag ? md->lagg : md->iv ? md->active : NULL;
-    /* a full evaluation under lags(): the spread loads' sums on z (gs) for
-       the next first corrections, and the shapes' loads as theirs and the
-       rest's at the few grids where other loads act */
-    int sums = !lag && lags(s);
-    if (sums) memset(md->gs, 0, nz * sizeof *md->gs);
-    /* per grid, in the frame's axes: the residual force and moment (fb) and
-       their sums on the frame, sum F and sum (r x F + M) about its origin */
-    for (size_t g = 0; g < ng; g++) {
-        double *fb = md->fb + 6 * g;
-        /* no load here (fb stays zero), or only the spread ones, extrapolated
-           below (lagg is within active: the full evaluations rewrite fb) */
-        if (visit && !visit[g]) continue;
-        const rf_grid *gr = &m->grids[g];
-        double rs[6], F[3], M[3], c[3];
-        double pa[6] = {0}; /* the applied loads, frame axes */
-        if (s->have_dl) {   /* the g-set loads of this evaluation */
-            tob(gr, s->p + gr->dof, F);
-            tob(gr, s->p + gr->dof + 3, M);
-            rf_m3tv(R, F, pa);
-            rf_m3tv(R, M, pa + 3);
+    double *fb = md->fb + 6 * g;
+    double F[3], M[3];
+    double pa[6] = {0}; /* the applied loads, frame axes */
+    if (s->have_dl) {   /* the g-set loads of this evaluation */
+        tob(gr, s->p + gr->dof, F);
+        tob(gr, s->p + gr->dof + 3, M);
+        rf_m3tv(R, F, pa);
+        rf_m3tv(R, M, pa + 3);
+    }
+    if (md->own) { /* HHT's start term on z, below */
+        memset(fb, 0, 6 * sizeof *fb);
+    } else { /* HHT's start term and the direct path's grid bodies, on the g-set */
+        double rg[6];
+        for (int i = 0; i < 6; i++) {
+            size_t k = (size_t)gr->dof + (size_t)i;
+            rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
         }
-        if (md->own) { /* HHT's start term on z, below */
-            memset(fb, 0, 6 * sizeof *fb);
-        } else { /* HHT's start term and the direct path's grid bodies, on the g-set */
-            double rg[6];
-            for (int i = 0; i < 6; i++) {
-                size_t k = (size_t)gr->dof + (size_t)i;
-                rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
-            }
-            tob(gr, rg, F);
-            tob(gr, rg + 3, M);
-            rf_m3tv(R, F, fb);
-            rf_m3tv(R, M, fb + 3);
-        }
-        if (s->rk)
-            for (int i = 0; i < 6; i++)
-                pa[i] += md->fr[6 * g + i];
+        tob(gr, rg, F);
+        tob(gr, rg + 3, M);
+        rf_m3tv(R, F, fb);
+        rf_m3tv(R, M, fb + 3);
+    }
+    if (s->rk)
         for (int i = 0; i < 6; i++)
-            fb[i] += c1 * pa[i], pn2 += pa[i] * pa[i];
-        if (!lag) memcpy(md->pa + 6 * g, pa, sizeof pa);
-        if (md->iv) { /* the inertia is the integrals' (below); fd is zero */
-            for (int i = 0; i < 6 && ref; i++)
-                rs[i] = c1 * fabs(pa[i]);
-        } else if (s->no_bodies) { /* the frame path's own, grid by grid (map) */
-            const double *fI = md->fIb + 6 * g;
-            for (int i = 0; i < 6; i++)
-                fb[i] -= fI[i];
-            for (int i = 0; i < 6 && ref; i++)
-                rs[i] = fabs(fI[i]) + c1 * fabs(pa[i]);
-        } else {
-            for (int i = 0; i < 6 && ref; i++) {
-                size_t k = (size_t)gr->dof + (size_t)i;
-                rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(pa[i]));
-            }
-        }
-        /* the lever in the frame's axes: X - X_c + u_e */
-        double xr[3];
-        for (int i = 0; i < 3; i++)
-            xr[i] = gr->x[i] - md->xc[i] + md->ue[6 * g + i];
-        rf_cross(xr, fb, c);
-        for (int i = 0; i < 3; i++)
-            r[i] += fb[i], r[3 + i] += c[i] + fb[3 + i];
-        if (sums) {
-            const double *f = md->fs + 6 * g;
-            rf_cross(xr, f, c);
-            for (int i = 0; i < 3; i++)
-                md->gs[i] += f[i], md->gs[3 + i] += c[i] + f[3 + i];
-        }
-        if ((lag || sums) && md->lagg[g]) { /* on the shapes, at these few grids */
-            double fo[6];
-            for (int i = 0; i < 6; i++)
-                fo[i] = fb[i] - (sums ? c1 * md->fs[6 * g + i] : 0.0);
-            for (size_t k = 0; k < nq; k++)
-                md->fp[k] += dot(md->phi + 6 * ng * k + 6 * g, fo, 6);
-        }
-        if (ref) {
-            double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
-            double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
-            double lx = md->lx[g]; /* the reference lever (u_e is small) */
-            for (int i = 0; i < 3; i++)
-                ref[i] += fr, ref[3 + i] += lx * fr + mr;
-            md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
+            pa[i] += md->fr[6 * g + i];
+    for (int i = 0; i < 6; i++)
+        fb[i] += c1 * pa[i], *pn2 += pa[i] * pa[i];
+    if (!lag) memcpy(md->pa + 6 * g, pa, sizeof pa);
+    if (md->iv) { /* the inertia is the integrals' (below); fd is zero */
+        for (int i = 0; i < 6 && sizes; i++)
+            rs[i] = c1 * fabs(pa[i]);
+    } else if (s->no_bodies) { /* the frame path's own, grid by grid (map) */
+        const double *fI = md->fIb + 6 * g;
+        for (int i = 0; i < 6; i++)
+            fb[i] -= fI[i];
+        for (int i = 0; i < 6 && sizes; i++)
+            rs[i] = fabs(fI[i]) + c1 * fabs(pa[i]);
+    } else {
+        for (int i = 0; i < 6 && sizes; i++) {
+            size_t k = (size_t)gr->dof + (size_t)i;
+            rs[i] = fabs(s->fI[k]) + c1 * (fabs(s->fd[k]) + fabs(pa[i]));
         }
     }
+}
+
+/* Grid g's share of the reduced residual: its force fb (grid_force) summed
+ * on the frame into r, sum F and sum (r x F + M) about its origin; with sums
+ * the spread loads' sums on the frame (gs); under lag or sums the shapes'
+ * loads at the first correction's grids (fp); with ref the grid's
+ * reference sizes (ref, rs). pn2 gathers |pa|^2. */
+static void grid_residual(nl *s, size_t g, int lag, int sums, double *r, double *ref, double *pn2)
+{
+    nlmodal *md = s->md;
+    const rf_grid *gr = &s->m->grids[g];
+    size_t ng = md->ng, nq = md->nq;
+    double c1 = 1 + s->s.alpha;
+    const double *fb = md->fb + 6 * g;
+    double rs[6], c[3];
+    grid_force(s, g, lag, ref != NULL, rs, pn2);
+    /* the lever in the frame's axes: X - X_c + u_e */
+    double xr[3];
+    for (int i = 0; i < 3; i++)
+        xr[i] = gr->x[i] - md->xc[i] + md->ue[6 * g + i];
+    rf_cross(xr, fb, c);
+    for (int i = 0; i < 3; i++)
+        r[i] += fb[i], r[3 + i] += c[i] + fb[3 + i];
+    if (sums) {
+        const double *f = md->fs + 6 * g;
+        rf_cross(xr, f, c);
+        for (int i = 0; i < 3; i++)
+            md->gs[i] += f[i], md->gs[3 + i] += c[i] + f[3 + i];
+    }
+    if ((lag || sums) && md->lagg[g]) { /* on the shapes, at these few grids */
+        double fo[6];
+        for (int i = 0; i < 6; i++)
+            fo[i] = fb[i] - (sums ? c1 * md->fs[6 * g + i] : 0.0);
+        for (size_t k = 0; k < nq; k++)
+            md->fp[k] += dot(md->phi + 6 * ng * k + 6 * g, fo, 6);
+    }
+    if (ref) {
+        double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
+        double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
+        double lx = md->lx[g]; /* the reference lever (u_e is small) */
+        for (int i = 0; i < 3; i++)
+            ref[i] += fr, ref[3 + i] += lx * fr + mr;
+        md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
+    }
+}
+
+/* The loads on the shapes after the grids: under lag the spread loads'
+ * sums on z extrapolated from the last two step starts, gs0 + e (gs0 -
+ * gsm), into r and fp; else Phi^T of the spread loads (sums) or of every
+ * grid's force (fb, zero at the grids skipped) into fp, and the applied
+ * loads' size pnow = |pa| (pn2 its square). */
+static void shape_loads(nl *s, int lag, int sums, double *r, double pn2)
+{
+    nlmodal *md = s->md;
+    size_t ng = md->ng, nq = md->nq, nz = md->nz;
+    double c1 = 1 + s->s.alpha;
     if (lag) { /* the spread loads' sums, extrapolated: gs0 + e (gs0 - gsm) */
         double ex = md->hm > 0 ? s->h / md->hm : 0.0;
         for (size_t k = 0; k < nz; k++) {
@@ -878,8 +889,15 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
                     (int)(6 * ng), md->fb, 1, 0.0, md->fp, 1);
         md->pnow = sqrt(pn2);
     }
-    /* the elastic forces: K_q q + C_q q' (in fe; the elements' geometric
-       stiffness, below, is added to fe at the step's end, geo_forces) */
+}
+
+/* The elastic forces K_q q + C_q q' into fe (their damping part into fc)
+ * and their strain energy (the elements' geometric stiffness, below, is
+ * added to fe at the step's end, geo_forces) */
+static void elastic_forces(nl *s)
+{
+    nlmodal *md = s->md;
+    size_t nq = md->nq;
     double *fe = md->fe, ek = 0;
     for (size_t k = 0; k < nq; k++) {
         double sk = 0, sc = 0;
@@ -890,13 +908,21 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
         ek += md->q[k] * sk;
     }
     s->estrain = 0.5 * ek;
-    /* each element's axial force N = EA (e . du) / l0 on its chord's
-       rotation, (N / l0) (I - e e^T) du, on the shapes (the frame's equations
-       have the loads alone: the elements' forces are internal); with ref
-       their sizes per grid join the grids' in E_P's reference */
+}
+
+/* Each element's axial force N = EA (e . du) / l0 on its chord's rotation,
+ * (N / l0) (I - e e^T) du, on the shapes into fgq (the frame's equations
+ * have the loads alone: the elements' forces are internal), its energy
+ * into estrain; with sizes their sizes per grid join the grids' in E_P's
+ * reference (rs) */
+static void geometric_forces(nl *s, int sizes)
+{
+    nlmodal *md = s->md;
+    size_t ng = md->ng, nq = md->nq;
+    double c1 = 1 + s->s.alpha;
     double *fgb = md->fg, *fgq = md->fgq;
     int n3 = (int)(3 * md->nge);
-    if (ref) memset(fgb, 0, 6 * ng * sizeof *fgb);
+    if (sizes) memset(fgb, 0, 6 * ng * sizeof *fgb);
     if (n3)
         cblas_dgemv(CblasRowMajor, CblasTrans, (int)nq, n3, 1.0, md->geB, n3, md->q, 1, 0.0,
                     md->gdu, 1);
@@ -908,7 +934,7 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
         for (int i = 0; i < 3; i++)
             f[i] = c * (du[i] - G->e[i] * ed);
         s->estrain += 0.5 * c * (dot(du, du, 3) - ed * ed);
-        for (int i = 0; i < 3 && ref; i++)
+        for (int i = 0; i < 3 && sizes; i++)
             fgb[6 * G->b + i] += f[i], fgb[6 * G->a + i] -= f[i];
     }
     if (n3)
@@ -916,16 +942,27 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
                     1);
     else
         memset(fgq, 0, nq * sizeof *fgq);
-    for (size_t g = 0; g < ng && ref; g++) {
+    for (size_t g = 0; g < ng && sizes; g++) {
         const double *f = fgb + 6 * g;
         md->rs[2 * g] += c1 * sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
     }
+}
+
+/* The frame's own terms in r: under rf_nlm_own with HHT its start term
+ * -alpha p(n); with the integrals the grid bodies' inertia Q on z (on the
+ * shapes into fp, their sizes into rs2 and ref) */
+static void frame_terms(nl *s, double *r, double *ref)
+{
+    nlmodal *md = s->md;
+    size_t nq = md->nq;
+    double al = s->s.alpha;
     if (md->own && al != 0.0) {
         /* HHT's start term -alpha p(n) on z, as the elastic forces' (fe0): the
            step start's loads on the same material points (the direct path's
            on the same DOFs), their force and moment about the frame's origin
            (pz0: basic, and the start's axes) turned into the frame's axes
            now; the shapes' loads then (pq0) */
+        const double *R = md->R;
         double X0[9], F0[3], M0[3];
         rf_m3tm(R, md->R0, X0);
         rf_m3tv(R, md->pz0, F0);
@@ -945,9 +982,50 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
             md->rs2[k] = fabs(Q[6 + k]);
         }
     }
+}
+
+/* The reduced residual of the current z into r (6 + nq) and its reference
+ * force sizes into ref (may be NULL); 0, or -1 when the loads failed. With
+ * lag (a first correction: the rocket cards, rf_nlm_own, the integrals) the
+ * rocket's spread loads are not evaluated but their sums on z extrapolated
+ * from the last two step starts' (gs0, gsm), and the grids are visited only
+ * where the other loads act (lagg). */
+static int eval(nl *s, double t, double *r, double *ref, int lag)
+{
+    nlmodal *md = s->md;
+    size_t ng = md->ng, nq = md->nq, nz = md->nz;
+    map(s, 0, lag ? 1 : 2);
+    if (rf_nl_forces(s, t, 0, 0)) return -1; /* the g-set loads: TLOADs, followers */
+    md->p_rk = 0;
+    /* the rocket's, in the frame's axes: its point loads, then the spread ones */
+    if (s->rk) rocket_frame_loads(s, t, lag);
+    double al = s->s.alpha, c1 = 1 + al, pn2 = 0;
+    memset(r, 0, nz * sizeof *r);
+    memset(md->fp, 0, nq * sizeof *md->fp);
+    if (ref) memset(ref, 0, nz * sizeof *ref);
+    if (ref) memset(md->rs, 0, 2 * ng * sizeof *md->rs);
+    const uint8_t *visit = lag ? md->lagg : md->iv ? md->active : NULL;
+    /* a full evaluation under lags(): the spread loads' sums on z (gs) for
+       the next first corrections, and the shapes' loads as theirs and the
+       rest's at the few grids where other loads act */
+    int sums = !lag && lags(s);
+    if (sums) memset(md->gs, 0, nz * sizeof *md->gs);
+    /* per grid, in the frame's axes: the residual force and moment (fb) and
+       their sums on the frame, sum F and sum (r x F + M) about its origin */
+    for (size_t g = 0; g < ng; g++) {
+        /* no load here (fb stays zero), or only the spread ones, extrapolated
+           below (lagg is within active: the full evaluations rewrite fb) */
+        if (visit && !visit[g]) continue;
+        grid_residual(s, g, lag, sums, r, ref, &pn2);
+    }
+    shape_loads(s, lag, sums, r, pn2);
+    elastic_forces(s);
+    geometric_forces(s, ref != NULL);
+    frame_terms(s, r, ref);
     if (ref) /* the grids' reference sizes on the shapes: ref_q = |Phi| rs */
         cblas_dgemv(CblasRowMajor, CblasNoTrans, (int)nq, (int)(2 * ng), 1.0, md->pn, (int)(2 * ng),
                     md->rs, 1, 0.0, ref + 6, 1);
+    const double *fe = md->fe, *fgq = md->fgq;
     for (size_t k = 0; k < nq; k++) {
         r[6 + k] = md->fp[k] - c1 * fgq[k] - (c1 * fe[k] - al * md->fe0[k]) -
                    (md->own ? al * md->pq0[k] : 0.0);
