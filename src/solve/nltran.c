@@ -309,11 +309,6 @@ static int ctrips(nl *s)
     return 0;
 }
 
-/* Forces at the current state and time t: fi (internal), fd (damping), fI
- * (inertia), p (applied), all g-set CD; the tangent into S when asked (the
- * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
- * with mass_only, the mass alone. Returns 0, or -1 when an element has
- * collapsed. */
 /* out += F at grid B's translations and -F at A's (F basic, out in CD) */
 static void add_pair(const rf_grid *A, const rf_grid *B, const double F[3], double *out)
 {
@@ -365,9 +360,215 @@ static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], d
     scatter12(s, c->ga, c->gb, K, cK);
 }
 
-static int forces(nl *s, double t, int tangent, int mass_only)
+/* The constant matrices' forces by their nonzero entries, K u into fi (and
+ * its strain energy), C v into fd, M a into fI, and with tangent their
+ * share of S, cK K + cD C + cI M. elastic: K and C act (under PARAM,RFMODAL
+ * their stiffness and damping are in the modes, with the elements'). */
+static void const_forces(nl *s, int tangent, int elastic, double cK, double cD, double cI)
+{
+    size_t n = s->n;
+    if (s->have_kl && elastic) {
+        ctrip_gemv(s, 0, s->u, s->fi);
+        s->estrain += 0.5 * dot(s->u, s->fi, n);
+    }
+    if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
+    if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
+    if (tangent) {
+        const double cf[3] = {cK, cD, cI};
+        const int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
+        for (int q = 0; q < 3; q++) {
+            if (!have[q] || cf[q] == 0.0) continue;
+            for (size_t r = 0; r < s->nct[q]; r++)
+                if (s->ct[q][r].slot >= 0) s->S.x[s->ct[q][r].slot] += cf[q] * s->ct[q][r].x;
+        }
+    }
+}
+
+/* Corotational element e at the current state: its internal force into fi
+ * and its strain energy, its damping c K v_e (rf_corot_damp) into fd, with
+ * needK its tangent cK (K + cC Cd) into S. 0, or -1 when it has collapsed. */
+static int corot_force(nl *s, size_t e, int needK, double cC, double cK)
 {
     const rf_model *m = s->m;
+    const rf_corot *c = &s->el[e];
+    const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
+    double xa[3], xb[3], da[3], db[3], f[12], K[144];
+    rf_corot_local loc;
+    disp_b(A, s->u, da);
+    disp_b(B, s->u, db);
+    for (int i = 0; i < 3; i++)
+        xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
+    double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
+    if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
+        axial_rod(s, e, da, db, ce, needK, cC, cK);
+        return 0;
+    }
+    if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
+        return -1;
+    s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
+    const rf_grid *g2[2] = {A, B};
+    for (int end = 0; end < 2; end++)
+        for (int k = 0; k < 2; k++) {
+            double vc[3];
+            tocd(g2[end], f + 6 * end + 3 * k, vc);
+            for (int i = 0; i < 3; i++)
+                s->fi[g2[end]->dof + 3 * k + i] += vc[i];
+        }
+    double Cd[144];
+    if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
+        double ve[12], fdv[12];
+        for (int end = 0; end < 2; end++)
+            for (int k = 0; k < 2; k++)
+                tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+        rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
+        for (int end = 0; end < 2; end++)
+            for (int k = 0; k < 2; k++) {
+                double vc[3];
+                tocd(g2[end], fdv + 6 * end + 3 * k, vc);
+                for (int i = 0; i < 3; i++)
+                    s->fd[g2[end]->dof + 3 * k + i] += vc[i];
+            }
+    }
+    if (needK) {
+        if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
+            for (int i = 0; i < 144; i++)
+                K[i] += cC * Cd[i];
+        scatter12(s, c->ga, c->gb, K, cK);
+    }
+    return 0;
+}
+
+/* Grid g's rigid body: its inertia force and moment into fI, in the body
+ * frame (Om, Am and the offset c are the body's), then turned by R
+ * (rf_nl_body_inertia); with Rayleigh ALPHA1 its mass on its velocities
+ * into fd. Also r = R c and JO = J Om, for the tangent. */
+static void body_force(nl *s, size_t g, double r[3], double JO[3])
+{
+    const rf_model *m = s->m;
+    const body *b = &s->bd[g];
+    const rf_grid *gr = &m->grids[g];
+    const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
+    double acc[3], F[3], Mo[3];
+    tob(gr, s->a + gr->dof, acc);
+    rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
+    double Fc[3], Mc[3];
+    tocd(gr, F, Fc);
+    tocd(gr, Mo, Mc);
+    for (int i = 0; i < 3; i++)
+        s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
+    double a1 = m->alpha1;
+    if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
+        double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
+        tob(gr, s->v + gr->dof, vb);
+        rf_m3v(R, Om, w);
+        rf_cross(w, r, wr);
+        rf_cross(r, vb, rv);
+        rf_m3v(R, JO, Jwv); /* Js w = R J Om */
+        for (int i = 0; i < 3; i++)
+            Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
+        tocd(gr, Fd, Fc);
+        tocd(gr, Md, Mc);
+        for (int i = 0; i < 3; i++)
+            s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
+    }
+}
+
+/* Grid g's rigid body in the tangent S: its mass and the spatial inertia
+ * Js = R J R^T, times cm, on the translations and rotations (r = R c, JO =
+ * J Om from body_force), and unless mass_only or a symmetric tangent the
+ * gyroscopic term, times cC. */
+static void body_tangent(nl *s, size_t g, const double r[3], const double JO[3], double cm,
+                         int mass_only, double cC)
+{
+    const body *b = &s->bd[g];
+    const double *R = s->R + 9 * g, *Om = s->Om + 3 * g;
+    double Js[9], X[9], w[3], Jw[3];
+    rf_m3m(R, b->J, X);
+    for (int i = 0; i < 3; i++) /* Js = R J R^T */
+        for (int j = 0; j < 3; j++)
+            Js[3 * i + j] =
+                X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
+    rf_m3v(R, Om, w);
+    rf_m3v(R, JO, Jw);
+    double Sr[9], Bk[9];
+    rf_skew(r, Sr);
+    static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (int i = 0; i < 9; i++)
+        Bk[i] = b->m * cm * I3[i];
+    scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = -b->m * cm * Sr[i];
+    scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = b->m * cm * Sr[i];
+    scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
+    for (int i = 0; i < 9; i++)
+        Bk[i] = cm * Js[i];
+    if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
+        double Sw[9], SJw[9], SwJ[9];
+        rf_skew(w, Sw);
+        rf_skew(Jw, SJw);
+        rf_m3m(Sw, Js, SwJ);
+        for (int i = 0; i < 9; i++)
+            Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
+    }
+    scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
+}
+
+/* The grid rigid bodies' inertia (and ALPHA1 damping) forces, with tangent
+ * their share of S: mass times cI, plus c1 cC ALPHA1 unless mass_only */
+static void body_forces(nl *s, int tangent, int mass_only, double cI, double cC, double c1)
+{
+    const rf_model *m = s->m;
+    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics && !s->no_bodies; g++) {
+        const body *b = &s->bd[g];
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
+        double r[3], JO[3];
+        body_force(s, g, r, JO);
+        if (!tangent) continue;
+        double cm = cI + (mass_only ? 0.0 : c1 * cC * m->alpha1);
+        body_tangent(s, g, r, JO, cm, mass_only, cC);
+    }
+}
+
+/* The applied loads at time t into p: the dynamic loads (and the followers'
+ * turn), then the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards
+ * (the floating frame evaluates the rocket's in its own axes), also kept in
+ * pnl; with tangent their derivatives into S (times c1, the rocket's
+ * velocity terms times cC). */
+static void applied_loads(nl *s, double t, int tangent, double c1, double cC)
+{
+    const rf_model *m = s->m;
+    size_t n = s->n;
+    lsink_ctx lx = {s, c1};
+    const rf_lsink sink = {lsink_block, lsink_dof, &lx};
+    const rf_lsink *ks = tangent ? &sink : NULL; /* the tangent, when asked */
+    if (s->have_dl) {
+        rf_dload_eval(&s->dl, t, s->p);
+        if (s->follow) rf_followers_eval(m, &s->dl, t, s->u, s->p, s->followk ? ks : NULL);
+    } else {
+        memset(s->p, 0, n * sizeof *s->p);
+    }
+    if (s->nol.n || (s->rk && !s->md)) {
+        memset(s->pnl, 0, n * sizeof *s->pnl);
+        if (s->nol.n) {
+            const rf_lstate x = {s->u, s->u0, s->du, s->dup, s->h, s->hp};
+            rf_nolins_eval(m, &s->nol, &x, s->pnl, ks);
+        }
+        if (s->rk) rocket_loads(s, t, tangent, c1, cC);
+        for (size_t k = 0; k < n; k++)
+            s->p[k] += s->pnl[k];
+    }
+}
+
+/* Forces at the current state and time t: fi (internal), fd (damping), fI
+ * (inertia), p (applied), all g-set CD; the tangent into S when asked (the
+ * effective one, M / (beta h^2) + (1+alpha) (K + gamma / (beta h) C)), or,
+ * with mass_only, the mass alone. Returns 0, or -1 when an element has
+ * collapsed. */
+static int forces(nl *s, double t, int tangent, int mass_only)
+{
     size_t n = s->n;
     double h = s->h, be = s->s.beta, ga = s->s.gamma, c1 = 1 + s->s.alpha;
     double cI = mass_only ? 1.0 : 1.0 / (be * h * h), cC = mass_only ? 0.0 : ga / (be * h);
@@ -383,159 +584,13 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     }
     if (tangent) memset(s->S.x, 0, s->S.nnz * sizeof *s->S.x);
     s->estrain = 0;
-    /* constant matrices, by their nonzero entries (under PARAM,RFMODAL their
-       stiffness and damping are in the modes, with the elements') */
     int elastic = !s->md;
-    if (s->have_kl && elastic) {
-        ctrip_gemv(s, 0, s->u, s->fi);
-        s->estrain += 0.5 * dot(s->u, s->fi, n);
-    }
-    if (s->have_cl && !s->statics && elastic) ctrip_gemv(s, 1, s->v, s->fd);
-    if (s->have_ml && !s->statics) ctrip_gemv(s, 2, s->a, s->fI);
-    if (tangent) {
-        const double cf[3] = {cK, c1 * cC, cI};
-        const int have[3] = {s->have_kl && elastic, s->have_cl && elastic, s->have_ml};
-        for (int q = 0; q < 3; q++) {
-            if (!have[q] || cf[q] == 0.0) continue;
-            for (size_t r = 0; r < s->nct[q]; r++)
-                if (s->ct[q][r].slot >= 0) s->S.x[s->ct[q][r].slot] += cf[q] * s->ct[q][r].x;
-        }
-    }
-    /* corotational elements */
-    for (size_t e = 0; e < s->nel && s->lg && elastic; e++) {
-        const rf_corot *c = &s->el[e];
-        const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
-        double xa[3], xb[3], da[3], db[3], f[12], K[144];
-        rf_corot_local loc;
-        disp_b(A, s->u, da);
-        disp_b(B, s->u, db);
-        for (int i = 0; i < 3; i++)
-            xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-        double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
-        int needK = tangent && !mass_only;
-        if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
-            axial_rod(s, e, da, db, ce, needK, cC, cK);
-            continue;
-        }
-        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
-            return -1;
-        s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
-        const rf_grid *g2[2] = {A, B};
-        for (int end = 0; end < 2; end++)
-            for (int k = 0; k < 2; k++) {
-                double vc[3];
-                tocd(g2[end], f + 6 * end + 3 * k, vc);
-                for (int i = 0; i < 3; i++)
-                    s->fi[g2[end]->dof + 3 * k + i] += vc[i];
-            }
-        double Cd[144];
-        if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
-            double ve[12], fdv[12];
-            for (int end = 0; end < 2; end++)
-                for (int k = 0; k < 2; k++)
-                    tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
-            rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
-            for (int end = 0; end < 2; end++)
-                for (int k = 0; k < 2; k++) {
-                    double vc[3];
-                    tocd(g2[end], fdv + 6 * end + 3 * k, vc);
-                    for (int i = 0; i < 3; i++)
-                        s->fd[g2[end]->dof + 3 * k + i] += vc[i];
-                }
-        }
-        if (needK) {
-            if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
-                for (int i = 0; i < 144; i++)
-                    K[i] += cC * Cd[i];
-            scatter12(s, c->ga, c->gb, K, cK);
-        }
-    }
-    /* grid rigid bodies */
-    for (size_t g = 0; g < m->ngrids && s->lg && s->has_body && !s->statics && !s->no_bodies; g++) {
-        const body *b = &s->bd[g];
-        const rf_grid *gr = &m->grids[g];
-        if (gr->scalar || (b->m == 0 && b->J[0] == 0 && b->J[4] == 0 && b->J[8] == 0)) continue;
-        /* in the body frame (Om, Am and the offset c are the body's), then turned
-           by R (rf_nl_body_inertia) */
-        const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
-        double r[3], acc[3], JO[3], F[3], Mo[3];
-        tob(gr, s->a + gr->dof, acc);
-        rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
-        double Fc[3], Mc[3];
-        tocd(gr, F, Fc);
-        tocd(gr, Mo, Mc);
-        for (int i = 0; i < 3; i++)
-            s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
-        double a1 = m->alpha1;
-        if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
-            double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
-            tob(gr, s->v + gr->dof, vb);
-            rf_m3v(R, Om, w);
-            rf_cross(w, r, wr);
-            rf_cross(r, vb, rv);
-            rf_m3v(R, JO, Jwv); /* Js w = R J Om */
-            for (int i = 0; i < 3; i++)
-                Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
-            tocd(gr, Fd, Fc);
-            tocd(gr, Md, Mc);
-            for (int i = 0; i < 3; i++)
-                s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
-        }
-        if (!tangent) continue;
-        double Js[9], X[9], w[3], Jw[3];
-        rf_m3m(R, b->J, X);
-        for (int i = 0; i < 3; i++) /* Js = R J R^T */
-            for (int j = 0; j < 3; j++)
-                Js[3 * i + j] =
-                    X[3 * i] * R[3 * j] + X[3 * i + 1] * R[3 * j + 1] + X[3 * i + 2] * R[3 * j + 2];
-        rf_m3v(R, Om, w);
-        rf_m3v(R, JO, Jw);
-        double Sr[9], Bk[9], cm = cI + (mass_only ? 0.0 : c1 * cC * a1);
-        rf_skew(r, Sr);
-        static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-        for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cm * I3[i];
-        scatter3(s, (int32_t)g, 0, (int32_t)g, 0, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = -b->m * cm * Sr[i];
-        scatter3(s, (int32_t)g, 0, (int32_t)g, 3, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = b->m * cm * Sr[i];
-        scatter3(s, (int32_t)g, 3, (int32_t)g, 0, Bk, 1.0);
-        for (int i = 0; i < 9; i++)
-            Bk[i] = cm * Js[i];
-        if (!s->sym && !mass_only) { /* gyroscopic: d(w x Js w)/dw = S(w) Js - S(Js w) */
-            double Sw[9], SJw[9], SwJ[9];
-            rf_skew(w, Sw);
-            rf_skew(Jw, SJw);
-            rf_m3m(Sw, Js, SwJ);
-            for (int i = 0; i < 9; i++)
-                Bk[i] += (1 - s->s.alpha_m) * cC * (SwJ[i] - SJw[i]);
-        }
-        scatter3(s, (int32_t)g, 3, (int32_t)g, 3, Bk, 1.0);
-    }
-    /* applied loads */
-    lsink_ctx lx = {s, c1};
-    const rf_lsink sink = {lsink_block, lsink_dof, &lx};
-    const rf_lsink *ks = tangent && !mass_only ? &sink : NULL; /* the tangent, when asked */
-    if (s->have_dl) {
-        rf_dload_eval(&s->dl, t, s->p);
-        if (s->follow) rf_followers_eval(m, &s->dl, t, s->u, s->p, s->followk ? ks : NULL);
-    } else {
-        memset(s->p, 0, n * sizeof *s->p);
-    }
-    /* the nonlinear loads (NLLOAD): NOLIN1-4 and the rocket cards (the
-       floating frame evaluates the rocket's in its own axes) */
-    if (s->nol.n || (s->rk && !s->md)) {
-        memset(s->pnl, 0, n * sizeof *s->pnl);
-        if (s->nol.n) {
-            const rf_lstate x = {s->u, s->u0, s->du, s->dup, s->h, s->hp};
-            rf_nolins_eval(m, &s->nol, &x, s->pnl, ks);
-        }
-        if (s->rk) rocket_loads(s, t, tangent && !mass_only, c1, cC);
-        for (size_t k = 0; k < n; k++)
-            s->p[k] += s->pnl[k];
-    }
+    const_forces(s, tangent, elastic, cK, c1 * cC, cI);
+    int needK = tangent && !mass_only;
+    for (size_t e = 0; e < s->nel && s->lg && elastic; e++)
+        if (corot_force(s, e, needK, cC, cK)) return -1;
+    body_forces(s, tangent, mass_only, cI, cC, c1);
+    applied_loads(s, t, tangent && !mass_only, c1, cC);
     return 0;
 }
 
@@ -895,12 +950,12 @@ static void bodies(nl *s)
     }
 }
 
-static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+/* The integration scheme (TSTEPNL's, else HHT alpha = -NDAMP; SOL 106
+ * none) and the large-displacement flags; -1 with a located error for a
+ * PARAM,NDAMP or an enforced motion SOL 129 does not take. */
+static int setup_scheme(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
 {
     const rf_hht *scheme = s->opt.scheme;
-    s->m = m;
-    s->n = m->ndof;
-    size_t n = s->n, nb = n ? n : 1;
     if (scheme) {
         s->s = *scheme;
     } else if (rf_hht_of(-m->ndamp, &s->s)) { /* NASTRAN's numerical damping of SOL 129 */
@@ -914,7 +969,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     s->lg = m->lgdisp >= 1;
     s->follow = m->lgdisp == 1;
     s->followk = m->followk;
-    for (size_t k = 0; k < n; k++)
+    for (size_t k = 0; k < s->n; k++)
         if (m->spc[k] && m->spcval[k] != 0.0) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                         "SUBCASE %d: enforced SPC values (enforced motion) are not supported in "
@@ -922,6 +977,16 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                         sc->id);
             return -1;
         }
+    return 0;
+}
+
+/* The state: the g-set vectors, the grids' rotations (the identity) and
+ * angular rates, the grid bodies; the f-set map and its work vectors, the
+ * quasi-Newton pairs (MAXQN) and which f-set DOFs are rotations. 0, or -1
+ * out of memory (teardown frees what was made). */
+static int state_arrays(nl *s, const rf_model *m)
+{
+    size_t n = s->n, nb = n ? n : 1;
     s->map = malloc(nb * sizeof *s->map);
     double **vecs[] = {&s->u,   &s->v,  &s->a,  &s->u0, &s->v0, &s->a0, &s->gn,  &s->gn0, &s->gI,
                        &s->gI0, &s->fi, &s->fd, &s->fI, &s->p,  &s->rg, &s->ref, &s->pnl, &s->dc};
@@ -955,8 +1020,15 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         rf_model_dof_name(m, k, &id, &comp);
         if (s->map[k] >= 0) s->isrot[s->map[k]] = comp >= 4;
     }
+    return 0;
+}
 
-    /* dynamic loads: follower cards kept apart under LGDISP = 1 */
+/* The subcase's loads: the dynamic ones, follower cards kept apart under
+ * LGDISP = 1 (SOL 106: the static LOAD set); NONLINEAR's NOLIN cards; the
+ * transfer functions; the grid bodies; the rocket cards. 0, or -1 (a located
+ * error, or out of memory). */
+static int setup_loads(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+{
     if (s->statics) {
         if (static_loads(s, m, sc, dg)) return -1;
     } else if (sc->dload) {
@@ -969,15 +1041,18 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
     if (sc->ntfl && tf_build(s, m, sc, dg)) return -1;
     if (s->lg) bodies(s);
     if (rocket_setup(s, m, sc, dg)) return -1;
-    /* the pattern: elements, MPCs, the grids a follower load's direction
-       depends on, and those a NOLIN load depends on */
+    return 0;
+}
+
+/* The grid pairs the tangent's pattern adds to the elements' and MPCs'
+ * (into extra, two indices a pair, nrk of them the rocket loads'): the
+ * rocket's, the grids a follower load's direction depends on (*nfol pairs),
+ * those a NOLIN load depends on, then from pair *ntfx on the transfer
+ * functions'. Returns the number of pairs. */
+static size_t pattern_pairs(const nl *s, const rf_model *m, int32_t *extra, size_t nrk,
+                            size_t *nfol, size_t *ntfx)
+{
     size_t nx = 0;
-    for (size_t q = 0; q < s->dl.n; q++)
-        nx += 4 * s->dl.t[q].fol.n;
-    size_t nrk = s->rk ? rf_rocket_pairs(s->rk, NULL) : 0;
-    int32_t *extra = malloc((nx + 2 * s->nol.n + s->ntf + nrk + 1) * 2 * sizeof *extra);
-    if (!extra) return -1;
-    nx = 0;
     if (nrk) nx = rf_rocket_pairs(s->rk, extra);
     for (size_t q = 0; q < s->dl.n; q++)
         for (size_t k = 0; k < s->dl.t[q].fol.n; k++) {
@@ -985,7 +1060,7 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             for (int e = 0; e < (fo->two ? 4 : 2); e++)
                 extra[2 * nx] = fo->g, extra[2 * nx + 1] = fo->gg[e], nx++;
         }
-    size_t nfol = nx - nrk;
+    *nfol = nx - nrk;
     for (size_t q = 0; q < s->nol.n; q++) {
         const rf_nolin *e = &s->nol.v[q];
         extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
@@ -994,14 +1069,32 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, e->i),
                       extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, e->k), nx++;
     }
-    size_t ntfx = nx;
+    *ntfx = nx;
     for (size_t q = 0; q < s->ntf; q++)
         extra[2 * nx] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].d),
                   extra[2 * nx + 1] = (int32_t)rf_model_grid_of_dof(m, s->tf[q].i), nx++;
+    return nx;
+}
+
+/* The tangent S's pattern (f-set, with pattern_pairs' pairs), whether it is
+ * symmetric, its linear solver, and with a symmetric one the upper pattern
+ * Su and each entry's slot in it. The pairs are kept in s->pairs (teardown
+ * frees them): *tfx, the transfer functions' ntfp, make the g-set pattern of
+ * the constant matrices. 0, or -1 out of memory. */
+static int setup_pattern(nl *s, const rf_model *m, int32_t **tfx, size_t *ntfp)
+{
+    size_t nx = 0;
+    for (size_t q = 0; q < s->dl.n; q++)
+        nx += 4 * s->dl.t[q].fol.n;
+    size_t nrk = s->rk ? rf_rocket_pairs(s->rk, NULL) : 0;
+    int32_t *extra = malloc((nx + 2 * s->nol.n + s->ntf + nrk + 1) * 2 * sizeof *extra);
+    if (!extra) return -1;
+    size_t nfol, ntfx;
+    nx = pattern_pairs(s, m, extra, nrk, &nfol, &ntfx);
     int prc = rf_csc_pattern_x(m, s->map, s->nf, 0, extra, nx, &s->S);
-    s->pairs = extra; /* its TF pairs make the g-set pattern below */
-    int32_t *tfx = extra + 2 * ntfx;
-    size_t ntfp = nx - ntfx;
+    s->pairs = extra; /* its TF pairs make the g-set pattern of the constant matrices */
+    *tfx = extra + 2 * ntfx;
+    *ntfp = nx - ntfx;
     if (prc) return -1;
     s->sym = !(s->follow && nfol && s->followk) && !s->nol.n && !s->ntf && !s->rk;
     /* the gyroscopic tangent is unsymmetric too: a spinning start goes to UMFPACK */
@@ -1016,77 +1109,58 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                 s->up[q] = rf_csc_slot(&s->Su, lo, hi); /* entry (lo, hi) of the upper pattern */
             }
     }
-    /* constant matrices over the g-set: with linear elements everything; under
-       LGDISP the scalar springs, dampers and masses, and a coupled beam mass */
-    int32_t *gmap = malloc(nb * sizeof *gmap);
-    if (!gmap) return -1;
-    for (size_t k = 0; k < n; k++)
-        gmap[k] = (int32_t)k;
-    if (rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Kl) ||
-        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Ml) ||
-        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Cl)) {
-        free(gmap);
-        return -1;
+    return 0;
+}
+
+/* Under LGDISP: the scalar springs and masses on the constant matrices (the
+ * beams and rods lump their mass) and the corotational elements, beams
+ * then rods, with the output's element forces. 0, or -1 out of memory. */
+static int lgdisp_elements(nl *s, const rf_model *m, rf_diags *dg)
+{
+    /* scalar elements only, on the g-set */
+    for (size_t j = 0; j < m->nscalars; j++) {
+        const rf_scalar *e = &m->scalars[j];
+        if (e->kind == RF_SCALAR_DAMPER) continue;
+        rf_csc *A = e->kind == RF_SCALAR_SPRING ? &s->Kl : &s->Ml;
+        int32_t a = e->dof[0], b = e->dof[1];
+        rf_csc_add(A, a, a, e->value);
+        if (b >= 0) {
+            rf_csc_add(A, b, b, e->value);
+            rf_csc_add(A, a, b, -e->value);
+            rf_csc_add(A, b, a, -e->value);
+        }
+        if (e->kind == RF_SCALAR_SPRING)
+            s->have_kl = 1;
+        else
+            s->have_ml = 1;
     }
-    if (!s->lg) {
-        rf_assemble_fset(m, gmap, &s->Kl, &s->Ml);
-        s->have_kl = s->have_ml = 1;
-    } else {
-        /* scalar elements only, on the g-set */
-        for (size_t j = 0; j < m->nscalars; j++) {
-            const rf_scalar *e = &m->scalars[j];
-            if (e->kind == RF_SCALAR_DAMPER) continue;
-            rf_csc *A = e->kind == RF_SCALAR_SPRING ? &s->Kl : &s->Ml;
-            int32_t a = e->dof[0], b = e->dof[1];
-            rf_csc_add(A, a, a, e->value);
-            if (b >= 0) {
-                rf_csc_add(A, b, b, e->value);
-                rf_csc_add(A, a, b, -e->value);
-                rf_csc_add(A, b, a, -e->value);
-            }
-            if (e->kind == RF_SCALAR_SPRING)
-                s->have_kl = 1;
-            else
-                s->have_ml = 1;
-        }
-        /* A coupled mass matrix held in its reference orientation would load a
-           turning structure wrongly (a missile turned by phi would see its axial
-           acceleration through the transverse consistent mass): under LGDISP the
-           beams and rods lump their mass, as NASTRAN does by default. */
-        if (m->coupmass > 0)
-            rf_diag_add(dg, RF_WARNING, top(m), 0,
-                        "PARAM,COUPMASS is not used with LGDISP: the beam and rod masses are "
-                        "lumped at their grids");
-        /* the corotational elements */
-        s->el = calloc(m->nbeams + m->nrods + 1, sizeof *s->el);
-        if (!s->el) {
-            free(gmap);
-            return -1;
-        }
-        /* beams then rods, in the model's order (the element forces rely on it) */
-        for (size_t j = 0; j < m->nbeams; j++)
-            if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++])) {
-                free(gmap);
-                return -1; /* a zero length: the model rejects it first */
-            }
-        for (size_t j = 0; j < m->nrods; j++)
-            if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) {
-                free(gmap);
-                return -1;
-            }
-        s->ef = calloc(RF_BEAM_NF * m->nbeams + 2 * m->nrods + 1, sizeof *s->ef);
-        if (!s->ef) {
-            free(gmap);
-            return -1;
-        }
-    }
-    /* damping: with linear elements all of it on the constant matrices; under
-       LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
-       GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
-       ALPHA1 times each grid body's mass */
-    s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
-    /* a constant matrix that is all zeros (G / W3 on the scalar springs of a
-       model without any) costs a product per evaluation for nothing */
+    /* A coupled mass matrix held in its reference orientation would load a
+       turning structure wrongly (a missile turned by phi would see its axial
+       acceleration through the transverse consistent mass): under LGDISP the
+       beams and rods lump their mass, as NASTRAN does by default. */
+    if (m->coupmass > 0)
+        rf_diag_add(dg, RF_WARNING, top(m), 0,
+                    "PARAM,COUPMASS is not used with LGDISP: the beam and rod masses are "
+                    "lumped at their grids");
+    /* the corotational elements */
+    s->el = calloc(m->nbeams + m->nrods + 1, sizeof *s->el);
+    if (!s->el) return -1;
+    /* beams then rods, in the model's order (the element forces rely on it) */
+    for (size_t j = 0; j < m->nbeams; j++)
+        if (rf_corot_beam(m, &m->beams[j], &s->el[s->nel++]))
+            return -1; /* a zero length: the model rejects it first */
+    for (size_t j = 0; j < m->nrods; j++)
+        if (rf_corot_rod(m, &m->rods[j], &s->el[s->nel++])) return -1;
+    s->ef = calloc(RF_BEAM_NF * m->nbeams + 2 * m->nrods + 1, sizeof *s->ef);
+    if (!s->ef) return -1;
+    return 0;
+}
+
+/* A constant matrix that is all zeros (G / W3 on the scalar springs of a
+ * model without any) costs a product per evaluation for nothing: its flag
+ * is cleared. */
+static void drop_zero_matrices(nl *s)
+{
     const rf_csc *cm[3] = {&s->Kl, &s->Cl, &s->Ml};
     int *ch[3] = {&s->have_kl, &s->have_cl, &s->have_ml};
     for (int q = 0; q < 3; q++) {
@@ -1095,8 +1169,12 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
             any = cm[q]->x[r] != 0.0;
         if (!any) *ch[q] = 0;
     }
-    /* the transfer functions' rows (after the damping, which they are not part of): (B0, B1, B2)
-     * and (A0, A1, A2) into K, C, M */
+}
+
+/* The transfer functions' rows (after the damping, which they are not part
+ * of): (B0, B1, B2) and (A0, A1, A2) into K, C, M */
+static void tf_rows(nl *s)
+{
     for (size_t q = 0; q < s->ntf; q++) {
         const struct tfterm *t = &s->tf[q];
         rf_csc *mats[3] = {&s->Kl, &s->Cl, &s->Ml};
@@ -1104,23 +1182,53 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         for (int k = 0; k < 3; k++)
             if (t->a[k] != 0.0) rf_csc_add(mats[k], t->d, t->i, t->a[k]), *have[k] = 1;
     }
-    if (ctrips(s)) {
-        free(gmap);
+}
+
+/* Under LGDISP each corotational element's damping coefficient, G / W3 +
+ * ALPHA2 + GE / W4 (times its stiffness, rf_corot_damp). 0, or -1 out of
+ * memory. */
+static int elem_damping(nl *s, const rf_model *m)
+{
+    s->ec = calloc(s->nel + 1, sizeof *s->ec);
+    if (!s->ec) return -1;
+    double c0 = (m->w3 > 0.0 ? m->g / m->w3 : 0.0) + m->alpha2;
+    for (size_t e = 0; e < s->nel; e++) {
+        double ge = e < m->nbeams ? m->beams[e].ge : m->rods[e - m->nbeams].ge;
+        s->ec[e] = c0 + (m->w4 > 0.0 ? ge / m->w4 : 0.0);
+        if (s->ec[e] != 0.0) s->gk = 1;
+    }
+    return 0;
+}
+
+/* The constant matrices K, M, C over the g-set (gmap: the identity; tfx:
+ * the transfer functions' ntfp grid pairs): with linear elements everything;
+ * under LGDISP the scalar springs, dampers and masses, and a coupled beam
+ * mass, the elements corotational. Then their nonzero entries (ctrips), the
+ * elements' damping, and the warnings on the damping parameters. 0, or -1
+ * out of memory. */
+static int const_matrices(nl *s, const rf_model *m, const int32_t *gmap, const int32_t *tfx,
+                          size_t ntfp, rf_diags *dg)
+{
+    size_t n = s->n;
+    if (rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Kl) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Ml) ||
+        rf_csc_pattern_x(m, gmap, n, 0, tfx, ntfp, &s->Cl))
+        return -1;
+    if (!s->lg) {
+        rf_assemble_fset(m, gmap, &s->Kl, &s->Ml);
+        s->have_kl = s->have_ml = 1;
+    } else if (lgdisp_elements(s, m, dg)) {
         return -1;
     }
-    if (s->lg) {
-        s->ec = calloc(s->nel + 1, sizeof *s->ec);
-        if (!s->ec) {
-            free(gmap);
-            return -1;
-        }
-        double c0 = (m->w3 > 0.0 ? m->g / m->w3 : 0.0) + m->alpha2;
-        for (size_t e = 0; e < s->nel; e++) {
-            double ge = e < m->nbeams ? m->beams[e].ge : m->rods[e - m->nbeams].ge;
-            s->ec[e] = c0 + (m->w4 > 0.0 ? ge / m->w4 : 0.0);
-            if (s->ec[e] != 0.0) s->gk = 1;
-        }
-    }
+    /* damping: with linear elements all of it on the constant matrices; under
+       LGDISP the scalar elements' there, and per element (G / W3 + ALPHA2 +
+       GE / W4) times its linear stiffness in its current frame (rf_corot_damp),
+       ALPHA1 times each grid body's mass */
+    s->have_cl = rf_assemble_damping(m, gmap, &s->Kl, &s->Ml, !s->lg, &s->Cl);
+    drop_zero_matrices(s);
+    tf_rows(s);
+    if (ctrips(s)) return -1;
+    if (s->lg && elem_damping(s, m)) return -1;
     if (m->g != 0.0 && !(m->w3 > 0.0))
         rf_diag_add(dg, RF_WARNING, top(m), 0,
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
@@ -1130,13 +1238,15 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
                     "PARAM,ALPHA1 = %g damps the rigid-body motion too: a free body loses its "
                     "speed",
                     m->alpha1);
-    free(gmap);
-    if (!s->statics) dummy_rods(s, m, dg);
-    s->xscale = 1.0;
-    for (size_t g = 0; g < m->ngrids; g++)
-        for (int i = 0; i < 3; i++)
-            s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
-    /* the predictor of each DOF: Newmark's with mass, else extrapolated */
+    return 0;
+}
+
+/* The predictor of each DOF: Newmark's with mass, else extrapolated; under
+ * LGDISP the rotations repeat the last increment. With the increments it
+ * extrapolates from. 0, or -1 out of memory. */
+static int predictors(nl *s, const rf_model *m)
+{
+    size_t n = s->n, nb = n ? n : 1;
     s->pred = malloc(nb);
     s->dup = calloc(nb, sizeof *s->dup), s->dupp = calloc(nb, sizeof *s->dupp);
     s->du = calloc(nb, sizeof *s->du);
@@ -1150,8 +1260,22 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (!m->grids[g].scalar && s->bd[g].m > 0)
             for (int i = 0; i < 3; i++)
                 s->pred[m->grids[g].dof + i] = PRED_NEWMARK;
-    /* grids whose rotations SPCs hold (the dummy rods' grids of a NOLIN deck):
-       their rotation stays as it is, without spin, and its updates are skipped */
+    for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
+        if (!m->grids[g].scalar && s->lg)
+            for (int i = 3; i < 6; i++)
+                s->pred[m->grids[g].dof + i] = PRED_REPEAT;
+    return 0;
+}
+
+/* Grids whose rotations SPCs hold (the dummy rods' grids of a NOLIN deck):
+ * their rotation stays as it is, without spin, and its updates are skipped.
+ * Rods whose grids can only move along the rod (every translation the SPCs
+ * leave lies along it, the rotations held): the seed's dummy rods. Their
+ * length is l0 + (u_b - u_a) . e0 exactly, so E A (l - l0) / l0 is linear:
+ * they are evaluated as the linear rod they are (axk). 0, or -1 out of
+ * memory. */
+static int bound_rods(nl *s, const rf_model *m)
+{
     s->rfix = calloc(m->ngrids ? m->ngrids : 1, 1);
     if (!s->rfix) return -1;
     for (size_t g = 0; g < m->ngrids; g++) {
@@ -1159,10 +1283,6 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         if (!gr->scalar)
             s->rfix[g] = m->spc[gr->dof + 3] && m->spc[gr->dof + 4] && m->spc[gr->dof + 5];
     }
-    /* rods whose grids can only move along the rod (every translation the SPCs
-       leave lies along it, the rotations held): the seed's dummy rods. Their
-       length is l0 + (u_b - u_a) . e0 exactly, so E A (l - l0) / l0 is linear:
-       they are evaluated as the linear rod they are */
     s->axk = calloc(s->nel + 1, sizeof *s->axk);
     if (!s->axk) return -1;
     for (size_t e = m->nbeams; e < s->nel && s->lg; e++) {
@@ -1180,10 +1300,34 @@ static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
         }
         if (bound) s->axk[e] = c->K7[0];
     }
-    for (size_t g = 0; g < m->ngrids; g++) /* rotations always repeat the last increment */
-        if (!m->grids[g].scalar && s->lg)
-            for (int i = 3; i < 6; i++)
-                s->pred[m->grids[g].dof + i] = PRED_REPEAT;
+    return 0;
+}
+
+/* The run's set-up for subcase sc: the scheme, the state, the loads, the
+ * tangent's pattern and solver, the constant matrices, the predictors. 0,
+ * or -1 (a located error, or out of memory); teardown frees it either way. */
+static int setup(nl *s, const rf_model *m, const rf_modsub *sc, rf_diags *dg)
+{
+    s->m = m;
+    s->n = m->ndof;
+    size_t n = s->n, nb = n ? n : 1;
+    if (setup_scheme(s, m, sc, dg) || state_arrays(s, m) || setup_loads(s, m, sc, dg)) return -1;
+    int32_t *tfx;
+    size_t ntfp;
+    if (setup_pattern(s, m, &tfx, &ntfp)) return -1;
+    int32_t *gmap = malloc(nb * sizeof *gmap);
+    if (!gmap) return -1;
+    for (size_t k = 0; k < n; k++)
+        gmap[k] = (int32_t)k;
+    int rc = const_matrices(s, m, gmap, tfx, ntfp, dg);
+    free(gmap);
+    if (rc) return -1;
+    if (!s->statics) dummy_rods(s, m, dg);
+    s->xscale = 1.0;
+    for (size_t g = 0; g < m->ngrids; g++)
+        for (int i = 0; i < 3; i++)
+            s->xscale = fmax(s->xscale, fabs(m->grids[g].x[i]));
+    if (predictors(s, m) || bound_rods(s, m)) return -1;
     return 0;
 }
 
@@ -1718,267 +1862,386 @@ int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, 
     return rc;
 }
 
-static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
-                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+/* PARAM,RFMODAL: the floating frame's set-up, in SOL 129 and on a first
+ * subcase only; SOL 106 warns and takes every DOF. 0, or -1 with a located
+ * error. */
+static int modal_setup(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlrun *run,
+                       rf_diags *dg)
 {
-    int rc = -1;
-    if (setup(s, m, sc, dg)) goto done;
     if (m->rfmodal > 0 && !s->statics) {
         if (run && run->u) {
             rf_diag_add(dg, RF_ERROR, top(m), sc->line,
                         "SUBCASE %d: PARAM,RFMODAL runs one subcase; this one would continue "
                         "the last",
                         sc->id);
-            goto done;
+            return -1;
         }
-        if (rf_nlm_setup(s, sc, dg)) goto done;
+        if (rf_nlm_setup(s, sc, dg)) return -1;
     } else if (m->rfmodal > 0) {
         rf_diag_add(dg, RF_WARNING, top(m), sc->line,
                     "SUBCASE %d: PARAM,RFMODAL is not used in SOL 106 (statics take every DOF)",
                     sc->id);
     }
+    return 0;
+}
+
+/* The state the previous subcase ended on (run) */
+static void carry_state(nl *s, const rf_model *m, const rf_nlrun *run)
+{
+    size_t n = s->n;
+    memcpy(s->u, run->u, n * sizeof *s->u);
+    memcpy(s->v, run->v, n * sizeof *s->v);
+    memcpy(s->a, run->a, n * sizeof *s->a);
+    if (s->lg && run->R) {
+        memcpy(s->R, run->R, 9 * m->ngrids * sizeof *s->R);
+        memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
+        memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
+    }
+}
+
+/* Under LGDISP the grids' rotations R = exp(theta) and material angular
+ * velocities Om = R^T w of the initial rotations theta and rates w in u, v
+ * (TIC) */
+static void tic_rotations(nl *s, const rf_model *m)
+{
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double th[3], w[3];
+        tob(gr, s->u + gr->dof + 3, th);
+        rf_rot_exp(th, s->R + 9 * g);
+        tob(gr, s->v + gr->dof + 3, w);
+        rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
+    }
+}
+
+/* The massless rows of the mass tangent in S (a zero or no diagonal) made
+ * the identity with a zero right-hand side in rf: a = 0 there */
+static void massless_rows(nl *s)
+{
+    for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
+        int dq = -1;
+        for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+            if ((size_t)s->S.i[q] == j) dq = q;
+        if (dq < 0 || s->S.x[dq] == 0.0) {
+            for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
+                s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
+            s->rf[j] = 0;
+        }
+    }
+}
+
+/* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
+ * DOFs with mass; zero on the massless ones; under LGDISP the grids'
+ * material angular accelerations Am = R^T a. 0, or -1 (a located error when
+ * the mass is singular). */
+static int initial_accel(nl *s, const rf_model *m, const rf_modsub *sc, double t, rf_diags *dg)
+{
+    size_t n = s->n;
+    memset(s->a, 0, n * sizeof *s->a);
+    memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
+    if (forces(s, t, 1, 1)) return -1;
+    double rn;
+    memset(s->gn0, 0, n * sizeof *s->gn0);
+    /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
+    rf_hht keep = s->s;
+    s->s.alpha = 0, s->s.alpha_m = 0;
+    residual(s, &rn);
+    s->s = keep;
+    massless_rows(s);
+    /* rows cleared above may leave entries in other rows of column j: the
+       massless DOF has a = 0, so its column does not matter there */
+    rf_linsys *l0 = NULL;
+    long bad;
+    if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) return -1;
+    int fr = factor(s, l0, &bad);
+    if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
+    rf_linsys_destroy(&l0);
+    if (fr) {
+        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+                    "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
+                    "initial acceleration is undefined",
+                    sc->id);
+        return -1;
+    }
+    expand(s, s->df, s->a);
+    for (size_t g = 0; g < m->ngrids && s->lg; g++) {
+        const rf_grid *gr = &m->grids[g];
+        if (gr->scalar) continue;
+        double al[3];
+        tob(gr, s->a + gr->dof + 3, al);
+        rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
+    }
+    return 0;
+}
+
+/* The start at time t: the state carried from the previous subcase (run),
+ * or the first's TIC with its initial acceleration (the floating frame's
+ * own, rf_nlm_start), then the forces at the start, for HHT and the energy
+ * balance. 0, or -1. */
+static int run_start(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlrun *run, double t,
+                     rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    size_t n = s->n;
+    if (run && run->u) {
+        carry_state(s, m, run);
+    } else if (!s->statics) {
+        if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) return -1;
+        tic_rotations(s, m);
+        s->h = c->dt;
+        if (s->md) {
+            if (rf_nlm_start(s, t, dg)) return -1;
+        } else if (initial_accel(s, m, sc, t, dg)) {
+            return -1;
+        }
+    }
+    s->h = c->dt;
+    if (forces(s, t, 0, 0)) return -1;
+    for (size_t k = 0; k < n; k++)
+        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
+    return 0;
+}
+
+/* The time loop's running values, kept across the DT steps and their
+ * bisections (solve, dt_step) */
+typedef struct march {
+    double t;             /* the time reached (SOL 106: the load factor) */
+    double wext, wdamp;   /* the work of the applied and of the damping forces */
+    double *pold, *fdold; /* g-set: p and fd at the last step's end (solve frees them) */
+    double hprev;         /* the step length of the factored tangent (0: none) */
+    int level;            /* bisections: the step is DT / 2^level */
+    int good;             /* steps converged since the level changed (ADAPT) */
+    int steps_since;      /* steps since the last factorization (KSTEP) */
+    int slow;             /* the last step converged slowly (AUTO, ADAPT) */
+    int fresh_iters;      /* the iterations of the last step on a fresh tangent */
+} march;
+
+/* The energies and the rocket's angles of attack at time t into r (its
+ * step, t, dt and counts are the caller's) */
+static void energies(nl *s, double t, const march *w, rf_nlstep *r)
+{
+    r->ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
+    r->estrain = s->estrain;
+    r->wext = w->wext, r->wdamp = w->wdamp;
+    r->rk = s->rk;
+    r->alpha = rocket_alpha(s, t);
+}
+
+/* The state at an output time to out: the rotations as vectors, under
+ * LGDISP the element forces, the nonlinear loads. What out returns (nonzero:
+ * stop), or 0 without out. */
+static int emit(nl *s, size_t step, double t, rf_tstate_fn out, void *octx)
+{
+    rotvec(s);
+    rf_tstate ts = {step, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
+    return out && out(octx, &ts);
+}
+
+/* A step that did not converge (si says why): the state back at its start
+ * and the next try half as long, or after MAXBIS bisections -1 with the
+ * error, naming the time and the reason */
+static int bisect(nl *s, march *w, const stepinfo *si, rf_nlstep *r, rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    keep_state(s, 0);
+    w->hprev = 0; /* the factor is that of a state abandoned */
+    if (w->level >= c->maxbis) {
+        uint32_t line;
+        const char *file = rf_model_where(s->m, c->card, &line);
+        rf_diag_add(dg, RF_ERROR, file, line,
+                    "%s %d: the %s from %s = %.6g did not converge after %d "
+                    "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
+                    "results up to %s = %.6g are kept",
+                    s->statics ? "NLPARM" : "TSTEPNL", c->id,
+                    s->statics ? "load increment" : "step", s->statics ? "load step" : "t", w->t,
+                    w->level, si->why, si->eu, si->ep, si->ew, s->statics ? "load step" : "t",
+                    w->t);
+        return -1;
+    }
+    w->level++;
+    r->cuts++;
+    w->good = 0;
+    return 0;
+}
+
+/* The energy bookkeeping of a converged step: the trapezoidal work of the
+ * applied and damping forces over the increment (rotations by their
+ * spatial increment, in CD), or the floating frame's on its unknowns; the
+ * predictor's history and HHT's start term of the next step */
+static void step_work(nl *s, march *w)
+{
+    size_t n = s->n;
+    if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
+        w->wext += rf_nlm_ext_work(s);
+        w->wdamp += rf_nlm_damping_work(s);
+        return;
+    }
+    const double *const fw[4] = {w->pold, s->p, w->fdold, s->fd};
+    increment(s, s->rg, fw);
+    if (!s->md) { /* the predictor's history (the frame's path has its own) */
+        memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
+        memcpy(s->dup, s->rg, n * sizeof *s->dup);
+    }
+    for (size_t q = 0; q < n; q++) {
+        w->wext += 0.5 * (w->pold[q] + s->p[q]) * s->rg[q];
+        w->wdamp += 0.5 * (w->fdold[q] + s->fd[q]) * s->rg[q];
+    }
+    if (s->md) w->wdamp += rf_nlm_damping_work(s);
+    memcpy(w->pold, s->p, n * sizeof *w->pold);
+    memcpy(w->fdold, s->fd, n * sizeof *w->fdold);
+    for (size_t q = 0; q < n; q++)
+        s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
+}
+
+/* A step converged (si; refresh: it started on a fresh tangent): the
+ * tangent's bookkeeping, the work, the time advanced, its norms into r,
+ * and under ADAPT the way back towards DT */
+static void step_done(nl *s, const rf_nlrun *run, march *w, const stepinfo *si, int refresh,
+                      rf_nlstep *r)
+{
+    const rf_nlctl *c = &s->ctl;
+    w->steps_since = si->refactors ? 1 : w->steps_since + 1;
+    /* AUTO and ADAPT: a step that needed more than two iterations, or more
+       than the last step that started on a fresh tangent (or any step
+       since), gets one. A tangent goes stale as the model moves. On the
+       72-beam benchmark a refresh (tangent and factorization) costs about
+       twenty iterations and keeps the next 200 steps or so at one
+       iteration each instead of two; a step that even a fresh tangent
+       takes two iterations to converge does not ask for one every step. */
+    if (refresh || si->iters < w->fresh_iters) w->fresh_iters = si->iters;
+    w->slow = si->iters > 2 || si->iters > w->fresh_iters;
+    s->hpp = s->hp, s->hp = s->h;
+    step_work(s, w);
+    w->t += s->h;
+    r->eu = si->eu, r->ep = si->ep, r->ew = si->ew;
+    /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
+       of the doubled step (t carries round-off: either side of it) */
+    if (w->level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++w->good >= c->adjust) {
+        double rem = fmod(w->t - (run ? run->t : 0.0), 2.0 * s->h);
+        if (rem < 1e-9 * s->h || 2.0 * s->h - rem < 1e-9 * s->h) w->level--, w->good = 0;
+    }
+}
+
+/* One DT step, from w->t to tend: steps of DT / 2^level, bisected when
+ * Newton fails, the counts into r. 0, or -1 (a located error, or out of
+ * memory). */
+static int dt_step(nl *s, const rf_nlrun *run, double tend, march *w, rf_nlstep *r, rf_diags *dg)
+{
+    const rf_nlctl *c = &s->ctl;
+    while (w->t < tend - 1e-9 * c->dt) {
+        /* DT / 2^level exactly (a new length means a new tangent), the
+           remainder only to land on the step's end */
+        s->h = c->dt / (double)(1 << w->level);
+        if (tend - w->t < s->h * (1 - 1e-9)) s->h = tend - w->t;
+        keep_state(s, 1);
+        stepinfo si;
+        /* a new tangent at the step start: for a new step length; every
+           KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
+           ADAPT). Linear elements keep theirs. */
+        int refresh = s->h != w->hprev;
+        if (s->lg && c->method == RF_NL_TSTEP && w->steps_since >= c->kstep) refresh = 1;
+        if (s->lg && c->method != RF_NL_TSTEP && w->slow) refresh = 1;
+        int st = step(s, w->t, refresh, &si, dg);
+        r->iters += si.iters;
+        r->factors += si.refactors;
+        r->searches += si.searches;
+        if (si.refactors || refresh) w->hprev = s->h;
+        if (st < 0) return -1;
+        if (st > 0) {
+            if (bisect(s, w, &si, r, dg)) return -1;
+            continue;
+        }
+        step_done(s, run, w, &si, refresh, r);
+    }
+    return 0;
+}
+
+/* The end state into run, for the next subcase (its arrays made on the
+ * first); out of memory, run is released. */
+static void save_end(nl *s, const rf_model *m, rf_nlrun *run, const march *w, size_t step)
+{
+    size_t n = s->n, ng = m->ngrids ? m->ngrids : 1;
+    if (s->md) rf_nlm_output(s);
+    if (!run->u) {
+        run->u = malloc((n ? n : 1) * sizeof *run->u);
+        run->v = malloc((n ? n : 1) * sizeof *run->v);
+        run->a = malloc((n ? n : 1) * sizeof *run->a);
+        run->R = malloc(9 * ng * sizeof *run->R);
+        run->Om = malloc(3 * ng * sizeof *run->Om);
+        run->Am = malloc(3 * ng * sizeof *run->Am);
+        if (!run->u || !run->v || !run->a || !run->R || !run->Om || !run->Am) {
+            rf_nlrun_free(run);
+            return;
+        }
+    }
+    rotvec(s);
+    memcpy(run->u, s->u, n * sizeof *s->u);
+    memcpy(run->v, s->v, n * sizeof *s->v);
+    memcpy(run->a, s->a, n * sizeof *s->a);
+    memcpy(run->R, s->R, 9 * m->ngrids * sizeof *s->R);
+    memcpy(run->Om, s->Om, 3 * m->ngrids * sizeof *s->Om);
+    memcpy(run->Am, s->Am, 3 * m->ngrids * sizeof *s->Am);
+    run->t = w->t;
+    run->step = step;
+    run->wext = w->wext, run->wdamp = w->wdamp;
+}
+
+/* SOL 129 and SOL 106: the set-up, the start and its output, then the DT
+ * steps (NDT of them, each logged, the state to out every NO), and the end
+ * state into run. */
+static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, rf_diags *dg,
+                 rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
+{
+    int rc = -1;
+    if (setup(s, m, sc, dg) || modal_setup(s, m, sc, run, dg)) goto done;
     const rf_nlctl *c = &s->ctl;
     size_t n = s->n;
     double t = run ? run->t : 0.0;
     size_t step0 = run ? run->step : 0;
     /* initial state: carried from the previous subcase, or TIC of the first */
-    if (run && run->u) {
-        memcpy(s->u, run->u, n * sizeof *s->u);
-        memcpy(s->v, run->v, n * sizeof *s->v);
-        memcpy(s->a, run->a, n * sizeof *s->a);
-        if (s->lg && run->R) {
-            memcpy(s->R, run->R, 9 * m->ngrids * sizeof *s->R);
-            memcpy(s->Om, run->Om, 3 * m->ngrids * sizeof *s->Om);
-            memcpy(s->Am, run->Am, 3 * m->ngrids * sizeof *s->Am);
-        }
-    } else if (!s->statics) {
-        if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) goto done;
-        for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-            const rf_grid *gr = &m->grids[g];
-            if (gr->scalar) continue;
-            double th[3], w[3];
-            tob(gr, s->u + gr->dof + 3, th);
-            rf_rot_exp(th, s->R + 9 * g);
-            tob(gr, s->v + gr->dof + 3, w);
-            rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
-        }
-        s->h = c->dt;
-        if (s->md) {
-            if (rf_nlm_start(s, t, dg)) goto done;
-        } else {
-            /* a(0): M a = p - f_int - f_damp - (inertia at zero acceleration) on the
-               DOFs with mass; zero on the massless ones */
-            memset(s->a, 0, n * sizeof *s->a);
-            memset(s->Am, 0, 3 * m->ngrids * sizeof *s->Am);
-            if (forces(s, t, 1, 1)) goto done;
-            double rn;
-            memset(s->gn0, 0, n * sizeof *s->gn0);
-            /* residual with alpha = alpha_m = 0: -(fI + fi + fd - p) */
-            rf_hht keep = s->s;
-            s->s.alpha = 0, s->s.alpha_m = 0;
-            residual(s, &rn);
-            s->s = keep;
-            for (size_t j = 0; j < s->S.n; j++) { /* massless rows: a = 0 */
-                int dq = -1;
-                for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                    if ((size_t)s->S.i[q] == j) dq = q;
-                if (dq < 0 || s->S.x[dq] == 0.0) {
-                    for (int q = s->S.p[j]; q < s->S.p[j + 1]; q++)
-                        s->S.x[q] = (size_t)s->S.i[q] == j ? 1.0 : 0.0;
-                    s->rf[j] = 0;
-                }
-            }
-            /* rows cleared above may leave entries in other rows of column j: the
-               massless DOF has a = 0, so its column does not matter there */
-            rf_linsys *l0 = NULL;
-            long bad;
-            if (rf_linsys_create(s->sym ? RF_LS_CHOLMOD : RF_LS_UMFPACK, &l0)) goto done;
-            int fr = factor(s, l0, &bad);
-            if (!fr && rf_linsys_solve(l0, s->rf, s->df)) fr = -1;
-            rf_linsys_destroy(&l0);
-            if (fr) {
-                rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                            "SUBCASE %d: the mass matrix is singular on its massive DOFs: the "
-                            "initial acceleration is undefined",
-                            sc->id);
-                goto done;
-            }
-            expand(s, s->df, s->a);
-            for (size_t g = 0; g < m->ngrids && s->lg; g++) {
-                const rf_grid *gr = &m->grids[g];
-                if (gr->scalar) continue;
-                double al[3];
-                tob(gr, s->a + gr->dof + 3, al);
-                rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
-            }
-        }
-    }
-    /* the forces at the start, for HHT and the energy balance */
-    s->h = c->dt;
-    if (forces(s, t, 0, 0)) goto done;
-    for (size_t k = 0; k < n; k++)
-        s->gn[k] = s->fi[k] + s->fd[k] - s->p[k], s->gI[k] = s->fI[k];
-    double wext = run ? run->wext : 0.0, wdamp = run ? run->wdamp : 0.0;
+    if (run_start(s, m, sc, run, t, dg)) goto done;
+    march w = {.t = t,
+               .wext = run ? run->wext : 0.0,
+               .wdamp = run ? run->wdamp : 0.0,
+               .steps_since = 1 << 20,
+               .fresh_iters = 1};
     rf_nlstep rep = {.step = step0, .t = t, .dt = c->dt};
-    rep.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
-    rep.estrain = s->estrain;
-    rep.wext = wext, rep.wdamp = wdamp;
-    rep.rk = s->rk;
-    rep.alpha = rocket_alpha(s, t);
+    energies(s, t, &w, &rep);
     if (!run || !run->u) {
-        rotvec(s);
-        rf_tstate ts = {step0, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
-        if (out && out(octx, &ts)) {
+        if (emit(s, step0, t, out, octx)) {
             rc = 0;
             goto done;
         }
         if (log) log(lctx, &rep);
     }
     /* the steps: each DT step, bisected when Newton fails */
-    double *pold = malloc((n ? n : 1) * sizeof *pold), *fdold = malloc((n ? n : 1) * sizeof *fdold);
-    if (!pold || !fdold) {
-        free(pold), free(fdold);
+    w.pold = malloc((n ? n : 1) * sizeof *w.pold), w.fdold = malloc((n ? n : 1) * sizeof *w.fdold);
+    if (!w.pold || !w.fdold) {
+        free(w.pold), free(w.fdold);
         goto done;
     }
-    memcpy(pold, s->p, n * sizeof *pold);
-    memcpy(fdold, s->fd, n * sizeof *fdold);
-    int level = 0, good = 0, steps_since = 1 << 20, slow = 0, fresh_iters = 1;
-    double hprev = 0;
+    memcpy(w.pold, s->p, n * sizeof *w.pold);
+    memcpy(w.fdold, s->fd, n * sizeof *w.fdold);
     rc = 0;
     for (size_t k = 1; k <= c->ndt && !rc; k++) {
         double tend = (run ? run->t : 0.0) + (double)k * c->dt; /* t0 + k DT, reached exactly */
         rf_nlstep r = {.step = step0 + k};
-        while (t < tend - 1e-9 * c->dt) {
-            /* DT / 2^level exactly (a new length means a new tangent), the
-               remainder only to land on the step's end */
-            s->h = c->dt / (double)(1 << level);
-            if (tend - t < s->h * (1 - 1e-9)) s->h = tend - t;
-            keep_state(s, 1);
-            stepinfo si;
-            /* a new tangent at the step start: for a new step length; every
-               KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
-               ADAPT). Linear elements keep theirs. */
-            int refresh = s->h != hprev;
-            if (s->lg && c->method == RF_NL_TSTEP && steps_since >= c->kstep) refresh = 1;
-            if (s->lg && c->method != RF_NL_TSTEP && slow) refresh = 1;
-            int st = step(s, t, refresh, &si, dg);
-            r.iters += si.iters;
-            r.factors += si.refactors;
-            r.searches += si.searches;
-            if (si.refactors || refresh) hprev = s->h;
-            if (st < 0) {
-                rc = -1;
-                break;
-            }
-            if (st > 0) {
-                keep_state(s, 0);
-                hprev = 0; /* the factor is that of a state abandoned */
-                if (level >= c->maxbis) {
-                    uint32_t line;
-                    const char *file = rf_model_where(m, c->card, &line);
-                    rf_diag_add(dg, RF_ERROR, file, line,
-                                "%s %d: the %s from %s = %.6g did not converge after %d "
-                                "bisections (MAXBIS): %s (E_U %.3g, E_P %.3g, E_W %.3g); the "
-                                "results up to %s = %.6g are kept",
-                                s->statics ? "NLPARM" : "TSTEPNL", c->id,
-                                s->statics ? "load increment" : "step",
-                                s->statics ? "load step" : "t", t, level, si.why, si.eu, si.ep,
-                                si.ew, s->statics ? "load step" : "t", t);
-                    rc = -1;
-                    break;
-                }
-                level++;
-                r.cuts++;
-                good = 0;
-                continue;
-            }
-            steps_since = si.refactors ? 1 : steps_since + 1;
-            /* AUTO and ADAPT: a step that needed more than two iterations, or more
-               than the last step that started on a fresh tangent (or any step
-               since), gets one. A tangent goes stale as the model moves. On the
-               72-beam benchmark a refresh (tangent and factorization) costs about
-               twenty iterations and keeps the next 200 steps or so at one
-               iteration each instead of two; a step that even a fresh tangent
-               takes two iterations to converge does not ask for one every step. */
-            if (refresh || si.iters < fresh_iters) fresh_iters = si.iters;
-            slow = si.iters > 2 || si.iters > fresh_iters;
-            s->hpp = s->hp, s->hp = s->h;
-            if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
-                wext += rf_nlm_ext_work(s);
-                wdamp += rf_nlm_damping_work(s);
-            } else {
-                /* energy: trapezoidal work of the applied and damping forces over
-                   the increment (rotations by their spatial increment, in CD) */
-                const double *const fw[4] = {pold, s->p, fdold, s->fd};
-                increment(s, s->rg, fw);
-                if (!s->md) { /* the predictor's history (the frame's path has its own) */
-                    memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
-                    memcpy(s->dup, s->rg, n * sizeof *s->dup);
-                }
-                for (size_t q = 0; q < n; q++) {
-                    wext += 0.5 * (pold[q] + s->p[q]) * s->rg[q];
-                    wdamp += 0.5 * (fdold[q] + s->fd[q]) * s->rg[q];
-                }
-                if (s->md) wdamp += rf_nlm_damping_work(s);
-                memcpy(pold, s->p, n * sizeof *pold);
-                memcpy(fdold, s->fd, n * sizeof *fdold);
-                for (size_t q = 0; q < n; q++)
-                    s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
-            }
-            t += s->h;
-            r.eu = si.eu, r.ep = si.ep, r.ew = si.ew;
-            /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
-               of the doubled step (t carries round-off: either side of it) */
-            if (level > 0 && c->method == RF_NL_ADAPT && c->adjust > 0 && ++good >= c->adjust) {
-                double rem = fmod(t - (run ? run->t : 0.0), 2.0 * s->h);
-                if (rem < 1e-9 * s->h || 2.0 * s->h - rem < 1e-9 * s->h) level--, good = 0;
-            }
-        }
+        rc = dt_step(s, run, tend, &w, &r, dg);
         if (rc) break;
-        t = tend;
-        r.t = t;
+        w.t = tend;
+        r.t = w.t;
         r.dt = s->h;
-        r.ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
-        r.estrain = s->estrain;
-        r.wext = wext, r.wdamp = wdamp;
-        r.rk = s->rk;
-        r.alpha = rocket_alpha(s, t);
+        energies(s, w.t, &w, &r);
         if (log) log(lctx, &r);
         if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
             if (s->md) rf_nlm_output(s);
-            rotvec(s);
-            rf_tstate ts = {step0 + k, t, s->u, s->v, s->a, s->p, elem_forces(s), nl_loads(s)};
-            if (out(octx, &ts)) break;
+            if (emit(s, step0 + k, w.t, out, octx)) break;
         }
     }
-    free(pold), free(fdold);
+    free(w.pold), free(w.fdold);
     if (s->md) rf_nlm_report(s, dg);
-    if (run) { /* the end state, for the next subcase */
-        size_t ng = m->ngrids ? m->ngrids : 1;
-        if (s->md) rf_nlm_output(s);
-        if (!run->u) {
-            run->u = malloc((n ? n : 1) * sizeof *run->u);
-            run->v = malloc((n ? n : 1) * sizeof *run->v);
-            run->a = malloc((n ? n : 1) * sizeof *run->a);
-            run->R = malloc(9 * ng * sizeof *run->R);
-            run->Om = malloc(3 * ng * sizeof *run->Om);
-            run->Am = malloc(3 * ng * sizeof *run->Am);
-            if (!run->u || !run->v || !run->a || !run->R || !run->Om || !run->Am) {
-                rf_nlrun_free(run);
-                goto done;
-            }
-        }
-        rotvec(s);
-        memcpy(run->u, s->u, n * sizeof *s->u);
-        memcpy(run->v, s->v, n * sizeof *s->v);
-        memcpy(run->a, s->a, n * sizeof *s->a);
-        memcpy(run->R, s->R, 9 * m->ngrids * sizeof *s->R);
-        memcpy(run->Om, s->Om, 3 * m->ngrids * sizeof *s->Om);
-        memcpy(run->Am, s->Am, 3 * m->ngrids * sizeof *s->Am);
-        run->t = t;
-        run->step = step0 + c->ndt;
-        run->wext = wext, run->wdamp = wdamp;
-    }
+    if (run) save_end(s, m, run, &w, step0 + c->ndt);
 done:
     if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 129");
     teardown(s);
