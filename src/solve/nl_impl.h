@@ -12,6 +12,8 @@
 #include "../util/mat3.h"
 
 struct nlmodal;
+struct nl_system;
+struct march;
 
 static inline double dot(const double *a, const double *b, size_t n)
 {
@@ -76,7 +78,8 @@ static inline void rf_nl_body_inertia(const body *b, const double Rot[9], const 
 
 typedef struct nl {
     const rf_model *m;
-    rf_nlopts opt; /* the run's options */
+    const struct nl_system *sys; /* the system Newton solves for (nltran.c: by name) */
+    rf_nlopts opt;               /* the run's options */
     rf_nlctl ctl;
     rf_hht s;
     int statics; /* SOL 106: no inertia, no damping; "time" is the load factor */
@@ -184,6 +187,34 @@ int rf_nl_converged(const rf_nlctl *c, const nl_norms *n, nl_stepinfo *si);
  * *want set when a fresh tangent is due (both paths' rule). */
 int rf_nl_newton_next(const rf_nlctl *c, int lg, int it, int maxit, double rn, double rold,
                       int fresh, int *ndiv, int *want, nl_stepinfo *si);
+/* A system of SOL 129's unknowns behind one table of operations: the direct
+ * one (the g-set, nltran.c) and the floating frame (its rigid motion and
+ * modes, nlmodal.c, PARAM,RFMODAL). The time loop (nltran.c's solve) calls
+ * only these; the systems are chosen by name. */
+typedef struct nl_system {
+    const char *name; /* "direct", "floating frame" */
+    /* the set-up after the direct one's (the loads, the patterns, the
+       constant matrices): 0, or -1 with a located error */
+    int (*setup)(nl *s, const rf_modsub *sc, const rf_nlrun *run, rf_diags *dg);
+    /* the initial acceleration at t (the state set): 0 or -1 */
+    int (*start)(nl *s, const rf_modsub *sc, double t, rf_diags *dg);
+    /* Newton on one step of h from t0: 0 converged, 1 not (the step is
+       bisected, si->why says why), -1 a failure */
+    int (*step)(nl *s, double t0, int refresh, nl_stepinfo *si);
+    /* the state at the step's start kept (to_start 1) or restored */
+    void (*keep)(nl *s, int to_start);
+    /* a converged step's work of the applied and damping forces, and HHT's
+       start term of the next */
+    void (*work)(nl *s, struct march *w);
+    double (*kinetic)(const nl *s);
+    /* the monitors' angles of attack at t (the step's end), or NULL */
+    const double *(*alpha)(nl *s, double t);
+    /* the g-set state complete, for an output time and the run's end */
+    void (*publish)(nl *s);
+    /* what the run should say at its end */
+    void (*report)(const nl *s, rf_diags *dg);
+} nl_system;
+
 int rf_nlm_setup(nl *s, const rf_modsub *sc, rf_diags *dg);
 int rf_nlm_step(nl *s, double t0, int refresh, nl_stepinfo *si);
 void rf_nlm_keep(nl *s, int to_start);

@@ -853,7 +853,6 @@ static void rocket_loads(nl *s, double t, int tangent, double c1, double cC)
 /* the monitors' angles of attack now */
 static const double *rocket_alpha(nl *s, double t)
 {
-    if (s->md) return rf_nlm_alpha(s); /* at the frame's last evaluation, the step's end */
     if (!s->rk || !rf_rocket_nmonitors(s->rk)) return NULL;
     rocket_state(s);
     rf_rocket_alpha(s->rk, t, NULL, s->rkx, s->R, s->rkv, s->alpha);
@@ -1359,17 +1358,23 @@ static void teardown(nl *s)
 /* ---- the state at the step start --------------------------------------------------- */
 
 /* The state into its copy at the step start (to_start), or back from it. */
-static void keep_state(nl *s, int to_start)
+/* The g-set state at the step's start kept (to_start) or restored. */
+static void keep_gset(nl *s, int to_start)
 {
     size_t n = s->n * sizeof(double), ng = s->m->ngrids * sizeof(double);
     double *now[] = {s->u, s->v, s->a, s->gn, s->gI, s->R, s->Om, s->Am};
     double *start[] = {s->u0, s->v0, s->a0, s->gn0, s->gI0, s->R0, s->Om0, s->Am0};
     size_t len[] = {n, n, n, n, n, 9 * ng, 3 * ng, 3 * ng};
-    /* the floating frame keeps its own (rf_nlm_own: the g-set state is made
-       for the output only) */
-    for (int k = 0; k < 8 && !(s->md && rf_nlm_own(s)); k++)
+    for (int k = 0; k < 8; k++)
         memcpy(to_start ? start[k] : now[k], to_start ? now[k] : start[k], len[k]);
-    if (s->md) rf_nlm_keep(s, to_start);
+}
+
+/* the floating frame's, and the g-set's unless it keeps its own state
+   (rf_nlm_own: the g-set state is then made for the output only) */
+static void keep_frame(nl *s, int to_start)
+{
+    if (!rf_nlm_own(s)) keep_gset(s, to_start);
+    rf_nlm_keep(s, to_start);
 }
 
 static double kinetic(const nl *s)
@@ -1530,9 +1535,8 @@ static void qn_update(nl *s, double g0)
 
 /* Newton iterations of one step of h from the saved state at time t0; 0 when
  * converged, 1 when it did not (the caller bisects), -1 on failure. */
-static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
+static int step(nl *s, double t0, int refresh, stepinfo *si)
 {
-    if (s->md) return rf_nlm_step(s, t0, refresh, si);
     const rf_nlctl *c = &s->ctl;
     double t = t0 + s->h, rn = 0, ref;
     int ndiv = 0;
@@ -1630,7 +1634,6 @@ static int step(nl *s, double t0, int refresh, stepinfo *si, rf_diags *dg)
         for (size_t f = 0; f < s->nf; f++)
             s->Df[f] += s->df[f];
         kinematics(s);
-        (void)dg;
     }
 }
 
@@ -1862,29 +1865,6 @@ int rf_sol106(const rf_model *m, rf_nlrun *run, rf_diags *dg, rf_tstate_fn out, 
     return rc;
 }
 
-/* PARAM,RFMODAL: the floating frame's set-up, in SOL 129 and on a first
- * subcase only; SOL 106 warns and takes every DOF. 0, or -1 with a located
- * error. */
-static int modal_setup(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlrun *run,
-                       rf_diags *dg)
-{
-    if (m->rfmodal > 0 && !s->statics) {
-        if (run && run->u) {
-            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
-                        "SUBCASE %d: PARAM,RFMODAL runs one subcase; this one would continue "
-                        "the last",
-                        sc->id);
-            return -1;
-        }
-        if (rf_nlm_setup(s, sc, dg)) return -1;
-    } else if (m->rfmodal > 0) {
-        rf_diag_add(dg, RF_WARNING, top(m), sc->line,
-                    "SUBCASE %d: PARAM,RFMODAL is not used in SOL 106 (statics take every DOF)",
-                    sc->id);
-    }
-    return 0;
-}
-
 /* The state the previous subcase ended on (run) */
 static void carry_state(nl *s, const rf_model *m, const rf_nlrun *run)
 {
@@ -1990,11 +1970,7 @@ static int run_start(nl *s, const rf_model *m, const rf_modsub *sc, const rf_nlr
         if (sc->ic && rf_tic_of(m, sc->ic, dg, s->u, s->v)) return -1;
         tic_rotations(s, m);
         s->h = c->dt;
-        if (s->md) {
-            if (rf_nlm_start(s, t, dg)) return -1;
-        } else if (initial_accel(s, m, sc, t, dg)) {
-            return -1;
-        }
+        if (s->sys->start(s, sc, t, dg)) return -1;
     }
     s->h = c->dt;
     if (forces(s, t, 0, 0)) return -1;
@@ -2021,11 +1997,11 @@ typedef struct march {
  * step, t, dt and counts are the caller's) */
 static void energies(nl *s, double t, const march *w, rf_nlstep *r)
 {
-    r->ekin = s->md ? rf_nlm_kinetic(s) : kinetic(s);
+    r->ekin = s->sys->kinetic(s);
     r->estrain = s->estrain;
     r->wext = w->wext, r->wdamp = w->wdamp;
     r->rk = s->rk;
-    r->alpha = rocket_alpha(s, t);
+    r->alpha = s->sys->alpha(s, t);
 }
 
 /* The state at an output time to out: the rotations as vectors, under
@@ -2044,7 +2020,7 @@ static int emit(nl *s, size_t step, double t, rf_tstate_fn out, void *octx)
 static int bisect(nl *s, march *w, const stepinfo *si, rf_nlstep *r, rf_diags *dg)
 {
     const rf_nlctl *c = &s->ctl;
-    keep_state(s, 0);
+    s->sys->keep(s, 0);
     w->hprev = 0; /* the factor is that of a state abandoned */
     if (w->level >= c->maxbis) {
         uint32_t line;
@@ -2069,17 +2045,12 @@ static int bisect(nl *s, march *w, const stepinfo *si, rf_nlstep *r, rf_diags *d
  * applied and damping forces over the increment (rotations by their
  * spatial increment, in CD), or the floating frame's on its unknowns; the
  * predictor's history and HHT's start term of the next step */
-static void step_work(nl *s, march *w)
+static void gset_work(nl *s, march *w, int frame)
 {
     size_t n = s->n;
-    if (s->md && rf_nlm_own(s)) { /* the floating frame's work, on its unknowns */
-        w->wext += rf_nlm_ext_work(s);
-        w->wdamp += rf_nlm_damping_work(s);
-        return;
-    }
     const double *const fw[4] = {w->pold, s->p, w->fdold, s->fd};
     increment(s, s->rg, fw);
-    if (!s->md) { /* the predictor's history (the frame's path has its own) */
+    if (!frame) { /* the predictor's history (the frame's path has its own) */
         memcpy(s->dupp, s->dup, n * sizeof *s->dupp);
         memcpy(s->dup, s->rg, n * sizeof *s->dup);
     }
@@ -2087,11 +2058,113 @@ static void step_work(nl *s, march *w)
         w->wext += 0.5 * (w->pold[q] + s->p[q]) * s->rg[q];
         w->wdamp += 0.5 * (w->fdold[q] + s->fd[q]) * s->rg[q];
     }
-    if (s->md) w->wdamp += rf_nlm_damping_work(s);
+    if (frame) w->wdamp += rf_nlm_damping_work(s); /* the modes' damping */
     memcpy(w->pold, s->p, n * sizeof *w->pold);
     memcpy(w->fdold, s->fd, n * sizeof *w->fdold);
     for (size_t q = 0; q < n; q++)
         s->gn[q] = s->fi[q] + s->fd[q] - s->p[q], s->gI[q] = s->fI[q];
+}
+
+/* ---- the two systems ------------------------------------------------------------ */
+
+static int direct_setup(nl *s, const rf_modsub *sc, const rf_nlrun *run, rf_diags *dg)
+{
+    (void)s, (void)sc, (void)run, (void)dg; /* setup() made it */
+    return 0;
+}
+
+static int direct_start(nl *s, const rf_modsub *sc, double t, rf_diags *dg)
+{
+    return initial_accel(s, s->m, sc, t, dg);
+}
+
+static void direct_work(nl *s, march *w)
+{
+    gset_work(s, w, 0);
+}
+
+static void direct_publish(nl *s)
+{
+    (void)s; /* its unknowns are the g-set's */
+}
+
+static void direct_report(const nl *s, rf_diags *dg)
+{
+    (void)s, (void)dg;
+}
+
+static const nl_system direct_system = {
+    .name = "direct",
+    .setup = direct_setup,
+    .start = direct_start,
+    .step = step,
+    .keep = keep_gset,
+    .work = direct_work,
+    .kinetic = kinetic,
+    .alpha = rocket_alpha,
+    .publish = direct_publish,
+    .report = direct_report,
+};
+
+/* PARAM,RFMODAL on one subcase (the frame starts from the reference) */
+static int frame_setup(nl *s, const rf_modsub *sc, const rf_nlrun *run, rf_diags *dg)
+{
+    if (run && run->u) {
+        rf_diag_add(dg, RF_ERROR, top(s->m), sc->line,
+                    "SUBCASE %d: PARAM,RFMODAL runs one subcase; this one would continue "
+                    "the last",
+                    sc->id);
+        return -1;
+    }
+    return rf_nlm_setup(s, sc, dg);
+}
+
+static int frame_start(nl *s, const rf_modsub *sc, double t, rf_diags *dg)
+{
+    (void)sc;
+    return rf_nlm_start(s, t, dg);
+}
+
+/* on its unknowns when it keeps its own state, else the g-set's with the
+   modes' damping */
+static void frame_work(nl *s, march *w)
+{
+    if (rf_nlm_own(s)) {
+        w->wext += rf_nlm_ext_work(s);
+        w->wdamp += rf_nlm_damping_work(s);
+        return;
+    }
+    gset_work(s, w, 1);
+}
+
+static const double *frame_alpha(nl *s, double t)
+{
+    (void)t; /* at the frame's last evaluation, the step's end */
+    return rf_nlm_alpha(s);
+}
+
+static const nl_system frame_system = {
+    .name = "floating frame",
+    .setup = frame_setup,
+    .start = frame_start,
+    .step = rf_nlm_step,
+    .keep = keep_frame,
+    .work = frame_work,
+    .kinetic = rf_nlm_kinetic,
+    .alpha = frame_alpha,
+    .publish = rf_nlm_output,
+    .report = rf_nlm_report,
+};
+
+enum { NSYSTEMS = 2 };
+static const nl_system *const systems[NSYSTEMS] = {&direct_system, &frame_system};
+
+/* The system of that name, or the direct one */
+static const nl_system *system_named(const char *name)
+{
+    for (size_t k = 0; k < NSYSTEMS; k++)
+        if (!strcmp(systems[k]->name, name)) return systems[k];
+    return &direct_system;
 }
 
 /* A step converged (si; refresh: it started on a fresh tangent): the
@@ -2112,7 +2185,7 @@ static void step_done(nl *s, const rf_nlrun *run, march *w, const stepinfo *si, 
     if (refresh || si->iters < w->fresh_iters) w->fresh_iters = si->iters;
     w->slow = si->iters > 2 || si->iters > w->fresh_iters;
     s->hpp = s->hp, s->hp = s->h;
-    step_work(s, w);
+    s->sys->work(s, w);
     w->t += s->h;
     r->eu = si->eu, r->ep = si->ep, r->ew = si->ew;
     /* back towards DT after ADJUST good steps (ADAPT), at a time on the grid
@@ -2134,7 +2207,7 @@ static int dt_step(nl *s, const rf_nlrun *run, double tend, march *w, rf_nlstep 
            remainder only to land on the step's end */
         s->h = c->dt / (double)(1 << w->level);
         if (tend - w->t < s->h * (1 - 1e-9)) s->h = tend - w->t;
-        keep_state(s, 1);
+        s->sys->keep(s, 1);
         stepinfo si;
         /* a new tangent at the step start: for a new step length; every
            KSTEP steps (TSTEP); after a step that converged slowly (AUTO,
@@ -2142,7 +2215,7 @@ static int dt_step(nl *s, const rf_nlrun *run, double tend, march *w, rf_nlstep 
         int refresh = s->h != w->hprev;
         if (s->lg && c->method == RF_NL_TSTEP && w->steps_since >= c->kstep) refresh = 1;
         if (s->lg && c->method != RF_NL_TSTEP && w->slow) refresh = 1;
-        int st = step(s, w->t, refresh, &si, dg);
+        int st = s->sys->step(s, w->t, refresh, &si);
         r->iters += si.iters;
         r->factors += si.refactors;
         r->searches += si.searches;
@@ -2162,7 +2235,7 @@ static int dt_step(nl *s, const rf_nlrun *run, double tend, march *w, rf_nlstep 
 static void save_end(nl *s, const rf_model *m, rf_nlrun *run, const march *w, size_t step)
 {
     size_t n = s->n, ng = m->ngrids ? m->ngrids : 1;
-    if (s->md) rf_nlm_output(s);
+    s->sys->publish(s);
     if (!run->u) {
         run->u = malloc((n ? n : 1) * sizeof *run->u);
         run->v = malloc((n ? n : 1) * sizeof *run->v);
@@ -2194,7 +2267,13 @@ static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, r
                  rf_tstate_fn out, void *octx, rf_nlstep_fn log, void *lctx)
 {
     int rc = -1;
-    if (setup(s, m, sc, dg) || modal_setup(s, m, sc, run, dg)) goto done;
+    if (setup(s, m, sc, dg)) goto done;
+    s->sys = system_named(m->rfmodal > 0 && !s->statics ? "floating frame" : "direct");
+    if (m->rfmodal > 0 && s->statics)
+        rf_diag_add(dg, RF_WARNING, top(m), sc->line,
+                    "SUBCASE %d: PARAM,RFMODAL is not used in SOL 106 (statics take every DOF)",
+                    sc->id);
+    if (s->sys->setup(s, sc, run, dg)) goto done;
     const rf_nlctl *c = &s->ctl;
     size_t n = s->n;
     double t = run ? run->t : 0.0;
@@ -2235,12 +2314,12 @@ static int solve(nl *s, const rf_model *m, const rf_modsub *sc, rf_nlrun *run, r
         energies(s, w.t, &w, &r);
         if (log) log(lctx, &r);
         if ((k % (size_t)c->no == 0 || k == c->ndt) && out) {
-            if (s->md) rf_nlm_output(s);
+            s->sys->publish(s);
             if (emit(s, step0 + k, w.t, out, octx)) break;
         }
     }
     free(w.pold), free(w.fdold);
-    if (s->md) rf_nlm_report(s, dg);
+    s->sys->report(s, dg);
     if (run) save_end(s, m, run, &w, step0 + c->ndt);
 done:
     if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 129");
