@@ -292,18 +292,24 @@ static void rk_of(const rf_model *m, const rf_card *c, uint32_t j, rf_rkcard *e)
 
 /* ---- the solution control -------------------------------------------------------- */
 
+/* The first card of a type whose field 1 is id, its index in *at; NULL when
+ * there is none. */
+static const rf_card *card_of(const rf_deck *d, int type, int32_t id, uint32_t *at)
+{
+    for (uint32_t j = 0; j < d->ncards; j++)
+        if (d->cards[j].type == type && rf_card_int(&d->cards[j], 0) == id) {
+            *at = j;
+            return &d->cards[j];
+        }
+    return NULL;
+}
+
 /* TSTEPNL id into m->tstepnl (have_tstepnl 0 when the deck has none of that id) */
 static void tstepnl_of(rf_build *b, int32_t id)
 {
-    const rf_deck *d = b->deck;
     rf_model *m = b->m;
-    const rf_card *c = NULL;
     uint32_t j;
-    for (j = 0; j < d->ncards; j++)
-        if (d->cards[j].type == RF_C_TSTEPNL && rf_card_int(&d->cards[j], 0) == id) {
-            c = &d->cards[j];
-            break;
-        }
+    const rf_card *c = card_of(b->deck, RF_C_TSTEPNL, id, &j);
     if (!c) return;
     rf_nlctl *o = &m->tstepnl;
     memset(o, 0, sizeof *o);
@@ -350,15 +356,9 @@ static void tstepnl_of(rf_build *b, int32_t id)
 /* NLPARM id into m->nlparm: NINC increments of the load factor 1 / NINC */
 static void nlparm_of(rf_build *b, int32_t id)
 {
-    const rf_deck *d = b->deck;
     rf_model *m = b->m;
-    const rf_card *c = NULL;
     uint32_t j;
-    for (j = 0; j < d->ncards; j++)
-        if (d->cards[j].type == RF_C_NLPARM && rf_card_int(&d->cards[j], 0) == id) {
-            c = &d->cards[j];
-            break;
-        }
+    const rf_card *c = card_of(b->deck, RF_C_NLPARM, id, &j);
     if (!c) return;
     rf_nlctl *o = &m->nlparm;
     memset(o, 0, sizeof *o);
