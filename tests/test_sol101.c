@@ -238,9 +238,10 @@ static void test_pin_flags(void **st)
     rf_diags dg;
     rf_diags_init(&dg, 100);
     rf_model *m = NULL;
-    assert_true(rf_model_build(d, 0, &dg, &m) < 0);
-    assert_non_null(
-        rf_diags_find(&dg, "CBAR 1: the pin flags PA = 1, PB = 1 leave the element a mechanism"));
+    assert_int_equal(rf_model_build(d, 0, &dg, &m), 0); /* the model is sound, */
+    assert_true(rf_elem_check(m, &dg) < 0);             /* the element is not */
+    assert_non_null(rf_diags_find(
+        &dg, "t.bdf:8: CBAR 1: the pin flags PA = 1, PB = 1 leave the element a mechanism"));
     rf_model_destroy(&m);
     rf_diags_free(&dg);
     rf_deck_destroy(&d);

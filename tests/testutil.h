@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 
 #include "rflex/deck.h"
+#include "rflex/elem.h"
 #include "rflex/model.h"
 
 /* Read bulk-data text (no executive or case control). */
@@ -52,6 +53,7 @@ static inline rf_model *model_ok(const rf_deck *d, rf_diags *dg)
     assert_int_equal(d->diags.nerr, 0);
     rf_model *m = NULL;
     int rc = rf_model_build(d, 0, dg, &m);
+    if (!rc) rc = rf_elem_check(m, dg);
     if (rc) rf_diags_print(dg, stderr, RF_NOTE);
     assert_int_equal(rc, 0);
     return m;

@@ -21,6 +21,11 @@
  * leave the element without a mechanism). */
 int rf_beam_releases_ok(const rf_model *m, const rf_beam *e);
 
+/* The elements' checks on a built model, before any analysis uses it: a
+ * beam whose pin flags leave it a mechanism (rf_beam_releases_ok) is an
+ * error at its card. 0, or -1 with located errors. */
+int rf_elem_check(const rf_model *m, rf_diags *dg);
+
 /* 12x12 row-major stiffness and mass of beam e of model m. */
 void rf_beam_matrices(const rf_model *m, const rf_beam *e, double K[144], double M[144]);
 

@@ -93,7 +93,7 @@ static int cross_reference(rf_deck *deck)
         rf_diags mdg;
         rf_diags_init(&mdg, RF_DIAG_MAX_ERRORS);
         rf_model *m = NULL;
-        if (rf_model_build(deck, k, &mdg, &m)) bad = 1;
+        if (rf_model_build(deck, k, &mdg, &m) || rf_elem_check(m, &mdg)) bad = 1;
         rf_model_destroy(&m);
         rf_diags_merge(&deck->diags, &mdg);
         rf_diags_free(&mdg);
@@ -167,6 +167,7 @@ static int model_of(const rf_deck *deck, size_t k, rf_out *out, rf_diags *dg, in
                     rf_model **m)
 {
     int rc = rf_model_build(deck, k, dg, m);
+    if (!rc) rc = rf_elem_check(*m, dg);
     if (rc) return rc;
     /* grid point singularities: constrained under PARAM,AUTOSPC,YES, listed either way */
     rf_gpsp tab = {0};
@@ -343,7 +344,7 @@ static int trial(const rf_deck *deck, const rf_hht *scheme, double k, rf_aoasum 
     int rc = 0;
     for (size_t j = 0; j < deck->cc.nsub && !rc && !c.a.exceeded; j++) {
         rf_model *m = NULL;
-        if (rf_model_build(deck, j, dg, &m)) {
+        if (rf_model_build(deck, j, dg, &m) || rf_elem_check(m, dg)) {
             rc = -1;
             break;
         }
@@ -623,7 +624,8 @@ static int cmd_divergence(int argc, char **argv)
         rf_diag_add(&dg, RF_ERROR, path, deck->sol_line,
                     "rflex divergence needs a SOL 129 deck with rocket cards (found SOL %d)",
                     deck->sol);
-    else if (!rf_model_build(deck, 0, &dg, &m) && !rf_divergence(m, &o, &d, &dg))
+    else if (!rf_model_build(deck, 0, &dg, &m) && !rf_elem_check(m, &dg) &&
+             !rf_divergence(m, &o, &d, &dg))
         rc = rf_out_divergence(path, outdir, &d, &dg);
     if (!rc) {
         printf("flight condition: t = %.6g s, speed %.6g, Mach %.4g, q %.6g, spin %.6g rad/s "

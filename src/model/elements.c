@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "model_impl.h"
-#include "rflex/elem.h"
 
 typedef struct idx {
     int32_t id;
@@ -391,12 +390,7 @@ static int beam_of(rf_build *b, uint32_t card, const idx *props, size_t np, cons
     }
     e->m = w * (rho * s.A + s.nsm);
     e->rhoJ = w * rho * (s.I1 + s.I2);
-    if ((e->pa || e->pb) && !rf_beam_releases_ok(b->m, e)) {
-        rf_build_err(b, card, "%s %d: the pin flags PA = %d, PB = %d leave the element a mechanism",
-                     rf_card_name(c->type), e->id, e->pa, e->pb);
-        return -1;
-    }
-    return 0;
+    return 0; /* the pin flags' mechanisms: rf_elem_check, on the built model */
 }
 
 static int rod_of(rf_build *b, uint32_t card, const idx *props, size_t np, const idx *mats,

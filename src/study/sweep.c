@@ -521,7 +521,7 @@ int rf_case_run_rec(const rf_study *st, size_t k, rf_caseres *out, rf_hist *rec,
     if (!ok) snprintf(out->why, sizeof out->why, "the deck is SOL %d, not SOL 129", d->sol);
     for (size_t j = 0; j < d->cc.nsub && ok; j++) {
         rf_model *m = NULL;
-        if (rf_model_build(d, j, &run, &m)) {
+        if (rf_model_build(d, j, &run, &m) || rf_elem_check(m, &run)) {
             ok = 0;
             break;
         }
