@@ -158,8 +158,14 @@ typedef struct nl {
 /* The pieces of nltran.c the modal path calls (see there). */
 const char *rf_nl_top(const rf_model *m);
 int rf_nl_forces(nl *s, double t, int tangent, int mass_only);
+/* The tangent's parts at time t on the current state, dense f-set
+ * (column-major nf x nf), at h = 1 and alpha = 0: K the stiffness (the
+ * elements', the constant matrices', the grid bodies' gyroscopic terms, and
+ * the dynamic loads' with loads), C the damping, M the mass; the rocket loads
+ * left out. s is as it was after, but for h = 1. 0, or -1 when an element
+ * has collapsed. */
+int rf_nl_tangent_parts(nl *s, double t, int loads, double *K, double *C, double *M);
 double rf_nl_kinetic(const nl *s);
-void rf_nl_densify(const nl *s, double *A);
 
 /* nlmodal.c: set-up after nltran's (0, or -1 with a located error), one
  * step (as nltran's step(): 0 converged, 1 failed, -1 out of memory), the

@@ -137,7 +137,7 @@ typedef struct nlmodal {
     size_t nf;
 } nlmodal;
 
-/* y = A x for a dense nf x nf matrix (column-major, as rf_nl_densify) */
+/* y = A x for a dense nf x nf matrix (column-major, as rf_nl_tangent_parts) */
 static void gemv(const double *A, size_t n, const double *x, double *y)
 {
     cblas_dgemv(CblasColMajor, CblasNoTrans, (int)n, (int)n, 1.0, A, (int)n, x, 1, 0.0, y, 1);
@@ -1511,7 +1511,7 @@ static int fail(nl *s, rf_diags *dg, const char *what)
     return -1;
 }
 
-/* An f-set dense matrix (rf_nl_densify) onto the g-set, zero at the
+/* An f-set dense matrix (rf_nl_tangent_parts) onto the g-set, zero at the
  * constrained DOFs */
 static void to_gset(const nl *s, const double *Af, double *Ag)
 {
@@ -1603,26 +1603,15 @@ static void work_free(swork *W)
  * element collapsed. */
 static int ref_matrices(nl *s, swork *W)
 {
-    size_t nf = W->nf;
-    rf_rocket *rk = s->rk;
-    int hdl = s->have_dl;
-    rf_hht keep = s->s;
-    s->rk = NULL, s->have_dl = 0, s->lin = 1, s->lin_k = 1.0, s->lin_c = 0.0, s->h = 1.0;
-    s->s.alpha = s->s.alpha_m = 0.0;
-    int fr = rf_nl_forces(s, 0.0, 1, 0);
-    if (!fr) rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->K);
-    s->lin_c = 1.0;
-    if (!fr) fr = rf_nl_forces(s, 0.0, 1, 0);
-    if (!fr) {
-        rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->C);
-        fr = rf_nl_forces(s, 0.0, 1, 1);
+    size_t nfs = s->nf ? s->nf * s->nf : 1;
+    double *Cf = malloc(nfs * sizeof *Cf), *Mf = malloc(nfs * sizeof *Mf);
+    int rc = -1;
+    if (Cf && Mf && !rf_nl_tangent_parts(s, 0.0, 0, W->Tf, Cf, Mf)) {
+        to_gset(s, W->Tf, W->K), to_gset(s, Cf, W->C), to_gset(s, Mf, W->M);
+        rc = 0;
     }
-    if (!fr) rf_nl_densify(s, W->Tf), to_gset(s, W->Tf, W->M);
-    s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
-    if (fr) return -1;
-    for (size_t q = 0; q < nf * nf; q++)
-        W->C[q] -= W->K[q];
-    return 0;
+    free(Cf), free(Mf);
+    return rc;
 }
 
 /* The reference centre of mass xc, the total mass and the structure's size

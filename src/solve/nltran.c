@@ -1807,22 +1807,9 @@ int rf_sol129_linearize(const rf_model *m, double t, double vscale, rf_linear *o
        apart, by central differences: their exact derivative, with the
        coupling through the centre of mass and the rigid line that the
        Newton tangent leaves out */
-    rf_rocket *rk = s->rk;
-    s->rk = NULL;
-    s->lin = 1;
-    s->lin_k = 1.0, s->lin_c = 0.0;
-    if (forces(s, t, 1, 0)) goto done;
-    densify(s, out->K);
+    if (rf_nl_tangent_parts(s, t, 1, out->K, out->C, out->M)) goto done;
     memcpy(out->K0, out->K, nn * sizeof *out->K);
-    s->lin_c = 1.0;
-    if (forces(s, t, 1, 0)) goto done;
-    densify(s, out->C);
-    for (size_t q = 0; q < nf * nf; q++)
-        out->C[q] -= out->K[q];
-    if (forces(s, t, 1, 1)) goto done;
-    densify(s, out->M);
-    s->rk = rk;
-    if (rk && rocket_jacobian(s, t, out->K, out->C)) goto done;
+    if (s->rk && rocket_jacobian(s, t, out->K, out->C)) goto done;
     rc = 0;
 done:
     if (rc) {
@@ -2340,6 +2327,29 @@ const char *rf_nl_top(const rf_model *m)
     return top(m);
 }
 
+int rf_nl_tangent_parts(nl *s, double t, int loads, double *K, double *C, double *M)
+{
+    rf_rocket *rk = s->rk;
+    int hdl = s->have_dl, rc = -1;
+    rf_hht keep = s->s;
+    s->rk = NULL, s->have_dl = loads && hdl;
+    s->h = 1.0, s->s.alpha = s->s.alpha_m = 0.0;
+    s->lin = 1, s->lin_k = 1.0, s->lin_c = 0.0; /* S = K */
+    if (forces(s, t, 1, 0)) goto done;
+    densify(s, K);
+    s->lin_c = 1.0; /* S = K + C */
+    if (forces(s, t, 1, 0)) goto done;
+    densify(s, C);
+    for (size_t q = 0; q < s->nf * s->nf; q++)
+        C[q] -= K[q];
+    if (forces(s, t, 1, 1)) goto done; /* S = M */
+    densify(s, M);
+    rc = 0;
+done:
+    s->rk = rk, s->have_dl = hdl, s->lin = 0, s->s = keep;
+    return rc;
+}
+
 int rf_nl_forces(nl *s, double t, int tangent, int mass_only)
 {
     return forces(s, t, tangent, mass_only);
@@ -2348,9 +2358,4 @@ int rf_nl_forces(nl *s, double t, int tangent, int mass_only)
 double rf_nl_kinetic(const nl *s)
 {
     return kinetic(s);
-}
-
-void rf_nl_densify(const nl *s, double *A)
-{
-    densify(s, A);
 }
