@@ -121,7 +121,7 @@ typedef struct rf_modsub {
 } rf_modsub;
 
 /* FORCE, MOMENT (F N1-N3 in CID at G), FORCE1/2, MOMENT1/2 (F along grids
- * G1-G4), GRAV (A N1-N3 in CID) and SPCD (values at grid components). */
+ * G1-G4) and GRAV (A N1-N3 in CID); SPCD is an rf_dofval. */
 enum {
     RF_SL_FORCE,
     RF_SL_MOMENT,
