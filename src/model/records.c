@@ -232,12 +232,11 @@ _Static_assert(RF_C_RKMISAL - RF_C_RKTHRST == RF_RK_MISAL &&
                    RF_C_RKMONIT - RF_C_RKTHRST == RF_RK_MONIT,
                "RF_RK_* follow RF_C_RKTHRST..RF_C_RKMONIT");
 
-static void rk_of(const rf_model *m, const rf_card *c, uint32_t j, rf_rkcard *e)
+static void rk_of(const rf_card *c, uint32_t j, rf_rkcard *e)
 {
     memset(e, 0, sizeof *e);
     e->kind = c->type - RF_C_RKTHRST;
     e->card = j;
-    (void)m;
     switch (c->type) {
     case RF_C_RKTHRST:
         e->g = (int32_t)rf_card_int(c, RF_RKTHRST_G1);
@@ -528,7 +527,7 @@ int rf_build_records(rf_build *b, const rf_subcase *sc)
             continue;
         }
         if (c->type >= RF_C_RKTHRST && c->type <= RF_C_RKMONIT) {
-            rk_of(m, c, cj, &m->rk[m->nrk++]);
+            rk_of(c, cj, &m->rk[m->nrk++]);
             continue;
         }
         switch (c->type) {
