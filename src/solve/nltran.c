@@ -384,56 +384,60 @@ static void const_forces(nl *s, int tangent, int elastic, double cK, double cD, 
     }
 }
 
-/* Corotational element e at the current state: its internal force into fi
- * and its strain energy, its damping c K v_e (rf_corot_damp) into fd, with
- * needK its tangent cK (K + cC Cd) into S. 0, or -1 when it has collapsed. */
-static int corot_force(nl *s, size_t e, int needK, double cC, double cK)
+/* The corotational elements at the current state: each one's internal force
+ * into fi and its strain energy, its damping c K v_e (rf_corot_damp) into
+ * fd, with needK its tangent cK (K + cC Cd) into S (one loop, not a call an
+ * element: this runs at every Newton iteration). 0, or -1 when one has
+ * collapsed. */
+static int corot_forces(nl *s, int needK, double cC, double cK)
 {
     const rf_model *m = s->m;
-    const rf_corot *c = &s->el[e];
-    const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
-    double xa[3], xb[3], da[3], db[3], f[12], K[144];
-    rf_corot_local loc;
-    disp_b(A, s->u, da);
-    disp_b(B, s->u, db);
-    for (int i = 0; i < 3; i++)
-        xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
-    double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
-    if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
-        axial_rod(s, e, da, db, ce, needK, cC, cK);
-        return 0;
-    }
-    if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
-        return -1;
-    s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
-    const rf_grid *g2[2] = {A, B};
-    for (int end = 0; end < 2; end++)
-        for (int k = 0; k < 2; k++) {
-            double vc[3];
-            tocd(g2[end], f + 6 * end + 3 * k, vc);
-            for (int i = 0; i < 3; i++)
-                s->fi[g2[end]->dof + 3 * k + i] += vc[i];
+    for (size_t e = 0; e < s->nel; e++) {
+        const rf_corot *c = &s->el[e];
+        const rf_grid *A = &m->grids[c->ga], *B = &m->grids[c->gb];
+        double xa[3], xb[3], da[3], db[3], f[12], K[144];
+        rf_corot_local loc;
+        disp_b(A, s->u, da);
+        disp_b(B, s->u, db);
+        for (int i = 0; i < 3; i++)
+            xa[i] = A->x[i] + da[i], xb[i] = B->x[i] + db[i];
+        double ce = s->gk > 0 && !s->statics ? s->ec[e] : 0.0;
+        if (s->axk[e] != 0.0) { /* a rod bound to its axis: linear */
+            axial_rod(s, e, da, db, ce, needK, cC, cK);
+            continue;
         }
-    double Cd[144];
-    if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
-        double ve[12], fdv[12];
-        for (int end = 0; end < 2; end++)
-            for (int k = 0; k < 2; k++)
-                tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
-        rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
+        if (rf_corot_eval(c, xa, s->R + 9 * c->ga, xb, s->R + 9 * c->gb, f, needK ? K : NULL, &loc))
+            return -1;
+        s->estrain += 0.5 * dot(loc.f7, loc.d7, 7); /* the local beam's energy */
+        const rf_grid *g2[2] = {A, B};
         for (int end = 0; end < 2; end++)
             for (int k = 0; k < 2; k++) {
                 double vc[3];
-                tocd(g2[end], fdv + 6 * end + 3 * k, vc);
+                tocd(g2[end], f + 6 * end + 3 * k, vc);
                 for (int i = 0; i < 3; i++)
-                    s->fd[g2[end]->dof + 3 * k + i] += vc[i];
+                    s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
-    }
-    if (needK) {
-        if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
-            for (int i = 0; i < 144; i++)
-                K[i] += cC * Cd[i];
-        scatter12(s, c->ga, c->gb, K, cK);
+        double Cd[144];
+        if (ce != 0.0) { /* damping c K v_e in the element's frame (rf_corot_damp) */
+            double ve[12], fdv[12];
+            for (int end = 0; end < 2; end++)
+                for (int k = 0; k < 2; k++)
+                    tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+            rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
+            for (int end = 0; end < 2; end++)
+                for (int k = 0; k < 2; k++) {
+                    double vc[3];
+                    tocd(g2[end], fdv + 6 * end + 3 * k, vc);
+                    for (int i = 0; i < 3; i++)
+                        s->fd[g2[end]->dof + 3 * k + i] += vc[i];
+                }
+        }
+        if (needK) {
+            if (ce != 0.0) /* K + (gamma / (beta h)) Cd, both times (1 + alpha) */
+                for (int i = 0; i < 144; i++)
+                    K[i] += cC * Cd[i];
+            scatter12(s, c->ga, c->gb, K, cK);
+        }
     }
     return 0;
 }
@@ -587,8 +591,7 @@ static int forces(nl *s, double t, int tangent, int mass_only)
     int elastic = !s->md;
     const_forces(s, tangent, elastic, cK, c1 * cC, cI);
     int needK = tangent && !mass_only;
-    for (size_t e = 0; e < s->nel && s->lg && elastic; e++)
-        if (corot_force(s, e, needK, cC, cK)) return -1;
+    if (s->lg && elastic && corot_forces(s, needK, cC, cK)) return -1;
     body_forces(s, tangent, mass_only, cI, cC, c1);
     applied_loads(s, t, tangent && !mass_only, c1, cC);
     return 0;
