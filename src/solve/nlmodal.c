@@ -815,47 +815,55 @@ static void grid_force(nl *s, size_t g, int lag, int sizes, double rs[6], double
     }
 }
 
-/* Grid g's share of the reduced residual: its force fb (grid_force) summed
- * on the frame into r, sum F and sum (r x F + M) about its origin; with sums
- * the spread loads' sums on the frame (gs); under lag or sums the shapes'
- * loads at the first correction's grids (fp); with ref the grid's
- * reference sizes (ref, rs). pn2 gathers |pa|^2. */
-static void grid_residual(nl *s, size_t g, int lag, int sums, double *r, double *ref, double *pn2)
+/* The grids' shares of the reduced residual, each grid's (those visit
+ * marks, or all): its force fb (grid_force) summed on the frame into r, sum F
+ * and sum (r x F + M) about its origin; with sums the spread loads' sums on
+ * the frame (gs); under lag or sums the shapes' loads at the first
+ * correction's grids (fp); with ref the grid's reference sizes (ref, rs).
+ * pn2 gathers |pa|^2. One loop, not a call a grid: this runs at every
+ * evaluation. */
+static void grid_residuals(nl *s, const uint8_t *visit, int lag, int sums, double *r, double *ref,
+                           double *pn2)
 {
     nlmodal *md = s->md;
-    const rf_grid *gr = &s->m->grids[g];
     size_t ng = md->ng, nq = md->nq;
-    double c1 = 1 + s->s.alpha;
-    const double *fb = md->fb + 6 * g;
-    double rs[6], c[3];
-    grid_force(s, g, lag, ref != NULL, rs, pn2);
-    /* the lever in the frame's axes: X - X_c + u_e */
-    double xr[3];
-    for (int i = 0; i < 3; i++)
-        xr[i] = gr->x[i] - md->xc[i] + md->ue[6 * g + i];
-    rf_cross(xr, fb, c);
-    for (int i = 0; i < 3; i++)
-        r[i] += fb[i], r[3 + i] += c[i] + fb[3 + i];
-    if (sums) {
-        const double *f = md->fs + 6 * g;
-        rf_cross(xr, f, c);
+    for (size_t g = 0; g < ng; g++) {
+        /* no load here (fb stays zero), or only the spread ones, extrapolated
+           below (lagg is within active: the full evaluations rewrite fb) */
+        if (visit && !visit[g]) continue;
+        const rf_grid *gr = &s->m->grids[g];
+        double c1 = 1 + s->s.alpha;
+        const double *fb = md->fb + 6 * g;
+        double rs[6], c[3];
+        grid_force(s, g, lag, ref != NULL, rs, pn2);
+        /* the lever in the frame's axes: X - X_c + u_e */
+        double xr[3];
         for (int i = 0; i < 3; i++)
-            md->gs[i] += f[i], md->gs[3 + i] += c[i] + f[3 + i];
-    }
-    if ((lag || sums) && md->lagg[g]) { /* on the shapes, at these few grids */
-        double fo[6];
-        for (int i = 0; i < 6; i++)
-            fo[i] = fb[i] - (sums ? c1 * md->fs[6 * g + i] : 0.0);
-        for (size_t k = 0; k < nq; k++)
-            md->fp[k] += dot(md->phi + 6 * ng * k + 6 * g, fo, 6);
-    }
-    if (ref) {
-        double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
-        double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
-        double lx = md->lx[g]; /* the reference lever (u_e is small) */
+            xr[i] = gr->x[i] - md->xc[i] + md->ue[6 * g + i];
+        rf_cross(xr, fb, c);
         for (int i = 0; i < 3; i++)
-            ref[i] += fr, ref[3 + i] += lx * fr + mr;
-        md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
+            r[i] += fb[i], r[3 + i] += c[i] + fb[3 + i];
+        if (sums) {
+            const double *f = md->fs + 6 * g;
+            rf_cross(xr, f, c);
+            for (int i = 0; i < 3; i++)
+                md->gs[i] += f[i], md->gs[3 + i] += c[i] + f[3 + i];
+        }
+        if ((lag || sums) && md->lagg[g]) { /* on the shapes, at these few grids */
+            double fo[6];
+            for (int i = 0; i < 6; i++)
+                fo[i] = fb[i] - (sums ? c1 * md->fs[6 * g + i] : 0.0);
+            for (size_t k = 0; k < nq; k++)
+                md->fp[k] += dot(md->phi + 6 * ng * k + 6 * g, fo, 6);
+        }
+        if (ref) {
+            double fr = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
+            double mr = sqrt(rs[3] * rs[3] + rs[4] * rs[4] + rs[5] * rs[5]);
+            double lx = md->lx[g]; /* the reference lever (u_e is small) */
+            for (int i = 0; i < 3; i++)
+                ref[i] += fr, ref[3 + i] += lx * fr + mr;
+            md->rs[2 * g] = fr, md->rs[2 * g + 1] = mr;
+        }
     }
 }
 
@@ -1012,12 +1020,7 @@ static int eval(nl *s, double t, double *r, double *ref, int lag)
     if (sums) memset(md->gs, 0, nz * sizeof *md->gs);
     /* per grid, in the frame's axes: the residual force and moment (fb) and
        their sums on the frame, sum F and sum (r x F + M) about its origin */
-    for (size_t g = 0; g < ng; g++) {
-        /* no load here (fb stays zero), or only the spread ones, extrapolated
-           below (lagg is within active: the full evaluations rewrite fb) */
-        if (visit && !visit[g]) continue;
-        grid_residual(s, g, lag, sums, r, ref, &pn2);
-    }
+    grid_residuals(s, visit, lag, sums, r, ref, &pn2);
     shape_loads(s, lag, sums, r, pn2);
     elastic_forces(s);
     geometric_forces(s, ref != NULL);
