@@ -23,18 +23,6 @@ static inline double dot(const double *a, const double *b, size_t n)
     return s;
 }
 
-/* A grid's vector from its CD components to basic (tob) and back (tocd):
- * the model's rf_grid_to_basic and rf_grid_to_cd. */
-static inline void tob(const rf_grid *gr, const double *x, double *y)
-{
-    rf_grid_to_basic(gr, x, y);
-}
-
-static inline void tocd(const rf_grid *gr, const double *x, double *y)
-{
-    rf_grid_to_cd(gr, x, y);
-}
-
 /* A rigid body carried by a grid: mass, centre of mass offset c and inertia J
  * about the grid, in the reference configuration (basic). */
 typedef struct body {

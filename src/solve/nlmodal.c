@@ -205,13 +205,13 @@ static void grid_gset(nl *s, size_t g, const double r[3], const double t1v[3], c
         d[i] = md->x[i] + xw[i] - gr->x[i];
         vv[i] = md->v[i] + vb[i];
     }
-    tocd(gr, d, s->u + gr->dof);
-    tocd(gr, vv, s->v + gr->dof);
+    rf_grid_to_cd(gr, d, s->u + gr->dof);
+    rf_grid_to_cd(gr, vv, s->v + gr->dof);
     rf_m3m(md->R, E, Ri);
     memcpy(s->R + 9 * g, Ri, sizeof Ri);
     memcpy(s->Om + 3 * g, Omi, 3 * sizeof *Omi);
     rf_m3v(Ri, Omi, w);
-    tocd(gr, w, s->v + gr->dof + 3);
+    rf_grid_to_cd(gr, w, s->v + gr->dof + 3);
 }
 
 /* Every grid's state from z. In the frame's axes for the rocket cards
@@ -306,9 +306,9 @@ static void map(nl *s, int full, int rocket)
             rf_m3v(R, t1b, ab);
             for (int i = 0; i < 3; i++)
                 aa[i] = md->a[i] + ab[i];
-            tocd(gr, aa, a + gr->dof);
+            rf_grid_to_cd(gr, aa, a + gr->dof);
             rf_m3v(s->R + 9 * g, Ami, w);
-            tocd(gr, w, a + gr->dof + 3);
+            rf_grid_to_cd(gr, w, a + gr->dof + 3);
         }
         if (!own || md->iv) continue;
         /* the grid body's inertia in the frame's axes: the direct path's
@@ -421,7 +421,7 @@ static void publish(nl *s)
         for (int k = 0; k < 6; k += 3) {
             double f[3];
             rf_m3v(md->R, md->fr + 6 * g + k, f);
-            tocd(gr, f, s->pnl + gr->dof + k);
+            rf_grid_to_cd(gr, f, s->pnl + gr->dof + k);
         }
     }
     for (size_t k = 0; k < s->n; k++)
@@ -774,8 +774,8 @@ static void grid_force(nl *s, size_t g, int lag, int sizes, double rs[6], double
     double F[3], M[3];
     double pa[6] = {0}; /* the applied loads, frame axes */
     if (s->have_dl) {   /* the g-set loads of this evaluation */
-        tob(gr, s->p + gr->dof, F);
-        tob(gr, s->p + gr->dof + 3, M);
+        rf_grid_to_basic(gr, s->p + gr->dof, F);
+        rf_grid_to_basic(gr, s->p + gr->dof + 3, M);
         rf_m3tv(R, F, pa);
         rf_m3tv(R, M, pa + 3);
     }
@@ -787,8 +787,8 @@ static void grid_force(nl *s, size_t g, int lag, int sizes, double rs[6], double
             size_t k = (size_t)gr->dof + (size_t)i;
             rg[i] = -((1 - am) * s->fI[k] + am * s->gI0[k] + c1 * s->fd[k] - al * s->gn0[k]);
         }
-        tob(gr, rg, F);
-        tob(gr, rg + 3, M);
+        rf_grid_to_basic(gr, rg, F);
+        rf_grid_to_basic(gr, rg + 3, M);
         rf_m3tv(R, F, fb);
         rf_m3tv(R, M, fb + 3);
     }
@@ -1331,14 +1331,14 @@ static void rigid_axes(const rf_model *m, const double xc[3], double *pr)
             const rf_grid *gr = &m->grids[g];
             double d[3], c[3];
             if (r < 3) {
-                tocd(gr, e, p + gr->dof);
+                rf_grid_to_cd(gr, e, p + gr->dof);
                 continue;
             }
             for (int i = 0; i < 3; i++)
                 d[i] = gr->x[i] - xc[i];
             rf_cross(e, d, c);
-            tocd(gr, c, p + gr->dof);
-            tocd(gr, e, p + gr->dof + 3);
+            rf_grid_to_cd(gr, c, p + gr->dof);
+            rf_grid_to_cd(gr, e, p + gr->dof + 3);
         }
     }
 }
@@ -1388,18 +1388,18 @@ static int project(nl *s, const double *y, const double *pr, double w6[6], doubl
         for (size_t g = 0; g < ng; g++) {
             const rf_grid *gr = &m->grids[g];
             double F[3], Mo[3];
-            tob(gr, Mp + gr->dof, F);
-            tob(gr, Mp + gr->dof + 3, Mo);
+            rf_grid_to_basic(gr, Mp + gr->dof, F);
+            rf_grid_to_basic(gr, Mp + gr->dof + 3, Mo);
             sp += dot(p + 6 * g, F, 3) + dot(p + 6 * g + 3, Mo, 3);
         }
         yq[k] = sp / md->mq[k];
         for (size_t g = 0; g < ng; g++) {
             const rf_grid *gr = &m->grids[g];
             double c[3];
-            tocd(gr, p + 6 * g, c);
+            rf_grid_to_cd(gr, p + 6 * g, c);
             for (int i = 0; i < 3; i++)
                 e[gr->dof + i] -= yq[k] * c[i];
-            tocd(gr, p + 6 * g + 3, c);
+            rf_grid_to_cd(gr, p + 6 * g + 3, c);
             for (int i = 0; i < 3; i++)
                 e[gr->dof + 3 + i] -= yq[k] * c[i];
         }
@@ -1764,7 +1764,7 @@ static size_t load_shapes(const nl *s, size_t nf, double *sh, size_t nsh)
                 cv[i] /= l;
             p = sh + nf * nsh++;
             memset(p, 0, nf * sizeof *p);
-            tocd(gr, cv, p + gr->dof + (fo->moment ? 3 : 0));
+            rf_grid_to_cd(gr, cv, p + gr->dof + (fo->moment ? 3 : 0));
         }
     }
     return nsh;
@@ -1784,8 +1784,8 @@ static int rocket_shapes(const nl *s, size_t nf, double *sh, size_t *nsh)
         double *p = sh + nf * (*nsh)++;
         memset(p, 0, nf * sizeof *p);
         for (size_t g = 0; g < ng; g++) {
-            tocd(&m->grids[g], f + 6 * ng * k + 6 * g, p + m->grids[g].dof);
-            tocd(&m->grids[g], f + 6 * ng * k + 6 * g + 3, p + m->grids[g].dof + 3);
+            rf_grid_to_cd(&m->grids[g], f + 6 * ng * k + 6 * g, p + m->grids[g].dof);
+            rf_grid_to_cd(&m->grids[g], f + 6 * ng * k + 6 * g + 3, p + m->grids[g].dof + 3);
         }
     }
     free(f);
@@ -1897,8 +1897,8 @@ static int reduced(const nl *s, nlmodal *md, swork *W, const double *sh)
         md->mq[k] = dot(pk, w, nf);
         for (size_t g = 0; g < ng; g++) {
             const rf_grid *gr = &s->m->grids[g];
-            tob(gr, pk + gr->dof, md->phi + 6 * ng * k + 6 * g);
-            tob(gr, pk + gr->dof + 3, md->phi + 6 * ng * k + 6 * g + 3);
+            rf_grid_to_basic(gr, pk + gr->dof, md->phi + 6 * ng * k + 6 * g);
+            rf_grid_to_basic(gr, pk + gr->dof + 3, md->phi + 6 * ng * k + 6 * g + 3);
             md->pn[2 * ng * k + 2 * g] = sqrt(dot(pk + gr->dof, pk + gr->dof, 3));
             md->pn[2 * ng * k + 2 * g + 1] = sqrt(dot(pk + gr->dof + 3, pk + gr->dof + 3, 3));
         }

@@ -31,7 +31,7 @@ static const char *top(const rf_model *m)
 /* translation of grid g in basic */
 static void disp_b(const rf_grid *gr, const double *u, double d[3])
 {
-    tob(gr, u + gr->dof, d);
+    rf_grid_to_basic(gr, u + gr->dof, d);
 }
 
 /* 3x3 block (CD rows of grid a, CD columns of grid b) of a basic block B: Ta^T B Tb */
@@ -116,7 +116,7 @@ static void rotvec(nl *s)
         if (gr->scalar || s->rfix[g]) continue;
         double tv[3];
         rf_rot_log(s->R + 9 * g, tv);
-        tocd(gr, tv, s->u + gr->dof + 3);
+        rf_grid_to_cd(gr, tv, s->u + gr->dof + 3);
     }
 }
 
@@ -163,12 +163,12 @@ static void kinematics(nl *s)
         if (s->have_kl || s->nol.n) {
             double tv[3];
             rf_rot_log(R, tv);
-            tocd(gr, tv, s->u + gr->dof + 3);
+            rf_grid_to_cd(gr, tv, s->u + gr->dof + 3);
         }
         rf_m3v(R, Om, w);
         rf_m3v(R, Am, al);
-        tocd(gr, w, s->v + gr->dof + 3);
-        tocd(gr, al, s->a + gr->dof + 3);
+        rf_grid_to_cd(gr, w, s->v + gr->dof + 3);
+        rf_grid_to_cd(gr, al, s->a + gr->dof + 3);
     }
 }
 
@@ -217,7 +217,7 @@ static void predict(nl *s)
             double w[3];
             for (int i = 0; i < 3; i++)
                 w[i] = x * s->dup[gr->dof + 3 + i];
-            tob(gr, w, th);
+            rf_grid_to_basic(gr, w, th);
             rf_rot_exp(th, E);
             rf_m3m(E, s->R0 + 9 * g, s->R + 9 * g);
         } else {
@@ -243,7 +243,7 @@ static void apply(nl *s, const double *d, double scale)
         if (gr->scalar || !s->lg || s->rfix[g]) continue;
         double wc[3] = {scale * d[gr->dof + 3], scale * d[gr->dof + 4], scale * d[gr->dof + 5]};
         double w[3], E[9], Rn[9];
-        tob(gr, wc, w);
+        rf_grid_to_basic(gr, wc, w);
         rf_rot_exp(w, E);
         rf_m3m(E, s->R + 9 * g, Rn);
         memcpy(s->R + 9 * g, Rn, sizeof Rn);
@@ -313,10 +313,10 @@ static int ctrips(nl *s)
 static void add_pair(const rf_grid *A, const rf_grid *B, const double F[3], double *out)
 {
     double Fc[3];
-    tocd(B, F, Fc);
+    rf_grid_to_cd(B, F, Fc);
     for (int i = 0; i < 3; i++)
         out[B->dof + i] += Fc[i];
-    tocd(A, F, Fc);
+    rf_grid_to_cd(A, F, Fc);
     for (int i = 0; i < 3; i++)
         out[A->dof + i] -= Fc[i];
 }
@@ -341,8 +341,8 @@ static void axial_rod(nl *s, size_t e, const double da[3], const double db[3], d
     add_pair(A, B, F, s->fi);
     if (ce != 0.0) {
         double va[3], vb[3], vd = 0.0;
-        tob(A, s->v + A->dof, va);
-        tob(B, s->v + B->dof, vb);
+        rf_grid_to_basic(A, s->v + A->dof, va);
+        rf_grid_to_basic(B, s->v + B->dof, vb);
         for (int i = 0; i < 3; i++)
             vd += (vb[i] - va[i]) * e0[i];
         for (int i = 0; i < 3; i++)
@@ -413,7 +413,7 @@ static int corot_forces(nl *s, int needK, double cC, double cK)
         for (int end = 0; end < 2; end++)
             for (int k = 0; k < 2; k++) {
                 double vc[3];
-                tocd(g2[end], f + 6 * end + 3 * k, vc);
+                rf_grid_to_cd(g2[end], f + 6 * end + 3 * k, vc);
                 for (int i = 0; i < 3; i++)
                     s->fi[g2[end]->dof + 3 * k + i] += vc[i];
             }
@@ -422,12 +422,12 @@ static int corot_forces(nl *s, int needK, double cC, double cK)
             double ve[12], fdv[12];
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++)
-                    tob(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
+                    rf_grid_to_basic(g2[end], s->v + g2[end]->dof + 3 * k, ve + 6 * end + 3 * k);
             rf_corot_damp(c, &loc, ve, ce, fdv, needK ? Cd : NULL);
             for (int end = 0; end < 2; end++)
                 for (int k = 0; k < 2; k++) {
                     double vc[3];
-                    tocd(g2[end], fdv + 6 * end + 3 * k, vc);
+                    rf_grid_to_cd(g2[end], fdv + 6 * end + 3 * k, vc);
                     for (int i = 0; i < 3; i++)
                         s->fd[g2[end]->dof + 3 * k + i] += vc[i];
                 }
@@ -453,25 +453,25 @@ static void body_force(nl *s, size_t g, double r[3], double JO[3])
     const rf_grid *gr = &m->grids[g];
     const double *R = s->R + 9 * g, *Om = s->Om + 3 * g, *Am = s->Am + 3 * g;
     double acc[3], F[3], Mo[3];
-    tob(gr, s->a + gr->dof, acc);
+    rf_grid_to_basic(gr, s->a + gr->dof, acc);
     rf_nl_body_inertia(b, R, Om, Am, acc, F, Mo, JO, r);
     double Fc[3], Mc[3];
-    tocd(gr, F, Fc);
-    tocd(gr, Mo, Mc);
+    rf_grid_to_cd(gr, F, Fc);
+    rf_grid_to_cd(gr, Mo, Mc);
     for (int i = 0; i < 3; i++)
         s->fI[gr->dof + i] += Fc[i], s->fI[gr->dof + 3 + i] += Mc[i];
     double a1 = m->alpha1;
     if (a1 != 0.0) { /* Rayleigh ALPHA1: the body's mass on its velocities */
         double vb[3], w[3], wr[3], rv[3], Jwv[3], Fd[3], Md[3];
-        tob(gr, s->v + gr->dof, vb);
+        rf_grid_to_basic(gr, s->v + gr->dof, vb);
         rf_m3v(R, Om, w);
         rf_cross(w, r, wr);
         rf_cross(r, vb, rv);
         rf_m3v(R, JO, Jwv); /* Js w = R J Om */
         for (int i = 0; i < 3; i++)
             Fd[i] = a1 * b->m * (vb[i] + wr[i]), Md[i] = a1 * (b->m * rv[i] + Jwv[i]);
-        tocd(gr, Fd, Fc);
-        tocd(gr, Md, Mc);
+        rf_grid_to_cd(gr, Fd, Fc);
+        rf_grid_to_cd(gr, Md, Mc);
         for (int i = 0; i < 3; i++)
             s->fd[gr->dof + i] += Fc[i], s->fd[gr->dof + 3 + i] += Mc[i];
     }
@@ -813,8 +813,8 @@ static void rocket_state(nl *s)
         disp_b(gr, s->u, d);
         for (int i = 0; i < 3; i++)
             s->rkx[3 * g + i] = gr->x[i] + d[i];
-        tob(gr, s->v + gr->dof, s->rkv + 6 * g);
-        tob(gr, s->v + gr->dof + 3, s->rkv + 6 * g + 3);
+        rf_grid_to_basic(gr, s->v + gr->dof, s->rkv + 6 * g);
+        rf_grid_to_basic(gr, s->v + gr->dof + 3, s->rkv + 6 * g + 3);
     }
 }
 
@@ -846,7 +846,7 @@ static void rocket_loads(nl *s, double t, int tangent, double c1, double cC)
         if (gr->scalar) continue;
         double vc[3];
         for (int k = 0; k < 6; k += 3) {
-            tocd(gr, s->rkf + 6 * g + k, vc);
+            rf_grid_to_cd(gr, s->rkf + 6 * g + k, vc);
             for (int i = 0; i < 3; i++)
                 s->pnl[gr->dof + k + i] += vc[i];
         }
@@ -1296,7 +1296,7 @@ static int bound_rods(nl *s, const rf_model *m)
             for (int k = 0; k < 3 && bound; k++) {
                 if (m->spc[gr->dof + k]) continue;
                 double uk[3] = {k == 0, k == 1, k == 2}, ax[3];
-                tob(gr, uk, ax);
+                rf_grid_to_basic(gr, uk, ax);
                 bound = fabs(ax[0] * e0[0] + ax[1] * e0[1] + ax[2] * e0[2]) >= 1.0 - 1e-12;
             }
         }
@@ -1395,7 +1395,7 @@ static double kinetic(const nl *s)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double vb[3], Om[3], JO[3];
-        tob(gr, s->v + gr->dof, vb);
+        rf_grid_to_basic(gr, s->v + gr->dof, vb);
         memcpy(Om, s->Om + 3 * g, sizeof Om);
         /* material: v . (w x r) = (R^T v) . (Om x c) */
         double vm[3], oc[3];
@@ -1434,7 +1434,7 @@ static void increment(const nl *s, double *du, const double *const f[4])
                 X[3 * i + j] = R[3 * i] * R0[3 * j] + R[3 * i + 1] * R0[3 * j + 1] +
                                R[3 * i + 2] * R0[3 * j + 2];
         rf_rot_log(X, th);
-        tocd(gr, th, du + gr->dof + 3);
+        rf_grid_to_cd(gr, th, du + gr->dof + 3);
     }
 }
 
@@ -1724,7 +1724,7 @@ static int rocket_jacobian(nl *s, double t, double *K, double *C)
                 if (col < 0) continue;
                 double e = kind ? ev : k < 3 ? ex : 1e-6, d[3] = {0}, db[3];
                 d[k % 3] = 1.0;
-                tob(gr, d, db); /* the CD direction in basic */
+                rf_grid_to_basic(gr, d, db); /* the CD direction in basic */
                 double *f[2] = {fp, fm};
                 for (int sg = 0; sg < 2; sg++) {
                     double h = sg ? -e : e;
@@ -1755,7 +1755,7 @@ static int rocket_jacobian(nl *s, double t, double *K, double *C)
                         double df[3], dc[3];
                         for (int i = 0; i < 3; i++)
                             df[i] = (fp[6 * r + kk + i] - fm[6 * r + kk + i]) / (2 * e);
-                        tocd(gq, df, dc);
+                        rf_grid_to_cd(gq, df, dc);
                         for (int i = 0; i < 3; i++) {
                             int32_t row = s->map[gq->dof + kk + i];
                             if (row >= 0) A[(size_t)col * nf + (size_t)row] -= dc[i];
@@ -1878,9 +1878,9 @@ static void tic_rotations(nl *s, const rf_model *m)
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double th[3], w[3];
-        tob(gr, s->u + gr->dof + 3, th);
+        rf_grid_to_basic(gr, s->u + gr->dof + 3, th);
         rf_rot_exp(th, s->R + 9 * g);
-        tob(gr, s->v + gr->dof + 3, w);
+        rf_grid_to_basic(gr, s->v + gr->dof + 3, w);
         rf_m3tv(s->R + 9 * g, w, s->Om + 3 * g);
     }
 }
@@ -1939,7 +1939,7 @@ static int initial_accel(nl *s, const rf_model *m, const rf_modsub *sc, double t
         const rf_grid *gr = &m->grids[g];
         if (gr->scalar) continue;
         double al[3];
-        tob(gr, s->a + gr->dof + 3, al);
+        rf_grid_to_basic(gr, s->a + gr->dof + 3, al);
         rf_m3tv(s->R + 9 * g, al, s->Am + 3 * g);
     }
     return 0;

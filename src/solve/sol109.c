@@ -4,11 +4,6 @@
 
 #include "rflex/solve.h"
 
-static const char *top(const rf_model *m)
-{
-    return m->file;
-}
-
 typedef struct run {
     const rf_model *m;
     const int32_t *map;
@@ -89,7 +84,7 @@ int rf_tic_of(const rf_model *m, int32_t sid, rf_diags *dg, double *u0, double *
         }
     }
     if (!found) {
-        rf_diag_add(dg, RF_ERROR, top(m), 0, "IC = %d: no TIC with that SID", sid);
+        rf_diag_add(dg, RF_ERROR, m->file, 0, "IC = %d: no TIC with that SID", sid);
         return -1;
     }
     return 0;
@@ -103,14 +98,14 @@ int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_f
     for (size_t j = 0; j < m->ntsteps && ts; j++) /* the last of that id, as before */
         if (m->tsteps[j].id == ts) tstep = &m->tsteps[j];
     if (!tstep) {
-        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+        rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                     ts ? "SUBCASE %d: TSTEP %d is not defined"
                        : "SUBCASE %d: SOL 109 needs TSTEP = n selecting a TSTEP",
                     sc->id, ts);
         return -1;
     }
     if (sc->ntfl || sc->nonlinear) {
-        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+        rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                     "SUBCASE %d: %s is not supported in SOL 109 yet; SOL 129 runs it (the same "
                     "deck with SOL 129 and a TSTEPNL)",
                     sc->id, sc->ntfl ? "TFL" : "NONLINEAR");
@@ -124,7 +119,7 @@ int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_f
     size_t n = m->ndof, nf = 0;
     for (size_t k = 0; k < n; k++)
         if (m->spc[k] && m->spcval[k] != 0.0) {
-            rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+            rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                         "SUBCASE %d: enforced SPC values (enforced motion) are not supported in "
                         "SOL 109 yet",
                         sc->id);
@@ -159,7 +154,7 @@ int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_f
         int32_t id;
         int comp;
         rf_model_dof_name(m, k, &id, &comp);
-        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+        rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                     "SUBCASE %d: grid %d component %d has neither stiffness nor mass (constrain "
                     "it with SPC, or connect it)",
                     sc->id, id, comp);
@@ -168,7 +163,7 @@ int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_f
     /* damping: CDAMP1/2, springs' and elements' GE / W4, (G / W3) K, Rayleigh */
     have_c = rf_assemble_damping(m, map, &K, &M, 1, &C);
     if (m->g != 0.0 && !(m->w3 > 0.0))
-        rf_diag_add(dg, RF_WARNING, top(m), 0,
+        rf_diag_add(dg, RF_WARNING, m->file, 0,
                     "PARAM,G = %g gives no damping in a transient without PARAM,W3 (as NASTRAN)",
                     m->g);
     double *u0 = r.ug, *v0 = r.vg; /* g-set initial values, gathered below */
@@ -206,7 +201,7 @@ int rf_sol109(const rf_model *m, const rf_hht *scheme, rf_diags *dg, rf_tstate_f
     }
     free(uu), free(vv);
 done:
-    if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory in SOL 109");
+    if (rc && !dg->nerr) rf_diag_add(dg, RF_ERROR, m->file, 0, "out of memory in SOL 109");
     if (r.have_dl) rf_dload_free(&r.dl);
     rf_csc_free(&K), rf_csc_free(&M), rf_csc_free(&C);
     free(map), free(r.pg), free(r.ug), free(r.vg), free(r.ag), free(r.uf), free(r.vf), free(r.pout);

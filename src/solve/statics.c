@@ -13,11 +13,6 @@ static double wall(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static const char *top(const rf_model *m)
-{
-    return m->file;
-}
-
 /* ---- K u = P ---------------------------------------------------------------- */
 
 typedef struct stat_ctx {
@@ -145,7 +140,7 @@ int rf_sol101(const rf_model *m, rf_diags *dg, rf_statics *out)
             goto done;
         }
     } else {
-        rf_diag_add(dg, RF_WARNING, top(m), sc->line, "SUBCASE %d: no LOAD selected", sc->id);
+        rf_diag_add(dg, RF_WARNING, m->file, sc->line, "SUBCASE %d: no LOAD selected", sc->id);
     }
     rhs = calloc(nf ? nf : 1, sizeof *rhs);
     uf = calloc(nf ? nf : 1, sizeof *uf);
@@ -171,7 +166,7 @@ int rf_sol101(const rf_model *m, rf_diags *dg, rf_statics *out)
         int comp = 0;
         for (size_t k = 0; k < n && bad >= 0; k++)
             if (map[k] == bad) rf_model_dof_name(m, k, &id, &comp);
-        rf_diag_add(dg, RF_ERROR, top(m), sc->line,
+        rf_diag_add(dg, RF_ERROR, m->file, sc->line,
                     "SUBCASE %d: the stiffness matrix is singular at grid %d component %d (a "
                     "mechanism or an unconstrained rigid-body motion: constrain it with SPC)",
                     sc->id, id, comp);
@@ -197,7 +192,7 @@ int rf_sol101(const rf_model *m, rf_diags *dg, rf_statics *out)
     rc = 0;
 done:
     if (rc == -1)
-        rf_diag_add(dg, RF_ERROR, top(m), 0, "out of memory or solver failure in SOL 101");
+        rf_diag_add(dg, RF_ERROR, m->file, 0, "out of memory or solver failure in SOL 101");
     rf_linsys_destroy(&ls);
     rf_csc_free(&K);
     free(map);
